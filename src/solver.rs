@@ -1,0 +1,244 @@
+//! The damped eigenproblem `(λ² M + λ C + K) q = 0` with massless coordinates handled exactly
+//! (physics.md §5).
+//!
+//! The reduced coordinates split three ways at each speed:
+//! - **m**, with mass (a nonzero row of M);
+//! - **d**, massless but damped (zero M row, nonzero C row or column): first-order states;
+//! - **s**, massless and undamped (zero M and C rows and columns): algebraic, removed by exact
+//!   static condensation `q_s = −K_ss⁻¹ K_sr q_r`, `K̃ = K_rr − K_rs K_ss⁻¹ K_sr` (the rows of s
+//!   carry no inertia or damping, so this is exact, not Guyan's approximation).
+//!
+//! On the state `x = (q_m, q̇_m, q_d)`:
+//! ```text
+//! q̇_d = −C_dd⁻¹ (K_dm q_m + C_dm q̇_m + K_dd q_d)                =: D_m q_m + D_v q̇_m + D_d q_d
+//! q̈_m = −M_mm⁻¹ [(K_mm + C_md D_m) q_m + (C_mm + C_md D_v) q̇_m + (K_md + C_md D_d) q_d]
+//! ```
+//! so `ẋ = A x` with a real A of size 2·n_m + n_d, whose eigenvalues are exactly the finite
+//! eigenvalues of the quadratic pencil (no fake masses, no infinite eigenvalues to filter).
+//! faer's dense real eigensolver does the rest. This is the one place the analyses reach the
+//! eigen-solve; a partial or iterative solver can replace [`solve`] behind the same signature.
+
+use faer::linalg::solvers::Solve;
+use faer::prelude::*;
+use faer::{Mat, Side};
+
+use crate::assembly::Matrices;
+
+/// One eigenpair in reduced coordinates.
+#[derive(Clone, Debug)]
+pub struct Eigenpair {
+    pub lambda: c64,
+    /// eigenvector over the reduced coordinates (real and imaginary parts), if computed
+    pub re: Vec<f64>,
+    pub im: Vec<f64>,
+}
+
+/// All finite eigenvalues of the pencil with `Im λ ≥ 0` (one of each conjugate pair).
+#[derive(Clone, Debug)]
+pub struct Eigensolution {
+    pub pairs: Vec<Eigenpair>,
+    /// size of the state-space problem solved
+    pub state_size: usize,
+}
+
+fn pick(a: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
+    Mat::from_fn(rows.len(), cols.len(), |i, j| a[(rows[i], cols[j])])
+}
+
+fn row_or_col_nonzero(a: &Mat<f64>, i: usize) -> bool {
+    (0..a.nrows()).any(|k| a[(i, k)] != 0.0 || a[(k, i)] != 0.0)
+}
+
+/// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
+pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
+    let n = mats.m.nrows();
+    let (mut mi, mut di, mut si) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        if row_or_col_nonzero(&mats.m, i) {
+            mi.push(i);
+        } else if row_or_col_nonzero(&mats.c, i) {
+            di.push(i);
+        } else {
+            si.push(i);
+        }
+    }
+    let mut ri = mi.clone();
+    ri.extend_from_slice(&di);
+    // static condensation of s
+    let (k, recover) = if si.is_empty() {
+        (pick(&mats.k, &ri, &ri), None)
+    } else {
+        let kss = pick(&mats.k, &si, &si);
+        let lu = kss.full_piv_lu();
+        let u = lu.U();
+        let (mut umax, mut umin) = (0.0f64, f64::INFINITY);
+        for i in 0..u.nrows() {
+            umax = umax.max(u[(i, i)].abs());
+            umin = umin.min(u[(i, i)].abs());
+        }
+        if !(umin > 1e-13 * umax) {
+            return Err(crate::Error::Model(
+                "a massless, undamped part of the model has no stiffness to hold it (singular K_ss): \
+                 a station with nothing attached but a zero coefficient, or a massless shaft that floats"
+                    .into(),
+            ));
+        }
+        let ksr = pick(&mats.k, &si, &ri);
+        let r = -lu.solve(&ksr); // q_s = R q_r
+        let krr = pick(&mats.k, &ri, &ri);
+        let krs = pick(&mats.k, &ri, &si);
+        (krr + &krs * &r, Some(r))
+    };
+    let nm = mi.len();
+    let nd = di.len();
+    if nm == 0 {
+        return Err(crate::Error::Model("the model has no mass".into()));
+    }
+    let c = pick(&mats.c, &ri, &ri);
+    let mmm = pick(&mats.m, &mi, &mi);
+    let llt = mmm.llt(Side::Lower).map_err(|_| crate::Error::Model("the mass matrix is not positive definite".into()))?;
+    let idx_m: Vec<usize> = (0..nm).collect();
+    let idx_d: Vec<usize> = (nm..nm + nd).collect();
+    let kmm = pick(&k, &idx_m, &idx_m);
+    let cmm = pick(&c, &idx_m, &idx_m);
+    let ns = 2 * nm + nd;
+    let mut a = Mat::<f64>::zeros(ns, ns);
+    for i in 0..nm {
+        a[(i, nm + i)] = 1.0;
+    }
+    if nd == 0 {
+        let ak = -llt.solve(&kmm);
+        let ac = -llt.solve(&cmm);
+        a.submatrix_mut(nm, 0, nm, nm).copy_from(&ak);
+        a.submatrix_mut(nm, nm, nm, nm).copy_from(&ac);
+    } else {
+        let cdd = pick(&c, &idx_d, &idx_d);
+        let lu = cdd.full_piv_lu();
+        let u = lu.U();
+        let (mut umax, mut umin) = (0.0f64, f64::INFINITY);
+        for i in 0..u.nrows() {
+            umax = umax.max(u[(i, i)].abs());
+            umin = umin.min(u[(i, i)].abs());
+        }
+        if !(umin > 1e-13 * umax) {
+            return Err(crate::Error::Model("the damping among massless, damped coordinates is singular (C_dd)".into()));
+        }
+        let dm = -lu.solve(&pick(&k, &idx_d, &idx_m));
+        let dv = -lu.solve(&pick(&c, &idx_d, &idx_m));
+        let dd = -lu.solve(&pick(&k, &idx_d, &idx_d));
+        let cmd = pick(&c, &idx_m, &idx_d);
+        let kmd = pick(&k, &idx_m, &idx_d);
+        let am = -llt.solve(&(&kmm + &cmd * &dm));
+        let av = -llt.solve(&(&cmm + &cmd * &dv));
+        let ad = -llt.solve(&(&kmd + &cmd * &dd));
+        a.submatrix_mut(nm, 0, nm, nm).copy_from(&am);
+        a.submatrix_mut(nm, nm, nm, nm).copy_from(&av);
+        a.submatrix_mut(nm, 2 * nm, nm, nd).copy_from(&ad);
+        a.submatrix_mut(2 * nm, 0, nd, nm).copy_from(&dm);
+        a.submatrix_mut(2 * nm, nm, nd, nm).copy_from(&dv);
+        a.submatrix_mut(2 * nm, 2 * nm, nd, nd).copy_from(&dd);
+    }
+    let mut pairs = Vec::new();
+    if !vectors {
+        let ev = a.eigenvalues().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
+        for l in ev {
+            if l.im >= 0.0 {
+                pairs.push(Eigenpair { lambda: l, re: Vec::new(), im: Vec::new() });
+            }
+        }
+    } else {
+        let eig = a.eigen().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
+        let s = eig.S();
+        let u = eig.U();
+        for kk in 0..ns {
+            let l = s[kk];
+            if l.im < 0.0 {
+                continue;
+            }
+            // q over the r set: (q_m, q_d) = (x[0..nm], x[2nm..])
+            let nr = nm + nd;
+            let mut qr_re = vec![0.0; nr];
+            let mut qr_im = vec![0.0; nr];
+            for i in 0..nm {
+                qr_re[i] = u[(i, kk)].re;
+                qr_im[i] = u[(i, kk)].im;
+            }
+            for i in 0..nd {
+                qr_re[nm + i] = u[(2 * nm + i, kk)].re;
+                qr_im[nm + i] = u[(2 * nm + i, kk)].im;
+            }
+            let mut re = vec![0.0; n];
+            let mut im = vec![0.0; n];
+            for (p, &g) in ri.iter().enumerate() {
+                re[g] = qr_re[p];
+                im[g] = qr_im[p];
+            }
+            if let Some(r) = &recover {
+                for (p, &g) in si.iter().enumerate() {
+                    let (mut sr, mut sim) = (0.0, 0.0);
+                    for q in 0..nr {
+                        sr += r[(p, q)] * qr_re[q];
+                        sim += r[(p, q)] * qr_im[q];
+                    }
+                    re[g] = sr;
+                    im[g] = sim;
+                }
+            }
+            pairs.push(Eigenpair { lambda: l, re, im });
+        }
+    }
+    Ok(Eigensolution { pairs, state_size: ns })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two masses in series with a massless middle point: k1 from ground to a massless point,
+    /// k2 from it to mass m. Exact: k = k1 k2/(k1 + k2), λ = ± i √(k/m).
+    #[test]
+    fn static_condensation_is_exact() {
+        let (k1, k2, m) = (3.0, 6.0, 2.0);
+        let mats = Matrices {
+            m: Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { m } else { 0.0 }),
+            c: Mat::zeros(2, 2),
+            k: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => k1 + k2,
+                (1, 1) => k2,
+                _ => -k2,
+            }),
+        };
+        let s = solve(&mats, true).unwrap();
+        assert_eq!(s.pairs.len(), 1);
+        let w = (k1 * k2 / (k1 + k2) / m).sqrt();
+        assert!((s.pairs[0].lambda.im - w).abs() < 1e-12);
+        // the massless point moves k2/(k1+k2) of the mass
+        let v = &s.pairs[0];
+        let ratio = (v.re[0] * v.re[1] + v.im[0] * v.im[1]) / (v.re[1].powi(2) + v.im[1].powi(2));
+        assert!((ratio - k2 / (k1 + k2)).abs() < 1e-12);
+    }
+
+    /// Mass m on spring k1 to ground, and a massless point joined to it by a damper c and to
+    /// ground by a spring k2 (a Maxwell element). The characteristic polynomial is
+    /// m c λ³ + m k2 λ² + c (k1 + k2) λ + k1 k2 = 0.
+    #[test]
+    fn massless_damped_coordinate_is_first_order() {
+        let (m, k1, k2, c) = (1.5, 4.0, 2.5, 0.7);
+        let mats = Matrices {
+            m: Mat::from_fn(2, 2, |i, j| if i == 0 && j == 0 { m } else { 0.0 }),
+            c: Mat::from_fn(2, 2, |i, j| if i == j { c } else { -c }),
+            k: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => k1,
+                (1, 1) => k2,
+                _ => 0.0,
+            }),
+        };
+        let s = solve(&mats, false).unwrap();
+        assert_eq!(s.state_size, 3);
+        for p in &s.pairs {
+            let l = p.lambda;
+            let r = l * l * l * (m * c) + l * l * (m * k2) + l * (c * (k1 + k2)) + c64::new(k1 * k2, 0.0);
+            assert!(r.norm() < 1e-10, "{l:?} residual {r:?}");
+        }
+    }
+}

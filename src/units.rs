@@ -1,0 +1,140 @@
+//! Unit systems at the input/output boundary.
+//!
+//! whirl computes in SI (N, m, kg, s, rad) only. A model file says `units = "si"` or
+//! `units = "us"`; in US customary units lengths are inches, forces pound-force, time seconds,
+//! so the consistent mass unit is lbf·s²/in (≈ 175.127 kg), the unit the seed and XLTRC use for
+//! foundation masses, and densities may be given as weight densities (lbf/in³), as the seed
+//! does. Speeds are always rpm at the boundary and frequencies are reported in Hz and cpm.
+
+use serde::Serialize;
+
+/// Metres per inch (exact by definition).
+pub const INCH: f64 = 0.0254;
+/// Newtons per pound-force (exact by definition).
+pub const LBF: f64 = 4.448_221_615_260_5;
+/// Standard gravity, m/s² (exact by definition; 386.0886 in/s², the seed rounds to 386.088).
+pub const G0: f64 = 9.806_65;
+
+/// rpm → rad/s.
+pub fn rpm_to_rad(rpm: f64) -> f64 {
+    rpm * std::f64::consts::PI / 30.0
+}
+/// rad/s → rpm (or cpm for a frequency).
+pub fn rad_to_rpm(w: f64) -> f64 {
+    w * 30.0 / std::f64::consts::PI
+}
+
+/// The two unit systems a model file may be written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UnitSystem {
+    Si,
+    Us,
+}
+
+/// A physical quantity kind; `UnitSystem::to_si(kind)` is the factor from the file's unit to SI.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Length,
+    Force,
+    Mass,
+    /// mass density
+    Density,
+    /// weight density (force per volume)
+    WeightDensity,
+    /// modulus, stress, pressure
+    Stress,
+    /// translational stiffness, force/length
+    Stiffness,
+    /// translational damping, force·time/length
+    Damping,
+    /// moment stiffness, force·length/rad
+    MomentStiffness,
+    /// moment damping, force·length·time/rad
+    MomentDamping,
+    /// force/rad (translation-rotation coupling stiffness), equal to force·length/length
+    CouplingStiffness,
+    /// force·time/rad
+    CouplingDamping,
+    /// mass·length²
+    Inertia,
+}
+
+impl UnitSystem {
+    /// Factor that converts a value in this system's unit of `q` to SI.
+    pub fn to_si(self, q: Quantity) -> f64 {
+        match self {
+            UnitSystem::Si => 1.0,
+            UnitSystem::Us => {
+                let l = INCH;
+                let f = LBF;
+                let m = f / l; // lbf·s²/in in kg
+                match q {
+                    Quantity::Length => l,
+                    Quantity::Force => f,
+                    Quantity::Mass => m,
+                    Quantity::Density => m / (l * l * l),
+                    Quantity::WeightDensity => f / (l * l * l),
+                    Quantity::Stress => f / (l * l),
+                    Quantity::Stiffness => f / l,
+                    Quantity::Damping => f / l,
+                    Quantity::MomentStiffness => f * l,
+                    Quantity::MomentDamping => f * l,
+                    Quantity::CouplingStiffness => f,
+                    Quantity::CouplingDamping => f,
+                    Quantity::Inertia => m * l * l,
+                }
+            }
+        }
+    }
+
+    /// Short unit label of `q` in this system, for tables and plots.
+    pub fn label(self, q: Quantity) -> &'static str {
+        match (self, q) {
+            (UnitSystem::Si, Quantity::Length) => "m",
+            (UnitSystem::Us, Quantity::Length) => "in",
+            (UnitSystem::Si, Quantity::Force) => "N",
+            (UnitSystem::Us, Quantity::Force) => "lbf",
+            (UnitSystem::Si, Quantity::Mass) => "kg",
+            (UnitSystem::Us, Quantity::Mass) => "lbf·s²/in",
+            (UnitSystem::Si, Quantity::Stress) => "Pa",
+            (UnitSystem::Us, Quantity::Stress) => "psi",
+            (UnitSystem::Si, Quantity::Stiffness) => "N/m",
+            (UnitSystem::Us, Quantity::Stiffness) => "lbf/in",
+            (UnitSystem::Si, Quantity::Damping) => "N·s/m",
+            (UnitSystem::Us, Quantity::Damping) => "lbf·s/in",
+            (UnitSystem::Si, Quantity::MomentStiffness) => "N·m/rad",
+            (UnitSystem::Us, Quantity::MomentStiffness) => "lbf·in/rad",
+            (UnitSystem::Si, Quantity::MomentDamping) => "N·m·s/rad",
+            (UnitSystem::Us, Quantity::MomentDamping) => "lbf·in·s/rad",
+            (UnitSystem::Si, _) => "SI",
+            (UnitSystem::Us, _) => "US",
+        }
+    }
+
+    /// Convert an SI value of `q` to this system's unit.
+    pub fn from_si(self, q: Quantity, v: f64) -> f64 {
+        v / self.to_si(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn us_mass_unit_is_lbf_s2_per_in() {
+        // 1 lbf·s²/in = 4.4482216152605 N / 0.0254 m/s² = 175.126835... kg
+        let m = UnitSystem::Us.to_si(Quantity::Mass);
+        assert!((m - 175.126_835_246_476_4).abs() < 1e-9);
+        // weight density 0.283 lbf/in³ of steel is 7833 kg/m³ after division by g
+        let rho = 0.283 * UnitSystem::Us.to_si(Quantity::WeightDensity) / G0;
+        assert!((rho - 7833.4).abs() < 0.5, "{rho}");
+    }
+
+    #[test]
+    fn rpm_round_trip() {
+        assert!((rad_to_rpm(rpm_to_rad(1234.5)) - 1234.5).abs() < 1e-12);
+        assert!((rpm_to_rad(60.0) - 2.0 * std::f64::consts::PI).abs() < 1e-15);
+    }
+}
