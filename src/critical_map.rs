@@ -1,1 +1,150 @@
+//! Undamped critical speed map: synchronous critical speeds versus bearing stiffness.
+//!
+//! For each stiffness `k` of a logarithmic sweep every `[[bearing]]` (or the chosen ones) is
+//! replaced by an isotropic, undamped `kxx = kyy = k` without cross-coupling; other
+//! connections keep their stiffness (at 0 rpm), all damping is dropped. A synchronous critical
+//! speed is a speed Ω at which a whirl at `λ = iΩ` solves
+//! `(−Ω² M + iΩ·Ω G + K) q = 0`, i.e. the generalized problem `K q = Ω² (M − iG) q`
+//! (Friswell §5.8, undamped critical speeds). Massless coordinates are condensed statically,
+//! exactly (they carry neither mass nor gyroscopic terms). Real positive eigenvalues `μ = Ω²`
+//! are the criticals; their whirl (forward/backward) comes from the mode shape.
 
+use faer::linalg::solvers::Solve;
+use faer::prelude::*;
+use faer::Mat;
+use serde::Serialize;
+
+use crate::assembly::{AssemblyOptions, System};
+use crate::model::{ConnectionKind, Model};
+use crate::modes::{Whirl, PLANAR};
+use crate::table::SpeedTable;
+use crate::units::rad_to_rpm;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CriticalMap {
+    /// swept bearing stiffness, in the model's unit (N/m or lbf/in)
+    pub stiffness: Vec<f64>,
+    pub stiffness_unit: String,
+    /// forward synchronous critical speeds (rpm) at each stiffness, lowest first
+    pub forward_rpm: Vec<Vec<f64>>,
+    /// backward synchronous critical speeds (rpm)
+    pub backward_rpm: Vec<Vec<f64>>,
+    pub bearings: Vec<String>,
+}
+
+/// Synchronous undamped critical speeds (rpm) of a system: (forward, backward).
+pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f64>, Vec<f64>)> {
+    let mats = sys.at(0.0, AssemblyOptions { undamped: true });
+    let n = sys.n;
+    let g = &sys.g;
+    let massive: Vec<usize> = (0..n).filter(|&i| (0..n).any(|k| mats.m[(i, k)] != 0.0 || g[(i, k)] != 0.0)).collect();
+    let stat: Vec<usize> = (0..n).filter(|i| !massive.contains(i)).collect();
+    let pick = |a: &Mat<f64>, r: &[usize], c: &[usize]| Mat::from_fn(r.len(), c.len(), |i, j| a[(r[i], c[j])]);
+    let mut k = pick(&mats.k, &massive, &massive);
+    if !stat.is_empty() {
+        let kss = pick(&mats.k, &stat, &stat);
+        let lu = kss.full_piv_lu();
+        let r = lu.solve(&pick(&mats.k, &stat, &massive));
+        k = k - pick(&mats.k, &massive, &stat) * r;
+    }
+    let nm = massive.len();
+    let b = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(mats.m[(massive[i], massive[j])], -g[(massive[i], massive[j])]));
+    let kc = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(k[(i, j)], 0.0));
+    let a = b.partial_piv_lu().solve(&kc);
+    let eig = a.eigen().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
+    let (s, u) = (eig.S(), eig.U());
+    let mut fwd = Vec::new();
+    let mut bwd = Vec::new();
+    // node index of each massive coordinate, to find the largest translation
+    for kk in 0..nm {
+        let mu = s[kk];
+        if !(mu.re > 0.0) || mu.im.abs() > 1e-6 * mu.re {
+            continue;
+        }
+        let w = mu.re.sqrt();
+        // whirl from the largest translation pair of the shape
+        let (mut best, mut amp) = (None, 0.0);
+        for (p, &gi) in massive.iter().enumerate() {
+            let (node, comp) = sys.labels[gi];
+            if comp == 0 {
+                let a = u[(p, kk)].norm();
+                if a > amp {
+                    amp = a;
+                    best = Some((p, node));
+                }
+            }
+        }
+        let whirl = match best {
+            Some((p, node)) => {
+                let py = massive.iter().position(|&gi| sys.labels[gi] == (node, 1));
+                let x = u[(p, kk)];
+                let y = py.map(|q| u[(q, kk)]).unwrap_or(c64::new(0.0, 0.0));
+                let r = 2.0 * (x * y.conj()).im / (x.norm_sqr() + y.norm_sqr());
+                if r.abs() < PLANAR { Whirl::Planar } else if r > 0.0 { Whirl::Forward } else { Whirl::Backward }
+            }
+            None => Whirl::Planar,
+        };
+        match whirl {
+            Whirl::Backward => bwd.push(rad_to_rpm(w)),
+            _ => fwd.push(rad_to_rpm(w)),
+        }
+    }
+    fwd.sort_by(f64::total_cmp);
+    bwd.sort_by(f64::total_cmp);
+    fwd.truncate(n_max);
+    bwd.truncate(n_max);
+    Ok((fwd, bwd))
+}
+
+/// Sweep the stiffness of the bearings (all `[[bearing]]` when `which` is empty) over
+/// `[k_lo, k_hi]` (SI) with `points` logarithmically spaced values.
+pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, points: usize, n_modes: usize) -> crate::Result<CriticalMap> {
+    let idx: Vec<usize> = if which.is_empty() {
+        (0..model.connections.len()).filter(|&i| model.connections[i].kind == ConnectionKind::Bearing).collect()
+    } else {
+        which
+            .iter()
+            .map(|w| model.find_connection(w).ok_or_else(|| crate::Error::Model(format!("no connection '{w}' in the model"))))
+            .collect::<crate::Result<_>>()?
+    };
+    if idx.is_empty() {
+        return Err(crate::Error::Model("the model has no [[bearing]] to sweep; name connections with --bearings".into()));
+    }
+    if !(k_lo > 0.0 && k_hi > k_lo) || points < 2 {
+        return Err(crate::Error::Model("need 0 < k_min < k_max and at least 2 points".into()));
+    }
+    let f = model.units.to_si(crate::units::Quantity::Stiffness);
+    let mut out = CriticalMap {
+        stiffness: Vec::new(),
+        stiffness_unit: model.units.label(crate::units::Quantity::Stiffness).to_string(),
+        forward_rpm: Vec::new(),
+        backward_rpm: Vec::new(),
+        bearings: idx.iter().map(|&i| model.connections[i].id.clone()).collect(),
+    };
+    for p in 0..points {
+        let k = k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64);
+        let mut m = model.clone();
+        for c in m.connections.iter_mut() {
+            for a in 0..4 {
+                for b in 0..4 {
+                    if let Some(t) = &c.k[a][b] {
+                        c.k[a][b] = Some(SpeedTable::Constant(t.at(0.0)));
+                    }
+                }
+            }
+        }
+        for &i in &idx {
+            let c = &mut m.connections[i];
+            c.k = Default::default();
+            c.c = Default::default();
+            c.k[0][0] = Some(SpeedTable::Constant(k));
+            c.k[1][1] = Some(SpeedTable::Constant(k));
+        }
+        let sys = System::new(&m)?;
+        let (fw, bw) = synchronous_criticals(&sys, n_modes)?;
+        out.stiffness.push(k / f);
+        out.forward_rpm.push(fw);
+        out.backward_rpm.push(bw);
+    }
+    Ok(out)
+}

@@ -224,7 +224,20 @@ pub fn parse(path: &Path, text: &str) -> Result<Model, InputError> {
         let hint = if msg.contains("unknown field") { " (see docs/model-format.md for the keys of each table)" } else { "" };
         map.error(pos, format!("{msg}{hint}"))
     })?;
-    Builder { map: &map, units: UnitSystem::Si, materials: Vec::new() }.build(raw)
+    let shaft_spans: Vec<usize> = raw.shaft.iter().map(|s| s.span().start).collect();
+    let model = Builder { map: &map, units: UnitSystem::Si, materials: Vec::new() }.build(raw)?;
+    let sys = crate::assembly::System::new(&model).map_err(|e| map.whole(e.to_string()))?;
+    if let Some(r) = crate::assembly::unconstrained_mode(&sys) {
+        let sh = &model.shafts[r.shaft];
+        return Err(map.error(
+            shaft_spans[r.shaft],
+            format!(
+                "the model has an unconstrained rigid-body mode: shaft '{}' (stations {}..{}) can move freely in {}                  (largest at station {}); add a bearing, support, connection or tie that holds it",
+                sh.name, sh.stations.0, sh.stations.1, r.direction, r.station
+            ),
+        ));
+    }
+    Ok(model)
 }
 
 struct Builder<'a> {
@@ -389,7 +402,13 @@ impl Builder<'_> {
             None => 0.0,
         };
         let spin_ratio = match &r.spin_ratio {
-            Some(s) => self.finite(s, "spin_ratio", Q::Force)? / self.units.to_si(Q::Force),
+            Some(s) => {
+                let x = *s.get_ref();
+                if !x.is_finite() {
+                    return self.err(s.span(), format!("spin_ratio = {x}: must be a finite number (1 rotor, 0 non-rotating)"));
+                }
+                x
+            }
             None => 1.0,
         };
         let theory = match &r.beam {

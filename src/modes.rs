@@ -1,0 +1,253 @@
+//! Damped modes at one speed: eigenvalue, damped frequency, damping ratio, logarithmic
+//! decrement, whirl direction and mode shape (physics.md §5).
+//!
+//! - `λ = σ + i ω_d`; damping ratio `ζ = −σ/|λ|`; log decrement `δ = 2πζ/√(1 − ζ²)`; a mode is
+//!   unstable when `σ > 0` (ζ < 0, δ < 0). Reported frequencies are the damped `ω_d`.
+//! - Whirl direction comes from the orbit of the station with the largest translation: with
+//!   `x = Re(X e^{λt})`, `y = Re(Y e^{λt})` the orbit turns from +X to +Y (forward) when
+//!   `Im(X Ȳ) > 0`. The signed ratio `w = 2 Im(X Ȳ)/(|X|² + |Y|²)` is +1 for a circular forward
+//!   orbit, −1 for a circular backward one; `|w| < 10⁻³` is called planar.
+//! - Shapes are normalised so that the largest translation is 1 + 0i.
+
+use serde::Serialize;
+
+use crate::assembly::{AssemblyOptions, System};
+use crate::solver;
+use crate::units::{Quantity, UnitSystem};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Whirl {
+    Forward,
+    Backward,
+    Planar,
+}
+
+impl Whirl {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Whirl::Forward => "forward",
+            Whirl::Backward => "backward",
+            Whirl::Planar => "planar",
+        }
+    }
+}
+
+/// Planar-orbit threshold on |w|.
+pub const PLANAR: f64 = 1e-3;
+/// A mode is called unstable when ζ < −STABILITY_TOL (round-off of an undamped system is
+/// ~1e-13).
+pub const STABILITY_TOL: f64 = 1e-9;
+
+/// Displacement of one station in a mode: complex amplitudes `[re, im]`; translations relative
+/// to the largest one, rotations in rad per unit of the model's length (so per inch in US units).
+#[derive(Clone, Debug, Serialize)]
+pub struct StationShape {
+    pub station: usize,
+    /// axial position in model length units
+    pub z: f64,
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    pub theta_x: [f64; 2],
+    pub theta_y: [f64; 2],
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Mode {
+    /// eigenvalue λ = [σ, ω_d] in rad/s
+    pub eigenvalue: [f64; 2],
+    pub frequency_hz: f64,
+    pub frequency_cpm: f64,
+    /// undamped-equivalent |λ| in Hz
+    pub natural_frequency_hz: f64,
+    pub damping_ratio: f64,
+    pub log_dec: f64,
+    pub whirl: Whirl,
+    /// signed orbit ratio w (see module docs)
+    pub whirl_ratio: f64,
+    pub stable: bool,
+    pub shape: Vec<StationShape>,
+    /// full node vector over (x, y, θx, θy), SI, normalised; for mode tracking
+    #[serde(skip)]
+    pub vector: Vec<[f64; 2]>,
+}
+
+/// All modes of a model at one speed.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModalResult {
+    pub speed_rpm: f64,
+    /// oscillatory modes (ω_d > 0) by increasing damped frequency
+    pub modes: Vec<Mode>,
+    /// real (non-oscillatory) eigenvalues σ, rad/s; one > 0 is a divergence instability
+    pub real_roots: Vec<f64>,
+    /// rigid-body (zero) eigenvalues that were left out (free-free)
+    pub rigid_body_modes: usize,
+    pub stable: bool,
+    pub warnings: Vec<String>,
+}
+
+/// Options of a modal solve.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ModalOptions {
+    pub assembly: AssemblyOptions,
+}
+
+/// `ζ` from an eigenvalue.
+pub fn damping_ratio(sigma: f64, wd: f64) -> f64 {
+    let a = (sigma * sigma + wd * wd).sqrt();
+    if a == 0.0 { 0.0 } else { -sigma / a }
+}
+
+/// Logarithmic decrement `δ = 2πζ/√(1 − ζ²)`.
+pub fn log_dec(zeta: f64) -> f64 {
+    2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).max(1e-300).sqrt()
+}
+
+/// Eigenvalues at `rpm` only: `(σ, ω_d)` pairs with ω_d ≥ 0. Cheaper than [`analyze`].
+pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Vec<(f64, f64)>> {
+    let mats = sys.at(rpm, opt.assembly);
+    let sol = solver::solve(&mats, false)?;
+    Ok(sol.pairs.iter().map(|p| (p.lambda.re, p.lambda.im)).collect())
+}
+
+/// |λ| below this fraction of the largest |λ| is a rigid-body (zero) eigenvalue.
+const RIGID: f64 = 1e-7;
+
+/// Damped modes at `rpm`.
+pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
+    let warnings = sys.model().check_speed(rpm)?;
+    let mats = sys.at(rpm, opt.assembly);
+    let sol = solver::solve(&mats, true)?;
+    let model = sys.model();
+    let units = model.units;
+    let lmax = sol.pairs.iter().map(|p| p.lambda.norm()).fold(0.0, f64::max);
+    let mut modes = Vec::new();
+    let mut real_roots = Vec::new();
+    let mut rigid = 0;
+    for p in &sol.pairs {
+        let (s, w) = (p.lambda.re, p.lambda.im);
+        if p.lambda.norm() <= RIGID * lmax {
+            rigid += 1;
+            continue;
+        }
+        if w <= 1e-9 * p.lambda.norm() {
+            real_roots.push(s);
+            continue;
+        }
+        let (fr, fi) = sys.expand(&p.re, &p.im);
+        modes.push(make_mode(model, units, s, w, &fr, &fi));
+    }
+    modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
+    real_roots.sort_by(|a, b| b.total_cmp(a));
+    let stable = modes.iter().all(|m| m.stable) && real_roots.iter().all(|&s| s <= STABILITY_TOL * lmax);
+    Ok(ModalResult { speed_rpm: rpm, modes, real_roots, rigid_body_modes: rigid, stable, warnings })
+}
+
+fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64], fi: &[f64]) -> Mode {
+    use std::f64::consts::PI;
+    let nn = model.nodes.len();
+    // physical node vector (x, y, θx, θy) = (x, y, −sy, sx)
+    let mut v: Vec<[f64; 2]> = Vec::with_capacity(4 * nn);
+    for n in 0..nn {
+        let b = 4 * n;
+        v.push([fr[b], fi[b]]);
+        v.push([fr[b + 1], fi[b + 1]]);
+        v.push([-fr[b + 3], -fi[b + 3]]);
+        v.push([fr[b + 2], fi[b + 2]]);
+    }
+    // normalise by the largest translation
+    let mut best = (0usize, 0.0f64);
+    for n in 0..nn {
+        for k in 0..2 {
+            let a = v[4 * n + k][0].hypot(v[4 * n + k][1]);
+            if a > best.1 {
+                best = (4 * n + k, a);
+            }
+        }
+    }
+    if best.1 > 0.0 {
+        let [a, b] = v[best.0];
+        let d = a * a + b * b;
+        for z in v.iter_mut() {
+            let [c, e] = *z;
+            // (c + ie) / (a + ib)
+            *z = [(c * a + e * b) / d, (e * a - c * b) / d];
+        }
+    }
+    // whirl at the station (node) with the largest translation
+    let node = best.0 / 4;
+    let (x, y) = (v[4 * node], v[4 * node + 1]);
+    let im_xy = x[1] * y[0] - x[0] * y[1]; // Im(X Ȳ)
+    let den = x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1];
+    let ratio = if den > 0.0 { 2.0 * im_xy / den } else { 0.0 };
+    let whirl = if ratio.abs() < PLANAR {
+        Whirl::Planar
+    } else if ratio > 0.0 {
+        Whirl::Forward
+    } else {
+        Whirl::Backward
+    };
+    let zeta = damping_ratio(s, w);
+    let lu = units.to_si(Quantity::Length);
+    let shape = (1..=model.n_stations())
+        .map(|st| {
+            let n = model.node_of_station(st);
+            let r = |k: usize| [v[4 * n + k][0] * lu, v[4 * n + k][1] * lu];
+            StationShape {
+                station: st,
+                z: model.nodes[n].z / lu,
+                x: v[4 * n],
+                y: v[4 * n + 1],
+                theta_x: r(2),
+                theta_y: r(3),
+            }
+        })
+        .collect();
+    Mode {
+        eigenvalue: [s, w],
+        frequency_hz: w / (2.0 * PI),
+        frequency_cpm: w * 30.0 / PI,
+        natural_frequency_hz: s.hypot(w) / (2.0 * PI),
+        damping_ratio: zeta,
+        log_dec: log_dec(zeta),
+        whirl,
+        whirl_ratio: ratio,
+        stable: zeta >= -STABILITY_TOL,
+        shape,
+        vector: v,
+    }
+}
+
+/// Modal assurance criterion of two complex shapes, `|φ₁ᴴφ₂|² / (|φ₁|²|φ₂|²)`.
+pub fn mac(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    let (mut re, mut im, mut na, mut nb) = (0.0, 0.0, 0.0, 0.0);
+    for (p, q) in a.iter().zip(b) {
+        // conj(p) q
+        re += p[0] * q[0] + p[1] * q[1];
+        im += p[0] * q[1] - p[1] * q[0];
+        na += p[0] * p[0] + p[1] * p[1];
+        nb += q[0] * q[0] + q[1] * q[1];
+    }
+    if na == 0.0 || nb == 0.0 { 0.0 } else { (re * re + im * im) / (na * nb) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_dec_of_small_damping() {
+        let z = 0.01;
+        assert!((log_dec(z) - 2.0 * std::f64::consts::PI * z / (1.0f64 - 1e-4).sqrt()).abs() < 1e-15);
+        assert!(log_dec(-0.01) < 0.0);
+    }
+
+    #[test]
+    fn mac_is_phase_invariant() {
+        let a = [[1.0, 0.0], [0.0, 1.0]];
+        let b = [[0.0, 2.0], [-2.0, 0.0]]; // 2i · a
+        assert!((mac(&a, &b) - 1.0).abs() < 1e-15);
+        let c = [[1.0, 0.0], [0.0, -1.0]];
+        assert!(mac(&a, &c) < 1e-15);
+    }
+}

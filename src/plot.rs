@@ -1,1 +1,452 @@
+//! Plots as self-contained SVG (text in the viewer's sans-serif font; no font files or system
+//! libraries needed): Campbell diagram, stability map, mode shape, critical speed map, model
+//! geometry. Files are written atomically (temporary file, then rename), so a plot is never
+//! half-written.
 
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::campbell::Campbell;
+use crate::critical_map::CriticalMap;
+use crate::model::{ConnectionKind, Model};
+use crate::modes::{Mode, Whirl};
+use crate::units::Quantity;
+
+const FWD: &str = "#1f5fb4";
+const BWD: &str = "#c62828";
+const PLN: &str = "#777777";
+
+fn whirl_color(w: Whirl) -> &'static str {
+    match w {
+        Whirl::Forward => FWD,
+        Whirl::Backward => BWD,
+        Whirl::Planar => PLN,
+    }
+}
+
+/// A minimal SVG document.
+pub struct Svg {
+    w: f64,
+    h: f64,
+    body: String,
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+impl Svg {
+    pub fn new(w: f64, h: f64) -> Svg {
+        Svg { w, h, body: String::new() }
+    }
+    pub fn line(&mut self, x1: f64, y1: f64, x2: f64, y2: f64, stroke: &str, width: f64, dash: Option<&str>) {
+        let d = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
+        let _ = writeln!(self.body, "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"{stroke}\" stroke-width=\"{width}\"{d}/>");
+    }
+    pub fn polyline(&mut self, pts: &[(f64, f64)], stroke: &str, width: f64, dash: Option<&str>) {
+        if pts.len() < 2 {
+            return;
+        }
+        let d = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
+        let p: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
+        let _ = writeln!(self.body, "<polyline points=\"{}\" fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{width}\" stroke-linejoin=\"round\"{d}/>", p.join(" "));
+    }
+    pub fn circle(&mut self, x: f64, y: f64, r: f64, fill: &str, stroke: &str) {
+        let _ = writeln!(self.body, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{r}\" fill=\"{fill}\" stroke=\"{stroke}\"/>");
+    }
+    pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: &str, stroke: &str, opacity: f64) {
+        let _ = writeln!(self.body, "<rect x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{fill}\" fill-opacity=\"{opacity}\" stroke=\"{stroke}\" stroke-width=\"0.8\"/>", w.max(0.0), h.max(0.0));
+    }
+    pub fn text(&mut self, x: f64, y: f64, s: &str, size: f64, anchor: &str, color: &str) {
+        let _ = writeln!(self.body, "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"{anchor}\" fill=\"{color}\">{}</text>", esc(s));
+    }
+    pub fn vtext(&mut self, x: f64, y: f64, s: &str, size: f64) {
+        let _ = writeln!(self.body, "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"middle\" transform=\"rotate(-90 {x:.2} {y:.2})\">{}</text>", esc(s));
+    }
+    pub fn finish(self) -> String {
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n{}</svg>\n",
+            self.body,
+            w = self.w,
+            h = self.h
+        )
+    }
+}
+
+/// "Nice" tick values covering [lo, hi].
+pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    if !(hi > lo) {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / n as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+    let start = (lo / step).ceil() * step;
+    let mut v = Vec::new();
+    let mut t = start;
+    while t <= hi + 1e-9 * step {
+        v.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
+        t += step;
+    }
+    v
+}
+
+fn fmt_tick(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) {
+        format!("{v:.0e}")
+    } else if v.fract().abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+/// A chart area with linear (or log-x) axes.
+pub struct Chart {
+    pub svg: Svg,
+    x: (f64, f64),
+    y: (f64, f64),
+    left: f64,
+    right: f64,
+    top: f64,
+    bottom: f64,
+    logx: bool,
+}
+
+impl Chart {
+    pub fn new(title: &str, xlabel: &str, ylabel: &str, x: (f64, f64), y: (f64, f64), logx: bool) -> Chart {
+        let (w, h) = (900.0, 600.0);
+        let mut svg = Svg::new(w, h);
+        let (left, right, top, bottom) = (85.0, w - 30.0, 50.0, h - 65.0);
+        svg.text(w / 2.0, 28.0, title, 17.0, "middle", "black");
+        svg.text((left + right) / 2.0, h - 20.0, xlabel, 14.0, "middle", "black");
+        svg.vtext(24.0, (top + bottom) / 2.0, ylabel, 14.0);
+        let mut c = Chart { svg, x, y, left, right, top, bottom, logx };
+        c.frame();
+        c
+    }
+    pub fn px(&self, x: f64) -> f64 {
+        let t = if self.logx { (x.log10() - self.x.0.log10()) / (self.x.1.log10() - self.x.0.log10()) } else { (x - self.x.0) / (self.x.1 - self.x.0) };
+        self.left + t * (self.right - self.left)
+    }
+    pub fn py(&self, y: f64) -> f64 {
+        self.bottom - (y - self.y.0) / (self.y.1 - self.y.0) * (self.bottom - self.top)
+    }
+    fn frame(&mut self) {
+        let xt: Vec<f64> = if self.logx {
+            let (a, b) = (self.x.0.log10().ceil() as i32, self.x.1.log10().floor() as i32);
+            (a..=b).map(|e| 10f64.powi(e)).collect()
+        } else {
+            ticks(self.x.0, self.x.1, 8)
+        };
+        for t in xt {
+            let p = self.px(t);
+            self.svg.line(p, self.top, p, self.bottom, "#e4e4e4", 1.0, None);
+            let lab = if self.logx { format!("{t:.0e}") } else { fmt_tick(t) };
+            self.svg.text(p, self.bottom + 18.0, &lab, 12.0, "middle", "black");
+        }
+        for t in ticks(self.y.0, self.y.1, 7) {
+            let p = self.py(t);
+            self.svg.line(self.left, p, self.right, p, "#e4e4e4", 1.0, None);
+            self.svg.text(self.left - 6.0, p + 4.0, &fmt_tick(t), 12.0, "end", "black");
+        }
+        self.svg.rect(self.left, self.top, self.right - self.left, self.bottom - self.top, "none", "black", 0.0);
+    }
+    pub fn clip(&self, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+        pts.iter().map(|&(x, y)| (self.px(x), self.py(y.clamp(self.y.0, self.y.1)))).collect()
+    }
+    pub fn legend(&mut self, items: &[(&str, &str, Option<&str>)]) {
+        let (mut x, y) = (self.left + 12.0, self.top + 18.0);
+        for (label, color, dash) in items {
+            self.svg.line(x, y - 4.0, x + 26.0, y - 4.0, color, 2.5, *dash);
+            self.svg.text(x + 31.0, y, label, 12.0, "start", "black");
+            x += 40.0 + 7.0 * label.len() as f64;
+        }
+    }
+    pub fn finish(self) -> String {
+        self.svg.finish()
+    }
+}
+
+/// Write `text` to `path` atomically.
+pub fn write_atomic(path: &Path, text: &str) -> crate::Result<()> {
+    let tmp = path.with_extension("tmp~");
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| crate::Error::Io(format!("{}: {e}", dir.display())))?;
+        }
+    }
+    std::fs::write(&tmp, text).map_err(|e| crate::Error::Io(format!("{}: {e}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(|e| crate::Error::Io(format!("{}: {e}", path.display())))
+}
+
+fn max_of<'a>(it: impl Iterator<Item = &'a f64>) -> f64 {
+    it.fold(0.0f64, |a, &b| if b.is_finite() { a.max(b) } else { a })
+}
+
+/// Campbell diagram: tracked damped frequencies (cpm) versus speed, forward solid blue,
+/// backward dashed red, the 1X line, critical speeds circled, unstable points marked.
+pub fn campbell_svg(c: &Campbell, title: &str) -> String {
+    let s = &c.speeds_rpm;
+    let xmax = s[s.len() - 1];
+    let fmax = max_of(c.modes.iter().flat_map(|m| m.frequency_cpm.iter()));
+    let ymax = (fmax * 1.05).max(xmax * 0.2);
+    let mut ch = Chart::new(title, "rotor speed (rpm)", "damped natural frequency (cpm)", (s[0], xmax), (0.0, ymax), false);
+    for m in &c.modes {
+        for k in 1..s.len() {
+            let w = m.whirl[k];
+            let pts = ch.clip(&[(s[k - 1], m.frequency_cpm[k - 1]), (s[k], m.frequency_cpm[k])]);
+            let dash = if w == Whirl::Backward { Some("7,4") } else { None };
+            ch.svg.polyline(&pts, whirl_color(w), 2.0, dash);
+        }
+        for k in 0..s.len() {
+            if m.damping_ratio[k] < -crate::modes::STABILITY_TOL && m.frequency_cpm[k] <= ymax {
+                let (x, y) = (ch.px(s[k]), ch.py(m.frequency_cpm[k]));
+                ch.svg.line(x - 3.0, y - 3.0, x + 3.0, y + 3.0, "black", 1.2, None);
+                ch.svg.line(x - 3.0, y + 3.0, x + 3.0, y - 3.0, "black", 1.2, None);
+            }
+        }
+    }
+    let top = xmax.min(ymax);
+    let p = ch.clip(&[(s[0], s[0]), (top, top)]);
+    ch.svg.polyline(&p, "black", 1.2, Some("3,3"));
+    ch.svg.text(ch.px(top) - 4.0, ch.py(top) + 14.0, "1X", 12.0, "end", "black");
+    for cs in &c.critical_speeds {
+        if cs.whirl == Whirl::Forward {
+            let (x, y) = (ch.px(cs.speed_rpm), ch.py(cs.speed_rpm));
+            ch.svg.circle(x, y, 6.0, "none", "black");
+            ch.svg.text(x + 8.0, y - 8.0, &format!("{:.0} rpm", cs.speed_rpm), 11.0, "start", "black");
+        }
+    }
+    ch.legend(&[("forward", FWD, None), ("backward", BWD, Some("7,4")), ("1X", "black", Some("3,3")), ("× unstable", "black", None)]);
+    ch.finish()
+}
+
+/// Stability map: logarithmic decrement of every tracked mode versus speed, the zero line and
+/// the threshold speed.
+pub fn stability_svg(c: &Campbell, threshold: Option<f64>, title: &str) -> String {
+    let s = &c.speeds_rpm;
+    let vals: Vec<f64> = c.modes.iter().flat_map(|m| m.log_dec.iter().cloned()).filter(|v| v.is_finite()).collect();
+    let ymin = vals.iter().cloned().fold(0.0f64, f64::min);
+    let ymax0 = vals.iter().cloned().fold(0.0f64, f64::max);
+    // keep the interesting band: heavily damped modes would flatten everything else
+    let ymax = ymax0.min(2.0).max(0.05);
+    let ymin = ymin.max(-2.0).min(-0.05 * ymax);
+    let pad = 0.05 * (ymax - ymin);
+    let mut ch = Chart::new(title, "rotor speed (rpm)", "logarithmic decrement", (s[0], s[s.len() - 1]), (ymin - pad, ymax + pad), false);
+    let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a", "#ef6c00", "#00838f", "#5d4037", "#ad1457", "#9e9d24", "#455a64"];
+    for (i, m) in c.modes.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = s.iter().zip(&m.log_dec).map(|(a, b)| (*a, *b)).collect();
+        let col = palette[i % palette.len()];
+        ch.svg.polyline(&ch.clip(&pts), col, 1.8, None);
+        let last = pts[pts.len() - 1];
+        if last.1 <= ymax + pad && last.1 >= ymin - pad {
+            ch.svg.text(ch.px(last.0) - 4.0, ch.py(last.1) - 4.0, &format!("{}", m.index), 11.0, "end", col);
+        }
+    }
+    let z = ch.py(0.0);
+    let (l, r) = (ch.px(s[0]), ch.px(s[s.len() - 1]));
+    ch.svg.line(l, z, r, z, "black", 1.5, None);
+    if let Some(t) = threshold {
+        let x = ch.px(t);
+        ch.svg.line(x, ch.py(ymin - pad), x, ch.py(ymax + pad), "black", 1.5, Some("6,4"));
+        ch.svg.text(x + 6.0, ch.py(ymax + pad) + 16.0, &format!("threshold {t:.0} rpm"), 12.0, "start", "black");
+    }
+    ch.svg.text(r - 6.0, z - 6.0, "stable above, unstable below", 11.0, "end", "#555");
+    ch.finish()
+}
+
+/// Mode shape: real and imaginary parts of x and y translations along the rotor, each shaft
+/// drawn separately, stations marked.
+pub fn mode_shape_svg(model: &Model, mode: &Mode, speed_rpm: f64) -> String {
+    let lu = model.units.label(Quantity::Length);
+    let zs: Vec<f64> = mode.shape.iter().map(|s| s.z).collect();
+    let (z0, z1) = (zs.iter().cloned().fold(f64::INFINITY, f64::min), zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+    let title = format!(
+        "mode at {speed_rpm:.0} rpm: {:.1} cpm ({:.2} Hz), ζ = {:.4}, log dec = {:.4}, {}",
+        mode.frequency_cpm, mode.frequency_hz, mode.damping_ratio, mode.log_dec, mode.whirl.as_str()
+    );
+    let mut ch = Chart::new(&title, &format!("axial position ({lu})"), "relative displacement", (z0, z1.max(z0 + 1e-9)), (-1.1, 1.1), false);
+    let colors = ["#1f5fb4", "#2e7d32", "#ef6c00", "#6a1b9a", "#00838f"];
+    for (k, sh) in model.shafts.iter().enumerate() {
+        let st: Vec<&crate::modes::StationShape> = mode.shape.iter().filter(|s| s.station >= sh.stations.0 && s.station <= sh.stations.1).collect();
+        let col = colors[k % colors.len()];
+        let px: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.x[0])).collect();
+        let py: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.y[0])).collect();
+        let pyi: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.y[1])).collect();
+        ch.svg.polyline(&ch.clip(&px), col, 2.2, None);
+        ch.svg.polyline(&ch.clip(&py), col, 1.6, Some("7,4"));
+        ch.svg.polyline(&ch.clip(&pyi), col, 1.2, Some("2,3"));
+        for s in &st {
+            ch.svg.circle(ch.px(s.z), ch.py(s.x[0]), 2.5, col, col);
+        }
+        if let Some(last) = st.last() {
+            ch.svg.text(ch.px(last.z) + 3.0, ch.py(last.x[0]) - 6.0, &sh.name, 11.0, "start", col);
+        }
+    }
+    ch.legend(&[("Re x", "#333", None), ("Re y", "#333", Some("7,4")), ("Im y", "#333", Some("2,3"))]);
+    ch.finish()
+}
+
+/// Critical speed map: forward synchronous critical speeds versus bearing stiffness (log x).
+pub fn critical_map_svg(cm: &CriticalMap) -> String {
+    let kmin = cm.stiffness[0];
+    let kmax = cm.stiffness[cm.stiffness.len() - 1];
+    let nmodes = cm.forward_rpm.iter().map(|v| v.len()).max().unwrap_or(0);
+    let ymax = max_of(cm.forward_rpm.iter().flat_map(|v| v.iter())) * 1.05;
+    let mut ch = Chart::new(
+        &format!("undamped critical speed map (bearings: {})", cm.bearings.join(", ")),
+        &format!("bearing stiffness ({})", cm.stiffness_unit),
+        "critical speed (rpm)",
+        (kmin, kmax),
+        (0.0, ymax.max(1.0)),
+        true,
+    );
+    for m in 0..nmodes {
+        let pts: Vec<(f64, f64)> = cm.stiffness.iter().zip(&cm.forward_rpm).filter_map(|(k, v)| v.get(m).map(|f| (*k, *f))).collect();
+        ch.svg.polyline(&ch.clip(&pts), FWD, 2.0, None);
+        if let Some(p) = pts.last() {
+            ch.svg.text(ch.px(p.0) - 4.0, ch.py(p.1) - 5.0, &format!("{}", m + 1), 11.0, "end", FWD);
+        }
+    }
+    ch.finish()
+}
+
+/// Geometry of the model: each shaft's outline (rotating shafts above, non-rotating ones drawn
+/// below them), disks, bearings and supports (springs), interfaces and connections, ties, and
+/// station numbers, like the seed's Fig. 47–49.
+pub fn geometry_svg(model: &Model) -> String {
+    let lu_si = model.units.to_si(Quantity::Length);
+    let lu = model.units.label(Quantity::Length);
+    let z0 = model.nodes.iter().map(|n| n.z).fold(f64::INFINITY, f64::min) / lu_si;
+    let z1 = model.nodes.iter().map(|n| n.z).fold(f64::NEG_INFINITY, f64::max) / lu_si;
+    let (w, h) = (1000.0, 620.0);
+    let mut svg = Svg::new(w, h);
+    svg.text(w / 2.0, 26.0, if model.title.is_empty() { "model geometry" } else { &model.title }, 16.0, "middle", "black");
+    let (left, right) = (60.0, w - 40.0);
+    let sx = (right - left) / (z1 - z0).max(1e-12);
+    let dmax = model
+        .elements
+        .iter()
+        .map(|e| e.layer_od.max(e.od.0).max(e.od.1))
+        .chain(model.disks.iter().filter_map(|d| d.od))
+        .fold(0.0, f64::max)
+        / lu_si;
+    // vertical scale: the largest diameter spans 150 px
+    let sy = 150.0 / dmax.max(1e-12);
+    let rotating_axis = 210.0;
+    let fixed_axis = 470.0;
+    let axis_of = |shaft: usize| if model.shafts[shaft].spin_ratio != 0.0 { rotating_axis } else { fixed_axis };
+    let zpx = |z: f64| left + (z / lu_si - z0) * sx;
+    let colors = ["#9ab7d9", "#e3b778", "#a5d6a7", "#ce93d8", "#80cbc4"];
+    for (k, sh) in model.shafts.iter().enumerate() {
+        let ax = if sh.spin_ratio != 0.0 { rotating_axis } else { fixed_axis };
+        svg.line(left - 10.0, ax, right + 10.0, ax, "#999", 0.8, Some("12,3,2,3"));
+        let col = colors[k % colors.len()];
+        for e in model.elements.iter().filter(|e| e.shaft == k) {
+            let (xa, xb) = (zpx(model.nodes[e.left].z), zpx(model.nodes[e.right].z));
+            let (ra, rb) = (e.od.0 / lu_si / 2.0 * sy, e.od.1 / lu_si / 2.0 * sy);
+            let pts = [(xa, ax - ra), (xb, ax - rb), (xb, ax + rb), (xa, ax + ra), (xa, ax - ra)];
+            svg.polyline(&pts, "#333", 1.0, None);
+            let _ = writeln!(
+                svg.body,
+                "<polygon points=\"{:.1},{:.1} {:.1},{:.1} {:.1},{:.1} {:.1},{:.1}\" fill=\"{col}\" fill-opacity=\"0.55\"/>",
+                xa, ax - ra, xb, ax - rb, xb, ax + rb, xa, ax + ra
+            );
+            if e.layer_od > e.od.0.max(e.od.1) {
+                let r = e.layer_od / lu_si / 2.0 * sy;
+                svg.rect(xa, ax - r, xb - xa, 2.0 * r, "none", "#555", 0.0);
+            }
+        }
+        svg.text(left - 8.0, ax - 4.0, &sh.name, 11.0, "end", "#333");
+    }
+    for d in &model.disks {
+        let n = model.node_of_station(d.station);
+        let ax = axis_of(model.nodes[n].shaft);
+        let x = zpx(model.nodes[n].z);
+        let r = d.od.map(|o| o / lu_si / 2.0 * sy).unwrap_or(40.0);
+        let hw = d.width.map(|wd| wd / lu_si / 2.0 * sx).unwrap_or(3.0);
+        svg.rect(x - hw, ax - r, 2.0 * hw, 2.0 * r, "#555", "black", 0.6);
+    }
+    // station numbers
+    for (s0, &n) in model.station_node.iter().enumerate() {
+        let node = &model.nodes[n];
+        let ax = axis_of(node.shaft);
+        let x = zpx(node.z);
+        let below = if model.shafts[node.shaft].spin_ratio != 0.0 { -1.0 } else { 1.0 };
+        let stack = (node.shaft % 2) as f64 * 12.0;
+        let y = ax + below * (95.0 + stack);
+        svg.line(x, ax - 3.0, x, ax + 3.0, "black", 1.0, None);
+        svg.text(x, y, &format!("{}", s0 + 1), 10.0, "middle", "#222");
+    }
+    // connections
+    let spring = |svg: &mut Svg, x: f64, ya: f64, yb: f64, col: &str| {
+        let n = 8;
+        let mut pts = vec![(x, ya)];
+        for k in 1..n {
+            let t = k as f64 / n as f64;
+            pts.push((x + if k % 2 == 0 { -5.0 } else { 5.0 }, ya + t * (yb - ya)));
+        }
+        pts.push((x, yb));
+        svg.polyline(&pts, col, 1.4, None);
+    };
+    for c in &model.connections {
+        let ni = model.node_of_station(c.i);
+        let (xi, ai) = (zpx(model.nodes[ni].z), axis_of(model.nodes[ni].shaft));
+        let col = match c.kind {
+            ConnectionKind::Bearing => "#c62828",
+            ConnectionKind::Support => "#2e7d32",
+            ConnectionKind::Interface => "#6a1b9a",
+            ConnectionKind::Connection => "#ef6c00",
+        };
+        if c.j == 0 {
+            let yb = ai + 75.0;
+            spring(&mut svg, xi, ai, yb, col);
+            svg.line(xi - 9.0, yb, xi + 9.0, yb, "black", 1.5, None);
+            for k in 0..4 {
+                let xx = xi - 9.0 + 6.0 * k as f64;
+                svg.line(xx, yb, xx - 4.0, yb + 5.0, "black", 1.0, None);
+            }
+        } else {
+            let nj = model.node_of_station(c.j);
+            let (xj, aj) = (zpx(model.nodes[nj].z), axis_of(model.nodes[nj].shaft));
+            if (ai - aj).abs() > 1.0 {
+                spring(&mut svg, xi, ai, aj, col);
+            } else {
+                svg.circle(xi, ai, 5.0, col, "black");
+                svg.circle(xj, aj, 5.0, "none", col);
+            }
+        }
+        svg.text(xi + 7.0, ai + if c.j == 0 { 55.0 } else { -12.0 }, &c.id, 10.0, "start", col);
+    }
+    for t in &model.ties {
+        let ni = model.node_of_station(t.i);
+        let (xi, ai) = (zpx(model.nodes[ni].z), axis_of(model.nodes[ni].shaft));
+        svg.rect(xi - 3.5, ai - 3.5, 7.0, 7.0, "black", "black", 1.0);
+    }
+    // legend and scale
+    let ly = h - 28.0;
+    let items = [("bearing", "#c62828"), ("support", "#2e7d32"), ("interface", "#6a1b9a"), ("4×4 connection", "#ef6c00"), ("■ rigid tie", "black")];
+    let mut x = left;
+    for (lab, col) in items {
+        svg.line(x, ly - 4.0, x + 20.0, ly - 4.0, col, 2.5, None);
+        svg.text(x + 24.0, ly, lab, 12.0, "start", "black");
+        x += 40.0 + 7.5 * lab.len() as f64;
+    }
+    svg.text(right, ly, &format!("axial {z0:.3}–{z1:.3} {lu}; diameters exaggerated ×{:.1}", sy / sx), 11.0, "end", "#444");
+    svg.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_nice_and_cover() {
+        let t = ticks(0.0, 10000.0, 8);
+        assert_eq!(t.first(), Some(&0.0));
+        assert_eq!(t.last(), Some(&10000.0));
+        assert!(t.len() >= 5 && t.len() <= 12);
+    }
+}

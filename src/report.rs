@@ -1,1 +1,161 @@
+//! Readable text tables of the analyses' results (the JSON form is the results' serde
+//! serialization, documented in `docs/json-schema.md`).
 
+use std::fmt::Write as _;
+
+use crate::campbell::Campbell;
+use crate::critical_map::CriticalMap;
+use crate::model::{kind_name, Model};
+use crate::modes::ModalResult;
+use crate::threshold::Threshold;
+use crate::units::Quantity;
+
+fn warnings(out: &mut String, w: &[String]) {
+    for x in w {
+        let _ = writeln!(out, "warning: {x}");
+    }
+}
+
+pub fn modes_table(r: &ModalResult, n: usize) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "damped modes at {:.1} rpm", r.speed_rpm);
+    let _ = writeln!(o, "{:>4} {:>12} {:>10} {:>11} {:>10} {:>9} {:>9}", "mode", "freq (cpm)", "freq (Hz)", "zeta", "log dec", "whirl", "stable");
+    for (k, m) in r.modes.iter().take(n).enumerate() {
+        let _ = writeln!(
+            o,
+            "{:>4} {:>12.1} {:>10.3} {:>11.5} {:>10.5} {:>9} {:>9}",
+            k + 1,
+            m.frequency_cpm,
+            m.frequency_hz,
+            m.damping_ratio,
+            m.log_dec,
+            m.whirl.as_str(),
+            if m.stable { "yes" } else { "NO" }
+        );
+    }
+    if !r.real_roots.is_empty() {
+        let _ = writeln!(o, "real (non-oscillatory) roots: {}", r.real_roots.len());
+    }
+    if r.rigid_body_modes > 0 {
+        let _ = writeln!(o, "rigid-body (zero) eigenvalue pairs left out: {}", r.rigid_body_modes);
+    }
+    let _ = writeln!(o, "{}", if r.stable { "stable at this speed" } else { "UNSTABLE at this speed" });
+    warnings(&mut o, &r.warnings);
+    o
+}
+
+pub fn campbell_table(c: &Campbell) -> String {
+    let mut o = String::new();
+    let _ = write!(o, "{:>9}", "rpm");
+    for m in &c.modes {
+        let _ = write!(o, " {:>16}", format!("mode {} cpm/δ", m.index));
+    }
+    let _ = writeln!(o);
+    for (k, s) in c.speeds_rpm.iter().enumerate() {
+        let _ = write!(o, "{s:>9.0}");
+        for m in &c.modes {
+            let w = &m.whirl[k].as_str()[..1];
+            let _ = write!(o, " {:>9.0}{w} {:>6.3}", m.frequency_cpm[k], m.log_dec[k]);
+        }
+        let _ = writeln!(o);
+    }
+    let _ = writeln!(o, "(f forward, b backward, p planar; δ log decrement)");
+    if c.critical_speeds.is_empty() {
+        let _ = writeln!(o, "no 1X crossing in the range");
+    }
+    for cs in &c.critical_speeds {
+        let _ = writeln!(o, "critical speed {:>9.1} rpm  mode {} {}  ζ = {:.4}", cs.speed_rpm, cs.mode, cs.whirl.as_str(), cs.damping_ratio);
+    }
+    match c.first_unstable_rpm {
+        Some(s) => {
+            let _ = writeln!(o, "first unstable grid speed: {s:.0} rpm (use `whirl threshold` for the exact threshold)");
+        }
+        None => {
+            let _ = writeln!(o, "stable at every speed of the grid");
+        }
+    }
+    warnings(&mut o, &c.warnings);
+    o
+}
+
+pub fn threshold_table(t: &Threshold) -> String {
+    let mut o = String::new();
+    match t.threshold_rpm {
+        Some(s) => {
+            if t.unstable_at_start {
+                let _ = writeln!(o, "UNSTABLE already at the start of the range, {s:.1} rpm");
+            } else {
+                let _ = writeln!(o, "threshold speed of instability: {s:.2} rpm");
+            }
+            let _ = writeln!(
+                o,
+                "unstable mode: {:.1} cpm ({:.3} Hz), {} whirl",
+                t.frequency_cpm.unwrap_or(f64::NAN),
+                t.frequency_hz.unwrap_or(f64::NAN),
+                t.whirl.map(|w| w.as_str()).unwrap_or("?")
+            );
+            if let Some(d) = t.damping_slope_per_krpm {
+                let _ = writeln!(o, "dζ/dΩ at the threshold: {d:.5} per 1000 rpm");
+            }
+        }
+        None => {
+            let _ = writeln!(o, "stable over {:.0}..{:.0} rpm (no threshold)", t.range_rpm[0], t.range_rpm[1]);
+            if let Some(m) = &t.least_stable_at_end {
+                let _ = writeln!(o, "least-stable mode at {:.0} rpm: {:.1} cpm, ζ = {:.5}, {}", t.range_rpm[1], m.frequency_cpm, m.damping_ratio, m.whirl.as_str());
+            }
+        }
+    }
+    let _ = writeln!(o, "({} eigen-solves; scan step {} rpm)", t.evaluations, t.scan_step_rpm);
+    warnings(&mut o, &t.warnings);
+    o
+}
+
+pub fn critical_map_table(c: &CriticalMap) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "undamped forward critical speeds (rpm) versus bearing stiffness; bearings: {}", c.bearings.join(", "));
+    let n = c.forward_rpm.iter().map(|v| v.len()).max().unwrap_or(0).min(6);
+    let _ = write!(o, "{:>14}", format!("k ({})", c.stiffness_unit));
+    for m in 0..n {
+        let _ = write!(o, " {:>10}", format!("crit {}", m + 1));
+    }
+    let _ = writeln!(o);
+    for (k, v) in c.stiffness.iter().zip(&c.forward_rpm) {
+        let _ = write!(o, "{k:>14.4e}");
+        for m in 0..n {
+            match v.get(m) {
+                Some(f) => {
+                    let _ = write!(o, " {f:>10.1}");
+                }
+                None => {
+                    let _ = write!(o, " {:>10}", "-");
+                }
+            }
+        }
+        let _ = writeln!(o);
+    }
+    o
+}
+
+pub fn geometry_table(m: &Model) -> String {
+    let mut o = String::new();
+    let lu = m.units.to_si(Quantity::Length);
+    let ll = m.units.label(Quantity::Length);
+    let _ = writeln!(o, "{}  (units: {:?})", m.title, m.units);
+    for sh in &m.shafts {
+        let _ = writeln!(o, "shaft '{}': stations {}..{}, spin ratio {}, {:?}", sh.name, sh.stations.0, sh.stations.1, sh.spin_ratio, sh.theory);
+    }
+    let _ = writeln!(o, "{:>8} {:>12} {:>8}", "station", format!("z ({ll})"), "shaft");
+    for s in 1..=m.n_stations() {
+        let _ = writeln!(o, "{:>8} {:>12.4} {:>8}", s, m.station_z(s) / lu, m.shaft_of_station(s) + 1);
+    }
+    let mu = m.units.to_si(Quantity::Mass);
+    let total: f64 = m.elements.iter().map(|e| e.section.rho_a * e.length).sum::<f64>() + m.disks.iter().map(|d| d.mass).sum::<f64>();
+    let _ = writeln!(o, "mass of elements and disks: {:.5} {}", total / mu, m.units.label(Quantity::Mass));
+    for c in &m.connections {
+        let _ = writeln!(o, "{} '{}': stations {}", kind_name(c.kind), c.id, c.stations_label());
+    }
+    for t in &m.ties {
+        let _ = writeln!(o, "rigid tie: stations {}-{}", t.i, t.j);
+    }
+    o
+}

@@ -103,11 +103,20 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
     let cmm = pick(&c, &idx_m, &idx_m);
     let ns = 2 * nm + nd;
     let mut a = Mat::<f64>::zeros(ns, ns);
+    // The velocity states are scaled, v = q̇ / w0 with w0² the mean of |diag(M⁻¹K)|, so that
+    // the blocks of A have similar size; this balances the matrix and keeps the round-off of
+    // repeated eigenvalues near 1e-12 instead of 1e-9. Eigenvalues are unchanged; the
+    // eigenvectors' q part is untouched.
+    let w0 = {
+        let mk = llt.solve(&kmm);
+        let s: f64 = (0..nm).map(|i| mk[(i, i)].abs()).sum::<f64>() / nm as f64;
+        if s > 0.0 && s.is_finite() { s.sqrt() } else { 1.0 }
+    };
     for i in 0..nm {
-        a[(i, nm + i)] = 1.0;
+        a[(i, nm + i)] = w0;
     }
     if nd == 0 {
-        let ak = -llt.solve(&kmm);
+        let ak = -llt.solve(&kmm) * faer::Scale(1.0 / w0);
         let ac = -llt.solve(&cmm);
         a.submatrix_mut(nm, 0, nm, nm).copy_from(&ak);
         a.submatrix_mut(nm, nm, nm, nm).copy_from(&ac);
@@ -128,14 +137,15 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
         let dd = -lu.solve(&pick(&k, &idx_d, &idx_d));
         let cmd = pick(&c, &idx_m, &idx_d);
         let kmd = pick(&k, &idx_m, &idx_d);
-        let am = -llt.solve(&(&kmm + &cmd * &dm));
+        let inv = faer::Scale(1.0 / w0);
+        let am = -llt.solve(&(&kmm + &cmd * &dm)) * inv;
         let av = -llt.solve(&(&cmm + &cmd * &dv));
-        let ad = -llt.solve(&(&kmd + &cmd * &dd));
+        let ad = -llt.solve(&(&kmd + &cmd * &dd)) * inv;
         a.submatrix_mut(nm, 0, nm, nm).copy_from(&am);
         a.submatrix_mut(nm, nm, nm, nm).copy_from(&av);
         a.submatrix_mut(nm, 2 * nm, nm, nd).copy_from(&ad);
         a.submatrix_mut(2 * nm, 0, nd, nm).copy_from(&dm);
-        a.submatrix_mut(2 * nm, nm, nd, nm).copy_from(&dv);
+        a.submatrix_mut(2 * nm, nm, nd, nm).copy_from(&(dv * faer::Scale(w0)));
         a.submatrix_mut(2 * nm, 2 * nm, nd, nd).copy_from(&dd);
     }
     let mut pairs = Vec::new();

@@ -1,1 +1,157 @@
+//! Threshold speed of instability (physics.md §5): the lowest speed in a range at which some
+//! mode's damping ratio crosses zero.
+//!
+//! The instability measure `u(Ω) = max_k Re λ_k / |λ_k| = −min_k ζ_k` over every finite
+//! eigenvalue (oscillatory or real) is continuous in speed, and the threshold is its first zero
+//! crossing. The range is scanned on a grid (eigenvalues only), the first interval where
+//! `u` passes `STABILITY_TOL` is bracketed, and the crossing is found by the Illinois
+//! (modified regula falsi) method to 10⁻³ rpm. The unstable mode — frequency, whirl, shape —
+//! is then reported just above the threshold. Taking the max over all modes at each speed
+//! gives the same first crossing as following the least-stable mode by tracking, without the
+//! risk of a tracking swap.
 
+use serde::Serialize;
+
+use crate::assembly::System;
+use crate::modes::{self, ModalOptions, Mode, STABILITY_TOL};
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Threshold {
+    /// threshold speed of instability, `None` (JSON null) when stable over the range
+    pub threshold_rpm: Option<f64>,
+    /// unstable mode just above the threshold (or the least-stable mode at the end of the range)
+    pub frequency_cpm: Option<f64>,
+    pub frequency_hz: Option<f64>,
+    pub whirl: Option<modes::Whirl>,
+    pub mode_shape: Option<Vec<modes::StationShape>>,
+    /// `dζ/dΩ` of the unstable mode at the threshold, per 1000 rpm
+    pub damping_slope_per_krpm: Option<f64>,
+    /// true when the model is already unstable at the start of the range
+    pub unstable_at_start: bool,
+    pub range_rpm: [f64; 2],
+    pub scan_step_rpm: f64,
+    /// least damping ratio at each scan speed (for the stability map)
+    pub scan_speeds_rpm: Vec<f64>,
+    pub scan_min_damping_ratio: Vec<f64>,
+    /// least-stable mode at the end of the range when no threshold was found
+    pub least_stable_at_end: Option<Mode>,
+    pub evaluations: usize,
+    pub warnings: Vec<String>,
+}
+
+/// `u(Ω)` of the module docs.
+pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<f64> {
+    let ev = modes::eigenvalues(sys, rpm, opt)?;
+    let lmax = ev.iter().map(|(s, w)| s.hypot(*w)).fold(0.0, f64::max);
+    Ok(ev
+        .iter()
+        .filter(|(s, w)| s.hypot(*w) > 1e-7 * lmax)
+        .map(|(s, w)| s / s.hypot(*w))
+        .fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// Find the threshold in `[lo, hi]` with scan step `step` (rpm).
+pub fn threshold(sys: &System, lo: f64, hi: f64, step: f64, opt: ModalOptions) -> crate::Result<Threshold> {
+    if !(hi > lo) || !(step > 0.0) || lo < 0.0 {
+        return Err(crate::Error::Model(format!("invalid range {lo}:{hi} with step {step}; need 0 ≤ START < STOP, STEP > 0")));
+    }
+    let warnings = sys.model().check_range(lo, hi)?;
+    let n = ((hi - lo) / step).ceil() as usize;
+    let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
+    // scan in parallel
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let chunk = speeds.len().div_ceil(threads).max(1);
+    let parts: Vec<crate::Result<Vec<f64>>> = std::thread::scope(|s| {
+        let hs: Vec<_> = speeds.chunks(chunk).map(|p| s.spawn(move || p.iter().map(|&r| instability(sys, r, opt)).collect())).collect();
+        hs.into_iter().map(|h| h.join().expect("threshold worker panicked")).collect()
+    });
+    let mut u = Vec::with_capacity(speeds.len());
+    for p in parts {
+        u.extend(p?);
+    }
+    let mut evaluations = speeds.len();
+    let mut out = Threshold {
+        threshold_rpm: None,
+        frequency_cpm: None,
+        frequency_hz: None,
+        whirl: None,
+        mode_shape: None,
+        damping_slope_per_krpm: None,
+        unstable_at_start: false,
+        range_rpm: [lo, hi],
+        scan_step_rpm: step,
+        scan_speeds_rpm: speeds.clone(),
+        scan_min_damping_ratio: u.iter().map(|x| -x).collect(),
+        least_stable_at_end: None,
+        evaluations: 0,
+        warnings,
+    };
+    let Some(kb) = u.iter().position(|&x| x > STABILITY_TOL) else {
+        let r = modes::analyze(sys, hi, opt)?;
+        out.least_stable_at_end = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+        out.evaluations = evaluations + 1;
+        return Ok(out);
+    };
+    let root = if kb == 0 {
+        out.unstable_at_start = true;
+        lo
+    } else {
+        let (mut a, mut b) = (speeds[kb - 1], speeds[kb]);
+        let (mut fa, mut fb) = (u[kb - 1], u[kb]);
+        if fa >= 0.0 {
+            a
+        } else {
+            let mut side = 0;
+            let mut x = b;
+            for _ in 0..200 {
+                x = (a * fb - b * fa) / (fb - fa);
+                if !(x > a && x < b) {
+                    x = 0.5 * (a + b);
+                }
+                let fx = instability(sys, x, opt)?;
+                evaluations += 1;
+                if fx > 0.0 {
+                    b = x;
+                    fb = fx;
+                    if side == 1 {
+                        fa *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a = x;
+                    fa = fx;
+                    if side == -1 {
+                        fb *= 0.5;
+                    }
+                    side = -1;
+                }
+                if b - a < 1e-3 {
+                    break;
+                }
+            }
+            let _ = x;
+            0.5 * (a + b)
+        }
+    };
+    // the unstable mode just above the threshold
+    let h = (1e-4 * step).max(1e-3);
+    let above = modes::analyze(sys, (root + h).min(hi), opt)?;
+    let below = modes::analyze(sys, (root - h).max(lo), opt)?;
+    evaluations += 2;
+    let m = above.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+    if let Some(m) = &m {
+        // the same mode below, by MAC
+        let mb = below.modes.iter().max_by(|a, b| modes::mac(&a.vector, &m.vector).total_cmp(&modes::mac(&b.vector, &m.vector)));
+        if let Some(mb) = mb {
+            let dz = (m.damping_ratio - mb.damping_ratio) / ((root + h).min(hi) - (root - h).max(lo));
+            out.damping_slope_per_krpm = Some(dz * 1000.0);
+        }
+        out.frequency_cpm = Some(m.frequency_cpm);
+        out.frequency_hz = Some(m.frequency_hz);
+        out.whirl = Some(m.whirl);
+        out.mode_shape = Some(m.shape.clone());
+    }
+    out.threshold_rpm = Some(root);
+    out.evaluations = evaluations;
+    Ok(out)
+}
