@@ -367,8 +367,10 @@ impl Builder<'_> {
     fn build_material(&self, m: &S<MaterialIn>) -> Result<Material, InputError> {
         let r = m.get_ref();
         let rho = match (&r.density, &r.weight_density) {
-            (Some(d), None) => self.positive(d, "density", Q::Density)?,
-            (None, Some(w)) => self.positive(w, "weight_density", Q::WeightDensity)? / G0,
+            // zero is allowed: a massless element (e.g. a stiff foundation frame whose inertia is
+            // in its supports) is handled exactly by the solver's condensation
+            (Some(d), None) => self.nonneg(d, "density", Q::Density)?,
+            (None, Some(w)) => self.nonneg(w, "weight_density", Q::WeightDensity)? / G0,
             (Some(d), Some(_)) => return self.err(d.span(), "give either density or weight_density, not both"),
             (None, None) => return self.err(m.span(), format!("material \"{}\" needs density (mass per volume) or weight_density (force per volume)", r.name.get_ref())),
         };

@@ -3,7 +3,8 @@
 //!
 //! - `λ = σ + i ω_d`; damping ratio `ζ = −σ/|λ|`; log decrement `δ = 2πζ/√(1 − ζ²)`; a mode is
 //!   unstable when `σ > 0` (ζ < 0, δ < 0). Reported frequencies are the damped `ω_d`.
-//! - Whirl direction comes from the orbit of the station with the largest translation: with
+//! - Whirl direction comes from the orbit of the node with the largest translation on a
+//!   rotating shaft (on any shaft when none rotates): with
 //!   `x = Re(X e^{λt})`, `y = Re(Y e^{λt})` the orbit turns from +X to +Y (forward) when
 //!   `Im(X Ȳ) > 0`. The signed ratio `w = 2 Im(X Ȳ)/(|X|² + |Y|²)` is +1 for a circular forward
 //!   orbit, −1 for a circular backward one; `|w| < 10⁻³` is called planar.
@@ -174,8 +175,19 @@ fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64]
             *z = [(c * a + e * b) / d, (e * a - c * b) / d];
         }
     }
-    // whirl at the station (node) with the largest translation
-    let node = best.0 / 4;
+    // whirl at the node with the largest translation among the rotating shafts' nodes (the
+    // rotor's orbit; a foundation's orbit says nothing about the rotor's whirl), or among all
+    // nodes when no shaft rotates
+    let rotating = |n: usize| model.shafts[model.nodes[n].shaft].spin_ratio != 0.0;
+    let any_rot = (0..nn).any(rotating);
+    let mut wnode = (best.0 / 4, 0.0f64);
+    for n in (0..nn).filter(|&n| !any_rot || rotating(n)) {
+        let a = v[4 * n][0].hypot(v[4 * n][1]).max(v[4 * n + 1][0].hypot(v[4 * n + 1][1]));
+        if a > wnode.1 {
+            wnode = (n, a);
+        }
+    }
+    let node = wnode.0;
     let (x, y) = (v[4 * node], v[4 * node + 1]);
     let im_xy = x[1] * y[0] - x[0] * y[1]; // Im(X Ȳ)
     let den = x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1];
