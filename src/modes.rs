@@ -8,7 +8,9 @@
 //!   `x = Re(X e^{λt})`, `y = Re(Y e^{λt})` the orbit turns from +X to +Y (forward) when
 //!   `Im(X Ȳ) > 0`. The signed ratio `w = 2 Im(X Ȳ)/(|X|² + |Y|²)` is +1 for a circular forward
 //!   orbit, −1 for a circular backward one; `|w| < 10⁻³` is called planar.
-//! - Shapes are normalised so that the largest translation is 1 + 0i.
+//! - Shapes are normalised so that the largest translation is 1 + 0i (the largest rotation for
+//!   a pure tilt mode, whose translations are all below 1e-6 of rotation × model length; its
+//!   whirl is then read from (θx, θy), which turn like (x, y)).
 
 use serde::Serialize;
 
@@ -156,18 +158,29 @@ fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64]
         v.push([-fr[b + 3], -fi[b + 3]]);
         v.push([fr[b + 2], fi[b + 2]]);
     }
-    // normalise by the largest translation
-    let mut best = (0usize, 0.0f64);
-    for n in 0..nn {
-        for k in 0..2 {
-            let a = v[4 * n + k][0].hypot(v[4 * n + k][1]);
-            if a > best.1 {
-                best = (4 * n + k, a);
+    // Reference kind: translations, unless the mode is a pure tilt (every translation below
+    // 1e-6 of the largest rotation times the model's length), then rotations.
+    let z0 = model.nodes.iter().map(|n| n.z).fold(f64::INFINITY, f64::min);
+    let z1 = model.nodes.iter().map(|n| n.z).fold(f64::NEG_INFINITY, f64::max);
+    let span = (z1 - z0).max(1e-9);
+    fn largest(v: &[[f64; 2]], comps: [usize; 2], nodes: &mut dyn Iterator<Item = usize>) -> (usize, f64) {
+        let mut best = (0usize, 0.0f64);
+        for n in nodes {
+            for c in comps {
+                let a = v[4 * n + c][0].hypot(v[4 * n + c][1]);
+                if a > best.1 {
+                    best = (4 * n + c, a);
+                }
             }
         }
+        best
     }
-    if best.1 > 0.0 {
-        let [a, b] = v[best.0];
+    let t = largest(&v, [0, 1], &mut (0..nn));
+    let r = largest(&v, [2, 3], &mut (0..nn));
+    let comps = if t.1 >= 1e-6 * r.1 * span { [0, 1] } else { [2, 3] };
+    let reference = if comps[0] == 0 { t } else { r };
+    if reference.1 > 0.0 {
+        let [a, b] = v[reference.0];
         let d = a * a + b * b;
         for z in v.iter_mut() {
             let [c, e] = *z;
@@ -175,20 +188,13 @@ fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64]
             *z = [(c * a + e * b) / d, (e * a - c * b) / d];
         }
     }
-    // whirl at the node with the largest translation among the rotating shafts' nodes (the
-    // rotor's orbit; a foundation's orbit says nothing about the rotor's whirl), or among all
-    // nodes when no shaft rotates
+    // whirl at the node with the largest amplitude of that kind among the rotating shafts'
+    // nodes (the rotor's orbit; a foundation's orbit says nothing about the rotor's whirl), or
+    // among all nodes when no shaft rotates. (θx, θy) turn like (x, y).
     let rotating = |n: usize| model.shafts[model.nodes[n].shaft].spin_ratio != 0.0;
     let any_rot = (0..nn).any(rotating);
-    let mut wnode = (best.0 / 4, 0.0f64);
-    for n in (0..nn).filter(|&n| !any_rot || rotating(n)) {
-        let a = v[4 * n][0].hypot(v[4 * n][1]).max(v[4 * n + 1][0].hypot(v[4 * n + 1][1]));
-        if a > wnode.1 {
-            wnode = (n, a);
-        }
-    }
-    let node = wnode.0;
-    let (x, y) = (v[4 * node], v[4 * node + 1]);
+    let node = largest(&v, comps, &mut (0..nn).filter(|&n| !any_rot || rotating(n))).0 / 4;
+    let (x, y) = (v[4 * node + comps[0]], v[4 * node + comps[1]]);
     let im_xy = x[1] * y[0] - x[0] * y[1]; // Im(X Ȳ)
     let den = x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1];
     let ratio = if den > 0.0 { 2.0 * im_xy / den } else { 0.0 };

@@ -1,0 +1,204 @@
+//! Internal (rotating) friction against the analytic Jeffcott rotor (physics.md §4; seed
+//! ch. IV; Friswell §3.?; Crandall's classical result): a rotor with external damping ce and
+//! rotating damping ci on rigid supports satisfies, with z = x + iy,
+//! `m z̈ + (ce + ci) ż + (k − i ci ω) z = 0`, so its eigenvalues are the roots of
+//! `m λ² + (ce + ci) λ + k − i ci ω = 0` and it becomes unstable at `ω_th = ω_n (1 + ce/ci)`,
+//! whirling forward at ω_n.
+//!
+//! Model: a massless Euler–Bernoulli shaft of two elements, clamped at both ends (rigid ties to
+//! ground), with the disk at mid-span. Translation: `k = 192 EI/L³` (exact for cubic
+//! elements). Tilt (disk Id, Ip = 0): `kθ = 16 EI/L`, decoupled from translation by symmetry.
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+use whirl::assembly::System;
+use whirl::modes::{ModalOptions, Whirl};
+use whirl::units::{rad_to_rpm, rpm_to_rad};
+
+const E: f64 = 2.0e11;
+const D: f64 = 0.02;
+const L: f64 = 1.0;
+const M: f64 = 10.0;
+const ID: f64 = 0.05;
+
+fn ei() -> f64 {
+    E * PI * D.powi(4) / 64.0
+}
+
+/// Translational Jeffcott: rotating damping through a 4×4 connection whose K_xy = +ci ω,
+/// K_yx = −ci ω is a speed table linear in rpm (so linear interpolation is exact), external
+/// damping through a bearing.
+fn translational(ci: f64, ce: f64) -> whirl::Model {
+    let wmax = rpm_to_rad(100_000.0);
+    parse(&format!(
+        r#"
+units = "si"
+[[material]]
+name = "massless"
+density = 0.0
+e = {E:e}
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+  [[shaft.element]]
+  length = {h:e}
+  od = {D:e}
+  material = "massless"
+  repeat = 2
+[[disk]]
+station = 2
+mass = {M:e}
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[bearing]]
+stations = [2, 0]
+cxx = {ce:e}
+cyy = {ce:e}
+[[connection]]
+id = "rotating-damping"
+stations = [2, 0]
+speeds_rpm = [0, 100000]
+c = {{ xx = {ci:e}, yy = {ci:e} }}
+k = {{ xy = [0.0, {kxy:e}], yx = [0.0, {kyx:e}] }}
+"#,
+        h = L / 2.0,
+        kxy = ci * wmax,
+        kyx = -ci * wmax
+    ))
+}
+
+/// Angular Jeffcott: the interface connection (viscous model, physics.md §4) gives the rotating
+/// moment damping; external moment damping through a 4×4 connection.
+fn angular(ci: f64, ce: f64) -> whirl::Model {
+    parse(&format!(
+        r#"
+units = "si"
+[[material]]
+name = "massless"
+density = 0.0
+e = {E:e}
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+  [[shaft.element]]
+  length = {h:e}
+  od = {D:e}
+  material = "massless"
+  repeat = 2
+[[disk]]
+station = 2
+mass = {M:e}
+id = {ID:e}
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[interface]]
+id = "fit"
+stations = [2, 0]
+moment_damping = {ci:e}
+[[connection]]
+id = "external"
+stations = [2, 0]
+c = {{ axax = {ce:e}, ayay = {ce:e} }}
+"#,
+        h = L / 2.0
+    ))
+}
+
+/// Roots of `a λ² + b λ + c = 0` with complex c = (cr, ci).
+fn roots(a: f64, b: f64, cr: f64, cim: f64) -> [(f64, f64); 2] {
+    // disc = b² − 4 a c
+    let (dr, di) = (b * b - 4.0 * a * cr, -4.0 * a * cim);
+    let r = dr.hypot(di).sqrt();
+    let th = di.atan2(dr) / 2.0;
+    let (sr, si) = (r * th.cos(), r * th.sin());
+    [((-b + sr) / (2.0 * a), si / (2.0 * a)), ((-b - sr) / (2.0 * a), -si / (2.0 * a))]
+}
+
+fn check_eigenvalues(model: &whirl::Model, mass: f64, k: f64, ci: f64, ce: f64, rpm: f64) {
+    let w = rpm_to_rad(rpm);
+    let r = modes_at(model, rpm);
+    let ex = roots(mass, ce + ci, k, -ci * w);
+    // forward: the root with Im > 0; backward: the conjugate of the root with Im < 0
+    let (fwd, bwd) = if ex[0].1 > 0.0 { (ex[0], ex[1]) } else { (ex[1], ex[0]) };
+    let bwd = (bwd.0, -bwd.1);
+    let f = r.modes.iter().find(|m| m.whirl == Whirl::Forward).expect("a forward mode");
+    let b = r.modes.iter().find(|m| m.whirl == Whirl::Backward).expect("a backward mode");
+    for (got, want, what) in [(f, fwd, "forward"), (b, bwd, "backward")] {
+        let err = (got.eigenvalue[0] - want.0).hypot(got.eigenvalue[1] - want.1) / want.0.hypot(want.1);
+        assert!(err < 1e-9, "{what} at {rpm} rpm: got {:?}, analytic {want:?}", got.eigenvalue);
+    }
+}
+
+#[test]
+fn translational_jeffcott_eigenvalues_are_exact() {
+    let (ci, ce) = (150.0, 60.0);
+    let k = 192.0 * ei() / L.powi(3);
+    let m = translational(ci, ce);
+    // (at 0 rpm the two roots coincide and the whirl of either is undefined)
+    for rpm in [1500.0, 4000.0, 9000.0] {
+        check_eigenvalues(&m, M, k, ci, ce, rpm);
+    }
+}
+
+#[test]
+fn translational_jeffcott_threshold() {
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    for (ci, ce) in [(150.0, 60.0), (150.0, 0.0), (40.0, 100.0)] {
+        let m = translational(ci, ce);
+        let sys = System::new(&m).unwrap();
+        let want = rad_to_rpm(wn * (1.0 + ce / ci));
+        let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 20.0, ModalOptions::default()).unwrap();
+        let got = t.threshold_rpm.expect("unstable in range");
+        assert_rel(got, want, 1e-6, &format!("threshold ci={ci} ce={ce}"));
+        assert_eq!(t.whirl, Some(Whirl::Forward));
+        assert_rel(t.frequency_cpm.unwrap(), rad_to_rpm(wn), 1e-4, "unstable mode frequency = ω_n");
+    }
+}
+
+#[test]
+fn rotating_damping_adds_damping_below_the_critical_speed() {
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let rpm = 0.5 * rad_to_rpm(wn);
+    let zeta_f = |ci: f64| {
+        let r = modes_at(&translational(ci, 60.0), rpm);
+        r.modes.iter().find(|m| m.whirl == Whirl::Forward).unwrap().damping_ratio
+    };
+    assert!(zeta_f(150.0) > zeta_f(0.0) + 1e-3, "ζ with ci {} vs without {}", zeta_f(150.0), zeta_f(0.0));
+}
+
+#[test]
+fn interface_moment_damping_is_a_rotating_damping() {
+    let (ci, ce) = (80.0, 30.0);
+    let kt = 16.0 * ei() / L;
+    let m = angular(ci, ce);
+    // the tilt modes follow the Jeffcott equation with Id and kθ
+    let w = rpm_to_rad(3000.0);
+    let r = modes_at(&m, 3000.0);
+    let ex = roots(ID, ce + ci, kt, -ci * w);
+    let fwd = if ex[0].1 > 0.0 { ex[0] } else { ex[1] };
+    let got = r
+        .modes
+        .iter()
+        .min_by(|a, b| {
+            let da = (a.eigenvalue[0] - fwd.0).hypot(a.eigenvalue[1] - fwd.1);
+            let db = (b.eigenvalue[0] - fwd.0).hypot(b.eigenvalue[1] - fwd.1);
+            da.total_cmp(&db)
+        })
+        .unwrap();
+    let err = (got.eigenvalue[0] - fwd.0).hypot(got.eigenvalue[1] - fwd.1) / fwd.0.hypot(fwd.1);
+    assert!(err < 1e-9, "tilt forward eigenvalue {:?} vs analytic {fwd:?}", got.eigenvalue);
+    // and its threshold is ω_n (1 + ce/ci), forward
+    let wn = (kt / ID).sqrt();
+    let want = rad_to_rpm(wn * (1.0 + ce / ci));
+    let sys = System::new(&m).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    assert_rel(t.threshold_rpm.unwrap(), want, 1e-6, "interface threshold");
+    assert_eq!(t.whirl, Some(Whirl::Forward));
+}
