@@ -1,0 +1,108 @@
+//! Every kind of bad input gives an error that names the file, the line and column, and what
+//! would be valid — never a panic. Each case mutates a valid model.
+mod common;
+use std::path::Path;
+
+const BASE: &str = include_str!("../examples/friswell_5_9_1.toml");
+
+/// Apply `from → to` to the base model, parse, and check the error's line and message.
+fn bad(from: &str, to: &str, line_of: &str, needle: &str) {
+    assert!(BASE.contains(from), "test setup: '{from}' not in the base model");
+    let text = BASE.replacen(from, to, 1);
+    let err = whirl::input::parse(Path::new("model.toml"), &text).expect_err(&format!("'{to}' must be refused"));
+    let want_line = text.lines().position(|l| l.contains(line_of)).expect("line marker") + 1;
+    let msg = err.to_string();
+    assert!(msg.starts_with(&format!("model.toml:{want_line}:")), "expected line {want_line}: {msg}");
+    assert!(msg.contains(needle), "message should mention '{needle}': {msg}");
+}
+
+#[test]
+fn unknown_key() {
+    bad("od = 0.05\n", "od = 0.05\n  diameter = 3\n", "diameter = 3", "unknown field `diameter`");
+}
+
+#[test]
+fn wrong_type() {
+    bad("length = 0.25", "length = \"long\"", "length = \"long\"", "invalid type");
+}
+
+#[test]
+fn missing_field() {
+    bad("  length = 0.25\n", "", "[[shaft.element]]", "missing field `length`");
+}
+
+#[test]
+fn station_that_does_not_exist() {
+    bad("stations = [7, 0]", "stations = [9, 0]", "stations = [9, 0]", "station 9 does not exist; valid stations are 1..7");
+}
+
+#[test]
+fn connection_to_itself() {
+    bad("stations = [7, 0]", "stations = [7, 7]", "stations = [7, 7]", "from station 7 to itself");
+}
+
+#[test]
+fn non_positive_length() {
+    bad("length = 0.25", "length = -0.25", "length = -0.25", "must be a positive number");
+}
+
+#[test]
+fn non_positive_diameter() {
+    bad("od = 0.05", "od = 0.0", "od = 0.0", "must be a positive number");
+}
+
+#[test]
+fn inner_diameter_not_below_outer() {
+    bad("od = 0.05\n", "od = 0.05\n  id = 0.06\n", "[[shaft.element]]", "id must be smaller than od");
+}
+
+#[test]
+fn speed_table_not_increasing() {
+    bad(
+        "kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"",
+        "speeds_rpm = [0, 3000, 2000]\nkxx = [1e6, 1e6, 1e6]\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"",
+        "speeds_rpm = [0, 3000, 2000]",
+        "strictly increasing",
+    );
+}
+
+#[test]
+fn table_length_mismatch() {
+    bad("kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"", "speeds_rpm = [0, 3000]\nkxx = [1e6]\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"", "kxx = [1e6]", "one value per speed");
+}
+
+#[test]
+fn unconstrained_rigid_body_mode() {
+    // without the right bearing the rotor can pivot about the left one
+    bad("[[bearing]]\nid = \"right\"\nstations = [7, 0]\nkxx = 1e6\nkyy = 1e6\n", "", "[[shaft]]", "unconstrained rigid-body mode");
+}
+
+#[test]
+fn unknown_material() {
+    bad("material = \"steel\"\n  repeat", "material = \"stel\"\n  repeat", "material = \"stel\"", "defined materials: [steel]");
+}
+
+#[test]
+fn poisson_out_of_range() {
+    bad("g = 81.2e9", "nu = 0.6", "nu = 0.6", "(−1, 0.5)");
+}
+
+#[test]
+fn unknown_units() {
+    bad("units = \"si\"", "units = \"metric\"", "units = \"metric\"", "\"si\" and \"us\"");
+}
+
+#[test]
+fn cli_exits_nonzero_with_the_place() {
+    let dir = std::env::temp_dir().join(format!("whirl-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("bad.toml");
+    std::fs::write(&f, BASE.replacen("stations = [7, 0]", "stations = [70, 0]", 1)).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["modes", f.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:") && err.contains("station 70 does not exist"), "{err}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["modes", "/nonexistent/model.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the model file"));
+}

@@ -1,0 +1,241 @@
+//! Consistency checks that need no published number: unit systems, exact tie elimination,
+//! stiff connections converging to a tie, and gyroscopic trends.
+mod common;
+use common::*;
+
+use whirl::modes::Whirl;
+
+/// One model written in either unit system. Every number is a US value times the SI factor of
+/// its quantity; the factors are written here from their definitions (1 in = 0.0254 m,
+/// 1 lbf = 4.4482216152605 N), independently of whirl's own units module.
+fn mixed_model(si: bool) -> String {
+    let (l, f) = if si { (0.0254, 4.448_221_615_260_5) } else { (1.0, 1.0) };
+    let mass = f / l; // lbf·s²/in
+    let units = if si { "si" } else { "us" };
+    let wd = f / (l * l * l);
+    let p = f / (l * l);
+    format!(
+        r#"
+units = "{units}"
+[[material]]
+name = "steel"
+weight_density = {rho:.17e}
+e = {e:.17e}
+g = {g:.17e}
+[[material]]
+name = "alu"
+density = {rhoa:.17e}
+e = {ea:.17e}
+nu = 0.28
+[[shaft]]
+  [[shaft.element]]
+  length = {l1:.17e}
+  od = {d1:.17e}
+  material = "steel"
+  repeat = 4
+  [[shaft.element]]
+  length = {l2:.17e}
+  od_left = {d1:.17e}
+  od_right = {d2:.17e}
+  id_left = {di:.17e}
+  id_right = {di:.17e}
+  material = "steel"
+  subelements = 3
+    [[shaft.element.layer]]
+    od = {dl:.17e}
+    id = {d1:.17e}
+    material = "alu"
+    stiffness = false
+[[shaft]]
+start = {z2:.17e}
+spin_ratio = 0.0
+  [[shaft.element]]
+  length = {l1:.17e}
+  od = {d2:.17e}
+  material = "steel"
+  repeat = 2
+[[disk]]
+station = 3
+weight = {wdisk:.17e}
+ip = {ip:.17e}
+id = {id:.17e}
+[[bearing]]
+stations = [1, 0]
+speeds_rpm = [0, 5000, 10000]
+kxx = [{k1:.17e}, {k2:.17e}, {k3:.17e}]
+kyy = {k1:.17e}
+kxy = {kx:.17e}
+cxx = {c:.17e}
+cyy = {c:.17e}
+[[bearing]]
+stations = [6, 7]
+kxx = {k2:.17e}
+kyy = {k2:.17e}
+[[support]]
+station = 7
+kx = {k1:.17e}
+ky = {k2:.17e}
+cx = {c:.17e}
+mx = {m1:.17e}
+my = {m1:.17e}
+[[support]]
+station = 9
+kx = {k1:.17e}
+ky = {k2:.17e}
+[[interface]]
+stations = [3, 4]
+moment_stiffness = {km:.17e}
+moment_damping = {cm:.17e}
+translational_stiffness = {k3:.17e}
+[[connection]]
+stations = [5, 8]
+k = {{ xx = {k1:.17e}, yy = {k1:.17e}, xax = {kc:.17e} }}
+c = {{ axax = {cm:.17e} }}
+"#,
+        rho = 0.283 * wd,
+        e = 30e6 * p,
+        g = 11.5e6 * p,
+        rhoa = 0.1 / 386.088 * mass / (l * l * l),
+        ea = 10e6 * p,
+        l1 = 6.0 * l,
+        l2 = 8.0 * l,
+        d1 = 2.5 * l,
+        d2 = 3.0 * l,
+        di = 0.5 * l,
+        dl = 4.0 * l,
+        z2 = 24.0 * l,
+        wdisk = 60.0 * f,
+        ip = 1.2 * mass * l * l,
+        id = 0.7 * mass * l * l,
+        k1 = 4e5 * f / l,
+        k2 = 6e5 * f / l,
+        k3 = 2e6 * f / l,
+        kx = 5e4 * f / l,
+        c = 80.0 * f / l,
+        m1 = 0.3 * mass,
+        km = 2e4 * f * l,
+        cm = 500.0 * f * l,
+        kc = 1e3 * f,
+    )
+}
+
+#[test]
+fn si_and_us_give_the_same_modes() {
+    let us = parse(&mixed_model(false));
+    let si = parse(&mixed_model(true));
+    for rpm in [0.0, 3000.0, 7500.0] {
+        let a = modes_at(&us, rpm);
+        let b = modes_at(&si, rpm);
+        assert_eq!(a.modes.len(), b.modes.len());
+        for (x, y) in a.modes.iter().zip(&b.modes).take(12) {
+            assert_rel(x.frequency_hz, y.frequency_hz, 1e-9, "frequency");
+            assert!((x.damping_ratio - y.damping_ratio).abs() < 1e-9, "ζ {} vs {}", x.damping_ratio, y.damping_ratio);
+        }
+        // shapes are reported in the model's own length unit
+        let (sa, sb) = (&a.modes[0].shape[2], &b.modes[0].shape[2]);
+        assert_rel(sa.z * 0.0254, sb.z, 1e-12, "station position");
+    }
+}
+
+fn friswell_split(joint: &str) -> String {
+    format!(
+        r#"
+units = "si"
+[[material]]
+name = "steel"
+density = 7810.0
+e = 211e9
+g = 81.2e9
+[[shaft]]
+  [[shaft.element]]
+  length = 0.25
+  od = 0.05
+  material = "steel"
+  repeat = 3
+[[shaft]]
+start = 0.75
+  [[shaft.element]]
+  length = 0.25
+  od = 0.05
+  material = "steel"
+  repeat = 3
+[[disk]]
+station = 3
+od = 0.28
+bore = 0.05
+width = 0.07
+material = "steel"
+[[disk]]
+station = 6
+od = 0.35
+bore = 0.05
+width = 0.07
+material = "steel"
+[[bearing]]
+stations = [1, 0]
+kxx = 1e6
+kyy = 1e6
+cxx = 500.0
+[[bearing]]
+stations = [8, 0]
+kxx = 1e6
+kyy = 0.8e6
+{joint}
+"#
+    )
+}
+
+#[test]
+fn split_shaft_with_a_rigid_tie_equals_the_whole_shaft() {
+    let whole = parse(
+        &friswell_split("")
+            .replace("repeat = 3\n[[shaft]]\nstart = 0.75\n  [[shaft.element]]\n  length = 0.25\n  od = 0.05\n  material = \"steel\"\n  repeat = 3", "repeat = 6")
+            .replace("station = 6", "station = 5")
+            .replace("stations = [8, 0]", "stations = [7, 0]"),
+    );
+    assert_eq!(whole.n_stations(), 7);
+    let split = parse(&friswell_split("[[tie]]\nstations = [4, 5]"));
+    assert_eq!(split.n_stations(), 8);
+    for rpm in [0.0, 4000.0] {
+        let a = modes_at(&whole, rpm);
+        let b = modes_at(&split, rpm);
+        for (x, y) in a.modes.iter().zip(&b.modes).take(10) {
+            assert_rel(y.frequency_hz, x.frequency_hz, 1e-9, "tied vs whole frequency");
+            assert!((x.damping_ratio - y.damping_ratio).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn stiff_connection_converges_to_the_tie() {
+    let tied = modes_at(&parse(&friswell_split("[[tie]]\nstations = [4, 5]")), 3000.0);
+    let mut last = f64::INFINITY;
+    for k in [1e8, 1e10, 1e12] {
+        let joint = format!("[[connection]]\nstations = [4, 5]\nk = {{ xx = {k:e}, yy = {k:e}, axax = {k:e}, ayay = {k:e} }}");
+        let r = modes_at(&parse(&friswell_split(&joint)), 3000.0);
+        let err = tied.modes.iter().zip(&r.modes).take(6).map(|(a, b)| (a.frequency_hz - b.frequency_hz).abs() / a.frequency_hz).fold(0.0, f64::max);
+        assert!(err < last, "error must fall as the connection stiffens: {err} after {last}");
+        last = err;
+    }
+    assert!(last < 1e-6, "the 1e12 connection differs from the tie by {last}");
+}
+
+#[test]
+fn gyroscopic_forward_modes_rise_and_backward_modes_fall() {
+    let m = load("examples/friswell_5_9_1.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let speeds: Vec<f64> = (0..=8).map(|k| k as f64 * 500.0).collect();
+    let c = whirl::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
+    for t in &c.modes {
+        let w = *t.whirl.last().unwrap();
+        for k in 2..speeds.len() {
+            let d = t.frequency_cpm[k] - t.frequency_cpm[k - 1];
+            match w {
+                Whirl::Forward => assert!(d > 0.0, "forward mode {} falls at {} rpm", t.index, speeds[k]),
+                Whirl::Backward => assert!(d < 0.0, "backward mode {} rises at {} rpm", t.index, speeds[k]),
+                Whirl::Planar => panic!("mode {} planar at speed", t.index),
+            }
+            assert_eq!(t.whirl[k], w, "mode {} changes whirl at {} rpm", t.index, speeds[k]);
+        }
+    }
+}
