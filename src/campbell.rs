@@ -3,7 +3,7 @@
 //! speeds where a tracked mode's frequency crosses the 1X line.
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. At each next speed
-//! every candidate mode (the lowest `3 n_modes + 6`) is compared with each tracked mode's shape
+//! every candidate mode (the lowest `2 n_modes + 4`) is compared with each tracked mode's shape
 //! at the previous speed; pairs are assigned greedily by decreasing MAC, ties broken by
 //! closeness in frequency. Critical speeds are the 1X crossings, located by linear
 //! interpolation of `f(Ω) − Ω` between the two bracketing speeds.
@@ -77,6 +77,8 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     let lo = speeds[0];
     let hi = speeds[speeds.len() - 1];
     let warnings = sys.model().check_range(lo, hi)?;
+    // tracking needs the lowest 2n + 4 modes as candidates, no more
+    let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(2 * n_modes + 4).max(2 * n_modes + 4)), ..opt };
     let results = sweep(sys, speeds, opt)?;
     Ok(track(speeds, &results, n_modes, warnings))
 }
@@ -108,7 +110,7 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
         push(t, m, 1.0);
     }
     for r in &results[1..] {
-        let cands: Vec<&Mode> = r.modes.iter().take(3 * n + 6).collect();
+        let cands: Vec<&Mode> = r.modes.iter().take(2 * n + 4).collect();
         let mut scores = Vec::new();
         for (a, p) in prev.iter().enumerate() {
             for (b, c) in cands.iter().enumerate() {
@@ -126,7 +128,7 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
             }
         }
         for (a, g) in got.iter().enumerate() {
-            // fewer candidates than tracked modes cannot happen while `3n + 6 ≥ n`, unless the
+            // fewer candidates than tracked modes cannot happen while `2n + 4 ≥ n`, unless the
             // model loses modes (then the mode keeps its last shape and frequency)
             let (b, s) = g.unwrap_or((usize::MAX, 0.0));
             if b == usize::MAX {

@@ -232,7 +232,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Model, InputError> {
         return Err(map.error(
             shaft_spans[r.shaft],
             format!(
-                "the model has an unconstrained rigid-body mode: shaft '{}' (stations {}..{}) can move freely in {}                  (largest at station {}); add a bearing, support, connection or tie that holds it",
+                "the model has an unconstrained rigid-body mode: shaft '{}' (stations {}..{}) can move freely in {} (largest at station {}); add a bearing, support, connection or tie that holds it",
                 sh.name, sh.stations.0, sh.stations.1, r.direction, r.station
             ),
         ));

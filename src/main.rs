@@ -245,6 +245,9 @@ fn run(cli: Cli) -> Result<(), Error> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // whirl runs one eigen-solve per core across speeds; faer's own threads would only
+    // compete with those (measured: a 392-state eigen-solve is 2.6x faster sequential)
+    faer::set_global_parallelism(faer::Par::Seq);
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -93,6 +93,9 @@ pub struct ModalResult {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ModalOptions {
     pub assembly: AssemblyOptions,
+    /// `Some(k)`: only the `k` modes of smallest |λ| are needed, so the partial (shift-invert
+    /// Arnoldi) solver may be used; `None`: every mode, full dense solver.
+    pub lowest: Option<usize>,
 }
 
 /// `ζ` from an eigenvalue.
@@ -120,7 +123,10 @@ const RIGID: f64 = 1e-7;
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
     let warnings = sys.model().check_speed(rpm)?;
     let mats = sys.at(rpm, opt.assembly);
-    let sol = solver::solve(&mats, true)?;
+    let sol = match opt.lowest {
+        Some(k) => solver::solve_lowest(&mats, k)?,
+        None => solver::solve(&mats, true)?,
+    };
     let model = sys.model();
     let units = model.units;
     let lmax = sol.pairs.iter().map(|p| p.lambda.norm()).fold(0.0, f64::max);
@@ -142,6 +148,9 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     }
     modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
     real_roots.sort_by(|a, b| b.total_cmp(a));
+    if let Some(k) = opt.lowest {
+        modes.truncate(k.max(1));
+    }
     let stable = modes.iter().all(|m| m.stable) && real_roots.iter().all(|&s| s <= STABILITY_TOL * lmax);
     Ok(ModalResult { speed_rpm: rpm, modes, real_roots, rigid_body_modes: rigid, stable, warnings })
 }

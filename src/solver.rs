@@ -49,8 +49,22 @@ fn row_or_col_nonzero(a: &Mat<f64>, i: usize) -> bool {
     (0..a.nrows()).any(|k| a[(i, k)] != 0.0 || a[(k, i)] != 0.0)
 }
 
-/// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
-pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
+/// The first-order form of the module docs: `ẋ = A x` and what is needed to map a state
+/// vector back to the reduced coordinates.
+pub struct StateForm {
+    pub a: Mat<f64>,
+    n: usize,
+    nm: usize,
+    nd: usize,
+    /// reduced coordinates of (q_m, q_d), in state order
+    ri: Vec<usize>,
+    /// statically condensed coordinates and `q_s = R (q_m, q_d)`
+    si: Vec<usize>,
+    recover: Option<Mat<f64>>,
+}
+
+/// Build the state matrix (exact condensation of massless coordinates, module docs).
+pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
     let n = mats.m.nrows();
     let (mut mi, mut di, mut si) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..n {
@@ -148,6 +162,13 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
         a.submatrix_mut(2 * nm, nm, nd, nm).copy_from(&(dv * faer::Scale(w0)));
         a.submatrix_mut(2 * nm, 2 * nm, nd, nd).copy_from(&dd);
     }
+    Ok(StateForm { a, n, nm, nd, ri, si, recover })
+}
+
+/// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
+pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
+    let sf = state_form(mats)?;
+    let (a, ns) = (&sf.a, sf.a.nrows());
     let mut pairs = Vec::new();
     if !vectors {
         let ev = a.eigenvalues().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
@@ -165,35 +186,7 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
             if l.im < 0.0 {
                 continue;
             }
-            // q over the r set: (q_m, q_d) = (x[0..nm], x[2nm..])
-            let nr = nm + nd;
-            let mut qr_re = vec![0.0; nr];
-            let mut qr_im = vec![0.0; nr];
-            for i in 0..nm {
-                qr_re[i] = u[(i, kk)].re;
-                qr_im[i] = u[(i, kk)].im;
-            }
-            for i in 0..nd {
-                qr_re[nm + i] = u[(2 * nm + i, kk)].re;
-                qr_im[nm + i] = u[(2 * nm + i, kk)].im;
-            }
-            let mut re = vec![0.0; n];
-            let mut im = vec![0.0; n];
-            for (p, &g) in ri.iter().enumerate() {
-                re[g] = qr_re[p];
-                im[g] = qr_im[p];
-            }
-            if let Some(r) = &recover {
-                for (p, &g) in si.iter().enumerate() {
-                    let (mut sr, mut sim) = (0.0, 0.0);
-                    for q in 0..nr {
-                        sr += r[(p, q)] * qr_re[q];
-                        sim += r[(p, q)] * qr_im[q];
-                    }
-                    re[g] = sr;
-                    im[g] = sim;
-                }
-            }
+            let (re, im) = sf.coordinates(|r| (u[(r, kk)].re, u[(r, kk)].im));
             pairs.push(Eigenpair { lambda: l, re, im });
         }
     }
@@ -249,6 +242,178 @@ mod tests {
             let l = p.lambda;
             let r = l * l * l * (m * c) + l * l * (m * k2) + l * (c * (k1 + k2)) + c64::new(k1 * k2, 0.0);
             assert!(r.norm() < 1e-10, "{l:?} residual {r:?}");
+        }
+    }
+}
+
+impl StateForm {
+    /// Reduced coordinates (re, im) of the state vector given entry by entry by `x`.
+    pub fn coordinates(&self, x: impl Fn(usize) -> (f64, f64)) -> (Vec<f64>, Vec<f64>) {
+        let (n, nm, nd) = (self.n, self.nm, self.nd);
+        // q over the r set: (q_m, q_d) = (x[0..nm], x[2nm..])
+        let nr = nm + nd;
+        let mut qr_re = vec![0.0; nr];
+        let mut qr_im = vec![0.0; nr];
+        for i in 0..nm {
+            (qr_re[i], qr_im[i]) = x(i);
+        }
+        for i in 0..nd {
+            (qr_re[nm + i], qr_im[nm + i]) = x(2 * nm + i);
+        }
+        let mut re = vec![0.0; n];
+        let mut im = vec![0.0; n];
+        for (p, &g) in self.ri.iter().enumerate() {
+            re[g] = qr_re[p];
+            im[g] = qr_im[p];
+        }
+        if let Some(r) = &self.recover {
+            for (p, &g) in self.si.iter().enumerate() {
+                let (mut sr, mut sim) = (0.0, 0.0);
+                for q in 0..nr {
+                    sr += r[(p, q)] * qr_re[q];
+                    sim += r[(p, q)] * qr_im[q];
+                }
+                re[g] = sr;
+                im[g] = sim;
+            }
+        }
+        (re, im)
+    }
+}
+
+/// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by shift-invert Arnoldi on `A⁻¹` (the
+/// partial solver ROSS gets from ARPACK): a Krylov basis of `A⁻¹` from one dense LU of A,
+/// Rayleigh–Ritz on the small Hessenberg matrix, `λ = 1/θ`. Ritz pairs are accepted when
+/// every one of the dominant ones has residual `|h_{m+1,m} y_m| ≤ 1e-11 |θ|`; otherwise the
+/// basis is enlarged. Falls back to the full solver when A is singular (free-free) or small.
+/// Returns more than `k` pairs when they come at no extra cost.
+pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
+    let sf = state_form(mats)?;
+    let ns = sf.a.nrows();
+    // k pairs are 2k eigenvalues; a basis of about twice that converges them in one run
+    let mut m = 4 * k + 20;
+    if ns <= 160 || m >= ns / 2 {
+        return solve(mats, true);
+    }
+    let lu = sf.a.partial_piv_lu();
+    loop {
+        match arnoldi(&lu, ns, m, k)? {
+            Some(ritz) => {
+                let mut pairs = Vec::new();
+                for (l, x) in ritz {
+                    let (re, im) = sf.coordinates(|r| (x[r].re, x[r].im));
+                    pairs.push(Eigenpair { lambda: l, re, im });
+                }
+                return Ok(Eigensolution { pairs, state_size: ns });
+            }
+            None if 3 * m / 2 < ns / 2 => m = 3 * m / 2,
+            None => return solve(mats, true),
+        }
+    }
+}
+
+/// One Arnoldi run of length `m`; `Some` with the converged lowest pairs, `None` when fewer
+/// than `k` pairs converged.
+fn arnoldi(lu: &faer::linalg::solvers::PartialPivLu<f64>, ns: usize, m: usize, k: usize) -> crate::Result<Option<Vec<(c64, Vec<c64>)>>> {
+    let mut v = Mat::<f64>::zeros(ns, m + 1);
+    let mut h = Mat::<f64>::zeros(m + 1, m);
+    // deterministic, non-special start vector
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    for i in 0..ns {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        v[(i, 0)] = (seed % 10_000) as f64 / 10_000.0 - 0.5;
+    }
+    let nrm = v.col(0).norm_l2();
+    for i in 0..ns {
+        v[(i, 0)] /= nrm;
+    }
+    let mut w = Mat::<f64>::zeros(ns, 1);
+    for j in 0..m {
+        w.col_mut(0).copy_from(v.col(j));
+        lu.solve_in_place(&mut w);
+        // classical Gram–Schmidt, twice (CGS2), as matrix-vector products
+        for _ in 0..2 {
+            let vj = v.subcols(0, j + 1);
+            let c = vj.transpose() * &w;
+            w -= vj * &c;
+            for i in 0..=j {
+                h[(i, j)] += c[(i, 0)];
+            }
+        }
+        let beta = w.col(0).norm_l2();
+        h[(j + 1, j)] = beta;
+        if beta == 0.0 {
+            return Ok(None);
+        }
+        for r in 0..ns {
+            v[(r, j + 1)] = w[(r, 0)] / beta;
+        }
+    }
+    let hm = h.submatrix(0, 0, m, m).to_owned();
+    let eig = hm.eigen().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
+    let (th, y) = (eig.S(), eig.U());
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| th[b].norm().total_cmp(&th[a].norm()));
+    let beta = h[(m, m - 1)];
+    let mut sel = Vec::new();
+    for &i in &order {
+        let t = th[i];
+        if t.norm() == 0.0 || beta * y[(m - 1, i)].norm() > 1e-11 * t.norm() {
+            break;
+        }
+        // λ = 1/θ has Im λ ≥ 0 when Im θ ≤ 0
+        if t.im <= 0.0 {
+            sel.push(i);
+        }
+    }
+    let count = sel.len();
+    // Ritz vectors V_m y, real and imaginary parts as two matrix products
+    let yr = Mat::<f64>::from_fn(m, count, |r, c| y[(r, sel[c])].re);
+    let yi = Mat::<f64>::from_fn(m, count, |r, c| y[(r, sel[c])].im);
+    let vm = v.subcols(0, m);
+    let (xr, xi) = (vm * &yr, vm * &yi);
+    let out: Vec<(c64, Vec<c64>)> = sel
+        .iter()
+        .enumerate()
+        .map(|(c, &i)| (c64::new(1.0, 0.0) / th[i], (0..ns).map(|r| c64::new(xr[(r, c)], xi[(r, c)])).collect()))
+        .collect();
+    Ok(if count >= k { Some(out) } else { None })
+}
+
+#[cfg(test)]
+mod partial_tests {
+    use super::*;
+
+    /// A chain of 120 masses and springs with damping and a skew (circulatory) coupling between
+    /// neighbours: the partial solver's lowest pairs equal the full solver's.
+    #[test]
+    fn arnoldi_matches_the_full_solver() {
+        let n = 120;
+        let m = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + (i % 7) as f64 * 0.1 } else { 0.0 });
+        let k = Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                2.0e4
+            } else if i + 1 == j {
+                -1.0e4 + 30.0
+            } else if j + 1 == i {
+                -1.0e4 - 30.0
+            } else {
+                0.0
+            }
+        });
+        let c = Mat::from_fn(n, n, |i, j| if i == j { 0.5 + (i % 3) as f64 * 0.2 } else { 0.0 });
+        let mats = Matrices { m, c, k };
+        let full = solve(&mats, true).unwrap();
+        let part = solve_lowest(&mats, 12).unwrap();
+        let mut f: Vec<c64> = full.pairs.iter().map(|p| p.lambda).collect();
+        f.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        let mut p: Vec<c64> = part.pairs.iter().map(|p| p.lambda).collect();
+        p.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        assert!(p.len() >= 12);
+        for i in 0..12 {
+            assert!((f[i] - p[i]).norm() < 1e-9 * f[i].norm(), "{i}: {:?} vs {:?}", f[i], p[i]);
         }
     }
 }

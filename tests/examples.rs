@@ -1,0 +1,64 @@
+//! Every shipped example model runs through `whirl campbell` and `whirl threshold` (the CLI,
+//! JSON output), and the JSON carries the documented keys (docs/json-schema.md).
+mod common;
+use std::process::Command;
+
+fn examples() -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![common::root().join("examples")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "toml") && !p.to_string_lossy().contains("/fit/") && !p.to_string_lossy().contains("/studies/") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).output().unwrap();
+    assert!(out.status.success(), "whirl {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("whirl {args:?}: bad JSON: {e}"))
+}
+
+#[test]
+fn every_example_runs_campbell_and_threshold() {
+    let ex = examples();
+    assert!(ex.len() >= 6, "examples found: {ex:?}");
+    for p in ex {
+        let f = p.to_str().unwrap();
+        let c = run_json(&["campbell", f, "--speeds", "0:12000:1000", "--modes", "6", "--json"]);
+        assert_eq!(c["speeds_rpm"].as_array().unwrap().len(), 13, "{f}");
+        let m0 = &c["modes"][0];
+        for key in ["frequency_cpm", "log_dec", "whirl"] {
+            assert_eq!(m0[key].as_array().unwrap().len(), 13, "{f}: modes[0].{key}");
+        }
+        assert!(c["critical_speeds_rpm"].is_array(), "{f}");
+        let t = run_json(&["threshold", f, "--range", "0:15000", "--step", "500", "--json"]);
+        assert!(t["threshold_rpm"].is_null() || t["threshold_rpm"].is_number(), "{f}");
+        for key in ["frequency_cpm", "whirl", "mode_shape"] {
+            assert!(t.get(key).is_some(), "{f}: threshold JSON lacks {key}");
+        }
+        let m = run_json(&["modes", f, "--speed", "3000", "--json"]);
+        let md = &m["modes"][0];
+        for key in ["frequency_hz", "frequency_cpm", "damping_ratio", "log_dec", "whirl", "stable", "shape"] {
+            assert!(md.get(key).is_some(), "{f}: modes[0] lacks {key}");
+        }
+    }
+}
+
+#[test]
+fn jafri_threshold_acceptance_command() {
+    // the acceptance command of the core-engine issue, with the default scan step
+    let f = common::root().join("examples/jafri/single_disk_loose.toml");
+    let t = run_json(&["threshold", f.to_str().unwrap(), "--range", "0:15000", "--json"]);
+    assert!(t.get("threshold_rpm").is_some());
+    // the Table D4 bearing tables end at 10 000 rpm and are held above: reported
+    let w = t["warnings"].as_array().unwrap();
+    assert!(w.iter().any(|x| x.as_str().unwrap().contains("held at its last value")), "{w:?}");
+}
