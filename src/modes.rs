@@ -139,7 +139,9 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
             rigid += 1;
             continue;
         }
-        if w <= 1e-9 * p.lambda.norm() {
+        // ω_d below 1e-3 |λ| (ζ > 0.9999995) is an overdamped, real root: a real double root
+        // that round-off split into a complex pair is not a vibration mode
+        if w <= 1e-3 * p.lambda.norm() {
             real_roots.push(s);
             continue;
         }

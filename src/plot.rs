@@ -253,7 +253,7 @@ pub fn stability_svg(c: &Campbell, threshold: Option<f64>, title: &str) -> Strin
         ch.svg.line(x, ch.py(ymin - pad), x, ch.py(ymax + pad), "black", 1.5, Some("6,4"));
         ch.svg.text(x + 6.0, ch.py(ymax + pad) + 16.0, &format!("threshold {t:.0} rpm"), 12.0, "start", "black");
     }
-    ch.svg.text(r - 6.0, z - 6.0, "stable above, unstable below", 11.0, "end", "#555");
+    ch.svg.text(l + 6.0, z + 14.0, "δ < 0: unstable", 11.0, "start", "#555");
     ch.finish()
 }
 
@@ -324,16 +324,19 @@ pub fn geometry_svg(model: &Model) -> String {
     let (w, h) = (1000.0, 620.0);
     let mut svg = Svg::new(w, h);
     svg.text(w / 2.0, 26.0, if model.title.is_empty() { "model geometry" } else { &model.title }, 16.0, "middle", "black");
-    let (left, right) = (60.0, w - 40.0);
+    let (left, right) = (80.0, w - 40.0);
     let sx = (right - left) / (z1 - z0).max(1e-12);
+    // vertical scale: the largest diameter of the rotating parts spans 150 px; non-rotating
+    // shafts (foundations, casings) are schematic and drawn at most 60 px thick
+    let rotating_el = |e: &&crate::model::Element| model.shafts[e.shaft].spin_ratio != 0.0;
     let dmax = model
         .elements
         .iter()
+        .filter(rotating_el)
         .map(|e| e.layer_od.max(e.od.0).max(e.od.1))
         .chain(model.disks.iter().filter_map(|d| d.od))
         .fold(0.0, f64::max)
         / lu_si;
-    // vertical scale: the largest diameter spans 150 px
     let sy = 150.0 / dmax.max(1e-12);
     let rotating_axis = 210.0;
     let fixed_axis = 470.0;
@@ -344,9 +347,10 @@ pub fn geometry_svg(model: &Model) -> String {
         let ax = if sh.spin_ratio != 0.0 { rotating_axis } else { fixed_axis };
         svg.line(left - 10.0, ax, right + 10.0, ax, "#999", 0.8, Some("12,3,2,3"));
         let col = colors[k % colors.len()];
+        let cap = if sh.spin_ratio != 0.0 { f64::INFINITY } else { 30.0 };
         for e in model.elements.iter().filter(|e| e.shaft == k) {
             let (xa, xb) = (zpx(model.nodes[e.left].z), zpx(model.nodes[e.right].z));
-            let (ra, rb) = (e.od.0 / lu_si / 2.0 * sy, e.od.1 / lu_si / 2.0 * sy);
+            let (ra, rb) = ((e.od.0 / lu_si / 2.0 * sy).min(cap), (e.od.1 / lu_si / 2.0 * sy).min(cap));
             let pts = [(xa, ax - ra), (xb, ax - rb), (xb, ax + rb), (xa, ax + ra), (xa, ax - ra)];
             svg.polyline(&pts, "#333", 1.0, None);
             let _ = writeln!(
@@ -359,7 +363,8 @@ pub fn geometry_svg(model: &Model) -> String {
                 svg.rect(xa, ax - r, xb - xa, 2.0 * r, "none", "#555", 0.0);
             }
         }
-        svg.text(left - 8.0, ax - 4.0, &sh.name, 11.0, "end", "#333");
+        let same_axis_before = model.shafts[..k].iter().filter(|o| (o.spin_ratio != 0.0) == (sh.spin_ratio != 0.0)).count();
+        svg.text(left - 8.0, ax - 4.0 + 13.0 * same_axis_before as f64, &sh.name, 11.0, "end", "#333");
     }
     for d in &model.disks {
         let n = model.node_of_station(d.station);
