@@ -777,6 +777,159 @@ impl Builder<'_> {
     }
 }
 
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FitFileIn {
+    units: S<String>,
+    title: Option<String>,
+    plane: Option<S<String>>,
+    #[serde(default)]
+    ring: Vec<S<RingIn>>,
+    #[serde(default)]
+    interface: Vec<S<FitInterfaceIn>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RingIn {
+    name: Option<String>,
+    inner_radius: S<f64>,
+    outer_radius: S<f64>,
+    e: S<f64>,
+    nu: S<f64>,
+    density: Option<S<f64>>,
+    weight_density: Option<S<f64>>,
+    #[serde(rename = "yield")]
+    yield_stress: S<f64>,
+    length: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaperIn {
+    taper: S<f64>,
+    s: S<f64>,
+    d: S<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FitInterfaceIn {
+    interference: Option<S<f64>>,
+    tapered_sleeve: Option<S<TaperIn>>,
+    friction: Option<S<f64>>,
+    contact_length: Option<S<f64>>,
+}
+
+/// A fit file (`whirl fit`): rings from the inside out and their interfaces, see
+/// `docs/fit-format.md`. Returns the model (SI), its unit system and title.
+pub fn load_fit(path: &Path) -> Result<(crate::fit::FitModel, UnitSystem, String), InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| InputError { file: path.to_path_buf(), line: 0, col: 0, message: format!("cannot read the fit file: {e}") })?;
+    parse_fit(path, &text)
+}
+
+pub fn parse_fit(path: &Path, text: &str) -> Result<(crate::fit::FitModel, UnitSystem, String), InputError> {
+    use crate::fit::{FitModel, Interface, Plane, Ring};
+    let map = SourceMap::new(path, text);
+    let raw: FitFileIn = toml::from_str(text).map_err(|e| map.error(e.span().map(|s| s.start).unwrap_or(0), e.message().trim().to_string()))?;
+    let mut b = Builder { map: &map, units: UnitSystem::Si, materials: Vec::new() };
+    b.units = match raw.units.get_ref().as_str() {
+        "si" => UnitSystem::Si,
+        "us" => UnitSystem::Us,
+        o => return b.err(raw.units.span(), format!("units = \"{o}\": valid values are \"si\" and \"us\"")),
+    };
+    let plane = match &raw.plane {
+        None => Plane::Stress,
+        Some(p) => match p.get_ref().as_str() {
+            "stress" => Plane::Stress,
+            "strain" => Plane::Strain,
+            o => return b.err(p.span(), format!("plane = \"{o}\": valid values are \"stress\" (thin disks, default) and \"strain\" (long cylinders)")),
+        },
+    };
+    if raw.ring.len() < 2 {
+        return Err(map.whole(format!("a fit needs at least two [[ring]] (from the inside out), found {}", raw.ring.len())));
+    }
+    let mut rings = Vec::new();
+    for (k, r) in raw.ring.iter().enumerate() {
+        let x = r.get_ref();
+        let ri = b.nonneg(&x.inner_radius, "inner_radius", Q::Length)?;
+        let ro = b.positive(&x.outer_radius, "outer_radius", Q::Length)?;
+        if ri >= ro {
+            return b.err(x.inner_radius.span(), "inner_radius must be smaller than outer_radius");
+        }
+        if ri == 0.0 && k > 0 {
+            return b.err(x.inner_radius.span(), "only the innermost ring may be solid (inner_radius = 0); rings go from the inside out");
+        }
+        let e = b.positive(&x.e, "e", Q::Stress)?;
+        let nu = *x.nu.get_ref();
+        if !(nu > -1.0 && nu < 0.5) {
+            return b.err(x.nu.span(), format!("nu = {nu}: Poisson's ratio must lie in (−1, 0.5)"));
+        }
+        let rho = match (&x.density, &x.weight_density) {
+            (Some(d), None) => b.positive(d, "density", Q::Density)?,
+            (None, Some(w)) => b.positive(w, "weight_density", Q::WeightDensity)? / G0,
+            (Some(d), Some(_)) => return b.err(d.span(), "give either density or weight_density, not both"),
+            (None, None) => return b.err(r.span(), "a ring needs density or weight_density"),
+        };
+        let yield_stress = b.positive(&x.yield_stress, "yield", Q::Stress)?;
+        let length = match &x.length {
+            Some(l) => Some(b.positive(l, "length", Q::Length)?),
+            None => None,
+        };
+        rings.push(Ring { name: x.name.clone().unwrap_or_else(|| format!("ring {}", k + 1)), inner_radius: ri, outer_radius: ro, e, nu, rho, yield_stress, length });
+    }
+    if raw.interface.len() != rings.len() - 1 {
+        return Err(map.whole(format!("{} rings need {} [[interface]] tables (one between each pair, inside out), found {}", rings.len(), rings.len() - 1, raw.interface.len())));
+    }
+    let mut interfaces = Vec::new();
+    for (k, f) in raw.interface.iter().enumerate() {
+        let x = f.get_ref();
+        let (ro, ri) = (rings[k].outer_radius, rings[k + 1].inner_radius);
+        if (ro - ri).abs() > 1e-3 * ro {
+            let l = b.units.to_si(Q::Length);
+            return b.err(raw.ring[k + 1].get_ref().inner_radius.span(), format!(
+                "ring {} (inner_radius {}) does not touch ring {} (outer_radius {}): nominal radii must agree within 0.1 %; give the fit as interference",
+                k + 2, ri / l, k + 1, ro / l));
+        }
+        let delta = match (&x.interference, &x.tapered_sleeve) {
+            (Some(d), None) => {
+                let v = *d.get_ref();
+                if v < 0.0 {
+                    return b.err(d.span(), format!("interference = {v}: a radial interference must be zero or positive (a clearance is not a fit)"));
+                }
+                b.nonneg(d, "interference", Q::Length)?
+            }
+            (None, Some(t)) => {
+                let t = t.get_ref();
+                let taper = *t.taper.get_ref();
+                let d = crate::fit::tapered_sleeve(taper, *t.s.get_ref(), *t.d.get_ref());
+                if !(d >= 0.0) {
+                    return b.err(t.d.span(), format!("the tapered-sleeve fit (T/2)(S − D) = {d} is negative; D must not exceed S"));
+                }
+                d * b.units.to_si(Q::Length)
+            }
+            (Some(d), Some(_)) => return b.err(d.span(), "give either interference or tapered_sleeve, not both"),
+            (None, None) => return b.err(f.span(), "an interface needs interference (radial) or tapered_sleeve = { taper, s, d }"),
+        };
+        let friction = match &x.friction {
+            Some(m) => {
+                let v = *m.get_ref();
+                if !(v >= 0.0 && v.is_finite()) {
+                    return b.err(m.span(), format!("friction = {v}: a friction coefficient must be zero or positive"));
+                }
+                Some(v)
+            }
+            None => None,
+        };
+        let contact_length = match &x.contact_length {
+            Some(l) => Some(b.positive(l, "contact_length", Q::Length)?),
+            None => None,
+        };
+        interfaces.push(Interface { interference: delta, friction, contact_length });
+    }
+    Ok((FitModel { rings, interfaces, plane }, b.units, raw.title.unwrap_or_default()))
+}
+
 /// Split a seed-style coefficient key like `axay` into axis indices (x, y, ax, ay).
 fn split_axes(key: &str) -> Option<(usize, usize)> {
     for (a, na) in AXES.iter().enumerate() {

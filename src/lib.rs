@@ -11,6 +11,7 @@ pub mod campbell;
 pub mod critical_map;
 pub mod element;
 pub mod error;
+pub mod fit;
 pub mod input;
 pub mod model;
 pub mod modes;

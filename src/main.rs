@@ -103,6 +103,28 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Interference fits of concentric rotating rings: pressure and fit versus speed,
+    /// contact loss, stresses, yield (seed App. A)
+    Fit {
+        file: PathBuf,
+        /// START:STOP:STEP in rpm
+        #[arg(long, default_value = "0:15000:1000")]
+        speeds: String,
+        /// report the speed at which each fit is down to this radial fit (file's length unit)
+        #[arg(long)]
+        fit_target: Option<f64>,
+        /// speed (rpm) of the stress distribution
+        #[arg(long, default_value_t = 0.0)]
+        stress_speed: f64,
+        #[arg(long)]
+        json: bool,
+        /// pressure and fit versus speed, SVG
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// stress distribution across the rings at --stress-speed, SVG
+        #[arg(long)]
+        stress_svg: Option<PathBuf>,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -225,6 +247,20 @@ fn run(cli: Cli) -> Result<(), Error> {
             let r = modes::analyze(&sys, speed, ModalOptions::default())?;
             let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
             emit(json, &model, &m, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n)))?;
+        }
+        Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg } => {
+            let (fm, units, title) = input::load_fit(&file)?;
+            let sp = campbell::parse_range(&speeds).map_err(Error::Model)?;
+            let l = units.to_si(whirl::units::Quantity::Length);
+            let r = whirl::fit::report(&fm, units, &sp, fit_target.map(|t| t * l), stress_speed);
+            if json {
+                let env = Envelope { whirl_version: env!("CARGO_PKG_VERSION"), model: file.display().to_string(), units, result: &r };
+                println!("{}", serde_json::to_string_pretty(&env).map_err(|e| Error::Io(e.to_string()))?);
+            } else {
+                print!("{}", report::fit_table(&r, units, &title));
+            }
+            svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
+            svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = input::load(&model)?;

@@ -93,7 +93,10 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 fn fmt_tick(v: f64) -> String {
     if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) {
-        format!("{v:.0e}")
+        let s = format!("{v:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
+        format!("{m}e{e}")
     } else if v.fract().abs() < 1e-9 {
         format!("{v:.0}")
     } else {
@@ -441,6 +444,78 @@ pub fn geometry_svg(model: &Model) -> String {
     }
     svg.text(right, ly, &format!("axial {z0:.3}–{z1:.3} {lu}; diameters exaggerated ×{:.1}", sy / sx), 11.0, "end", "#444");
     svg.finish()
+}
+
+/// Pressure (left) and fit at speed (right) of every interface versus speed (seed Fig. A5, A8).
+pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+    let sp = &r.speeds_rpm;
+    let n = r.interfaces.len();
+    let (x0, x1) = (sp[0], sp[sp.len() - 1].max(sp[0] + 1.0));
+    let pmax = max_of(r.at_speed.iter().flat_map(|s| s.pressure.iter())).max(1e-12) * 1.05;
+    let fmin = r.at_speed.iter().flat_map(|s| s.fit.iter()).cloned().fold(0.0f64, f64::min);
+    let fmax = max_of(r.at_speed.iter().flat_map(|s| s.fit.iter())).max(1e-12) * 1.05;
+    let mut a = Chart::new(&format!("{title}: contact pressure"), "speed (rpm)", &format!("interface pressure ({})", u.label(Quantity::Stress)), (x0, x1), (0.0, pmax), false);
+    let mut b = Chart::new(&format!("{title}: fit at speed (eq. A38)"), "speed (rpm)", &format!("radial fit ({})", u.label(Quantity::Length)), (x0, x1), (fmin.min(0.0) * 1.05, fmax), false);
+    let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a"];
+    for k in 0..n {
+        let col = palette[k % palette.len()];
+        let pp: Vec<(f64, f64)> = r.at_speed.iter().map(|s| (s.speed_rpm, s.pressure[k])).collect();
+        let fp: Vec<(f64, f64)> = r.at_speed.iter().map(|s| (s.speed_rpm, s.fit[k])).collect();
+        a.svg.polyline(&a.clip(&pp), col, 2.0, None);
+        b.svg.polyline(&b.clip(&fp), col, 2.0, None);
+        if let Some(c) = r.interfaces[k].contact_loss_rpm {
+            if c >= x0 && c <= x1 {
+                let x = a.px(c);
+                a.svg.circle(x, a.py(0.0), 5.0, "none", col);
+                a.svg.text(x, a.py(0.0) - 9.0, &format!("contact lost {c:.0} rpm"), 11.0, "middle", col);
+            }
+        }
+        if let Some(last) = fp.last() {
+            b.svg.text(b.px(last.0) - 4.0, b.py(last.1) - 6.0, &format!("interface {}", k + 1), 11.0, "end", col);
+        }
+    }
+    let z = b.py(0.0);
+    let (l, rr) = (b.px(x0), b.px(x1));
+    b.svg.line(l, z, rr, z, "black", 1.2, None);
+    // two charts side by side in one SVG
+    let (sa, sb) = (a.finish(), b.finish());
+    let inner = |s: &str| s.split_once('\n').map(|(_, r)| r.trim_end().trim_end_matches("</svg>").to_string()).unwrap_or_default();
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1800\" height=\"600\" viewBox=\"0 0 1800 600\">\n<g>{}</g>\n<g transform=\"translate(900 0)\">{}</g>\n</svg>\n",
+        inner(&sa),
+        inner(&sb)
+    )
+}
+
+/// Radial and tangential stress across the rings at one speed.
+pub fn fit_stress_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+    let d = &r.stress_distribution;
+    let all: Vec<f64> = d.rings.iter().flat_map(|g| g.sigma_r.iter().chain(g.sigma_t.iter()).cloned()).collect();
+    let (lo, hi) = (all.iter().cloned().fold(0.0f64, f64::min), all.iter().cloned().fold(0.0f64, f64::max));
+    let pad = 0.05 * (hi - lo).max(1e-12);
+    let rmax = d.rings.last().map(|g| *g.radius.last().unwrap_or(&1.0)).unwrap_or(1.0);
+    let mut c = Chart::new(
+        &format!("{title}: stresses at {:.0} rpm", d.speed_rpm),
+        &format!("radius ({})", u.label(Quantity::Length)),
+        &format!("stress ({})", u.label(Quantity::Stress)),
+        (0.0, rmax),
+        (lo - pad, hi + pad),
+        false,
+    );
+    for g in &d.rings {
+        let a: Vec<(f64, f64)> = g.radius.iter().zip(&g.sigma_r).map(|(x, y)| (*x, *y)).collect();
+        let b: Vec<(f64, f64)> = g.radius.iter().zip(&g.sigma_t).map(|(x, y)| (*x, *y)).collect();
+        c.svg.polyline(&c.clip(&a), FWD, 2.0, None);
+        c.svg.polyline(&c.clip(&b), BWD, 2.0, Some("7,4"));
+        let x = c.px(g.radius[0]);
+        c.svg.line(x, c.py(lo - pad), x, c.py(hi + pad), "#999", 0.8, Some("2,3"));
+        c.svg.text(c.px(0.5 * (g.radius[0] + g.radius[g.radius.len() - 1])), c.py(hi + pad) + 16.0, &g.name, 12.0, "middle", "#333");
+    }
+    let z = c.py(0.0);
+    let (l, rr) = (c.px(0.0), c.px(rmax));
+    c.svg.line(l, z, rr, z, "black", 1.0, None);
+    c.legend(&[("σr radial", FWD, None), ("σt tangential", BWD, Some("7,4"))]);
+    c.finish()
 }
 
 #[cfg(test)]

@@ -159,3 +159,50 @@ pub fn geometry_table(m: &Model) -> String {
     }
     o
 }
+
+pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+    let mut o = String::new();
+    let (ll, pl) = (u.label(Quantity::Length), u.label(Quantity::Stress));
+    let _ = writeln!(o, "{title}  (plane {:?})", r.plane);
+    for f in &r.interfaces {
+        let _ = writeln!(
+            o,
+            "interface {} at r = {:.4} {ll}: interference {:.6} {ll} radial ({:.6} diametral), pressure at rest {:.1} {pl}, contact lost at {}",
+            f.index,
+            f.radius,
+            f.interference,
+            f.interference_diametral,
+            f.pressure,
+            f.contact_loss_rpm.map(|x| format!("{x:.1} rpm")).unwrap_or_else(|| "no speed below 1e6 rpm".into())
+        );
+        if let Some(m) = f.friction_moment_capacity {
+            let _ = writeln!(o, "  Coulomb moment capacity 4μpLR² at rest: {m:.1} {}", u.label(Quantity::MomentStiffness).replace("/rad", ""));
+        }
+        if let Some(s) = f.speed_at_fit_target_rpm {
+            let _ = writeln!(o, "  fit down to the target at {s:.1} rpm");
+        }
+    }
+    for ring in &r.rings {
+        let y: Vec<String> = ring.yield_interference.iter().map(|d| d.map(|d| format!("{d:.6} {ll}")).unwrap_or_else(|| "-".into())).collect();
+        let _ = writeln!(o, "ring '{}': starts to yield at rest at interference [{}] (per interface)", ring.name, y.join(", "));
+    }
+    let _ = write!(o, "{:>8}", "rpm");
+    for f in &r.interfaces {
+        let _ = write!(o, " {:>12} {:>12}", format!("p{} ({pl})", f.index), format!("fit{} ({ll})", f.index));
+    }
+    for ring in &r.rings {
+        let _ = write!(o, " {:>10}", format!("VM/Y {}", &ring.name[..ring.name.len().min(5)]));
+    }
+    let _ = writeln!(o);
+    for s in &r.at_speed {
+        let _ = write!(o, "{:>8.0}", s.speed_rpm);
+        for k in 0..s.pressure.len() {
+            let _ = write!(o, " {:>12.1} {:>12.6}", s.pressure[k], s.fit[k]);
+        }
+        for ring in &s.rings {
+            let _ = write!(o, " {:>10.4}", ring.max_von_mises_over_yield);
+        }
+        let _ = writeln!(o);
+    }
+    o
+}

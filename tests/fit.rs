@@ -1,0 +1,250 @@
+//! Interference fits of rotating rings (seed App. A) against closed forms: Lamé cylinders,
+//! Timoshenko & Goodier's rotating disks, the seed's eq. A46 and A57, the contact-loss speed,
+//! and an independent assembly of the seed's three-cylinder equations (A7–A14).
+use std::f64::consts::PI;
+use std::path::Path;
+
+use whirl::fit::{FitModel, Interface, Plane, Ring};
+use whirl::units::{rad_to_rpm, rpm_to_rad};
+
+fn ring(name: &str, a: f64, b: f64, e: f64, nu: f64, rho: f64) -> Ring {
+    Ring { name: name.into(), inner_radius: a, outer_radius: b, e, nu, rho, yield_stress: 1e9, length: None }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+/// Timoshenko & Goodier §32: a rotating solid disk, σr = (3+ν)/8 ρω²(b² − r²),
+/// σt = ρω²/8 [(3+ν)b² − (1+3ν)r²]; a rotating annulus a..b,
+/// σr = (3+ν)/8 ρω² (b² + a² − a²b²/r² − r²), u(a) = ρω² a/(4E) [(3+ν)b² + (1−ν)a²].
+#[test]
+fn rotating_disk_and_annulus_closed_forms() {
+    let (e, nu, rho, w) = (200e9, 0.3, 7800.0, rpm_to_rad(9000.0));
+    // solid disk as the inner ring of a pair with a vanishing outer ring and no interference
+    let m = FitModel {
+        rings: vec![ring("disk", 0.0, 0.2, e, nu, rho), ring("film", 0.2, 0.2001, e * 1e-9, nu, rho * 1e-9)],
+        interfaces: vec![Interface { interference: 0.0, friction: None, contact_length: None }],
+        plane: Plane::Stress,
+    };
+    let st = m.state(w);
+    let b = 0.2;
+    for r in [0.0, 0.05, 0.13, 0.2] {
+        let (sr, stt) = m.stresses(0, r, w, st.constants[0]);
+        let sr_x = (3.0 + nu) / 8.0 * rho * w * w * (b * b - r * r);
+        let st_x = rho * w * w / 8.0 * ((3.0 + nu) * b * b - (1.0 + 3.0 * nu) * r * r);
+        assert!((sr - sr_x).abs() < 1e-6 * st_x.abs(), "σr at {r}: {sr} vs {sr_x}");
+        assert!(rel(stt, st_x) < 1e-6, "σt at {r}: {stt} vs {st_x}");
+    }
+    // annulus: free growth of the inner face
+    let (a, bb) = (0.05, 0.2);
+    let ann = FitModel { rings: vec![ring("in", 0.0, a, e, nu, rho), ring("ann", a, bb, e, nu, rho)], interfaces: vec![], plane: Plane::Stress };
+    let u = ann.free_growth(1, a, w);
+    let ux = rho * w * w * a / (4.0 * e) * ((3.0 + nu) * bb * bb + (1.0 - nu) * a * a);
+    assert!(rel(u, ux) < 1e-12, "u(a) {u} vs {ux}");
+    // and the solid disk's free growth at its rim: (1 − ν) ρ ω² b³ / (4E)
+    let us = ann.free_growth(0, a, w);
+    assert!(rel(us, (1.0 - nu) * rho * w * w * a.powi(3) / (4.0 * e)) < 1e-12);
+}
+
+/// Lamé: a thick cylinder under external pressure p (the outer ring of a fit, loaded by the
+/// interface) — checked through the pressure of a shrink fit of two different materials,
+/// p = δ / (b [ (1/E_o)((c²+b²)/(c²−b²) + ν_o) + (1/E_i)((b²+a²)/(b²−a²) − ν_i) ]).
+#[test]
+fn lame_shrink_fit_of_two_materials() {
+    let (a, b, c) = (0.02, 0.05, 0.12);
+    let (ei, ni, eo, no) = (200e9, 0.3, 70e9, 0.33);
+    let d = 40e-6;
+    let m = FitModel {
+        rings: vec![ring("in", a, b, ei, ni, 7800.0), ring("out", b, c, eo, no, 2700.0)],
+        interfaces: vec![Interface { interference: d, friction: None, contact_length: None }],
+        plane: Plane::Stress,
+    };
+    let p = m.state(0.0).pressure[0];
+    let px = d / (b * ((1.0 / eo) * ((c * c + b * b) / (c * c - b * b) + no) + (1.0 / ei) * ((b * b + a * a) / (b * b - a * a) - ni)));
+    assert!(rel(p, px) < 1e-12, "{p} vs {px}");
+    // the outer ring's stresses are Lamé's under internal pressure p
+    let st = m.state(0.0);
+    for r in [b, 0.08, c] {
+        let (sr, stt) = m.stresses(1, r, 0.0, st.constants[1]);
+        let k = p * b * b / (c * c - b * b);
+        assert!((sr - k * (1.0 - c * c / (r * r))).abs() < 1e-9 * p);
+        assert!((stt - k * (1.0 + c * c / (r * r))).abs() < 1e-9 * p);
+    }
+}
+
+fn seed_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
+    // seed App. A p. 139-142: steel shaft Ri = 1.25 in in a steel disk Ro = 5 in (SI here)
+    let l = 0.0254;
+    let e = 30e6 * 4.448_221_615_260_5 / (l * l);
+    let rho = 0.283 * 4.448_221_615_260_5 / (l * l * l) / 9.806_65;
+    let (ri, ro) = (1.25 * l, 5.0 * l);
+    let m = FitModel {
+        rings: vec![ring("shaft", 0.0, ri, e, 0.3, rho), ring("disk", ri, ro, e, 0.3, rho)],
+        interfaces: vec![Interface { interference: delta * l, friction: None, contact_length: None }],
+        plane: Plane::Stress,
+    };
+    (m, e, rho, ri, ro)
+}
+
+#[test]
+fn seed_eq_a46_a57_and_contact_loss() {
+    for d_mils in [1.16, 2.2, 3.0] {
+        let (m, e, rho, ri, ro) = seed_two_ring(d_mils * 1e-3);
+        let d = d_mils * 1e-3 * 0.0254;
+        // eq. A46: p = E δ (Ro² − Ri²) / (2 Ri Ro²)
+        let p = m.state(0.0).pressure[0];
+        assert!(rel(p, e * d * (ro * ro - ri * ri) / (2.0 * ri * ro * ro)) < 1e-9);
+        // eq. A57: δ(ω) = δ0 − (3 + ν)/(4E) ρ ω² Ri Ro²
+        for rpm in [3000.0, 8000.0, 11000.0] {
+            let w = rpm_to_rad(rpm);
+            let want = d - (3.3) / (4.0 * e) * rho * w * w * ri * ro * ro;
+            assert!((m.fit_at_speed(0, w) - want).abs() < 1e-9 * d, "A57 at {rpm}");
+        }
+        // contact loss: ω = √(4 E δ0 / ((3 + ν) ρ Ri Ro²))
+        let wl = (4.0 * e * d / (3.3 * rho * ri * ro * ro)).sqrt();
+        let got = m.contact_loss(0, rpm_to_rad(1e6)).unwrap();
+        assert!(rel(got, wl) < 1e-9, "contact loss {} vs {} rpm", rad_to_rpm(got), rad_to_rpm(wl));
+        // pressure is zero, never negative, beyond it
+        assert_eq!(m.state(1.2 * wl).pressure[0], 0.0);
+    }
+}
+
+/// The seed's three-cylinder equations (A7–A14) assembled independently: unknowns
+/// (A1, A2, B2, A3, B3) with B1 = 0 (solid shaft), written out term by term.
+#[test]
+fn three_rings_against_an_independent_assembly() {
+    let l = 0.0254;
+    let psi = 4.448_221_615_260_5 / (l * l);
+    let g = 9.806_65;
+    let (a, b, c) = (1.5 * l, 4.37 * l, 5.0 * l);
+    let (e1, n1, r1) = (30e6 * psi, 0.3, 0.28 * psi / l / g);
+    let (e2, n2, r2) = (30e6 * psi, 0.3, 0.28 * psi / l / g);
+    let (e3, n3, r3) = (10e6 * psi, 0.28, 0.1 * psi / l / g);
+    let (d1, d2) = (2e-3 * l, 3.5e-3 * l);
+    let m = FitModel {
+        rings: vec![ring("shaft", 0.0, a, e1, n1, r1), ring("disk", a, b, e2, n2, r2), ring("sleeve", b, c, e3, n3, r3)],
+        interfaces: vec![
+            Interface { interference: d1, friction: None, contact_length: None },
+            Interface { interference: d2, friction: None, contact_length: None },
+        ],
+        plane: Plane::Stress,
+    };
+    for rpm in [0.0, 6000.0, 10000.0] {
+        let w = rpm_to_rad(rpm);
+        // σr_k(r) = A_k − B_k/r² − (3+ν_k)/8 ρ_k ω² r²;  u_k(r) = r/E_k[(1−ν_k)A_k + (1+ν_k)B_k/r² − (1−ν_k²)/8 ρ_k ω² r²]
+        let q = |nu: f64, rho: f64, r: f64| (3.0 + nu) / 8.0 * rho * w * w * r * r;
+        let uq = |e: f64, nu: f64, rho: f64, r: f64| r / e * (1.0 - nu * nu) / 8.0 * rho * w * w * r * r;
+        // rows: σr1(a) = σr2(a); u2(a) − u1(a) = δ1; σr2(b) = σr3(b); u3(b) − u2(b) = δ2; σr3(c) = 0
+        let mut mat = [[0.0f64; 5]; 5];
+        let mut rhs = [0.0f64; 5];
+        mat[0] = [1.0, -1.0, 1.0 / (a * a), 0.0, 0.0];
+        rhs[0] = q(n1, r1, a) - q(n2, r2, a);
+        mat[1] = [-a * (1.0 - n1) / e1, a * (1.0 - n2) / e2, (1.0 + n2) / (e2 * a), 0.0, 0.0];
+        rhs[1] = d1 + uq(e2, n2, r2, a) - uq(e1, n1, r1, a);
+        mat[2] = [0.0, 1.0, -1.0 / (b * b), -1.0, 1.0 / (b * b)];
+        rhs[2] = q(n2, r2, b) - q(n3, r3, b);
+        mat[3] = [0.0, -b * (1.0 - n2) / e2, -(1.0 + n2) / (e2 * b), b * (1.0 - n3) / e3, (1.0 + n3) / (e3 * b)];
+        rhs[3] = d2 + uq(e3, n3, r3, b) - uq(e2, n2, r2, b);
+        mat[4] = [0.0, 0.0, 0.0, 1.0, -1.0 / (c * c)];
+        rhs[4] = q(n3, r3, c);
+        // Gaussian elimination with partial pivoting
+        for col in 0..5 {
+            let piv = (col..5).max_by(|&i, &j| mat[i][col].abs().total_cmp(&mat[j][col].abs())).unwrap();
+            mat.swap(col, piv);
+            rhs.swap(col, piv);
+            for row in col + 1..5 {
+                let f = mat[row][col] / mat[col][col];
+                for k in col..5 {
+                    mat[row][k] -= f * mat[col][k];
+                }
+                rhs[row] -= f * rhs[col];
+            }
+        }
+        let mut x = [0.0f64; 5];
+        for row in (0..5).rev() {
+            let s: f64 = (row + 1..5).map(|k| mat[row][k] * x[k]).sum();
+            x[row] = (rhs[row] - s) / mat[row][row];
+        }
+        let p1 = -(x[0] - q(n1, r1, a));
+        let p2 = -(x[3] - x[4] / (b * b) - q(n3, r3, b));
+        let st = m.state(w);
+        assert!(rel(st.pressure[0], p1) < 1e-9, "p1 at {rpm}: {} vs {p1}", st.pressure[0]);
+        assert!(rel(st.pressure[1], p2) < 1e-9, "p2 at {rpm}: {} vs {p2}", st.pressure[1]);
+    }
+    let _ = PI;
+}
+
+/// The seed's Fig. A3 and A5 readings, with the tolerance of reading a figure. Where whirl
+/// differs, docs/fit.md says by how much and why.
+#[test]
+fn seed_figure_readings_for_the_three_cylinders() {
+    let (m, units, _) = whirl::input::load_fit(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fit/two_disk_sleeve.toml")).unwrap();
+    let _ = units;
+    let mil = 1e-3 * 0.0254;
+    // Fig. A3: the aluminum sleeve starts to yield at about 16 mils radial outer fit
+    let y = m.yield_interference(1, 2).unwrap() / mil;
+    assert!((y - 16.0).abs() < 2.0, "sleeve yields at {y} mils");
+    // Fig. A5: 3.5 mils at rest falls below 1 mil by about 12 000 rpm
+    let s = rad_to_rpm(m.speed_at_fit(1, mil, rpm_to_rad(1e6)).unwrap());
+    assert!(s < 12_000.0 && s > 9_000.0, "3.5 mils is down to 1 mil at {s} rpm");
+}
+
+#[test]
+fn bad_fit_files_name_the_line() {
+    let base = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fit/single_disk_loose.toml")).unwrap();
+    let cases = [
+        ("interference = 0.00116", "interference = -0.001", "must be zero or positive"),
+        ("nu = 0.3\nweight_density = 0.283\nyield = 50e3\nlength", "nu = 0.7\nweight_density = 0.283\nyield = 50e3\nlength", "(−1, 0.5)"),
+        ("e = 30e6\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]", "e = -1.0\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]", "must be a positive number"),
+        ("inner_radius = 1.25", "inner_radius = 1.5", "does not touch"),
+        ("inner_radius = 1.25", "inner_radius = 0.0", "only the innermost ring may be solid"),
+        ("weight_density = 0.283\nyield = 50e3\nlength", "weight_density = 0.0\nyield = 50e3\nlength", "must be a positive number"),
+    ];
+    for (from, to, needle) in cases {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        let err = whirl::input::parse_fit(Path::new("fit.toml"), &text).expect_err(to).to_string();
+        assert!(err.starts_with("fit.toml:") && err.split(':').nth(1).unwrap().parse::<usize>().unwrap() > 0, "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
+}
+
+#[test]
+fn unit_systems_agree_and_cli_prints_the_acceptance_keys() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["fit", concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = &v["interfaces"][0];
+    // eq. A46 in psi: 30e6 · 0.00116 · (25 − 1.5625) / (2 · 1.25 · 25) = 13 050 psi
+    assert!((f["pressure"].as_f64().unwrap() - 13050.0).abs() < 1e-6);
+    let cl = f["contact_loss_rpm"].as_f64().unwrap();
+    let rho: f64 = 0.283 / 386.088_582_677_165_4;
+    let want = rad_to_rpm((4.0 * 30e6 * 0.00116 / (3.3 * rho * 1.25 * 25.0)).sqrt());
+    assert!(rel(cl, want) < 1e-9, "{cl} vs {want}");
+    // the SI version of the same file gives the same pressure in Pa
+    let (us, _, _) = whirl::input::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
+    let si_text = "units = \"si\"\n[[ring]]\ninner_radius = 0.0\nouter_radius = 0.03175\ne = 206842718795.3\nnu = 0.3\nweight_density = 76819.20407\nyield = 344737864.7\n[[ring]]\ninner_radius = 0.03175\nouter_radius = 0.127\ne = 206842718795.3\nnu = 0.3\nweight_density = 76819.20407\nyield = 344737864.7\n[[interface]]\ninterference = 0.000029464\n";
+    let (si, _, _) = whirl::input::parse_fit(Path::new("si.toml"), si_text).unwrap();
+    assert!(rel(us.state(0.0).pressure[0], si.state(0.0).pressure[0]) < 1e-9);
+}
+
+#[test]
+fn every_fit_example_runs() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fit");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["fit", p.to_str().unwrap(), "--fit-target", "0.001", "--json"]).output().unwrap();
+            assert!(out.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&out.stderr));
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            assert!(!v["interfaces"].as_array().unwrap().is_empty());
+            n += 1;
+        }
+    }
+    assert!(n >= 3);
+}
