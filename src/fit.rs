@@ -553,3 +553,18 @@ pub fn report(m: &FitModel, units: crate::units::UnitSystem, speeds_rpm: &[f64],
     };
     FitReport { plane: m.plane, rings, interfaces, speeds_rpm: speeds_rpm.to_vec(), at_speed, stress_distribution: dist }
 }
+
+/// At rest, the largest von Mises stress / yield of every ring as interface `i`'s interference
+/// goes from 0 to `d_max` (SI), the others as given (seed Fig. A3, A4, A7): `(δ, [ratio per ring])`.
+pub fn stress_versus_fit(m: &FitModel, i: usize, d_max: f64, points: usize) -> Vec<(f64, Vec<f64>)> {
+    let base: Vec<f64> = m.interfaces.iter().map(|x| x.interference).collect();
+    (0..=points)
+        .map(|p| {
+            let d = d_max * p as f64 / points as f64;
+            let mut dd = base.clone();
+            dd[i] = d;
+            let st = m.state_with(0.0, &dd);
+            (d, (0..m.rings.len()).map(|k| m.max_equivalent(k, &st).1).collect())
+        })
+        .collect()
+}

@@ -124,6 +124,9 @@ enum Cmd {
         /// stress distribution across the rings at --stress-speed, SVG
         #[arg(long)]
         stress_svg: Option<PathBuf>,
+        /// normalised stresses at rest versus the fit of the outermost interface, SVG
+        #[arg(long)]
+        yield_svg: Option<PathBuf>,
     },
     /// Station table and a geometry plot of the model
     Geometry {
@@ -248,7 +251,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
             emit(json, &model, &m, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n)))?;
         }
-        Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg } => {
+        Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg } => {
             let (fm, units, title) = input::load_fit(&file)?;
             let sp = campbell::parse_range(&speeds).map_err(Error::Model)?;
             let l = units.to_si(whirl::units::Quantity::Length);
@@ -261,6 +264,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
             svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
+            svg_out(&yield_svg, || plot::fit_yield_svg(&fm, units, fm.interfaces.len() - 1, &title))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = input::load(&model)?;

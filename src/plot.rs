@@ -509,12 +509,48 @@ pub fn fit_stress_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, ti
         c.svg.polyline(&c.clip(&b), BWD, 2.0, Some("7,4"));
         let x = c.px(g.radius[0]);
         c.svg.line(x, c.py(lo - pad), x, c.py(hi + pad), "#999", 0.8, Some("2,3"));
-        c.svg.text(c.px(0.5 * (g.radius[0] + g.radius[g.radius.len() - 1])), c.py(hi + pad) + 16.0, &g.name, 12.0, "middle", "#333");
+        c.svg.text(c.px(0.5 * (g.radius[0] + g.radius[g.radius.len() - 1])), c.py(hi + pad) + 40.0, &g.name, 12.0, "middle", "#333");
     }
     let z = c.py(0.0);
     let (l, rr) = (c.px(0.0), c.px(rmax));
     c.svg.line(l, z, rr, z, "black", 1.0, None);
     c.legend(&[("σr radial", FWD, None), ("σt tangential", BWD, Some("7,4"))]);
+    c.finish()
+}
+
+/// Normalised von Mises stress of every ring versus one interface's interference at rest, with
+/// the yield line (seed Fig. A3, A4, A7).
+pub fn fit_yield_svg(m: &crate::fit::FitModel, u: crate::units::UnitSystem, interface: usize, title: &str) -> String {
+    let l = u.to_si(Quantity::Length);
+    let ys: Vec<Option<f64>> = (0..m.rings.len()).map(|k| m.yield_interference(interface, k)).collect();
+    let d_max = ys.iter().flatten().cloned().fold(2.0 * m.interfaces[interface].interference, f64::max) * 1.25;
+    let data = crate::fit::stress_versus_fit(m, interface, d_max, 60);
+    let top = data.iter().flat_map(|(_, v)| v.iter()).cloned().fold(1.2f64, f64::max).min(3.0);
+    let mut c = Chart::new(
+        &format!("{title}: von Mises / yield at rest vs interface {} fit", interface + 1),
+        &format!("radial interference of interface {} ({})", interface + 1, u.label(Quantity::Length)),
+        "max von Mises stress / yield",
+        (0.0, d_max / l),
+        (0.0, top),
+        false,
+    );
+    let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a", "#ef6c00"];
+    for k in 0..m.rings.len() {
+        let col = palette[k % palette.len()];
+        let pts: Vec<(f64, f64)> = data.iter().map(|(d, v)| (d / l, v[k])).collect();
+        c.svg.polyline(&c.clip(&pts), col, 2.0, None);
+        if let Some(Some(y)) = ys.get(k) {
+            let x = c.px(y / l);
+            c.svg.circle(x, c.py(1.0), 5.0, "none", col);
+            c.svg.text(x + 6.0, c.py(1.0) + 16.0 + 14.0 * k as f64, &format!("{} yields at {:.4}", m.rings[k].name, y / l), 11.0, "start", col);
+        }
+    }
+    let (x0, x1) = (c.px(0.0), c.px(d_max / l));
+    let y1 = c.py(1.0);
+    c.svg.line(x0, y1, x1, y1, "black", 1.2, Some("6,4"));
+    let names: Vec<(String, &str)> = m.rings.iter().enumerate().map(|(k, r)| (r.name.clone(), palette[k % palette.len()])).collect();
+    let items: Vec<(&str, &str, Option<&str>)> = names.iter().map(|(n, col)| (n.as_str(), *col, None)).collect();
+    c.legend(&items);
     c.finish()
 }
 
