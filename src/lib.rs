@@ -7,6 +7,7 @@
 //! → plots ([`plot`]) and reports ([`report`]).
 
 pub mod assembly;
+pub mod calibrate;
 pub mod campbell;
 pub mod critical_map;
 pub mod element;

@@ -128,6 +128,30 @@ enum Cmd {
         #[arg(long)]
         yield_svg: Option<PathBuf>,
     },
+    /// Calibrate an interface's moment damping (and stiffness) to a measured threshold
+    /// (and unstable-mode frequency)
+    Calibrate {
+        model: PathBuf,
+        /// the interface: its id, or its stations as i-j
+        #[arg(long)]
+        connection: String,
+        #[arg(long)]
+        target_threshold: f64,
+        #[arg(long)]
+        target_frequency: Option<f64>,
+        /// threshold search range START:STOP (rpm)
+        #[arg(long, default_value = "0:20000")]
+        range: String,
+        #[arg(long, default_value_t = 100.0)]
+        step: f64,
+        /// bounds of the moment damping, model units
+        #[arg(long, default_value_t = 1e-3)]
+        c_min: f64,
+        #[arg(long, default_value_t = 1e9)]
+        c_max: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -265,6 +289,13 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
             svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
             svg_out(&yield_svg, || plot::fit_yield_svg(&fm, units, fm.interfaces.len() - 1, &title))?;
+        }
+        Cmd::Calibrate { model, connection, target_threshold, target_frequency, range, step, c_min, c_max, json } => {
+            let m = input::load(&model)?;
+            let (lo, hi) = range2(&range)?;
+            let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min, c_max, tol_rpm: 0.5 };
+            let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
+            emit(json, &model, &m, &c, || report::calibration_table(&c, m.units))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = input::load(&model)?;

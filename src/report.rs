@@ -206,3 +206,22 @@ pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: 
     }
     o
 }
+
+pub fn calibration_table(c: &crate::calibrate::Calibration, u: crate::units::UnitSystem) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "interface '{}' calibrated to a threshold of {} rpm{}", c.connection, c.target_threshold_rpm, c.target_frequency_cpm.map(|f| format!(" at {f} cpm")).unwrap_or_default());
+    let _ = writeln!(o, "moment damping  C = {:.6e} {}", c.moment_damping, u.label(Quantity::MomentDamping));
+    let _ = writeln!(o, "moment stiffness K = {:.6e} {}", c.moment_stiffness, u.label(Quantity::MomentStiffness));
+    let _ = writeln!(
+        o,
+        "achieved threshold {} rpm, unstable mode {} cpm, {} whirl",
+        c.threshold_rpm.map(|t| format!("{t:.2}")).unwrap_or_else(|| "none".into()),
+        c.frequency_cpm.map(|t| format!("{t:.1}")).unwrap_or_else(|| "?".into()),
+        c.whirl.map(|w| w.as_str()).unwrap_or("?")
+    );
+    if let (Some(s), Some(e)) = (c.threshold_sensitivity, c.threshold_elasticity) {
+        let _ = writeln!(o, "sensitivity dΩ/dC = {s:.4e} rpm per unit of C; elasticity d ln Ω / d ln C = {e:.3}");
+    }
+    let _ = writeln!(o, "({} threshold searches)", c.threshold_evaluations);
+    o
+}

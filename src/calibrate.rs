@@ -1,0 +1,244 @@
+//! Calibration of an interface's coefficients to a measured threshold speed (and unstable-mode
+//! frequency), the workflow the seed did "by trial and error until the simulated results match
+//! the experimental values" (ch. VIII).
+//!
+//! For a target threshold Ω*, the interface's moment damping C is found by bracketing and
+//! bisection in log C of `Ω_th(C) − Ω*`, where Ω_th is [`crate::threshold::threshold`] (a
+//! stable model counts as Ω_th = +∞). More friction lowers the threshold, down to a floor near
+//! the first forward critical speed: as C grows, the interface locks and the rotor whirls
+//! without slipping, so a target below that floor is unreachable and is reported as such.
+//! With a target frequency as well, the moment stiffness K is found by the secant method in
+//! log K on the unstable mode's frequency, calibrating C at every K.
+
+use serde::Serialize;
+
+use crate::assembly::System;
+use crate::model::{ConnectionKind, Model};
+use crate::modes::{ModalOptions, Whirl};
+use crate::table::SpeedTable;
+use crate::units::Quantity;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Calibration {
+    pub connection: String,
+    /// calibrated moment damping, model units (lbf·in·s/rad or N·m·s/rad)
+    pub moment_damping: f64,
+    /// moment stiffness used (calibrated when a frequency target was given), model units
+    pub moment_stiffness: f64,
+    pub threshold_rpm: Option<f64>,
+    pub frequency_cpm: Option<f64>,
+    pub whirl: Option<Whirl>,
+    pub target_threshold_rpm: f64,
+    pub target_frequency_cpm: Option<f64>,
+    /// dΩ_th/dC (rpm per model unit of C) and the elasticity d ln Ω_th / d ln C at the solution
+    pub threshold_sensitivity: Option<f64>,
+    pub threshold_elasticity: Option<f64>,
+    /// (C, threshold) pairs evaluated, model units and rpm (null: stable over the range)
+    pub history: Vec<(f64, Option<f64>)>,
+    pub threshold_evaluations: usize,
+}
+
+/// Search settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// threshold search range and scan step, rpm
+    pub range: (f64, f64),
+    pub step: f64,
+    /// bounds of C, model units
+    pub c_min: f64,
+    pub c_max: f64,
+    /// stop when |Ω_th − Ω*| is below this (rpm)
+    pub tol_rpm: f64,
+}
+
+fn set_interface(model: &Model, idx: usize, c_si: f64, k_si: Option<f64>) -> Model {
+    let mut m = model.clone();
+    let con = &mut m.connections[idx];
+    con.rotating_moment_damping = c_si;
+    con.c[2][2] = Some(SpeedTable::Constant(c_si));
+    con.c[3][3] = Some(SpeedTable::Constant(c_si));
+    if let Some(k) = k_si {
+        con.k[2][2] = Some(SpeedTable::Constant(k));
+        con.k[3][3] = Some(SpeedTable::Constant(k));
+    }
+    m
+}
+
+struct Evaluator<'a> {
+    model: &'a Model,
+    idx: usize,
+    s: Settings,
+    history: Vec<(f64, Option<f64>)>,
+    evals: usize,
+}
+
+impl Evaluator<'_> {
+    /// Threshold (rpm) and unstable-mode frequency for C, K in SI.
+    fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<(Option<f64>, Option<f64>, Option<Whirl>)> {
+        let m = set_interface(self.model, self.idx, c, k);
+        let sys = System::new(&m)?;
+        let t = crate::threshold::threshold(&sys, self.s.range.0, self.s.range.1, self.s.step, ModalOptions::default())?;
+        self.evals += 1;
+        let f = self.model.units.to_si(Quantity::MomentDamping);
+        self.history.push((c / f, t.threshold_rpm));
+        Ok((t.threshold_rpm, t.frequency_cpm, t.whirl))
+    }
+
+    /// C (SI) giving the target threshold at stiffness k, with its result.
+    fn calibrate_c(&mut self, target: f64, k: Option<f64>, c_start: f64) -> crate::Result<(f64, Option<f64>, Option<f64>, Option<Whirl>)> {
+        let f = self.model.units.to_si(Quantity::MomentDamping);
+        let (c_min, c_max) = (self.s.c_min * f, self.s.c_max * f);
+        let above = |t: Option<f64>| t.is_none_or(|t| t > target);
+        let mut c = c_start.clamp(c_min, c_max);
+        let mut r = self.eval(c, k)?;
+        let (mut lo, mut hi);
+        if above(r.0) {
+            // too little friction: grow C
+            lo = c;
+            loop {
+                if c >= c_max {
+                    let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
+                    return Err(crate::Error::Model(if best.is_finite() {
+                        format!(
+                            "no moment damping up to {:.4e} reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
+                             More friction locks the interface instead of destabilising it; the floor lies near the first forward critical \
+                             speed, and external damping (bearings, foundation) raises it",
+                            self.s.c_max
+                        )
+                    } else {
+                        format!(
+                            "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e}: the interface cannot \
+                             destabilise it within the range (external damping too high, or the interface's relative rotation too small \
+                             in the unstable mode); widen --range or check the model",
+                            self.s.range.1, self.s.c_max
+                        )
+                    }));
+                }
+                c = (c * 4.0).min(c_max);
+                r = self.eval(c, k)?;
+                if !above(r.0) {
+                    hi = c;
+                    break;
+                }
+                lo = c;
+            }
+        } else {
+            hi = c;
+            loop {
+                if c <= c_min {
+                    return Err(crate::Error::Model(format!(
+                        "even a moment damping of {:.4e} gives a threshold of {:.0} rpm, below the target {target} rpm; \
+                         the instability is not caused by this interface alone",
+                        self.s.c_min,
+                        r.0.unwrap_or(f64::NAN)
+                    )));
+                }
+                c = (c / 4.0).max(c_min);
+                r = self.eval(c, k)?;
+                if above(r.0) {
+                    lo = c;
+                    break;
+                }
+                hi = c;
+            }
+        }
+        // bisection in log C: lo is above the target (or stable), hi below
+        let mut best = (hi, self.eval(hi, k)?);
+        for _ in 0..60 {
+            if best.1 .0.is_some_and(|t| (t - target).abs() <= self.s.tol_rpm) {
+                break;
+            }
+            let mid = (lo * hi).sqrt();
+            let rm = self.eval(mid, k)?;
+            if above(rm.0) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if rm.0.is_some_and(|t| (t - target).abs() < best.1 .0.map_or(f64::INFINITY, |b| (b - target).abs())) {
+                best = (mid, rm);
+            }
+            if hi / lo < 1.0 + 1e-12 {
+                break;
+            }
+        }
+        Ok((best.0, best.1 .0, best.1 .1, best.1 .2))
+    }
+}
+
+/// Calibrate the interface `key` (its id or `i-j`) to the target threshold (and frequency).
+pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f64>, s: Settings) -> crate::Result<Calibration> {
+    let idx = model.find_connection(key).ok_or_else(|| {
+        let ids: Vec<String> = model.connections.iter().map(|c| format!("{} ({})", c.id, c.stations_label())).collect();
+        crate::Error::Model(format!("no connection '{key}'; the model's connections are: {}", ids.join(", ")))
+    })?;
+    let con = &model.connections[idx];
+    if con.kind != ConnectionKind::Interface {
+        return Err(crate::Error::Model(format!("connection '{key}' is a {:?}, not an [[interface]]; only an interface has a moment damping to calibrate", con.kind)));
+    }
+    if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
+        return Err(crate::Error::Model(format!("the target threshold {target_rpm} rpm is outside the search range {}..{} rpm", s.range.0, s.range.1)));
+    }
+    let fc = model.units.to_si(Quantity::MomentDamping);
+    let fk = model.units.to_si(Quantity::MomentStiffness);
+    let c0 = if con.rotating_moment_damping > 0.0 { con.rotating_moment_damping } else { fc };
+    let k0 = con.k[2][2].as_ref().map(|t| t.at(0.0)).unwrap_or(0.0);
+    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0 };
+    let (c, k, t, f, w) = match target_cpm {
+        None => {
+            let (c, t, f, w) = ev.calibrate_c(target_rpm, None, c0)?;
+            (c, k0, t, f, w)
+        }
+        Some(fstar) => {
+            // secant in log K on the frequency error
+            let mut k_a = if k0 > 0.0 { k0 } else { fk * 1e3 };
+            let (mut c, mut t, mut f, mut w) = ev.calibrate_c(target_rpm, Some(k_a), c0)?;
+            let mut e_a = f.unwrap_or(f64::NAN) - fstar;
+            let mut k_b = k_a * 2.0;
+            let mut out = (c, k_a, t, f, w);
+            for _ in 0..12 {
+                if e_a.abs() <= 1.0 {
+                    break;
+                }
+                (c, t, f, w) = ev.calibrate_c(target_rpm, Some(k_b), c)?;
+                let e_b = f.unwrap_or(f64::NAN) - fstar;
+                if e_b.abs() < (out.3.unwrap_or(f64::NAN) - fstar).abs() {
+                    out = (c, k_b, t, f, w);
+                }
+                if e_b.abs() <= 1.0 || !(e_b.is_finite() && e_a.is_finite()) || e_b == e_a {
+                    break;
+                }
+                let (la, lb) = (k_a.ln(), k_b.ln());
+                let ln = (lb - e_b * (lb - la) / (e_b - e_a)).clamp(lb - 4.6, lb + 4.6);
+                (k_a, e_a) = (k_b, e_b);
+                k_b = ln.exp();
+            }
+            out
+        }
+    };
+    // sensitivity by central differences (±2 % in C)
+    let kk = if target_cpm.is_some() { Some(k) } else { None };
+    let tp = ev.eval(c * 1.02, kk)?.0;
+    let tm = ev.eval(c / 1.02, kk)?.0;
+    let (sens, elas) = match (tp, tm, t) {
+        (Some(a), Some(b), Some(t0)) => {
+            let d = (a - b) / ((c * 1.02 - c / 1.02) / fc);
+            (Some(d), Some(d * (c / fc) / t0))
+        }
+        _ => (None, None),
+    };
+    Ok(Calibration {
+        connection: model.connections[idx].id.clone(),
+        moment_damping: c / fc,
+        moment_stiffness: k / fk,
+        threshold_rpm: t,
+        frequency_cpm: f,
+        whirl: w,
+        target_threshold_rpm: target_rpm,
+        target_frequency_cpm: target_cpm,
+        threshold_sensitivity: sens,
+        threshold_elasticity: elas,
+        history: ev.history,
+        threshold_evaluations: ev.evals,
+    })
+}
