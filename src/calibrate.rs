@@ -51,22 +51,24 @@ pub struct Settings {
     pub tol_rpm: f64,
 }
 
-fn set_interface(model: &Model, idx: usize, c_si: f64, k_si: Option<f64>) -> Model {
+fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> Model {
     let mut m = model.clone();
-    let con = &mut m.connections[idx];
-    con.rotating_moment_damping = c_si;
-    con.c[2][2] = Some(SpeedTable::Constant(c_si));
-    con.c[3][3] = Some(SpeedTable::Constant(c_si));
-    if let Some(k) = k_si {
-        con.k[2][2] = Some(SpeedTable::Constant(k));
-        con.k[3][3] = Some(SpeedTable::Constant(k));
+    for &i in idx {
+        let con = &mut m.connections[i];
+        con.rotating_moment_damping = c_si;
+        con.c[2][2] = Some(SpeedTable::Constant(c_si));
+        con.c[3][3] = Some(SpeedTable::Constant(c_si));
+        if let Some(k) = k_si {
+            con.k[2][2] = Some(SpeedTable::Constant(k));
+            con.k[3][3] = Some(SpeedTable::Constant(k));
+        }
     }
     m
 }
 
 struct Evaluator<'a> {
     model: &'a Model,
-    idx: usize,
+    idx: Vec<usize>,
     s: Settings,
     history: Vec<(f64, Option<f64>)>,
     evals: usize,
@@ -75,7 +77,7 @@ struct Evaluator<'a> {
 impl Evaluator<'_> {
     /// Threshold (rpm) and unstable-mode frequency for C, K in SI.
     fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<(Option<f64>, Option<f64>, Option<Whirl>)> {
-        let m = set_interface(self.model, self.idx, c, k);
+        let m = set_interface(self.model, &self.idx, c, k);
         let sys = System::new(&m)?;
         let t = crate::threshold::threshold(&sys, self.s.range.0, self.s.range.1, self.s.step, ModalOptions::default())?;
         self.evals += 1;
@@ -166,16 +168,21 @@ impl Evaluator<'_> {
     }
 }
 
-/// Calibrate the interface `key` (its id or `i-j`) to the target threshold (and frequency).
+/// Calibrate the interface(s) `key` — an id or `i-j`, or several separated by commas, which
+/// then share one C (and K) — to the target threshold (and frequency).
 pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f64>, s: Settings) -> crate::Result<Calibration> {
-    let idx = model.find_connection(key).ok_or_else(|| {
-        let ids: Vec<String> = model.connections.iter().map(|c| format!("{} ({})", c.id, c.stations_label())).collect();
-        crate::Error::Model(format!("no connection '{key}'; the model's connections are: {}", ids.join(", ")))
-    })?;
-    let con = &model.connections[idx];
-    if con.kind != ConnectionKind::Interface {
-        return Err(crate::Error::Model(format!("connection '{key}' is a {:?}, not an [[interface]]; only an interface has a moment damping to calibrate", con.kind)));
+    let mut idx = Vec::new();
+    for k in key.split(',').map(str::trim) {
+        let i = model.find_connection(k).ok_or_else(|| {
+            let ids: Vec<String> = model.connections.iter().map(|c| format!("{} ({})", c.id, c.stations_label())).collect();
+            crate::Error::Model(format!("no connection '{k}'; the model's connections are: {}", ids.join(", ")))
+        })?;
+        if model.connections[i].kind != ConnectionKind::Interface {
+            return Err(crate::Error::Model(format!("connection '{k}' is a {:?}, not an [[interface]]; only an interface has a moment damping to calibrate", model.connections[i].kind)));
+        }
+        idx.push(i);
     }
+    let con = &model.connections[idx[0]];
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
         return Err(crate::Error::Model(format!("the target threshold {target_rpm} rpm is outside the search range {}..{} rpm", s.range.0, s.range.1)));
     }
@@ -183,6 +190,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let fk = model.units.to_si(Quantity::MomentStiffness);
     let c0 = if con.rotating_moment_damping > 0.0 { con.rotating_moment_damping } else { fc };
     let k0 = con.k[2][2].as_ref().map(|t| t.at(0.0)).unwrap_or(0.0);
+    let names: Vec<String> = idx.iter().map(|&i| model.connections[i].id.clone()).collect();
     let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0 };
     let (c, k, t, f, w) = match target_cpm {
         None => {
@@ -228,7 +236,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         _ => (None, None),
     };
     Ok(Calibration {
-        connection: model.connections[idx].id.clone(),
+        connection: names.join(","),
         moment_damping: c / fc,
         moment_stiffness: k / fk,
         threshold_rpm: t,

@@ -19,6 +19,7 @@ pub mod modes;
 pub mod plot;
 pub mod report;
 pub mod solver;
+pub mod study;
 pub mod table;
 pub mod threshold;
 pub mod units;

@@ -127,6 +127,15 @@ enum Cmd {
         /// normalised stresses at rest versus the fit of the outermost interface, SVG
         #[arg(long)]
         yield_svg: Option<PathBuf>,
+        /// more fit files whose first interface's fit at speed is drawn with this one in
+        /// --compare-svg
+        #[arg(long)]
+        compare: Vec<PathBuf>,
+        /// speeds (rpm) marked on --compare-svg, e.g. measured thresholds
+        #[arg(long)]
+        mark: Vec<f64>,
+        #[arg(long)]
+        compare_svg: Option<PathBuf>,
     },
     /// Calibrate an interface's moment damping (and stiffness) to a measured threshold
     /// (and unstable-mode frequency)
@@ -149,6 +158,19 @@ enum Cmd {
         c_min: f64,
         #[arg(long, default_value_t = 1e9)]
         c_max: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Parametric study: first critical and threshold for every case of a study file
+    Study {
+        base: PathBuf,
+        study: PathBuf,
+        /// directory for study.csv, study.json, study.md and study.svg
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// cases run at the same time
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
         #[arg(long)]
         json: bool,
     },
@@ -275,7 +297,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
             emit(json, &model, &m, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n)))?;
         }
-        Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg } => {
+        Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg, compare, mark, compare_svg } => {
             let (fm, units, title) = input::load_fit(&file)?;
             let sp = campbell::parse_range(&speeds).map_err(Error::Model)?;
             let l = units.to_si(whirl::units::Quantity::Length);
@@ -289,6 +311,19 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
             svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
             svg_out(&yield_svg, || plot::fit_yield_svg(&fm, units, fm.interfaces.len() - 1, &title))?;
+            if compare_svg.is_some() {
+                let mut others = Vec::new();
+                for f in &compare {
+                    let (m2, u2, t2) = input::load_fit(f)?;
+                    if u2 != units {
+                        return Err(Error::Model(format!("{} is in {:?} units, {} in {:?}; compare files of one unit system", f.display(), u2, file.display(), units)));
+                    }
+                    others.push((t2, whirl::fit::report(&m2, u2, &sp, None, 0.0)));
+                }
+                let mut curves = vec![(title.clone(), &r)];
+                curves.extend(others.iter().map(|(t, rr)| (t.clone(), rr)));
+                svg_out(&compare_svg, || plot::fit_compare_svg(&curves, &mark, fit_target, units))?;
+            }
         }
         Cmd::Calibrate { model, connection, target_threshold, target_frequency, range, step, c_min, c_max, json } => {
             let m = input::load(&model)?;
@@ -296,6 +331,29 @@ fn run(cli: Cli) -> Result<(), Error> {
             let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min, c_max, tol_rpm: 0.5 };
             let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
             emit(json, &model, &m, &c, || report::calibration_table(&c, m.units))?;
+        }
+        Cmd::Study { base, study, out, jobs, json } => {
+            let st = whirl::study::load(&base, &study)?;
+            let n = st.cases.len();
+            eprintln!("running {n} cases");
+            let progress = |d: usize, n: usize, name: &str| {
+                let w = 30 * d / n;
+                eprintln!("[{}{}] {d}/{n} {name}", "#".repeat(w), " ".repeat(30 - w));
+            };
+            let rs = whirl::study::run(&st, jobs, &progress);
+            let md = whirl::study::markdown(&rs);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs })).map_err(|e| Error::Io(e.to_string()))?);
+            } else {
+                print!("{md}");
+            }
+            if let Some(dir) = out {
+                plot::write_atomic(&dir.join("study.md"), &md)?;
+                plot::write_atomic(&dir.join("study.csv"), &whirl::study::csv(&rs))?;
+                plot::write_atomic(&dir.join("study.json"), &serde_json::to_string_pretty(&rs).map_err(|e| Error::Io(e.to_string()))?)?;
+                plot::write_atomic(&dir.join("study.svg"), &plot::study_svg(&rs, st.range.1))?;
+                eprintln!("wrote {}/study.{{md,csv,json,svg}}", dir.display());
+            }
         }
         Cmd::Geometry { model, svg, json } => {
             let m = input::load(&model)?;

@@ -92,7 +92,7 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 }
 
 fn fmt_tick(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) {
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
         let s = format!("{v:.3e}");
         let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
         let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
@@ -100,7 +100,7 @@ fn fmt_tick(v: f64) -> String {
     } else if v.fract().abs() < 1e-9 {
         format!("{v:.0}")
     } else {
-        let s = format!("{v:.3}");
+        let s = format!("{v:.6}");
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }
@@ -554,9 +554,91 @@ pub fn fit_yield_svg(m: &crate::fit::FitModel, u: crate::units::UnitSystem, inte
     c.finish()
 }
 
+/// Study plot: first critical speed and threshold of every case (bars; a stable case reaches
+/// the top of the range and is hatched).
+pub fn study_svg(rs: &[crate::study::CaseResult], range_top: f64) -> String {
+    let n = rs.len().max(1);
+    let (w, h) = (260.0 + 70.0 * n as f64, 640.0);
+    let mut svg = Svg::new(w, h);
+    let (left, right, top, bottom) = (180.0, w - 20.0, 50.0, h - 230.0);
+    svg.text(w / 2.0, 28.0, "parametric study: first critical speed and threshold", 16.0, "middle", "black");
+    let ymax = range_top * 1.05;
+    let py = |v: f64| bottom - v / ymax * (bottom - top);
+    for t in ticks(0.0, ymax, 6) {
+        svg.line(left, py(t), right, py(t), "#e4e4e4", 1.0, None);
+        svg.text(left - 6.0, py(t) + 4.0, &fmt_tick(t), 12.0, "end", "black");
+    }
+    svg.vtext(22.0, (top + bottom) / 2.0, "speed (rpm)", 14.0);
+    let slot = (right - left) / n as f64;
+    for (i, r) in rs.iter().enumerate() {
+        let x = left + slot * i as f64 + slot * 0.15;
+        let bw = slot * 0.33;
+        if let Some(c) = r.first_critical_rpm {
+            svg.rect(x, py(c), bw, bottom - py(c), "#9ab7d9", "#1f5fb4", 1.0);
+        }
+        match r.threshold_rpm {
+            Some(t) => svg.rect(x + bw, py(t), bw, bottom - py(t), "#c62828", "#7f1d1d", 0.85),
+            None if r.error.is_none() => {
+                svg.rect(x + bw, py(range_top), bw, bottom - py(range_top), "none", "#c62828", 0.0);
+                svg.text(x + 1.5 * bw, py(range_top) - 4.0, "stable", 10.0, "middle", "#c62828");
+            }
+            None => svg.text(x + bw, bottom - 6.0, "error", 10.0, "middle", "black"),
+        }
+        let lx = x + bw;
+        let _ = writeln!(svg.body, "<text x=\"{lx:.1}\" y=\"{:.1}\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"11\" text-anchor=\"end\" transform=\"rotate(-40 {lx:.1} {:.1})\">{}</text>", bottom + 14.0, bottom + 14.0, esc(&r.name));
+    }
+    svg.rect(left, top, right - left, bottom - top, "none", "black", 0.0);
+    let ly = h - 18.0;
+    svg.rect(left, ly - 10.0, 14.0, 10.0, "#9ab7d9", "#1f5fb4", 1.0);
+    svg.text(left + 20.0, ly, "first critical speed", 12.0, "start", "black");
+    svg.rect(left + 170.0, ly - 10.0, 14.0, 10.0, "#c62828", "#7f1d1d", 0.85);
+    svg.text(left + 190.0, ly, "threshold speed of instability (outline: stable over the range)", 12.0, "start", "black");
+    svg.finish()
+}
+
+/// Fit at speed of several fit models' first interface on one chart, with vertical marks at
+/// given speeds (e.g. measured thresholds) and a horizontal line at a reference fit.
+pub fn fit_compare_svg(curves: &[(String, &crate::fit::FitReport)], marks: &[f64], reference_fit: Option<f64>, u: crate::units::UnitSystem) -> String {
+    let x1 = curves.iter().map(|(_, r)| *r.speeds_rpm.last().unwrap_or(&1.0)).fold(1.0, f64::max);
+    let fmax = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::max) * 1.08;
+    let fmin = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::min);
+    let mut c = Chart::new("fit at speed (eq. A38) and measured threshold speeds", "speed (rpm)", &format!("radial fit ({})", u.label(Quantity::Length)), (0.0, x1), (fmin.min(0.0), fmax), false);
+    let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a"];
+    for (k, (name, r)) in curves.iter().enumerate() {
+        let col = palette[k % palette.len()];
+        let pts: Vec<(f64, f64)> = r.at_speed.iter().map(|s| (s.speed_rpm, s.fit[0])).collect();
+        c.svg.polyline(&c.clip(&pts), col, 2.2, None);
+        c.svg.text(c.px(pts[0].0) + 6.0, c.py(pts[0].1) - 6.0, name, 12.0, "start", col);
+    }
+    for (k, m) in marks.iter().enumerate() {
+        let x = c.px(*m);
+        c.svg.line(x, c.py(fmin.min(0.0)), x, c.py(fmax), palette[k % palette.len()], 1.5, Some("6,4"));
+        c.svg.text(x + 4.0, c.py(fmax) + 14.0 + 14.0 * k as f64, &format!("{m:.0} rpm"), 11.0, "start", palette[k % palette.len()]);
+    }
+    if let Some(f) = reference_fit {
+        let y = c.py(f);
+        let (l, r) = (c.px(0.0), c.px(x1));
+        c.svg.line(l, y, r, y, "black", 1.2, Some("3,3"));
+        c.svg.text(r - 4.0, y - 5.0, &format!("{f} {}", u.label(Quantity::Length)), 11.0, "end", "black");
+    }
+    let z = c.py(0.0);
+    let (l, r) = (c.px(0.0), c.px(x1));
+    c.svg.line(l, z, r, z, "black", 1.0, None);
+    c.finish()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_keep_their_digits() {
+        assert_eq!(fmt_tick(0.0015), "0.0015");
+        assert_eq!(fmt_tick(0.00025), "0.00025");
+        assert_eq!(fmt_tick(2500.0), "2500");
+        assert_eq!(fmt_tick(2.5e-5), "2.5e-5");
+        assert_eq!(fmt_tick(1e7), "1e7");
+    }
 
     #[test]
     fn ticks_are_nice_and_cover() {
