@@ -394,9 +394,10 @@ mod tests {
 
     #[test]
     fn tapered_sleeve_formula() {
-        // seed eq. 2: δR = 0.02083 (1.596 − D) in with T = 1/24
+        // seed eq. 2: δR = 0.02083 (1.596 − D) in with T = 1/24 (0.02083 is 1/48 rounded)
         let d = tapered_sleeve(1.0 / 24.0, 1.596, 1.54);
-        assert!((d - 0.0208333333 * (1.596 - 1.54)).abs() < 1e-12);
+        assert!((d - (1.596 - 1.54) / 48.0).abs() < 1e-15);
+        assert!((d / (0.02083 * (1.596 - 1.54)) - 1.0).abs() < 2e-4);
     }
 }
 
