@@ -1,0 +1,77 @@
+//! Reproduction workflow on the seed's rotors: calibration to a measured threshold (seed
+//! ch. VII: single-disk loose fit unstable at 5800 rpm), its independent re-check, the
+//! unreachable case, and the shipped App. C study files.
+mod common;
+use std::process::Command;
+
+fn whirl(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).current_dir(common::root()).output().unwrap()
+}
+
+#[test]
+fn calibrate_single_disk_loose_to_5800_rpm() {
+    let out = whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["moment_damping", "moment_stiffness", "threshold_rpm", "frequency_cpm"] {
+        assert!(v.get(key).is_some(), "calibrate JSON lacks {key}");
+    }
+    let c = v["moment_damping"].as_f64().unwrap();
+    let t = v["threshold_rpm"].as_f64().unwrap();
+    assert!((t - 5800.0).abs() <= 10.0, "threshold {t}");
+    // independent check: the model with that C, through the ordinary threshold command
+    let text = std::fs::read_to_string(common::root().join("examples/jafri/single_disk_loose.toml")).unwrap();
+    let text = text.replace("moment_damping = 6923.2 ", &format!("moment_damping = {c:e} "));
+    let m = common::parse(&text);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let th = whirl::threshold::threshold(&sys, 0.0, 20000.0, 100.0, Default::default()).unwrap();
+    assert!((th.threshold_rpm.unwrap() - 5800.0).abs() <= 10.0);
+    // more damping, lower threshold (the sensitivity's sign)
+    assert!(v["threshold_sensitivity"].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn calibrate_says_why_a_target_is_out_of_reach() {
+    // the two-disk configuration-3 model stays stable to 15 000 rpm for any undercut-end C
+    let out = whirl(&["calibrate", "examples/jafri/two_disk_config3.toml", "--connection", "22-44,24-46", "--target-threshold", "9600", "--range", "0:15000", "--step", "500", "--c-max", "1e7"]);
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("stays stable") && e.contains("external damping"), "{e}");
+    // a bearing is not an interface
+    let out = whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "coupling-end", "--target-threshold", "5800"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not an [[interface]]"));
+}
+
+#[test]
+fn app_c_study_files_run() {
+    let dir = std::env::temp_dir().join(format!("whirl-study-{}", std::process::id()));
+    for (base, study, n) in [
+        ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_c.toml", 13),
+        ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 6),
+    ] {
+        let out = whirl(&["study", base, study, "--json", "--out", dir.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let cases = v["cases"].as_array().unwrap();
+        assert_eq!(cases.len(), n);
+        for c in cases {
+            assert!(c["error"].is_null(), "{c}");
+            assert!(c["first_critical_rpm"].is_number(), "{c}");
+        }
+        for f in ["study.md", "study.csv", "study.json", "study.svg"] {
+            assert!(dir.join(f).exists());
+        }
+    }
+}
+
+#[test]
+fn study_errors_name_the_case() {
+    let dir = std::env::temp_dir().join(format!("whirl-study-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("bad.toml");
+    std::fs::write(&f, "[[case]]\nname = \"base\"\n\n[[case]]\nname = \"typo\"\nset = { \"shaft.0.elemnt.1.length\" = 2.0 }\n").unwrap();
+    let out = whirl(&["study", "examples/jafri/single_disk_loose.toml", f.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("bad.toml:4:") && e.contains("case 'typo'") && e.contains("no key 'elemnt'"), "{e}");
+}
