@@ -36,6 +36,8 @@ pub struct Calibration {
     /// (C, threshold) pairs evaluated, model units and rpm (null: stable over the range)
     pub history: Vec<(f64, Option<f64>)>,
     pub threshold_evaluations: usize,
+    /// why a target was not met, when it was not
+    pub notes: Vec<String>,
 }
 
 /// Search settings.
@@ -192,6 +194,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let k0 = con.k[2][2].as_ref().map(|t| t.at(0.0)).unwrap_or(0.0);
     let names: Vec<String> = idx.iter().map(|&i| model.connections[i].id.clone()).collect();
     let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0 };
+    let mut notes = Vec::new();
     let (c, k, t, f, w) = match target_cpm {
         None => {
             let (c, t, f, w) = ev.calibrate_c(target_rpm, None, c0)?;
@@ -204,11 +207,15 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
             let mut e_a = f.unwrap_or(f64::NAN) - fstar;
             let mut k_b = k_a * 2.0;
             let mut out = (c, k_a, t, f, w);
+            let mut seen: Vec<(f64, f64)> = f.map(|x| vec![(k_a, x)]).unwrap_or_default();
             for _ in 0..12 {
                 if e_a.abs() <= 1.0 {
                     break;
                 }
                 (c, t, f, w) = ev.calibrate_c(target_rpm, Some(k_b), c)?;
+                if let Some(x) = f {
+                    seen.push((k_b, x));
+                }
                 let e_b = f.unwrap_or(f64::NAN) - fstar;
                 if e_b.abs() < (out.3.unwrap_or(f64::NAN) - fstar).abs() {
                     out = (c, k_b, t, f, w);
@@ -220,6 +227,18 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
                 let ln = (lb - e_b * (lb - la) / (e_b - e_a)).clamp(lb - 4.6, lb + 4.6);
                 (k_a, e_a) = (k_b, e_b);
                 k_b = ln.exp();
+            }
+            if let Some(fr) = out.3 {
+                if (fr - fstar).abs() > 0.01 * fstar {
+                    let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+                    let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+                    notes.push(format!(
+                        "frequency target {fstar} cpm not reached: with the threshold held at {target_rpm} rpm, moment stiffness from {:.3e} to {:.3e} \
+                         moves the unstable mode only between {lo:.1} and {hi:.1} cpm; the frequency is set by the rest of the model, not by this interface",
+                        klo / fk,
+                        khi / fk
+                    ));
+                }
             }
             out
         }
@@ -248,5 +267,6 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         threshold_elasticity: elas,
         history: ev.history,
         threshold_evaluations: ev.evals,
+        notes,
     })
 }

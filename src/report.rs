@@ -222,6 +222,9 @@ pub fn calibration_table(c: &crate::calibrate::Calibration, u: crate::units::Uni
     if let (Some(s), Some(e)) = (c.threshold_sensitivity, c.threshold_elasticity) {
         let _ = writeln!(o, "sensitivity dΩ/dC = {s:.4e} rpm per unit of C; elasticity d ln Ω / d ln C = {e:.3}");
     }
+    for n in &c.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
     let _ = writeln!(o, "({} threshold searches)", c.threshold_evaluations);
     o
 }
