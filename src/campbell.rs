@@ -48,22 +48,21 @@ pub struct Campbell {
     pub warnings: Vec<String>,
 }
 
+/// `f` over `items` on all cores, in order: one contiguous chunk per core (each call is an
+/// eigen-solve of similar cost). The one parallel loop of the speed sweeps.
+pub fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(items.len().max(1));
+    let chunk = items.len().div_ceil(threads.max(1)).max(1);
+    let f = &f;
+    std::thread::scope(|s| {
+        let handles: Vec<_> = items.chunks(chunk).map(|part| s.spawn(move || part.iter().map(f).collect::<Vec<R>>())).collect();
+        handles.into_iter().flat_map(|h| h.join().expect("a sweep worker thread panicked")).collect()
+    })
+}
+
 /// Modal results at every speed, computed on all cores (the order is preserved).
 pub fn sweep(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<ModalResult>> {
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
-    let chunk = speeds.len().div_ceil(threads.max(1)).max(1);
-    let results: Vec<crate::Result<Vec<ModalResult>>> = std::thread::scope(|s| {
-        let handles: Vec<_> = speeds
-            .chunks(chunk)
-            .map(|part| s.spawn(move || part.iter().map(|&rpm| modes::analyze(sys, rpm, opt)).collect::<crate::Result<Vec<_>>>()))
-            .collect();
-        handles.into_iter().map(|h| h.join().expect("a modal worker thread panicked")).collect()
-    });
-    let mut out = Vec::with_capacity(speeds.len());
-    for r in results {
-        out.extend(r?);
-    }
-    Ok(out)
+    par_map(speeds, |&rpm| modes::analyze(sys, rpm, opt)).into_iter().collect()
 }
 
 /// Build the Campbell diagram over `speeds` (rpm, increasing) following `n_modes` modes.

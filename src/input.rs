@@ -277,6 +277,26 @@ impl Builder<'_> {
         Ok(x * self.units.to_si(q))
     }
 
+    /// Mass density from `density` or `weight_density` (one of them), SI; zero allowed when
+    /// `massless_ok`.
+    fn density(&self, d: &Option<S<f64>>, w: &Option<S<f64>>, whole: std::ops::Range<usize>, what: &str, massless_ok: bool) -> Result<f64, InputError> {
+        let conv = |v: &S<f64>, f: &str, q: Q| if massless_ok { self.nonneg(v, f, q) } else { self.positive(v, f, q) };
+        match (d, w) {
+            (Some(d), None) => conv(d, "density", Q::Density),
+            (None, Some(w)) => Ok(conv(w, "weight_density", Q::WeightDensity)? / G0),
+            (Some(d), Some(_)) => self.err(d.span(), "give either density or weight_density, not both"),
+            (None, None) => self.err(whole, format!("{what} needs density (mass per volume) or weight_density (force per volume)")),
+        }
+    }
+
+    /// An optional non-negative value, 0 when absent.
+    fn opt_nonneg(&self, v: &Option<S<f64>>, field: &str, q: Q) -> Result<f64, InputError> {
+        match v {
+            Some(x) => self.nonneg(x, field, q),
+            None => Ok(0.0),
+        }
+    }
+
     fn material(&self, name: &S<String>) -> Result<Material, InputError> {
         match self.materials.iter().find(|m| &m.name == name.get_ref()) {
             Some(m) => Ok(m.clone()),
@@ -366,14 +386,9 @@ impl Builder<'_> {
 
     fn build_material(&self, m: &S<MaterialIn>) -> Result<Material, InputError> {
         let r = m.get_ref();
-        let rho = match (&r.density, &r.weight_density) {
-            // zero is allowed: a massless element (e.g. a stiff foundation frame whose inertia is
-            // in its supports) is handled exactly by the solver's condensation
-            (Some(d), None) => self.nonneg(d, "density", Q::Density)?,
-            (None, Some(w)) => self.nonneg(w, "weight_density", Q::WeightDensity)? / G0,
-            (Some(d), Some(_)) => return self.err(d.span(), "give either density or weight_density, not both"),
-            (None, None) => return self.err(m.span(), format!("material \"{}\" needs density (mass per volume) or weight_density (force per volume)", r.name.get_ref())),
-        };
+        // zero is allowed: a massless element (e.g. a stiff foundation frame whose inertia is
+        // in its supports) is handled exactly by the solver's condensation
+        let rho = self.density(&r.density, &r.weight_density, m.span(), &format!("material \"{}\"", r.name.get_ref()), true)?;
         let e = self.positive(&r.e, "e", Q::Stress)?;
         let g = match (&r.g, &r.nu) {
             (Some(g), None) => {
@@ -693,12 +708,7 @@ impl Builder<'_> {
         let r = s.get_ref();
         let i = self.station(*r.station.get_ref(), r.station.span(), model, false)?;
         let mut c = Connection::new(&self.conn_id(&r.id, "support", n), ConnectionKind::Support, i, 0);
-        let val = |v: &Option<S<f64>>, name: &str, q: Q| -> Result<f64, InputError> {
-            match v {
-                Some(x) => self.nonneg(x, name, q),
-                None => Ok(0.0),
-            }
-        };
+        let val = |v: &Option<S<f64>>, name: &str, q: Q| self.opt_nonneg(v, name, q);
         c.k[0][0] = Some(SpeedTable::Constant(val(&r.kx, "kx", Q::Stiffness)?));
         c.k[1][1] = Some(SpeedTable::Constant(val(&r.ky, "ky", Q::Stiffness)?));
         c.c[0][0] = Some(SpeedTable::Constant(val(&r.cx, "cx", Q::Damping)?));
@@ -756,12 +766,7 @@ impl Builder<'_> {
             }
         }
         let mut c = Connection::new(&self.conn_id(&r.id, "interface", n), ConnectionKind::Interface, i, j);
-        let val = |v: &Option<S<f64>>, name: &str, q: Q| -> Result<f64, InputError> {
-            match v {
-                Some(x) => self.nonneg(x, name, q),
-                None => Ok(0.0),
-            }
-        };
+        let val = |v: &Option<S<f64>>, name: &str, q: Q| self.opt_nonneg(v, name, q);
         let kt = val(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?;
         let ct = val(&r.translational_damping, "translational_damping", Q::Damping)?;
         let km = val(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?;
@@ -865,12 +870,7 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(crate::fit::FitModel, UnitS
         if !(nu > -1.0 && nu < 0.5) {
             return b.err(x.nu.span(), format!("nu = {nu}: Poisson's ratio must lie in (−1, 0.5)"));
         }
-        let rho = match (&x.density, &x.weight_density) {
-            (Some(d), None) => b.positive(d, "density", Q::Density)?,
-            (None, Some(w)) => b.positive(w, "weight_density", Q::WeightDensity)? / G0,
-            (Some(d), Some(_)) => return b.err(d.span(), "give either density or weight_density, not both"),
-            (None, None) => return b.err(r.span(), "a ring needs density or weight_density"),
-        };
+        let rho = b.density(&x.density, &x.weight_density, r.span(), "a ring", false)?;
         let yield_stress = b.positive(&x.yield_stress, "yield", Q::Stress)?;
         let length = match &x.length {
             Some(l) => Some(b.positive(l, "length", Q::Length)?),

@@ -41,6 +41,17 @@ pub struct Eigensolution {
     pub state_size: usize,
 }
 
+/// Whether a fully pivoted LU is numerically singular: smallest pivot below 1e-13 of the largest.
+fn singular(lu: &faer::linalg::solvers::FullPivLu<f64>) -> bool {
+    let u = lu.U();
+    let (mut umax, mut umin) = (0.0f64, f64::INFINITY);
+    for i in 0..u.nrows() {
+        umax = umax.max(u[(i, i)].abs());
+        umin = umin.min(u[(i, i)].abs());
+    }
+    !(umin > 1e-13 * umax)
+}
+
 fn pick(a: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
     Mat::from_fn(rows.len(), cols.len(), |i, j| a[(rows[i], cols[j])])
 }
@@ -84,13 +95,7 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
     } else {
         let kss = pick(&mats.k, &si, &si);
         let lu = kss.full_piv_lu();
-        let u = lu.U();
-        let (mut umax, mut umin) = (0.0f64, f64::INFINITY);
-        for i in 0..u.nrows() {
-            umax = umax.max(u[(i, i)].abs());
-            umin = umin.min(u[(i, i)].abs());
-        }
-        if !(umin > 1e-13 * umax) {
+        if singular(&lu) {
             return Err(crate::Error::Model(
                 "a massless, undamped part of the model has no stiffness to hold it (singular K_ss): \
                  a station with nothing attached but a zero coefficient, or a massless shaft that floats"
@@ -137,13 +142,7 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
     } else {
         let cdd = pick(&c, &idx_d, &idx_d);
         let lu = cdd.full_piv_lu();
-        let u = lu.U();
-        let (mut umax, mut umin) = (0.0f64, f64::INFINITY);
-        for i in 0..u.nrows() {
-            umax = umax.max(u[(i, i)].abs());
-            umin = umin.min(u[(i, i)].abs());
-        }
-        if !(umin > 1e-13 * umax) {
+        if singular(&lu) {
             return Err(crate::Error::Model("the damping among massless, damped coordinates is singular (C_dd)".into()));
         }
         let dm = -lu.solve(&pick(&k, &idx_d, &idx_m));

@@ -58,17 +58,7 @@ pub fn threshold(sys: &System, lo: f64, hi: f64, step: f64, opt: ModalOptions) -
     let warnings = sys.model().check_range(lo, hi)?;
     let n = ((hi - lo) / step).ceil() as usize;
     let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
-    // scan in parallel
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let chunk = speeds.len().div_ceil(threads).max(1);
-    let parts: Vec<crate::Result<Vec<f64>>> = std::thread::scope(|s| {
-        let hs: Vec<_> = speeds.chunks(chunk).map(|p| s.spawn(move || p.iter().map(|&r| instability(sys, r, opt)).collect())).collect();
-        hs.into_iter().map(|h| h.join().expect("threshold worker panicked")).collect()
-    });
-    let mut u = Vec::with_capacity(speeds.len());
-    for p in parts {
-        u.extend(p?);
-    }
+    let u: Vec<f64> = crate::campbell::par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect::<crate::Result<_>>()?;
     let mut evaluations = speeds.len();
     let mut out = Threshold {
         threshold_rpm: None,
