@@ -239,3 +239,60 @@ fn gyroscopic_forward_modes_rise_and_backward_modes_fall() {
         }
     }
 }
+
+/// Free-free uniform Euler–Bernoulli beam: ω₁ = (4.7300408)² √(EI/(ρA L⁴)) (Friswell §5.3,
+/// classical); `free-free` removes the bearings and leaves the rigid-body pairs out. whirl's
+/// elements keep rotary inertia, which lowers ω₁ by about (4.73 r_g/L)² ≈ 6e-5 for this
+/// slender 10 mm bar (r_g = d/4), inside the tolerance; for the 40 mm bar it was 1.1e-3.
+#[test]
+fn free_free_beam_first_bending_mode() {
+    let m = parse(
+        r#"
+units = "si"
+[[material]]
+name = "steel"
+density = 7800.0
+e = 2.0e11
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+  [[shaft.element]]
+  length = 0.05
+  od = 0.01
+  material = "steel"
+  repeat = 30
+[[bearing]]
+stations = [1, 0]
+kxx = 1e6
+kyy = 1e6
+[[bearing]]
+stations = [31, 0]
+kxx = 1e6
+kyy = 1e6
+"#,
+    );
+    let ff = m.free_free();
+    let r = modes_at(&ff, 0.0);
+    let (e, d, rho, l) = (2.0e11f64, 0.01f64, 7800.0f64, 1.5f64);
+    let i = std::f64::consts::PI * d.powi(4) / 64.0;
+    let a = std::f64::consts::PI * d * d / 4.0;
+    let w1 = 4.730_040_7f64.powi(2) * (e * i / (rho * a * l.powi(4))).sqrt();
+    assert_rel(r.modes[0].eigenvalue[1], w1, 1e-4, "free-free first bending");
+    assert!(r.rigid_body_modes >= 4, "rigid-body modes {}", r.rigid_body_modes);
+}
+
+/// The synchronous undamped critical speeds of `critical-map` (a generalized eigenproblem at
+/// λ = iΩ) equal the 1X crossings of the forward modes on a fine Campbell grid (an independent
+/// computation), for Friswell 5.9.1.
+#[test]
+fn synchronous_criticals_match_campbell_crossings() {
+    let m = load("examples/friswell_5_9_1.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let (fwd, _) = whirl::critical_map::synchronous_criticals(&sys, 3).unwrap();
+    let speeds: Vec<f64> = (0..=500).map(|k| k as f64 * 20.0).collect();
+    let c = whirl::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
+    for (k, f) in fwd.iter().take(2).enumerate() {
+        let cross = c.critical_speeds_rpm[k];
+        assert_rel(*f, cross, 1e-3, &format!("forward critical {}", k + 1));
+    }
+}

@@ -248,3 +248,20 @@ fn every_fit_example_runs() {
     }
     assert!(n >= 3);
 }
+
+/// N rings where the outer interface has no interference and the outer ring a tiny modulus
+/// reduce to the N − 1 ring answer.
+#[test]
+fn a_vanishing_outer_ring_reduces_to_two_rings() {
+    let (two, _, _, _, _) = seed_two_ring(2.0e-3);
+    let mut three = two.clone();
+    let r = three.rings[1].clone();
+    three.rings.push(Ring { name: "film".into(), inner_radius: r.outer_radius, outer_radius: r.outer_radius * 1.2, e: r.e * 1e-10, nu: 0.3, rho: r.rho * 1e-10, yield_stress: 1e9, length: None });
+    three.interfaces.push(Interface { interference: 0.0, friction: None, contact_length: None });
+    for rpm in [0.0, 5000.0, 12000.0] {
+        let w = rpm_to_rad(rpm);
+        let (a, b) = (two.state(w), three.state(w));
+        assert!(rel(b.pressure[0], a.pressure[0]) < 1e-8, "{rpm}: {} vs {}", b.pressure[0], a.pressure[0]);
+        assert!(b.pressure[1] < 1e-8 * a.pressure[0]);
+    }
+}

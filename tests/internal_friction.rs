@@ -202,3 +202,51 @@ fn interface_moment_damping_is_a_rotating_damping() {
     assert_rel(t.threshold_rpm.unwrap(), want, 1e-6, "interface threshold");
     assert_eq!(t.whirl, Some(Whirl::Forward));
 }
+
+/// Shaft material hysteresis as viscous rotating damping `C_r = β K_e` (physics.md §2). On the
+/// massless clamped–clamped shaft the massless coordinates obey (1 + βs)(K_rr θ + K_rx x) = 0,
+/// so the rotor is exactly a Jeffcott rotor with ci = β k and the threshold is
+/// ω_n (1 + ce/(β k)).
+#[test]
+fn shaft_material_damping_threshold() {
+    let beta = 2e-4;
+    let ce = 40.0;
+    let model = parse(&format!(
+        r#"
+units = "si"
+[[material]]
+name = "massless"
+density = 0.0
+e = {E:e}
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+rotating_damping = {beta:e}
+  [[shaft.element]]
+  length = 0.5
+  od = {D:e}
+  material = "massless"
+  repeat = 2
+[[disk]]
+station = 2
+mass = {M:e}
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[bearing]]
+stations = [2, 0]
+cxx = {ce:e}
+cyy = {ce:e}
+"#
+    ));
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let want = rad_to_rpm(wn * (1.0 + ce / (beta * k)));
+    let sys = System::new(&model).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 20.0, ModalOptions::default()).unwrap();
+    assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-6, "material-damping threshold");
+    assert_eq!(t.whirl, Some(Whirl::Forward));
+    // and the eigenvalues are the Jeffcott roots with ci = β k
+    check_eigenvalues(&model, M, k, beta * k, ce, 4000.0);
+}
