@@ -351,8 +351,10 @@ fn run(cli: Cli) -> Result<(), Error> {
                 plot::write_atomic(&dir.join("study.md"), &md)?;
                 plot::write_atomic(&dir.join("study.csv"), &whirl::study::csv(&rs))?;
                 plot::write_atomic(&dir.join("study.json"), &serde_json::to_string_pretty(&rs).map_err(|e| Error::Io(e.to_string()))?)?;
-                plot::write_atomic(&dir.join("study.svg"), &plot::study_svg(&rs, st.range.1))?;
-                eprintln!("wrote {}/study.{{md,csv,json,svg}}", dir.display());
+                if st.analysis == whirl::study::Analysis::Stability {
+                    plot::write_atomic(&dir.join("study.svg"), &plot::study_svg(&rs, st.range.1))?;
+                }
+                eprintln!("wrote the study's files in {}", dir.display());
             }
         }
         Cmd::Geometry { model, svg, json } => {

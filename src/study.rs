@@ -44,6 +44,8 @@ struct StudyIn {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SettingsIn {
+    /// "stability" (default): first critical and threshold; "free-free": the first free-free mode
+    analysis: Option<String>,
     speeds: Option<String>,
     range: Option<String>,
     step: Option<f64>,
@@ -67,7 +69,14 @@ pub struct Case {
     pub model: crate::Model,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Analysis {
+    Stability,
+    FreeFree,
+}
+
 pub struct Study {
+    pub analysis: Analysis,
     pub speeds: Vec<f64>,
     pub range: (f64, f64),
     pub step: f64,
@@ -83,6 +92,9 @@ pub struct CaseResult {
     pub threshold_rpm: Option<f64>,
     pub frequency_cpm: Option<f64>,
     pub whirl: Option<Whirl>,
+    /// first free-free mode (free-free studies)
+    pub free_free_hz: Option<f64>,
+    pub free_free_damping_ratio: Option<f64>,
     /// threshold relative to the first case: "more stable", "less stable", "same", "stable"
     pub trend: String,
     pub error: Option<String>,
@@ -136,6 +148,11 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
     let map = SourceMap::new(study, &text);
     let raw: StudyIn = toml::from_str(&text).map_err(|e| map.error(e.span().map(|s| s.start).unwrap_or(0), e.message().trim().to_string()))?;
     let base_doc: Value = toml::from_str(&base_text).map_err(|e| InputError { file: base.to_path_buf(), line: 0, col: 0, message: e.to_string() })?;
+    let analysis = match raw.study.as_ref().and_then(|s| s.get_ref().analysis.clone()).as_deref() {
+        None | Some("stability") => Analysis::Stability,
+        Some("free-free") => Analysis::FreeFree,
+        Some(o) => return Err(map.error(raw.study.as_ref().unwrap().span().start, format!("analysis = \"{o}\": valid values are \"stability\" (default) and \"free-free\""))),
+    };
     let (speeds, range, step, common, sspan) = match &raw.study {
         Some(s) => {
             let span = s.span().start;
@@ -170,14 +187,30 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         let model = crate::input::parse(&name, &t).map_err(|e| map.error(span, format!("case '{}' makes an invalid model: {}", c.name, e.message)))?;
         cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model });
     }
-    Ok(Study { speeds, range, step, cases })
+    Ok(Study { analysis, speeds, range, step, cases })
 }
 
-fn run_case(study: &Study, c: &Case) -> crate::Result<(Option<f64>, crate::threshold::Threshold)> {
-    let sys = System::new(&c.model)?;
-    let cb = campbell::campbell(&sys, &study.speeds, 6, ModalOptions::default())?;
-    let t = crate::threshold::threshold(&sys, study.range.0, study.range.1, study.step, ModalOptions::default())?;
-    Ok((cb.critical_speeds_rpm.first().copied(), t))
+struct Outcome {
+    first_critical: Option<f64>,
+    threshold: Option<crate::threshold::Threshold>,
+    free_free: Option<(f64, f64)>,
+}
+
+fn run_case(study: &Study, c: &Case) -> crate::Result<Outcome> {
+    match study.analysis {
+        Analysis::FreeFree => {
+            let sys = System::new(&c.model.free_free())?;
+            let r = crate::modes::analyze(&sys, 0.0, ModalOptions::default())?;
+            let m = r.modes.first().ok_or_else(|| crate::Error::Model("no elastic free-free mode".into()))?;
+            Ok(Outcome { first_critical: None, threshold: None, free_free: Some((m.frequency_hz, m.damping_ratio)) })
+        }
+        Analysis::Stability => {
+            let sys = System::new(&c.model)?;
+            let cb = campbell::campbell(&sys, &study.speeds, 6, ModalOptions::default())?;
+            let t = crate::threshold::threshold(&sys, study.range.0, study.range.1, study.step, ModalOptions::default())?;
+            Ok(Outcome { first_critical: cb.critical_speeds_rpm.first().copied(), threshold: Some(t), free_free: None })
+        }
+    }
 }
 
 /// Run every case, `workers` at a time; `progress(done, total, name)` after each case.
@@ -195,13 +228,15 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
                 }
                 let c = &study.cases[i];
                 let r = match run_case(study, c) {
-                    Ok((fc, t)) => CaseResult {
+                    Ok(o) => CaseResult {
                         name: c.name.clone(),
                         note: c.note.clone(),
-                        first_critical_rpm: fc,
-                        threshold_rpm: t.threshold_rpm,
-                        frequency_cpm: t.frequency_cpm,
-                        whirl: t.whirl,
+                        first_critical_rpm: o.first_critical,
+                        threshold_rpm: o.threshold.as_ref().and_then(|t| t.threshold_rpm),
+                        frequency_cpm: o.threshold.as_ref().and_then(|t| t.frequency_cpm),
+                        whirl: o.threshold.as_ref().and_then(|t| t.whirl),
+                        free_free_hz: o.free_free.map(|f| f.0),
+                        free_free_damping_ratio: o.free_free.map(|f| f.1),
                         trend: String::new(),
                         error: None,
                     },
@@ -212,6 +247,8 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
                         threshold_rpm: None,
                         frequency_cpm: None,
                         whirl: None,
+                        free_free_hz: None,
+                        free_free_damping_ratio: None,
                         trend: "error".into(),
                         error: Some(e.to_string()),
                     },
@@ -226,7 +263,7 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
     let base = out[0].threshold_rpm;
     let hi = study.range.1;
     for r in out.iter_mut() {
-        if r.error.is_some() {
+        if r.error.is_some() || study.analysis == Analysis::FreeFree {
             continue;
         }
         r.trend = match (base, r.threshold_rpm) {
@@ -246,6 +283,14 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 pub fn markdown(rs: &[CaseResult]) -> String {
+    if rs.iter().any(|r| r.free_free_hz.is_some()) {
+        let mut o = String::from("| case | first free-free mode (Hz) | ζ | log dec |\n|---|---|---|---|\n");
+        for r in rs {
+            let ld = r.free_free_damping_ratio.map(crate::modes::log_dec);
+            o += &format!("| {} | {} | {} | {} |\n", r.name, opt(r.free_free_hz, 1), opt(r.free_free_damping_ratio, 4), opt(ld, 4));
+        }
+        return o;
+    }
     let mut o = String::from("| case | first critical (rpm) | threshold (rpm) | unstable mode (cpm) | whirl | vs baseline |\n|---|---|---|---|---|---|\n");
     for r in rs {
         o += &format!(
@@ -263,14 +308,17 @@ pub fn markdown(rs: &[CaseResult]) -> String {
 
 pub fn csv(rs: &[CaseResult]) -> String {
     let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
-    let mut o = String::from("case,first_critical_rpm,threshold_rpm,frequency_cpm,whirl,trend,error\n");
+    let mut o = String::from("case,first_critical_rpm,threshold_rpm,frequency_cpm,free_free_hz,free_free_damping_ratio,whirl,trend,error\n");
+    let num = |v: Option<f64>, d: usize| v.map(|x| format!("{x:.d$}")).unwrap_or_default();
     for r in rs {
         o += &format!(
-            "{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{}\n",
             q(&r.name),
-            opt(r.first_critical_rpm, 1).replace('-', ""),
-            opt(r.threshold_rpm, 1).replace('-', ""),
-            opt(r.frequency_cpm, 1).replace('-', ""),
+            num(r.first_critical_rpm, 1),
+            num(r.threshold_rpm, 1),
+            num(r.frequency_cpm, 1),
+            num(r.free_free_hz, 2),
+            num(r.free_free_damping_ratio, 5),
             r.whirl.map(|w| w.as_str()).unwrap_or(""),
             q(&r.trend),
             q(r.error.as_deref().unwrap_or(""))

@@ -48,17 +48,25 @@ fn app_c_study_files_run() {
     for (base, study, n) in [
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_c.toml", 13),
         ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 6),
+        ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_b.toml", 7),
+        ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_assumptions.toml", 7),
     ] {
         let out = whirl(&["study", base, study, "--json", "--out", dir.to_str().unwrap()]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let cases = v["cases"].as_array().unwrap();
         assert_eq!(cases.len(), n);
+        if study.contains("app_b") {
+            for c in cases {
+                assert!(c["error"].is_null() && c["free_free_hz"].is_number(), "{c}");
+            }
+            continue;
+        }
         for c in cases {
             assert!(c["error"].is_null(), "{c}");
             assert!(c["first_critical_rpm"].is_number(), "{c}");
         }
-        for f in ["study.md", "study.csv", "study.json", "study.svg"] {
+        for f in ["study.md", "study.csv", "study.json"] {
             assert!(dir.join(f).exists());
         }
     }
