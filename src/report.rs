@@ -97,6 +97,9 @@ pub fn threshold_table(t: &Threshold) -> String {
             if let Some(d) = t.damping_slope_per_krpm {
                 let _ = writeln!(o, "dζ/dΩ at the threshold: {d:.5} per 1000 rpm");
             }
+            for sl in &t.interface_slip {
+                let _ = writeln!(o, "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e}", sl.id, sl.whirl_ratio, 100.0 * sl.forward_fraction, sl.magnitude);
+            }
         }
         None => {
             let _ = writeln!(o, "stable over {:.0}..{:.0} rpm (no threshold)", t.range_rpm[0], t.range_rpm[1]);

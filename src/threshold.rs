@@ -35,8 +35,56 @@ pub struct Threshold {
     pub scan_min_damping_ratio: Vec<f64>,
     /// least-stable mode at the end of the range when no threshold was found
     pub least_stable_at_end: Option<Mode>,
+    /// the slip (relative rotation Δθ = θ_i − θ_j) of every interface in the unstable mode:
+    /// internal friction feeds a mode through the forward-whirling part of its slip
+    /// (physics.md §4, seed eq. 21), which can differ from the rotor's own orbit
+    pub interface_slip: Vec<InterfaceSlip>,
     pub evaluations: usize,
     pub warnings: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct InterfaceSlip {
+    pub id: String,
+    /// signed orbit ratio of Δθ: +1 circular forward … −1 circular backward
+    pub whirl_ratio: f64,
+    /// |forward component| / (|forward| + |backward|) of Δθ
+    pub forward_fraction: f64,
+    /// |Δθ| relative to the mode's normalisation (largest translation 1), rad per length unit
+    pub magnitude: f64,
+}
+
+/// Slip of each interface in a mode (see [`Threshold::interface_slip`]).
+pub fn interface_slip(model: &crate::Model, m: &Mode) -> Vec<InterfaceSlip> {
+    let th = |s: usize| -> ((f64, f64), (f64, f64)) {
+        if s == 0 {
+            return ((0.0, 0.0), (0.0, 0.0));
+        }
+        let sh = &m.shape[s - 1];
+        ((sh.theta_x[0], sh.theta_x[1]), (sh.theta_y[0], sh.theta_y[1]))
+    };
+    model
+        .connections
+        .iter()
+        .filter(|c| c.kind == crate::model::ConnectionKind::Interface)
+        .map(|c| {
+            let (xi, yi) = th(c.i);
+            let (xj, yj) = th(c.j);
+            let x = (xi.0 - xj.0, xi.1 - xj.1);
+            let y = (yi.0 - yj.0, yi.1 - yj.1);
+            // Im(X Ȳ) and the forward/backward parts of z = X + iY e^{...}: f = |X + iY|/2, b = |X − iY|/2
+            let im = x.1 * y.0 - x.0 * y.1;
+            let den = x.0 * x.0 + x.1 * x.1 + y.0 * y.0 + y.1 * y.1;
+            let f = ((x.0 - y.1).powi(2) + (x.1 + y.0).powi(2)).sqrt() / 2.0;
+            let b = ((x.0 + y.1).powi(2) + (x.1 - y.0).powi(2)).sqrt() / 2.0;
+            InterfaceSlip {
+                id: c.id.clone(),
+                whirl_ratio: if den > 0.0 { 2.0 * im / den } else { 0.0 },
+                forward_fraction: if f + b > 0.0 { f / (f + b) } else { 0.0 },
+                magnitude: den.sqrt(),
+            }
+        })
+        .collect()
 }
 
 /// `u(Ω)` of the module docs.
@@ -73,6 +121,7 @@ pub fn threshold(sys: &System, lo: f64, hi: f64, step: f64, opt: ModalOptions) -
         scan_speeds_rpm: speeds.clone(),
         scan_min_damping_ratio: u.iter().map(|x| -x).collect(),
         least_stable_at_end: None,
+        interface_slip: Vec::new(),
         evaluations: 0,
         warnings,
     };
@@ -140,6 +189,7 @@ pub fn threshold(sys: &System, lo: f64, hi: f64, step: f64, opt: ModalOptions) -
         out.frequency_hz = Some(m.frequency_hz);
         out.whirl = Some(m.whirl);
         out.mode_shape = Some(m.shape.clone());
+        out.interface_slip = interface_slip(sys.model(), m);
     }
     out.threshold_rpm = Some(root);
     out.evaluations = evaluations;

@@ -201,6 +201,9 @@ fn interface_moment_damping_is_a_rotating_damping() {
     let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
     assert_rel(t.threshold_rpm.unwrap(), want, 1e-6, "interface threshold");
     assert_eq!(t.whirl, Some(Whirl::Forward));
+    // the interface's slip in the unstable mode is a circular forward orbit
+    let slip = &t.interface_slip[0];
+    assert!(slip.whirl_ratio > 0.999 && slip.forward_fraction > 0.999, "{slip:?}");
 }
 
 /// Shaft material hysteresis as viscous rotating damping `C_r = β K_e` (physics.md §2). On the
