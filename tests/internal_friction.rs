@@ -26,11 +26,9 @@ fn ei() -> f64 {
     E * PI * D.powi(4) / 64.0
 }
 
-/// Translational Jeffcott: rotating damping through a 4×4 connection whose K_xy = +ci ω,
-/// K_yx = −ci ω is a speed table linear in rpm (so linear interpolation is exact), external
-/// damping through a bearing.
-fn translational(ci: f64, ce: f64) -> whirl::Model {
-    let wmax = rpm_to_rad(100_000.0);
+/// The massless clamped–clamped shaft with the disk at station 2 (mass M, transverse inertia
+/// `id`, Ip = 0), shaft rotating damping β, and the connections in `extra`.
+fn jeffcott(id: f64, beta: f64, extra: &str) -> whirl::Model {
     parse(&format!(
         r#"
 units = "si"
@@ -41,6 +39,7 @@ e = {E:e}
 nu = 0.3
 [[shaft]]
 beam = "euler-bernoulli"
+rotating_damping = {beta:e}
   [[shaft.element]]
   length = {h:e}
   od = {D:e}
@@ -49,10 +48,27 @@ beam = "euler-bernoulli"
 [[disk]]
 station = 2
 mass = {M:e}
+id = {id:e}
 [[tie]]
 stations = [1, 0]
 [[tie]]
 stations = [3, 0]
+{extra}
+"#,
+        h = L / 2.0
+    ))
+}
+
+/// Translational Jeffcott: rotating damping through a 4×4 connection whose K_xy = +ci ω,
+/// K_yx = −ci ω is a speed table linear in rpm (so linear interpolation is exact), external
+/// damping through a bearing.
+fn translational(ci: f64, ce: f64) -> whirl::Model {
+    let wmax = rpm_to_rad(100_000.0);
+    jeffcott(
+        0.0,
+        0.0,
+        &format!(
+            r#"
 [[bearing]]
 stations = [2, 0]
 cxx = {ce:e}
@@ -64,38 +80,20 @@ speeds_rpm = [0, 100000]
 c = {{ xx = {ci:e}, yy = {ci:e} }}
 k = {{ xy = [0.0, {kxy:e}], yx = [0.0, {kyx:e}] }}
 "#,
-        h = L / 2.0,
-        kxy = ci * wmax,
-        kyx = -ci * wmax
-    ))
+            kxy = ci * wmax,
+            kyx = -ci * wmax
+        ),
+    )
 }
 
 /// Angular Jeffcott: the interface connection (viscous model, physics.md §4) gives the rotating
 /// moment damping; external moment damping through a 4×4 connection.
 fn angular(ci: f64, ce: f64) -> whirl::Model {
-    parse(&format!(
-        r#"
-units = "si"
-[[material]]
-name = "massless"
-density = 0.0
-e = {E:e}
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-  [[shaft.element]]
-  length = {h:e}
-  od = {D:e}
-  material = "massless"
-  repeat = 2
-[[disk]]
-station = 2
-mass = {M:e}
-id = {ID:e}
-[[tie]]
-stations = [1, 0]
-[[tie]]
-stations = [3, 0]
+    jeffcott(
+        ID,
+        0.0,
+        &format!(
+            r#"
 [[interface]]
 id = "fit"
 stations = [2, 0]
@@ -104,9 +102,9 @@ moment_damping = {ci:e}
 id = "external"
 stations = [2, 0]
 c = {{ axax = {ce:e}, ayay = {ce:e} }}
-"#,
-        h = L / 2.0
-    ))
+"#
+        ),
+    )
 }
 
 /// Roots of `a λ² + b λ + c = 0` with complex c = (cr, ci).
@@ -214,35 +212,7 @@ fn interface_moment_damping_is_a_rotating_damping() {
 fn shaft_material_damping_threshold() {
     let beta = 2e-4;
     let ce = 40.0;
-    let model = parse(&format!(
-        r#"
-units = "si"
-[[material]]
-name = "massless"
-density = 0.0
-e = {E:e}
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-rotating_damping = {beta:e}
-  [[shaft.element]]
-  length = 0.5
-  od = {D:e}
-  material = "massless"
-  repeat = 2
-[[disk]]
-station = 2
-mass = {M:e}
-[[tie]]
-stations = [1, 0]
-[[tie]]
-stations = [3, 0]
-[[bearing]]
-stations = [2, 0]
-cxx = {ce:e}
-cyy = {ce:e}
-"#
-    ));
+    let model = jeffcott(0.0, beta, &format!("[[bearing]]\nstations = [2, 0]\ncxx = {ce:e}\ncyy = {ce:e}\n"));
     let k = 192.0 * ei() / L.powi(3);
     let wn = (k / M).sqrt();
     let want = rad_to_rpm(wn * (1.0 + ce / (beta * k)));
