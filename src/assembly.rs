@@ -54,6 +54,9 @@ pub struct System {
     pub g: Mat<f64>,
     /// circulatory stiffness per unit reference speed from rotating material damping
     pub kcirc: Mat<f64>,
+    /// per shaft with a loss factor: (spin ratio, η K_e in both planes, its cross blocks
+    /// +ηK_e (x rows, y cols) / −ηK_e (y rows, x cols)); divided by |Ω − Ω_s| at assembly
+    hysteresis: Vec<(f64, Mat<f64>, Mat<f64>)>,
     model: Model,
 }
 
@@ -153,8 +156,33 @@ impl System {
             c0: Mat::zeros(n, n),
             g: Mat::zeros(n, n),
             kcirc: Mat::zeros(n, n),
+            hysteresis: Vec::new(),
             model: model.clone(),
         };
+        for (k, sh) in model.shafts.iter().enumerate() {
+            if sh.loss_factor <= 0.0 {
+                continue;
+            }
+            let (mut ch, mut kh) = (Mat::zeros(n, n), Mat::zeros(n, n));
+            for e in model.elements.iter().filter(|e| e.shaft == k) {
+                let bm = crate::element::beam_matrices(&e.section, e.length, sh.theory);
+                let xp = [4 * e.left, 4 * e.left + 2, 4 * e.right, 4 * e.right + 2];
+                let yp = [4 * e.left + 1, 4 * e.left + 3, 4 * e.right + 1, 4 * e.right + 3];
+                let mut hk = bm.k;
+                let mut neg = bm.k;
+                for a in 0..4 {
+                    for b in 0..4 {
+                        hk[a][b] = sh.loss_factor * bm.k[a][b];
+                        neg[a][b] = -hk[a][b];
+                    }
+                }
+                scatter(&sys.map, &mut ch, &xp, &xp, &hk);
+                scatter(&sys.map, &mut ch, &yp, &yp, &hk);
+                scatter(&sys.map, &mut kh, &xp, &yp, &hk);
+                scatter(&sys.map, &mut kh, &yp, &xp, &neg);
+            }
+            sys.hysteresis.push((sh.spin_ratio, ch, kh));
+        }
         for e in &model.elements {
             let sh = &model.shafts[e.shaft];
             let bm = crate::element::beam_matrices(&e.section, e.length, sh.theory);
@@ -224,7 +252,43 @@ impl System {
         &self.model
     }
 
-    /// Matrices at `rpm` of the reference shaft (spin ratio 1).
+    /// Whether the model has frequency-dependent (hysteretic) terms that need per-mode iteration.
+    pub fn has_hysteresis(&self) -> bool {
+        !self.hysteresis.is_empty() || self.model.connections.iter().any(|c| c.hysteretic_moment_damping > 0.0)
+    }
+
+    /// Matrices at `rpm` with the hysteretic terms as equivalent viscous rotating damping for a
+    /// whirl at `whirl_rad` (signed: > 0 forward), `c_eq = C_h/|Ω − Ω_s|` with Ω_s the spin of the
+    /// shaft concerned (physics.md §2 and §4; seed eq. 52). |Ω − Ω_s| is floored at 1e-6 |Ω| so a
+    /// mode exactly at its synchronous point stays finite.
+    pub fn at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> Matrices {
+        let mut mats = self.at(rpm, opt);
+        if opt.undamped {
+            return mats;
+        }
+        let w = rpm_to_rad(rpm);
+        let slip = |spin: f64| (whirl_rad - spin).abs().max(1e-6 * whirl_rad.abs()).max(1e-12);
+        for (sr, ch, kh) in &self.hysteresis {
+            let nu = slip(sr * w);
+            mats.c += ch * faer::Scale(1.0 / nu);
+            mats.k += kh * faer::Scale(sr * w / nu);
+        }
+        for con in self.model.connections.iter().filter(|c| c.hysteretic_moment_damping > 0.0) {
+            let spin = w * self.model.shafts[self.model.shaft_of_station(con.i)].spin_ratio;
+            let ceq = con.hysteretic_moment_damping / slip(spin);
+            let mut kp = [[0.0; 4]; 4];
+            let mut cp = [[0.0; 4]; 4];
+            cp[2][2] = ceq;
+            cp[3][3] = ceq;
+            kp[2][3] = ceq * spin;
+            kp[3][2] = -ceq * spin;
+            self.add_connection(&mut mats.k, con.i, con.j, &phys_to_int(&kp));
+            self.add_connection(&mut mats.c, con.i, con.j, &phys_to_int(&cp));
+        }
+        mats
+    }
+
+    /// Matrices at `rpm` of the reference shaft (spin ratio 1), without hysteretic terms.
     pub fn at(&self, rpm: f64, opt: AssemblyOptions) -> Matrices {
         let w = rpm_to_rad(rpm);
         let n = self.n;

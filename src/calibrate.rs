@@ -179,6 +179,9 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
             let ids: Vec<String> = model.connections.iter().map(|c| format!("{} ({})", c.id, c.stations_label())).collect();
             crate::Error::Model(format!("no connection '{k}'; the model's connections are: {}", ids.join(", ")))
         })?;
+        if model.connections[i].hysteretic_moment_damping > 0.0 {
+            return Err(crate::Error::Model(format!("connection '{k}' is a hysteretic interface; calibrate works on the viscous model's moment damping")));
+        }
         if model.connections[i].kind != ConnectionKind::Interface {
             return Err(crate::Error::Model(format!("connection '{k}' is a {:?}, not an [[interface]]; only an interface has a moment damping to calibrate", model.connections[i].kind)));
         }

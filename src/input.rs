@@ -100,6 +100,7 @@ struct ShaftIn {
     spin_ratio: Option<S<f64>>,
     beam: Option<S<String>>,
     rotating_damping: Option<S<f64>>,
+    loss_factor: Option<S<f64>>,
     #[serde(default)]
     element: Vec<S<ElementIn>>,
 }
@@ -193,7 +194,8 @@ struct InterfaceIn {
     stations: S<Vec<i64>>,
     model: Option<S<String>>,
     moment_stiffness: Option<S<f64>>,
-    moment_damping: S<f64>,
+    moment_damping: Option<S<f64>>,
+    hysteretic_damping: Option<S<f64>>,
     translational_stiffness: Option<S<f64>>,
     translational_damping: Option<S<f64>>,
 }
@@ -446,6 +448,16 @@ impl Builder<'_> {
             }
             None => 0.0,
         };
+        let loss_factor = match &r.loss_factor {
+            Some(b) => {
+                let x = *b.get_ref();
+                if !(x >= 0.0 && x.is_finite()) {
+                    return self.err(b.span(), format!("loss_factor = {x}: must be zero or positive (the material's hysteretic loss factor η)"));
+                }
+                x
+            }
+            None => 0.0,
+        };
         if r.element.is_empty() {
             return self.err(sh.span(), "a [[shaft]] needs at least one [[shaft.element]]");
         }
@@ -512,7 +524,7 @@ impl Builder<'_> {
                 }
             }
         }
-        model.shafts.push(Shaft { name, spin_ratio, theory, rotating_damping, stations: (first_station, model.station_node.len()) });
+        model.shafts.push(Shaft { name, spin_ratio, theory, rotating_damping, loss_factor, stations: (first_station, model.station_node.len()) });
         Ok(())
     }
 
@@ -758,19 +770,28 @@ impl Builder<'_> {
     fn build_interface(&self, f: &S<InterfaceIn>, model: &Model, n: usize) -> Result<Connection, InputError> {
         let r = f.get_ref();
         let (i, j) = self.station_pair(&r.stations, model, false)?;
-        if let Some(m) = &r.model {
-            if m.get_ref() != "viscous" {
-                return self.err(m.span(), format!(
-                    "model = \"{}\": the linear analyses support model = \"viscous\" (physics.md §4); \
-                     the hysteretic and Coulomb models need the time-domain solver", m.get_ref()));
+        let hysteretic = match r.model.as_ref().map(|m| (m, m.get_ref().as_str())) {
+            None | Some((_, "viscous")) => false,
+            Some((_, "hysteretic")) => true,
+            Some((m, "coulomb")) => {
+                return self.err(m.span(), "model = \"coulomb\": the Coulomb interface is nonlinear (physics.md §4) and needs the time-domain solver; the linear analyses take \"viscous\" or \"hysteretic\"");
             }
+            Some((m, o)) => return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default) and \"hysteretic\"")),
+        };
+        match (hysteretic, &r.moment_damping, &r.hysteretic_damping) {
+            (false, None, _) => return self.err(f.span(), "a viscous interface needs moment_damping (moment·time/rad)"),
+            (false, Some(_), Some(h)) => return self.err(h.span(), "hysteretic_damping belongs to model = \"hysteretic\"; a viscous interface takes moment_damping"),
+            (true, _, None) => return self.err(f.span(), "a hysteretic interface needs hysteretic_damping (moment/rad, seed eq. 48–51)"),
+            (true, Some(d), Some(_)) => return self.err(d.span(), "a hysteretic interface takes hysteretic_damping, not moment_damping"),
+            _ => {}
         }
         let mut c = Connection::new(&self.conn_id(&r.id, "interface", n), ConnectionKind::Interface, i, j);
         let val = |v: &Option<S<f64>>, name: &str, q: Q| self.opt_nonneg(v, name, q);
         let kt = val(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?;
         let ct = val(&r.translational_damping, "translational_damping", Q::Damping)?;
         let km = val(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?;
-        let cm = self.nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
+        let cm = self.opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
+        c.hysteretic_moment_damping = self.opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
         for a in 0..2 {
             c.k[a][a] = Some(SpeedTable::Constant(kt));
             c.c[a][a] = Some(SpeedTable::Constant(ct));

@@ -17,6 +17,9 @@ pub struct Shaft {
     pub theory: BeamTheory,
     /// viscous rotating (internal) damping coefficient β, s: C_r = β K_e (physics.md §2)
     pub rotating_damping: f64,
+    /// hysteretic loss factor η of the shaft material: an equivalent viscous rotating damping
+    /// η K_e / |Ω − Ω_s| at each mode's whirl frequency Ω (physics.md §2)
+    pub loss_factor: f64,
     /// first and last station numbers
     pub stations: (usize, usize),
 }
@@ -82,6 +85,10 @@ pub struct Connection {
     /// `K_θxθy = +C ω_s`, `K_θyθx = −C ω_s` (physics.md §4, seed eq. 17–20) with ω_s the spin of
     /// station i's shaft. (The C terms themselves are in `c`.)
     pub rotating_moment_damping: f64,
+    /// the hysteretic interface's C (seed eq. 48–51), N·m/rad: in a linear analysis an
+    /// equivalent viscous moment damping C/|Ω − ω_s| at each mode's whirl frequency Ω, with its
+    /// cross-coupling
+    pub hysteretic_moment_damping: f64,
     /// mass added at station i in x and y (a support's modal mass), kg
     pub mass: (f64, f64),
     pub extrapolation: Extrapolation,
@@ -98,6 +105,7 @@ impl Connection {
             k: Default::default(),
             c: Default::default(),
             rotating_moment_damping: 0.0,
+            hysteretic_moment_damping: 0.0,
             mass: (0.0, 0.0),
             extrapolation: Extrapolation::Error,
         }

@@ -109,8 +109,15 @@ pub fn log_dec(zeta: f64) -> f64 {
     2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).max(1e-300).sqrt()
 }
 
-/// Eigenvalues at `rpm` only: `(σ, ω_d)` pairs with ω_d ≥ 0. Cheaper than [`analyze`].
+/// Eigenvalues at `rpm` only: `(σ, ω_d)` pairs with ω_d ≥ 0. Cheaper than [`analyze`]; a model
+/// with hysteretic terms goes through [`analyze`]'s per-mode iteration.
 pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Vec<(f64, f64)>> {
+    if sys.has_hysteresis() {
+        let r = analyze(sys, rpm, opt)?;
+        let mut v: Vec<(f64, f64)> = r.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
+        v.extend(r.real_roots.iter().map(|&s| (s, 0.0)));
+        return Ok(v);
+    }
     let mats = sys.at(rpm, opt.assembly);
     let sol = solver::solve(&mats, false)?;
     Ok(sol.pairs.iter().map(|p| (p.lambda.re, p.lambda.im)).collect())
@@ -119,16 +126,9 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<V
 /// |λ| below this fraction of the largest |λ| is a rigid-body (zero) eigenvalue.
 const RIGID: f64 = 1e-7;
 
-/// Damped modes at `rpm`.
-pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
-    let warnings = sys.model().check_speed(rpm)?;
-    let mats = sys.at(rpm, opt.assembly);
-    let sol = match opt.lowest {
-        Some(k) => solver::solve_lowest(&mats, k)?,
-        None => solver::solve(&mats, true)?,
-    };
+/// Modes of one solved pencil: (oscillatory modes by frequency, real roots, rigid-body count).
+fn modes_of(sys: &System, sol: &solver::Eigensolution) -> (Vec<Mode>, Vec<f64>, usize) {
     let model = sys.model();
-    let units = model.units;
     let lmax = sol.pairs.iter().map(|p| p.lambda.norm()).fold(0.0, f64::max);
     let mut modes = Vec::new();
     let mut real_roots = Vec::new();
@@ -146,13 +146,68 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
             continue;
         }
         let (fr, fi) = sys.expand(&p.re, &p.im);
-        modes.push(make_mode(model, units, s, w, &fr, &fi));
+        modes.push(make_mode(model, model.units, s, w, &fr, &fi));
     }
     modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
     real_roots.sort_by(|a, b| b.total_cmp(a));
+    (modes, real_roots, rigid)
+}
+
+/// Signed whirl frequency of a mode: +ω_d forward, −ω_d backward.
+fn signed_whirl(m: &Mode) -> f64 {
+    if m.whirl_ratio < 0.0 { -m.eigenvalue[1] } else { m.eigenvalue[1] }
+}
+
+/// Damped modes at `rpm`.
+///
+/// With hysteretic terms (a shaft `loss_factor`, a `hysteretic` interface) each of the lowest
+/// modes (`opt.lowest`, default 12) is iterated: its equivalent viscous damping is set for its
+/// own signed whirl frequency Ω, the pencil solved, the mode found again by MAC, Ω updated,
+/// until Ω changes by less than 1e-9 relative (at most 40 passes; a mode that has not
+/// converged is reported with a warning). The modes are those of the base pencil without the
+/// hysteretic terms to start with.
+pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
+    let mut warnings = sys.model().check_speed(rpm)?;
+    let mats = sys.at(rpm, opt.assembly);
+    let sol = match opt.lowest {
+        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&mats, k)?,
+        _ => solver::solve(&mats, true)?,
+    };
+    let (mut modes, mut real_roots, rigid) = modes_of(sys, &sol);
+    if sys.has_hysteresis() && !opt.assembly.undamped {
+        let n = opt.lowest.unwrap_or(12).min(modes.len());
+        let mut out = Vec::with_capacity(n);
+        let mut roots = Vec::new();
+        for start in modes.iter().take(n) {
+            let mut cur = start.clone();
+            let mut converged = false;
+            for _ in 0..40 {
+                let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
+                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true)?);
+                let Some(next) = ms.iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
+                let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
+                cur = next.clone();
+                if roots.is_empty() {
+                    roots = rr;
+                }
+                if done {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                warnings.push(format!("hysteretic iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
+            }
+            out.push(cur);
+        }
+        out.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
+        modes = out;
+        real_roots = roots;
+    }
     if let Some(k) = opt.lowest {
         modes.truncate(k.max(1));
     }
+    let lmax = modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).fold(0.0, f64::max);
     let stable = modes.iter().all(|m| m.stable) && real_roots.iter().all(|&s| s <= STABILITY_TOL * lmax);
     Ok(ModalResult { speed_rpm: rpm, modes, real_roots, rigid_body_modes: rigid, stable, warnings })
 }

@@ -106,3 +106,19 @@ fn cli_exits_nonzero_with_the_place() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the model file"));
 }
+
+#[test]
+fn negative_loss_factor_and_interface_models() {
+    bad("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = -0.1\n", "loss_factor = -0.1", "must be zero or positive");
+    let with_fit = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"coulomb\"\nmoment_damping = 1.0\n";
+    let e = whirl::input::parse(Path::new("model.toml"), &with_fit).unwrap_err().to_string();
+    assert!(e.contains("time-domain solver") && e.starts_with(&format!("model.toml:{}:", with_fit.lines().position(|l| l.contains("coulomb")).unwrap() + 1)), "{e}");
+    let hyst = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nmoment_damping = 1.0\n";
+    let e = whirl::input::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
+    assert!(e.contains("needs hysteretic_damping"), "{e}");
+    // and a good one parses, with the loss factor read from the file
+    let ok = BASE.replacen("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = 0.002\n", 1) + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nhysteretic_damping = 50.0\n";
+    let m = whirl::input::parse(Path::new("model.toml"), &ok).unwrap();
+    assert_eq!(m.shafts[0].loss_factor, 0.002);
+    assert_eq!(m.connections[2].hysteretic_moment_damping, 50.0);
+}

@@ -223,3 +223,65 @@ fn shaft_material_damping_threshold() {
     // and the eigenvalues are the Jeffcott roots with ci = β k
     check_eigenvalues(&model, M, k, beta * k, ce, 4000.0);
 }
+
+/// Hysteretic friction (seed eq. 48–52): the rotating-frame moment C sgn(α̇) α adds energy at
+/// a rate independent of frequency once the rotor runs above the forward whirl frequency. On
+/// the tilting disk with external moment damping ce, in complex form
+/// `Id λ² + ce λ + kθ + i C sgn(Ω − ω) = 0`: the forward mode is unstable exactly when
+/// ω > Ω_n and C > ce Ω_n (σ ≈ (C − ce Ω_n)/(2 Id Ω_n)), and stable at every speed otherwise.
+/// whirl's equivalent viscous damping C/|Ω − ω|, iterated per mode, must give the same.
+#[test]
+fn hysteretic_interface_threshold_is_the_forward_critical() {
+    let kt = 16.0 * ei() / L;
+    let wn = (kt / ID).sqrt();
+    let ce = 0.05;
+    let model = |c: f64| {
+        jeffcott(
+            ID,
+            0.0,
+            &format!(
+                "[[interface]]\nid = \"fit\"\nstations = [2, 0]\nmodel = \"hysteretic\"\nhysteretic_damping = {c:e}\n[[connection]]\nstations = [2, 0]\nc = {{ axax = {ce:e}, ayay = {ce:e} }}\n"
+            ),
+        )
+    };
+    let want = rad_to_rpm(wn);
+    // C = 3 ce Ω_n: unstable from the forward critical speed on
+    let sys = System::new(&model(3.0 * ce * wn)).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "hysteretic threshold = forward critical");
+    assert_eq!(t.whirl, Some(Whirl::Forward));
+    // above it the growth rate is close to (C − ce Ω_n)/(2 Id Ω_n)
+    let r = modes_at(&model(3.0 * ce * wn), 1.5 * want);
+    let f = r.modes.iter().filter(|m| m.whirl == Whirl::Forward).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).unwrap();
+    let sigma = (3.0 * ce * wn - ce * wn) / (2.0 * ID * wn);
+    assert!(f.eigenvalue[0] > 0.5 * sigma && f.eigenvalue[0] < 2.0 * sigma, "σ {} vs about {sigma}", f.eigenvalue[0]);
+    // C = ce Ω_n / 3: stable at every speed
+    let sys = System::new(&model(ce * wn / 3.0)).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 3.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
+}
+
+/// Shaft material hysteresis with a loss factor η (physics.md §2): the same law with C = η k
+/// for the translational Jeffcott rotor on the massless shaft: unstable from ω_n when
+/// η k > ce ω_n, stable otherwise.
+#[test]
+fn loss_factor_threshold_is_the_forward_critical() {
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let want = rad_to_rpm(wn);
+    let model = |eta: f64, ce: f64| {
+        let m = jeffcott(0.0, 0.0, &format!("[[bearing]]\nstations = [2, 0]\ncxx = {ce:e}\ncyy = {ce:e}\n"));
+        let mut m = m;
+        m.shafts[0].loss_factor = eta;
+        m
+    };
+    let eta = 0.01;
+    let ce_unstable = eta * k / wn / 3.0;
+    let sys = System::new(&model(eta, ce_unstable)).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "loss-factor threshold");
+    assert_eq!(t.whirl, Some(Whirl::Forward));
+    let sys = System::new(&model(eta, 3.0 * eta * k / wn)).unwrap();
+    let t = whirl::threshold::threshold(&sys, 0.0, 3.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
+}
