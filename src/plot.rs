@@ -568,7 +568,7 @@ pub fn study_svg(rs: &[crate::study::CaseResult], range_top: f64) -> String {
         svg.line(left, py(t), right, py(t), "#e4e4e4", 1.0, None);
         svg.text(left - 6.0, py(t) + 4.0, &fmt_tick(t), 12.0, "end", "black");
     }
-    svg.vtext(22.0, (top + bottom) / 2.0, "speed (rpm)", 14.0);
+    svg.vtext(left - 60.0, (top + bottom) / 2.0, "speed (rpm)", 14.0);
     let slot = (right - left) / n as f64;
     for (i, r) in rs.iter().enumerate() {
         let x = left + slot * i as f64 + slot * 0.15;
