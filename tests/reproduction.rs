@@ -47,7 +47,7 @@ fn app_c_study_files_run() {
     let dir = std::env::temp_dir().join(format!("whirl-study-{}", std::process::id()));
     for (base, study, n) in [
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_c.toml", 13),
-        ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 6),
+        ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 10),
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_b.toml", 7),
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_assumptions.toml", 7),
     ] {
