@@ -259,29 +259,8 @@ impl FitModel {
             hi = (hi * 4.0).min(w_max * w_max);
             phi = p(hi);
         }
-        let mut side = 0;
-        for _ in 0..200 {
-            let x = if phi < plo { lo + (hi - lo) * plo / (plo - phi) } else { 0.5 * (lo + hi) };
-            let px = p(x);
-            if px > 0.0 {
-                lo = x;
-                plo = px;
-                if side == -1 {
-                    phi *= 0.5;
-                }
-                side = -1;
-            } else {
-                hi = x;
-                phi = px;
-                if side == 1 {
-                    plo *= 0.5;
-                }
-                side = 1;
-            }
-            if hi - lo <= 1e-14 * hi || px == 0.0 {
-                break;
-            }
-        }
+        let infallible = |w2: f64| Ok::<f64, std::convert::Infallible>(p(w2));
+        let Ok(((hi, _), _)) = crate::root::illinois(infallible, (hi, phi), (lo, plo), |neg, pos| (neg - pos).abs() <= 1e-14 * neg, 200);
         Some(hi.sqrt())
     }
 

@@ -18,6 +18,7 @@ pub mod model;
 pub mod modes;
 pub mod plot;
 pub mod report;
+pub mod root;
 pub mod solver;
 pub mod study;
 pub mod table;

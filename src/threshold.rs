@@ -135,40 +135,13 @@ pub fn threshold(sys: &System, lo: f64, hi: f64, step: f64, opt: ModalOptions) -
         out.unstable_at_start = true;
         lo
     } else {
-        let (mut a, mut b) = (speeds[kb - 1], speeds[kb]);
-        let (mut fa, mut fb) = (u[kb - 1], u[kb]);
+        let (a, b) = (speeds[kb - 1], speeds[kb]);
+        let (fa, fb) = (u[kb - 1], u[kb]);
         if fa >= 0.0 {
             a
         } else {
-            let mut side = 0;
-            let mut x = b;
-            for _ in 0..200 {
-                x = (a * fb - b * fa) / (fb - fa);
-                if !(x > a && x < b) {
-                    x = 0.5 * (a + b);
-                }
-                let fx = instability(sys, x, opt)?;
-                evaluations += 1;
-                if fx > 0.0 {
-                    b = x;
-                    fb = fx;
-                    if side == 1 {
-                        fa *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    a = x;
-                    fa = fx;
-                    if side == -1 {
-                        fb *= 0.5;
-                    }
-                    side = -1;
-                }
-                if b - a < 1e-3 {
-                    break;
-                }
-            }
-            let _ = x;
+            let ((a, b), n) = crate::root::illinois(|x| instability(sys, x, opt), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+            evaluations += n;
             0.5 * (a + b)
         }
     };
