@@ -163,6 +163,17 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
     Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
 }
 
+/// `START:STOP` → (START, STOP) in rpm, with 0 ≤ START < STOP.
+pub fn parse_span(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("range '{s}' must be START:STOP in rpm with 0 ≤ START < STOP, e.g. 0:15000");
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    if !(a >= 0.0 && b > a && b.is_finite()) {
+        return Err(bad());
+    }
+    Ok((a, b))
+}
+
 /// `START:STOP:STEP` → speeds (STOP included when it falls on the grid within 1e-9).
 pub fn parse_range(s: &str) -> Result<Vec<f64>, String> {
     let parts: Vec<&str> = s.split(':').collect();
@@ -197,5 +208,8 @@ mod tests {
         assert!(parse_range("0:1000").is_err());
         assert!(parse_range("10:0:1").is_err());
         assert!(parse_range("0:10:-1").is_err());
+        assert_eq!(parse_span("0:15000").unwrap(), (0.0, 15000.0));
+        assert!(parse_span("15000:0").is_err());
+        assert!(parse_span("0-15000").is_err());
     }
 }

@@ -212,16 +212,6 @@ fn svg_out(path: &Option<PathBuf>, text: impl FnOnce() -> String) -> Result<(), 
     Ok(())
 }
 
-fn range2(s: &str) -> Result<(f64, f64), Error> {
-    let bad = || Error::Model(format!("range '{s}' must be START:STOP in rpm with 0 ≤ START < STOP, e.g. 0:15000"));
-    let (a, b) = s.split_once(':').ok_or_else(bad)?;
-    let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
-    if !(a >= 0.0 && b > a && b.is_finite()) {
-        return Err(bad());
-    }
-    Ok((a, b))
-}
-
 #[derive(Serialize)]
 struct ModesOut<'a> {
     speed_rpm: f64,
@@ -257,7 +247,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Threshold { model, range, step, json, svg, mode_svg } => {
             let m = input::load(&model)?;
             let sys = System::new(&m)?;
-            let (lo, hi) = range2(&range)?;
+            let (lo, hi) = campbell::parse_span(&range).map_err(Error::Model)?;
             let t = threshold::threshold(&sys, lo, hi, step, ModalOptions::default())?;
             emit(json, &model, &m, &t, || report::threshold_table(&t))?;
             if svg.is_some() {
@@ -327,7 +317,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         }
         Cmd::Calibrate { model, connection, target_threshold, target_frequency, range, step, c_min, c_max, json } => {
             let m = input::load(&model)?;
-            let (lo, hi) = range2(&range)?;
+            let (lo, hi) = campbell::parse_span(&range).map_err(Error::Model)?;
             let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min, c_max, tol_rpm: 0.5 };
             let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
             emit(json, &model, &m, &c, || report::calibration_table(&c, m.units))?;

@@ -135,10 +135,6 @@ fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
     Err("empty path".into())
 }
 
-fn range3(s: &str) -> Result<Vec<f64>, String> {
-    campbell::parse_range(s)
-}
-
 /// Read a study file against its base model.
 pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
     let base_text = std::fs::read_to_string(base).map_err(|e| InputError { file: base.to_path_buf(), line: 0, col: 0, message: format!("cannot read the base model: {e}") })?;
@@ -157,16 +153,11 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         Some(s) => {
             let span = s.span().start;
             let s = s.get_ref();
-            let sp = range3(s.speeds.as_deref().unwrap_or("0:15000:250")).map_err(|e| map.error(span, e))?;
-            let r = s.range.as_deref().unwrap_or("0:15000");
-            let (a, b) = r.split_once(':').ok_or_else(|| map.error(span, format!("range '{r}' must be START:STOP")))?;
-            let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| map.error(span, "range START is not a number"))?, b.trim().parse().map_err(|_| map.error(span, "range STOP is not a number"))?);
-            if !(b > a && a >= 0.0) {
-                return Err(map.error(span, "range needs 0 ≤ START < STOP"));
-            }
-            (sp, (a, b), s.step.unwrap_or(100.0), s.set.clone(), span)
+            let sp = campbell::parse_range(s.speeds.as_deref().unwrap_or("0:15000:250")).map_err(|e| map.error(span, e))?;
+            let range = campbell::parse_span(s.range.as_deref().unwrap_or("0:15000")).map_err(|e| map.error(span, e))?;
+            (sp, range, s.step.unwrap_or(100.0), s.set.clone(), span)
         }
-        None => (range3("0:15000:250").unwrap(), (0.0, 15000.0), 100.0, toml::Table::new(), 0),
+        None => (campbell::parse_range("0:15000:250").expect("a valid default grid"), (0.0, 15000.0), 100.0, toml::Table::new(), 0),
     };
     if raw.case.is_empty() {
         return Err(map.whole("the study has no [[case]]; the first case is the reference for the trends"));
