@@ -166,7 +166,11 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
 
 /// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
 pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
-    let sf = state_form(mats)?;
+    solve_state(&state_form(mats)?, vectors)
+}
+
+/// The full dense eigen-solve of a built state form.
+fn solve_state(sf: &StateForm, vectors: bool) -> crate::Result<Eigensolution> {
     let (a, ns) = (&sf.a, sf.a.nrows());
     let mut pairs = Vec::new();
     if !vectors {
@@ -292,7 +296,7 @@ pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
     // k pairs are 2k eigenvalues; a basis of about twice that converges them in one run
     let mut m = 4 * k + 20;
     if ns <= 160 || m >= ns / 2 {
-        return solve(mats, true);
+        return solve_state(&sf, true);
     }
     let lu = sf.a.partial_piv_lu();
     loop {
@@ -306,7 +310,7 @@ pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
                 return Ok(Eigensolution { pairs, state_size: ns });
             }
             None if 3 * m / 2 < ns / 2 => m = 3 * m / 2,
-            None => return solve(mats, true),
+            None => return solve_state(&sf, true),
         }
     }
 }
