@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use whirl::assembly::{AssemblyOptions, System};
-use whirl::modes::ModalOptions;
+use whirl::analysis::modes::ModalOptions;
 
 fn main() {
     // as the CLI does: parallel across speeds, sequential inside one solve
@@ -15,7 +15,7 @@ fn main() {
 const MODELS: [&str; 3] = ["examples/friswell_5_9_1.toml", "examples/friswell_5_9_2.toml", "examples/jafri/single_disk_loose.toml"];
 
 fn system(path: &str) -> System {
-    let m = whirl::input::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    let m = whirl::io::model_file::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
     System::new(&m).unwrap()
 }
 
@@ -24,14 +24,14 @@ fn system(path: &str) -> System {
 fn campbell_101_speeds(b: divan::Bencher, path: &str) {
     let sys = system(path);
     let speeds: Vec<f64> = (0..=100).map(|k| k as f64 * 100.0).collect();
-    b.bench(|| whirl::campbell::campbell(&sys, &speeds, 8, ModalOptions::default()).unwrap());
+    b.bench(|| whirl::analysis::campbell::campbell(&sys, &speeds, 8, ModalOptions::default()).unwrap());
 }
 
 /// Threshold speed search over 0–15 000 rpm with a 100 rpm scan.
 #[divan::bench(args = MODELS, sample_count = 5)]
 fn threshold_0_15000(b: divan::Bencher, path: &str) {
     let sys = system(path);
-    b.bench(|| whirl::threshold::threshold(&sys, 0.0, 15000.0, 100.0, ModalOptions::default()).unwrap());
+    b.bench(|| whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) }).unwrap());
 }
 
 /// The pieces of one speed: assembly, full eigen-solve, partial eigen-solve (20 modes).
@@ -58,5 +58,5 @@ fn solve_lowest_20(b: divan::Bencher, path: &str) {
 #[divan::bench(args = MODELS, sample_count = 10)]
 fn modes_at_one_speed(b: divan::Bencher, path: &str) {
     let sys = system(path);
-    b.bench(|| whirl::modes::analyze(&sys, 3000.0, ModalOptions { lowest: Some(20), ..Default::default() }).unwrap());
+    b.bench(|| whirl::analysis::modes::analyze(&sys, 3000.0, ModalOptions { lowest: Some(20), ..Default::default() }).unwrap());
 }

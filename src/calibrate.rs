@@ -12,28 +12,32 @@
 
 use serde::Serialize;
 
-use crate::assembly::System;
-use crate::model::{ConnectionKind, Model};
-use crate::modes::{ModalOptions, Whirl};
-use crate::table::SpeedTable;
-use crate::units::Quantity;
+use std::sync::Arc;
 
+use crate::analysis::modes::Whirl;
+use crate::analysis::threshold::{threshold, ThresholdSettings};
+use crate::assembly::System;
+use crate::model::law::ViscousInterface;
+use crate::model::{ConnectionKind, Model};
+
+/// A calibrated interface.
 #[derive(Clone, Debug, Serialize)]
 pub struct Calibration {
+    /// the interface(s), comma separated
     pub connection: String,
-    /// calibrated moment damping, model units (lbf·in·s/rad or N·m·s/rad)
+    /// calibrated moment damping, N·m·s/rad
     pub moment_damping: f64,
-    /// moment stiffness used (calibrated when a frequency target was given), model units
+    /// moment stiffness used (calibrated when a frequency target was given), N·m/rad
     pub moment_stiffness: f64,
     pub threshold_rpm: Option<f64>,
     pub frequency_cpm: Option<f64>,
     pub whirl: Option<Whirl>,
     pub target_threshold_rpm: f64,
     pub target_frequency_cpm: Option<f64>,
-    /// dΩ_th/dC (rpm per model unit of C) and the elasticity d ln Ω_th / d ln C at the solution
+    /// dΩ_th/dC (rpm per N·m·s/rad) and the elasticity d ln Ω_th / d ln C at the solution
     pub threshold_sensitivity: Option<f64>,
     pub threshold_elasticity: Option<f64>,
-    /// (C, threshold) pairs evaluated, model units and rpm (null: stable over the range)
+    /// (C, threshold) pairs evaluated, N·m·s/rad and rpm (null: stable over the range)
     pub history: Vec<(f64, Option<f64>)>,
     pub threshold_evaluations: usize,
     /// why a target was not met, when it was not
@@ -46,24 +50,24 @@ pub struct Settings {
     /// threshold search range and scan step, rpm
     pub range: (f64, f64),
     pub step: f64,
-    /// bounds of C, model units
+    /// bounds of C, N·m·s/rad (0 < c_min < c_max)
     pub c_min: f64,
     pub c_max: f64,
     /// stop when |Ω_th − Ω*| is below this (rpm)
     pub tol_rpm: f64,
 }
 
+/// The viscous law of a connection, if it has one.
+fn viscous(model: &Model, i: usize) -> Option<&ViscousInterface> {
+    model.connections[i].law.as_any().downcast_ref::<ViscousInterface>()
+}
+
 fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> Model {
     let mut m = model.clone();
     for &i in idx {
-        let con = &mut m.connections[i];
-        con.rotating_moment_damping = c_si;
-        con.c[2][2] = Some(SpeedTable::Constant(c_si));
-        con.c[3][3] = Some(SpeedTable::Constant(c_si));
-        if let Some(k) = k_si {
-            con.k[2][2] = Some(SpeedTable::Constant(k));
-            con.k[3][3] = Some(SpeedTable::Constant(k));
-        }
+        let Some(v) = viscous(model, i) else { continue };
+        let law = ViscousInterface { moment_damping: c_si, moment_stiffness: k_si.unwrap_or(v.moment_stiffness), ..v.clone() };
+        m.connections[i].law = Arc::new(law);
     }
     m
 }
@@ -81,17 +85,16 @@ impl Evaluator<'_> {
     fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<(Option<f64>, Option<f64>, Option<Whirl>)> {
         let m = set_interface(self.model, &self.idx, c, k);
         let sys = System::new(&m)?;
-        let t = crate::threshold::threshold(&sys, self.s.range.0, self.s.range.1, self.s.step, ModalOptions::default())?;
+        let t = threshold(&sys, &ThresholdSettings { step: self.s.step, ..ThresholdSettings::new(self.s.range.0, self.s.range.1) })?;
         self.evals += 1;
-        let f = self.model.units.to_si(Quantity::MomentDamping);
-        self.history.push((c / f, t.threshold_rpm));
-        Ok((t.threshold_rpm, t.frequency_cpm, t.whirl))
+        self.history.push((c, t.threshold_rpm));
+        let um = t.unstable_mode.as_ref();
+        Ok((t.threshold_rpm, um.map(|m| m.frequency_cpm), um.map(|m| m.whirl)))
     }
 
     /// C (SI) giving the target threshold at stiffness k, with its result.
     fn calibrate_c(&mut self, target: f64, k: Option<f64>, c_start: f64) -> crate::Result<(f64, Option<f64>, Option<f64>, Option<Whirl>)> {
-        let f = self.model.units.to_si(Quantity::MomentDamping);
-        let (c_min, c_max) = (self.s.c_min * f, self.s.c_max * f);
+        let (c_min, c_max) = (self.s.c_min, self.s.c_max);
         let above = |t: Option<f64>| t.is_none_or(|t| t > target);
         let mut c = c_start.clamp(c_min, c_max);
         let mut r = self.eval(c, k)?;
@@ -102,21 +105,21 @@ impl Evaluator<'_> {
             loop {
                 if c >= c_max {
                     let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
-                    return Err(crate::Error::Model(if best.is_finite() {
+                    return Err(crate::Error::Calibration { message: if best.is_finite() {
                         format!(
-                            "no moment damping up to {:.4e} reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
+                            "no moment damping up to {:.4e} N·m·s/rad reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
                              More friction locks the interface instead of destabilising it; the floor lies near the first forward critical \
                              speed, and external damping (bearings, foundation) raises it",
                             self.s.c_max
                         )
                     } else {
                         format!(
-                            "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e}: the interface cannot \
+                            "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e} N·m·s/rad: the interface cannot \
                              destabilise it within the range (external damping too high, or the interface's relative rotation too small \
                              in the unstable mode); widen --range or check the model",
                             self.s.range.1, self.s.c_max
                         )
-                    }));
+                    } });
                 }
                 c = (c * 4.0).min(c_max);
                 r = self.eval(c, k)?;
@@ -130,12 +133,14 @@ impl Evaluator<'_> {
             hi = c;
             loop {
                 if c <= c_min {
-                    return Err(crate::Error::Model(format!(
-                        "even a moment damping of {:.4e} gives a threshold of {:.0} rpm, below the target {target} rpm; \
-                         the instability is not caused by this interface alone",
-                        self.s.c_min,
-                        r.0.unwrap_or(f64::NAN)
-                    )));
+                    return Err(crate::Error::Calibration {
+                        message: format!(
+                            "even a moment damping of {:.4e} N·m·s/rad gives a threshold of {:.0} rpm, below the target {target} rpm; \
+                             the instability is not caused by this interface alone",
+                            self.s.c_min,
+                            r.0.unwrap_or(f64::NAN)
+                        ),
+                    });
                 }
                 c = (c / 4.0).max(c_min);
                 r = self.eval(c, k)?;
@@ -170,34 +175,43 @@ impl Evaluator<'_> {
     }
 }
 
-/// Calibrate the interface(s) `key` — an id or `i-j`, or several separated by commas, which
+/// Calibrate the interface(s) `key` — a name or `i-j`, or several separated by commas, which
 /// then share one C (and K) — to the target threshold (and frequency).
 pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f64>, s: Settings) -> crate::Result<Calibration> {
     let mut idx = Vec::new();
     for k in key.split(',').map(str::trim) {
-        let i = model.find_connection(k).ok_or_else(|| {
-            let ids: Vec<String> = model.connections.iter().map(|c| format!("{} ({})", c.id, c.stations_label())).collect();
-            crate::Error::Model(format!("no connection '{k}'; the model's connections are: {}", ids.join(", ")))
+        let i = model.find_connection(k).ok_or_else(|| crate::Error::UnknownConnection {
+            key: k.to_string(),
+            valid: model.connections.iter().map(|c| format!("{} ({})", c.name, c.stations_label())).collect(),
         })?;
-        if model.connections[i].hysteretic_moment_damping > 0.0 {
-            return Err(crate::Error::Model(format!("connection '{k}' is a hysteretic interface; calibrate works on the viscous model's moment damping")));
-        }
-        if model.connections[i].kind != ConnectionKind::Interface {
-            return Err(crate::Error::Model(format!("connection '{k}' is a {:?}, not an [[interface]]; only an interface has a moment damping to calibrate", model.connections[i].kind)));
+        let con = &model.connections[i];
+        if con.kind != ConnectionKind::Interface || viscous(model, i).is_none() {
+            return Err(crate::Error::WrongConnection {
+                connection: k.to_string(),
+                problem: format!("it is a {} with the {} law; calibrate works on the moment damping of a viscous [[interface]]", con.kind.as_str(), con.law.name()),
+            });
         }
         idx.push(i);
     }
-    let con = &model.connections[idx[0]];
+    let bad = |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: format!("{value}"), expected: expected.into() };
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
-        return Err(crate::Error::Model(format!("the target threshold {target_rpm} rpm is outside the search range {}..{} rpm", s.range.0, s.range.1)));
+        return Err(bad("target threshold", target_rpm, &format!("must lie inside the search range {}..{} rpm", s.range.0, s.range.1)));
     }
-    let fc = model.units.to_si(Quantity::MomentDamping);
-    let fk = model.units.to_si(Quantity::MomentStiffness);
-    let c0 = if con.rotating_moment_damping > 0.0 { con.rotating_moment_damping } else { fc };
-    let k0 = con.k[2][2].as_ref().map(|t| t.at(0.0)).unwrap_or(0.0);
-    let names: Vec<String> = idx.iter().map(|&i| model.connections[i].id.clone()).collect();
+    if let Some(f) = target_cpm.filter(|f| !(*f > 0.0 && f.is_finite())) {
+        return Err(bad("target frequency", f, "must be a positive number of cpm"));
+    }
+    if !(s.c_min > 0.0 && s.c_min.is_finite()) {
+        return Err(bad("c_min", s.c_min, "the lower bound of the moment damping must be a positive number"));
+    }
+    if !(s.c_max > s.c_min && s.c_max.is_finite()) {
+        return Err(bad("c_max", s.c_max, &format!("the upper bound of the moment damping must be finite and above c_min = {}", s.c_min)));
+    }
+    let v0 = viscous(model, idx[0]).cloned().unwrap_or_default();
+    let c0 = if v0.moment_damping > 0.0 { v0.moment_damping } else { s.c_min.max(1.0).min(s.c_max) };
+    let k0 = v0.moment_stiffness;
+    let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
     let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0 };
-    let mut notes = Vec::new();
+    let notes = Vec::new();
     let (c, k, t, f, w) = match target_cpm {
         None => {
             let (c, t, f, w) = ev.calibrate_c(target_rpm, None, c0)?;
@@ -205,7 +219,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         }
         Some(fstar) => {
             // secant in log K on the frequency error
-            let mut k_a = if k0 > 0.0 { k0 } else { fk * 1e3 };
+            let mut k_a = if k0 > 0.0 { k0 } else { 1e3 };
             let (mut c, mut t, mut f, mut w) = ev.calibrate_c(target_rpm, Some(k_a), c0)?;
             let mut e_a = f.unwrap_or(f64::NAN) - fstar;
             let mut k_b = k_a * 2.0;
@@ -231,17 +245,16 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
                 (k_a, e_a) = (k_b, e_b);
                 k_b = ln.exp();
             }
-            if let Some(fr) = out.3 {
-                if (fr - fstar).abs() > 0.01 * fstar {
-                    let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-                    let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-                    notes.push(format!(
-                        "frequency target {fstar} cpm not reached: with the threshold held at {target_rpm} rpm, moment stiffness from {:.3e} to {:.3e} \
-                         moves the unstable mode only between {lo:.1} and {hi:.1} cpm; the frequency is set by the rest of the model, not by this interface",
-                        klo / fk,
-                        khi / fk
-                    ));
-                }
+            if out.3.is_none_or(|fr| (fr - fstar).abs() > 0.01 * fstar) {
+                let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+                let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+                return Err(crate::Error::Calibration {
+                    message: format!(
+                        "frequency target {fstar} cpm not reached (within 1 %): with the threshold held at {target_rpm} rpm, moment stiffness from {klo:.3e} to {khi:.3e} N·m/rad \
+                         moves the unstable mode only between {lo:.1} and {hi:.1} cpm (closest {:.1} cpm); the frequency is set by the rest of the model, not by this interface",
+                        out.3.unwrap_or(f64::NAN)
+                    ),
+                });
             }
             out
         }
@@ -252,15 +265,15 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let tm = ev.eval(c / 1.02, kk)?.0;
     let (sens, elas) = match (tp, tm, t) {
         (Some(a), Some(b), Some(t0)) => {
-            let d = (a - b) / ((c * 1.02 - c / 1.02) / fc);
-            (Some(d), Some(d * (c / fc) / t0))
+            let d = (a - b) / (c * 1.02 - c / 1.02);
+            (Some(d), Some(d * c / t0))
         }
         _ => (None, None),
     };
     Ok(Calibration {
         connection: names.join(","),
-        moment_damping: c / fc,
-        moment_stiffness: k / fk,
+        moment_damping: c,
+        moment_stiffness: k,
         threshold_rpm: t,
         frequency_cpm: f,
         whirl: w,

@@ -1,8 +1,11 @@
-//! Errors with a place: every input problem names the file, line, column and field, and says
-//! what would be valid.
+//! Errors. Every input problem names the file, line, column and field and says what would be
+//! valid ([`InputError`]); every other failure is an [`Error`] variant with the data a caller
+//! needs (which speed, which connection, which coordinate).
 
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+
+use crate::model::ConnectionKind;
 
 /// An error in a model (or other input) file.
 #[derive(Debug, Clone)]
@@ -27,61 +30,103 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-/// Maps byte offsets of a source text to line and column.
-#[derive(Clone)]
-pub struct SourceMap {
-    pub file: PathBuf,
-    line_starts: Vec<usize>,
+/// The part of a model that made a linear system singular.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SingularPart {
+    /// the stiffness among massless, undamped coordinates (K_ss)
+    MasslessStiffness,
+    /// the damping among massless, damped coordinates (C_dd)
+    MasslessDamping,
+    /// the mass matrix is not positive definite
+    Mass,
 }
 
-impl SourceMap {
-    pub fn new(file: &Path, text: &str) -> Self {
-        let mut line_starts = vec![0];
-        for (i, b) in text.bytes().enumerate() {
-            if b == b'\n' {
-                line_starts.push(i + 1);
-            }
-        }
-        SourceMap { file: file.to_path_buf(), line_starts }
-    }
-
-    /// 1-based (line, column) of byte offset `pos`.
-    pub fn line_col(&self, pos: usize) -> (usize, usize) {
-        let line = match self.line_starts.binary_search(&pos) {
-            Ok(i) => i,
-            Err(i) => i - 1,
-        };
-        (line + 1, pos - self.line_starts[line] + 1)
-    }
-
-    /// An error at byte offset `pos`.
-    pub fn error(&self, pos: usize, message: impl Into<String>) -> InputError {
-        let (line, col) = self.line_col(pos);
-        InputError { file: self.file.clone(), line, col, message: message.into() }
-    }
-
-    /// An error about the whole file.
-    pub fn whole(&self, message: impl Into<String>) -> InputError {
-        InputError { file: self.file.clone(), line: 0, col: 0, message: message.into() }
-    }
-}
-
-/// Errors of an analysis run: bad input, or a model that cannot be analysed as asked.
+/// Errors of building a model or running an analysis.
 #[derive(Debug)]
 pub enum Error {
+    /// a problem in an input file, with its place
     Input(InputError),
-    /// The model is valid as a file but not analysable (e.g. a speed outside a coefficient
-    /// table whose policy is "error", or a singular system).
-    Model(String),
-    Io(String),
+    /// a bad argument of an analysis or a command (a range, a count, a bound)
+    InvalidArgument { name: String, value: String, expected: String },
+    /// a model built in code that breaks a rule (`item` says which part)
+    InvalidModel { item: String, problem: String },
+    /// a rigid-body mode that nothing holds
+    Unconstrained { shaft: usize, shaft_name: String, station: usize, direction: &'static str },
+    /// a speed outside a coefficient table whose policy is `error`
+    OutsideTable { speed_rpm: f64, connection: String, kind: ConnectionKind, coefficient: String, range_rpm: (f64, f64) },
+    /// a singular linear system
+    Singular { part: SingularPart, speed_rpm: Option<f64> },
+    /// no coordinate is left free (everything is tied to ground)
+    NoFreeDegree,
+    /// the eigen-solver failed to converge
+    EigenSolver { speed_rpm: Option<f64>, detail: String },
+    /// a connection named on the command line or in a study does not exist
+    UnknownConnection { key: String, valid: Vec<String> },
+    /// a connection exists but cannot be used as asked
+    WrongConnection { connection: String, problem: String },
+    /// calibration could not meet its target
+    Calibration { message: String },
+    /// an analysis that ran but has no answer to give (e.g. no elastic mode)
+    NoResult { analysis: &'static str, why: String },
+    /// reading or writing a file
+    Io { path: PathBuf, message: String },
+}
+
+impl Error {
+    /// The same error with the speed at which it happened, where it has a place for one.
+    pub fn at_speed(self, rpm: f64) -> Error {
+        match self {
+            Error::Singular { part, speed_rpm: None } => Error::Singular { part, speed_rpm: Some(rpm) },
+            Error::EigenSolver { speed_rpm: None, detail } => Error::EigenSolver { speed_rpm: Some(rpm), detail },
+            e => e,
+        }
+    }
+
+    /// Whether the error is the user's input (exit code 2 on the command line) rather than a
+    /// model that cannot be analysed as asked (exit code 1).
+    pub fn is_input(&self) -> bool {
+        matches!(self, Error::Input(_) | Error::InvalidArgument { .. } | Error::UnknownConnection { .. })
+    }
+}
+
+fn at(speed: &Option<f64>) -> String {
+    speed.map(|s| format!(" at {s} rpm")).unwrap_or_default()
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Input(e) => write!(f, "{e}"),
-            Error::Model(m) => write!(f, "{m}"),
-            Error::Io(m) => write!(f, "{m}"),
+            Error::InvalidArgument { name, value, expected } => write!(f, "{name} = {value}: {expected}"),
+            Error::InvalidModel { item, problem } => write!(f, "{item}: {problem}"),
+            Error::Unconstrained { shaft_name, station, direction, .. } => write!(
+                f,
+                "the model has an unconstrained rigid-body mode: shaft '{shaft_name}' can move freely in {direction} (largest at station {station}); \
+                 add a bearing, support, connection or tie that holds it"
+            ),
+            Error::OutsideTable { speed_rpm, connection, kind, coefficient, range_rpm: (lo, hi) } => write!(
+                f,
+                "speed {speed_rpm} rpm is outside the table of {coefficient} of {} '{connection}' ({lo}..{hi} rpm); \
+                 extend the table or set extrapolate = \"hold\" on that connection",
+                kind.as_str()
+            ),
+            Error::Singular { part, speed_rpm } => match part {
+                SingularPart::MasslessStiffness => write!(
+                    f,
+                    "a massless, undamped part of the model has no stiffness to hold it (singular K_ss){}: \
+                     a station with nothing attached but a zero coefficient, or a massless shaft that floats",
+                    at(speed_rpm)
+                ),
+                SingularPart::MasslessDamping => write!(f, "the damping among massless, damped coordinates is singular (C_dd){}", at(speed_rpm)),
+                SingularPart::Mass => write!(f, "the mass matrix is not positive definite{}", at(speed_rpm)),
+            },
+            Error::NoFreeDegree => write!(f, "the model has no free degree of freedom: every station is tied to ground"),
+            Error::EigenSolver { speed_rpm, detail } => write!(f, "the eigen-solver failed{}: {detail}", at(speed_rpm)),
+            Error::UnknownConnection { key, valid } => write!(f, "no connection '{key}'; the model's connections are: {}", valid.join(", ")),
+            Error::WrongConnection { connection, problem } => write!(f, "connection '{connection}': {problem}"),
+            Error::Calibration { message } => write!(f, "{message}"),
+            Error::NoResult { analysis, why } => write!(f, "{analysis}: {why}"),
+            Error::Io { path, message } => write!(f, "{}: {message}", path.display()),
         }
     }
 }
@@ -94,19 +139,5 @@ impl From<InputError> for Error {
     }
 }
 
+/// whirl's result type.
 pub type Result<T> = std::result::Result<T, Error>;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn line_col_counts_from_one() {
-        let m = SourceMap::new(Path::new("a.toml"), "ab\ncd\n\nef");
-        assert_eq!(m.line_col(0), (1, 1));
-        assert_eq!(m.line_col(1), (1, 2));
-        assert_eq!(m.line_col(3), (2, 1));
-        assert_eq!(m.line_col(7), (4, 1));
-        assert_eq!(m.error(4, "x").to_string(), "a.toml:2:2: x");
-    }
-}

@@ -1,28 +1,45 @@
 //! whirl — rotordynamics of built-up rotors, with friction at shrink and interference fits.
 //!
 //! The pipeline, one module per job:
-//! model input ([`input`]) → the validated model ([`model`]) with elements ([`element`]) and
-//! connections ([`table`] for their speed tables) → assembly ([`assembly`]) → the eigen
-//! solver ([`solver`]) → analyses ([`modes`], [`campbell`], [`threshold`], [`critical_map`])
-//! → plots ([`plot`]) and reports ([`report`]).
+//!
+//! | step | module |
+//! |---|---|
+//! | model input: model, fit and study files, speed ranges, safe writes | [`io`] |
+//! | the model: shafts of beam elements, disks, connections and their laws, speed tables; built in code with [`model::ModelBuilder`] | [`model`] |
+//! | assembly at a speed (and whirl frequency), rigid ties eliminated exactly | [`assembly`] |
+//! | the eigen-solve: state form with exact condensation, dense and partial solvers | [`solver`] |
+//! | analyses: modes, Campbell, threshold, critical-speed map, free-free, parallel sweeps | [`analysis`] |
+//! | interference fits of rotating rings | [`fit`] |
+//! | calibration of interface coefficients to a measured threshold | [`calibrate`] |
+//! | parametric studies | [`study`] |
+//! | tables and SVG plots, in the model's units | [`output`] |
+//!
+//! A new bearing or friction law is a file in [`model::law`] (one impl of
+//! [`model::law::ConnectionLaw`]) plus its section in [`io::model_file`]; a new analysis is a
+//! module in [`analysis`]; a new output format is a module in [`output`].
+//!
+//! ```
+//! // the threshold speed of instability of a shipped example, from its file
+//! let model = whirl::io::model_file::load(std::path::Path::new("examples/jafri/single_disk_loose.toml")).unwrap();
+//! let sys = whirl::assembly::System::new(&model).unwrap();
+//! let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 6000.0) };
+//! let t = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
+//! assert!(t.threshold_rpm.is_none()); // stable to 6000 rpm with the dissertation's coefficients
+//! ```
+//!
+//! Theory, sign conventions and sources: `docs/theory.md`.
 
+pub mod analysis;
 pub mod assembly;
 pub mod calibrate;
-pub mod campbell;
-pub mod critical_map;
-pub mod element;
 pub mod error;
 pub mod fit;
-pub mod input;
+pub mod io;
 pub mod model;
-pub mod modes;
-pub mod plot;
-pub mod report;
+pub mod output;
 pub mod root;
 pub mod solver;
 pub mod study;
-pub mod table;
-pub mod threshold;
 pub mod units;
 
 pub use error::{Error, InputError, Result};

@@ -7,9 +7,16 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
+use whirl::analysis::modes::ModalOptions;
+use whirl::analysis::threshold::ThresholdSettings;
+use whirl::analysis::{campbell, critical_map, free_free, modes, threshold};
 use whirl::assembly::System;
-use whirl::modes::ModalOptions;
-use whirl::{campbell, critical_map, input, modes, plot, report, threshold, Error};
+use whirl::io::speeds::{parse_range, parse_span};
+use whirl::io::write::{write_all, write_atomic};
+use whirl::io::{fit_file, model_file};
+use whirl::output::{svg as plot, table as report};
+use whirl::units::Quantity;
+use whirl::Error;
 
 #[derive(Parser)]
 #[command(name = "whirl", version, about = "Rotordynamic stability of built-up rotors with slipping shrink fits")]
@@ -153,7 +160,7 @@ enum Cmd {
         range: String,
         #[arg(long, default_value_t = 100.0)]
         step: f64,
-        /// bounds of the moment damping, model units
+        /// bounds of the moment damping, in the model's units
         #[arg(long, default_value_t = 1e-3)]
         c_min: f64,
         #[arg(long, default_value_t = 1e9)]
@@ -188,28 +195,67 @@ enum Cmd {
 struct Envelope<'a, T: Serialize> {
     whirl_version: &'a str,
     model: String,
+    /// the model's unit system (JSON values are SI whatever it is)
     units: whirl::units::UnitSystem,
     #[serde(flatten)]
     result: T,
 }
 
-fn emit<T: Serialize>(json: bool, model_path: &Path, m: &whirl::Model, result: &T, table: impl FnOnce() -> String) -> Result<(), Error> {
-    if json {
-        let env = Envelope { whirl_version: env!("CARGO_PKG_VERSION"), model: model_path.display().to_string(), units: m.units, result };
-        let s = serde_json::to_string_pretty(&env).map_err(|e| Error::Io(e.to_string()))?;
-        println!("{s}");
-    } else {
-        print!("{}", table());
+/// Print to stdout; a closed pipe (`whirl … | head`) ends the program quietly, as Unix tools
+/// do, and any other write error is an error.
+fn print_out(text: &str) -> Result<(), Error> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(Error::Io { path: "standard output".into(), message: e.to_string() }),
     }
-    Ok(())
+}
+
+fn to_json<T: Serialize>(v: &T) -> Result<String, Error> {
+    serde_json::to_string_pretty(v).map(|s| s + "\n").map_err(|e| Error::Io { path: "JSON output".into(), message: e.to_string() })
+}
+
+/// JSON (SI values, speeds in rpm, frequencies in Hz and cpm) or the text table.
+fn emit<T: Serialize>(json: bool, model_path: &Path, units: whirl::units::UnitSystem, result: &T, table: impl FnOnce() -> String) -> Result<(), Error> {
+    if json {
+        let env = Envelope { whirl_version: env!("CARGO_PKG_VERSION"), model: model_path.display().to_string(), units, result };
+        print_out(&to_json(&env)?)
+    } else {
+        print_out(&table())
+    }
 }
 
 fn svg_out(path: &Option<PathBuf>, text: impl FnOnce() -> String) -> Result<(), Error> {
     if let Some(p) = path {
-        plot::write_atomic(p, &text())?;
+        write_atomic(p, &text())?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// Load a model, printing its notes (deprecated keys) to stderr.
+fn load(path: &Path) -> Result<whirl::Model, Error> {
+    let m = model_file::load(path)?;
+    for n in &m.notes {
+        eprintln!("warning: {n}");
+    }
+    Ok(m)
+}
+
+fn arg_err(name: &str, value: impl std::fmt::Display, expected: impl Into<String>) -> Error {
+    Error::InvalidArgument { name: name.into(), value: value.to_string(), expected: expected.into() }
+}
+
+/// A speed given on the command line: finite and ≥ 0 rpm.
+fn speed_arg(name: &str, v: f64) -> Result<f64, Error> {
+    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(arg_err(name, v, "must be a speed from 0 to 1e7 rpm")) }
+}
+
+/// A count given on the command line.
+fn count_arg(name: &str, v: usize, lo: usize, hi: usize) -> Result<usize, Error> {
+    if (lo..=hi).contains(&v) { Ok(v) } else { Err(arg_err(name, v, format!("must be from {lo} to {hi}"))) }
 }
 
 #[derive(Serialize)]
@@ -223,107 +269,111 @@ struct ModesOut<'a> {
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
+    let span = |s: &str| parse_span(s).map_err(|e| arg_err("range", s, e));
+    let grid = |s: &str| parse_range(s).map_err(|e| arg_err("speeds", s, e));
     match cli.cmd {
         Cmd::Modes { model, speed, modes: n, json, svg, mode } => {
-            let m = input::load(&model)?;
+            let speed = speed_arg("--speed", speed)?;
+            let n = count_arg("--modes", n, 1, 10_000)?;
+            let m = load(&model)?;
             let sys = System::new(&m)?;
             let r = modes::analyze(&sys, speed, ModalOptions::default())?;
             let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
-            emit(json, &model, &m, &out, || report::modes_table(&r, n))?;
-            if let Some(md) = r.modes.get(mode.saturating_sub(1)) {
+            emit(json, &model, m.units, &out, || report::modes_table(&r, n, m.units))?;
+            if svg.is_some() {
+                let md = r.modes.get(mode.wrapping_sub(1)).ok_or_else(|| arg_err("--mode", mode, format!("there are {} modes to draw (1..{})", r.modes.len(), r.modes.len())))?;
                 svg_out(&svg, || plot::mode_shape_svg(&m, md, speed))?;
             }
         }
         Cmd::Campbell { model, speeds, modes: n, json, svg, stability_svg } => {
-            let m = input::load(&model)?;
+            let n = count_arg("--modes", n, 1, 1000)?;
+            let sp = grid(&speeds)?;
+            let m = load(&model)?;
             let sys = System::new(&m)?;
-            let sp = campbell::parse_range(&speeds).map_err(Error::Model)?;
             let c = campbell::campbell(&sys, &sp, n, ModalOptions::default())?;
-            emit(json, &model, &m, &c, || report::campbell_table(&c))?;
+            emit(json, &model, m.units, &c, || report::campbell_table(&c))?;
             let title = format!("Campbell diagram: {}", if m.title.is_empty() { model.display().to_string() } else { m.title.clone() });
             svg_out(&svg, || plot::campbell_svg(&c, &title))?;
             svg_out(&stability_svg, || plot::stability_svg(&c, None, "stability map"))?;
         }
         Cmd::Threshold { model, range, step, json, svg, mode_svg } => {
-            let m = input::load(&model)?;
+            let (lo, hi) = span(&range)?;
+            let m = load(&model)?;
             let sys = System::new(&m)?;
-            let (lo, hi) = campbell::parse_span(&range).map_err(Error::Model)?;
-            let t = threshold::threshold(&sys, lo, hi, step, ModalOptions::default())?;
-            emit(json, &model, &m, &t, || report::threshold_table(&t))?;
+            let t = threshold::threshold(&sys, &ThresholdSettings { step, ..ThresholdSettings::new(lo, hi) })?;
+            emit(json, &model, m.units, &t, || report::threshold_table(&t))?;
             if svg.is_some() {
-                let grid = campbell::parse_range(&format!("{lo}:{hi}:{}", step.max((hi - lo) / 400.0))).map_err(Error::Model)?;
-                let c = campbell::campbell(&sys, &grid, 8, ModalOptions::default())?;
+                let g = parse_range(&format!("{lo}:{hi}:{}", step.max((hi - lo) / 400.0))).map_err(|e| arg_err("--step", step, e))?;
+                let c = campbell::campbell(&sys, &g, 8, ModalOptions::default())?;
                 svg_out(&svg, || plot::stability_svg(&c, t.threshold_rpm, &format!("stability map: {}", m.title)))?;
             }
-            if let (Some(_), Some(at)) = (&mode_svg, t.threshold_rpm) {
-                let r = modes::analyze(&sys, (at + 1.0).min(hi), ModalOptions::default())?;
-                if let Some(md) = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
-                    svg_out(&mode_svg, || plot::mode_shape_svg(&m, md, at))?;
-                }
+            if mode_svg.is_some() {
+                let (Some(at), Some(um)) = (t.threshold_rpm, &t.unstable_mode) else {
+                    return Err(Error::NoResult { analysis: "--mode-svg", why: format!("the model is stable over {lo}..{hi} rpm, so there is no unstable mode to draw") });
+                };
+                svg_out(&mode_svg, || plot::mode_shape_svg(&m, &um.mode, at))?;
             }
         }
         Cmd::CriticalMap { model, kmin, kmax, points, modes: n, bearings, json, svg } => {
-            let m = input::load(&model)?;
-            let f = m.units.to_si(whirl::units::Quantity::Stiffness);
-            let ks: Vec<f64> = m
-                .connections
-                .iter()
-                .filter(|c| c.kind == whirl::model::ConnectionKind::Bearing)
-                .filter_map(|c| c.k[0][0].as_ref().map(|t| t.at(0.0)))
-                .filter(|k| *k > 0.0)
-                .collect();
-            let mean = if ks.is_empty() { 1e7 } else { ks.iter().sum::<f64>() / ks.len() as f64 };
+            let m = load(&model)?;
+            let f = m.units.to_si(Quantity::Stiffness);
+            let mean = critical_map::mean_bearing_stiffness(&m).unwrap_or(1e7);
             let lo = kmin.map(|k| k * f).unwrap_or(mean * 1e-2);
             let hi = kmax.map(|k| k * f).unwrap_or(mean * 1e2);
-            let c = critical_map::critical_map(&m, &bearings, lo, hi, points, n)?;
-            emit(json, &model, &m, &c, || report::critical_map_table(&c))?;
-            svg_out(&svg, || plot::critical_map_svg(&c))?;
+            let c = critical_map::critical_map(&m, &bearings, lo, hi, points, count_arg("--modes", n, 1, 100)?)?;
+            emit(json, &model, m.units, &c, || report::critical_map_table(&c, m.units))?;
+            svg_out(&svg, || plot::critical_map_svg(&c, m.units))?;
         }
         Cmd::FreeFree { model, speed, modes: n, json } => {
-            let m = input::load(&model)?;
-            let ff = m.free_free();
-            let sys = System::new(&ff)?;
-            let r = modes::analyze(&sys, speed, ModalOptions::default())?;
+            let speed = speed_arg("--speed", speed)?;
+            let n = count_arg("--modes", n, 1, 10_000)?;
+            let m = load(&model)?;
+            let r = free_free::free_free(&m, speed, ModalOptions::default())?;
             let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
-            emit(json, &model, &m, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n)))?;
+            emit(json, &model, m.units, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n, m.units)))?;
         }
         Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg, compare, mark, compare_svg } => {
-            let (fm, units, title) = input::load_fit(&file)?;
-            let sp = campbell::parse_range(&speeds).map_err(Error::Model)?;
-            let l = units.to_si(whirl::units::Quantity::Length);
-            let r = whirl::fit::report(&fm, units, &sp, fit_target.map(|t| t * l), stress_speed);
-            if json {
-                let env = Envelope { whirl_version: env!("CARGO_PKG_VERSION"), model: file.display().to_string(), units, result: &r };
-                println!("{}", serde_json::to_string_pretty(&env).map_err(|e| Error::Io(e.to_string()))?);
-            } else {
-                print!("{}", report::fit_table(&r, units, &title));
+            let sp = grid(&speeds)?;
+            let stress_speed = speed_arg("--stress-speed", stress_speed)?;
+            let (fm, units, title) = fit_file::load_fit(&file)?;
+            let l = units.to_si(Quantity::Length);
+            if let Some(t) = fit_target.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+                return Err(arg_err("--fit-target", t, "must be a radial fit ≥ 0 in the file's length unit"));
             }
+            let r = whirl::fit::report(&fm, &sp, fit_target.map(|t| t * l), stress_speed);
+            emit(json, &file, units, &r, || report::fit_table(&r, units, &title))?;
             svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
             svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
             svg_out(&yield_svg, || plot::fit_yield_svg(&fm, units, fm.interfaces.len() - 1, &title))?;
             if compare_svg.is_some() {
                 let mut others = Vec::new();
                 for f in &compare {
-                    let (m2, u2, t2) = input::load_fit(f)?;
-                    if u2 != units {
-                        return Err(Error::Model(format!("{} is in {:?} units, {} in {:?}; compare files of one unit system", f.display(), u2, file.display(), units)));
-                    }
-                    others.push((t2, whirl::fit::report(&m2, u2, &sp, None, 0.0)));
+                    let (m2, _, t2) = fit_file::load_fit(f)?;
+                    others.push((t2, whirl::fit::report(&m2, &sp, None, 0.0)));
                 }
                 let mut curves = vec![(title.clone(), &r)];
                 curves.extend(others.iter().map(|(t, rr)| (t.clone(), rr)));
-                svg_out(&compare_svg, || plot::fit_compare_svg(&curves, &mark, fit_target, units))?;
+                svg_out(&compare_svg, || plot::fit_compare_svg(&curves, &mark, fit_target.map(|t| t * l), units))?;
             }
         }
         Cmd::Calibrate { model, connection, target_threshold, target_frequency, range, step, c_min, c_max, json } => {
-            let m = input::load(&model)?;
-            let (lo, hi) = campbell::parse_span(&range).map_err(Error::Model)?;
-            let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min, c_max, tol_rpm: 0.5 };
+            let (lo, hi) = span(&range)?;
+            let m = load(&model)?;
+            let fc = m.units.to_si(Quantity::MomentDamping);
+            let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min: c_min * fc, c_max: c_max * fc, tol_rpm: 0.5 };
             let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
-            emit(json, &model, &m, &c, || report::calibration_table(&c, m.units))?;
+            emit(json, &model, m.units, &c, || report::calibration_table(&c, m.units))?;
         }
         Cmd::Study { base, study, out, jobs, json } => {
-            let st = whirl::study::load(&base, &study)?;
+            let jobs = count_arg("--jobs", jobs, 1, 256)?;
+            let st = whirl::io::study_file::load(&base, &study)?;
+            if let Some(dir) = &out {
+                if !dir.is_dir() {
+                    return Err(Error::Io { path: dir.clone(), message: "the output folder does not exist; create it first".into() });
+                }
+                // a folder we cannot write to is found now, not after the whole study has run
+                write_atomic(&dir.join(".whirl-write-check"), "").and_then(|_| std::fs::remove_file(dir.join(".whirl-write-check")).map_err(|e| Error::Io { path: dir.clone(), message: e.to_string() }))?;
+            }
             let n = st.cases.len();
             eprintln!("running {n} cases");
             let progress = |d: usize, n: usize, name: &str| {
@@ -331,33 +381,32 @@ fn run(cli: Cli) -> Result<(), Error> {
                 eprintln!("[{}{}] {d}/{n} {name}", "#".repeat(w), " ".repeat(30 - w));
             };
             let rs = whirl::study::run(&st, jobs, &progress);
-            let md = whirl::study::markdown(&rs);
+            let md = whirl::output::study::markdown(&rs);
             if json {
-                println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs })).map_err(|e| Error::Io(e.to_string()))?);
+                print_out(&to_json(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs }))?)?;
             } else {
-                print!("{md}");
+                print_out(&md)?;
             }
             if let Some(dir) = out {
-                plot::write_atomic(&dir.join("study.md"), &md)?;
-                plot::write_atomic(&dir.join("study.csv"), &whirl::study::csv(&rs))?;
-                plot::write_atomic(&dir.join("study.json"), &serde_json::to_string_pretty(&rs).map_err(|e| Error::Io(e.to_string()))?)?;
+                let mut files = vec![(dir.join("study.md"), md.clone()), (dir.join("study.csv"), whirl::output::study::csv(&rs)), (dir.join("study.json"), to_json(&rs)?)];
                 if st.analysis == whirl::study::Analysis::Stability {
-                    plot::write_atomic(&dir.join("study.svg"), &plot::study_svg(&rs, st.range.1))?;
+                    files.push((dir.join("study.svg"), plot::study_svg(&rs, st.range.1)));
                 }
+                write_all(&files)?;
                 eprintln!("wrote the study's files in {}", dir.display());
             }
         }
         Cmd::Geometry { model, svg, json } => {
-            let m = input::load(&model)?;
+            let m = load(&model)?;
             #[derive(Serialize)]
             struct Station {
                 station: usize,
+                /// axial position, m
                 z: f64,
                 shaft: usize,
             }
-            let lu = m.units.to_si(whirl::units::Quantity::Length);
-            let st: Vec<Station> = (1..=m.n_stations()).map(|s| Station { station: s, z: m.station_z(s) / lu, shaft: m.shaft_of_station(s) + 1 }).collect();
-            emit(json, &model, &m, &serde_json::json!({ "stations": st }), || report::geometry_table(&m))?;
+            let st: Vec<Station> = (1..=m.n_stations()).map(|s| Station { station: s, z: m.station_z(s), shaft: m.shaft_of_station(s) + 1 }).collect();
+            emit(json, &model, m.units, &serde_json::json!({ "stations": st }), || report::geometry_table(&m))?;
             svg_out(&svg, || plot::geometry_svg(&m))?;
         }
     }
@@ -365,18 +414,20 @@ fn run(cli: Cli) -> Result<(), Error> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    // whirl runs one eigen-solve per core across speeds; faer's own threads would only
-    // compete with those (measured: a 392-state eigen-solve is 2.6x faster sequential)
-    faer::set_global_parallelism(faer::Par::Seq);
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // --help and --version print and succeed; a bad command line is bad input (2)
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            match e {
-                Error::Input(_) => ExitCode::from(2),
-                _ => ExitCode::from(1),
-            }
+            ExitCode::from(if e.is_input() { 2 } else { 1 })
         }
     }
 }

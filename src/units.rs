@@ -2,8 +2,8 @@
 //!
 //! whirl computes in SI (N, m, kg, s, rad) only. A model file says `units = "si"` or
 //! `units = "us"`; in US customary units lengths are inches, forces pound-force, time seconds,
-//! so the consistent mass unit is lbf·s²/in (≈ 175.127 kg), the unit the seed and XLTRC use for
-//! foundation masses, and densities may be given as weight densities (lbf/in³), as the seed
+//! so the consistent mass unit is lbf·s²/in (≈ 175.127 kg), the unit the dissertation (Jafri 2007) and XLTRC use for
+//! foundation masses, and densities may be given as weight densities (lbf/in³), as the dissertation
 //! does. Speeds are always rpm at the boundary and frequencies are reported in Hz and cpm.
 
 use serde::Serialize;
@@ -12,7 +12,7 @@ use serde::Serialize;
 pub const INCH: f64 = 0.0254;
 /// Newtons per pound-force (exact by definition).
 pub const LBF: f64 = 4.448_221_615_260_5;
-/// Standard gravity, m/s² (exact by definition; 386.0886 in/s², the seed rounds to 386.088).
+/// Standard gravity, m/s² (exact by definition; 386.0886 in/s², the dissertation rounds to 386.088).
 pub const G0: f64 = 9.806_65;
 
 /// rpm → rad/s.
@@ -28,7 +28,9 @@ pub fn rad_to_rpm(w: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UnitSystem {
+    /// N, m, kg, s
     Si,
+    /// lbf, in, s (mass in lbf·s²/in)
     Us,
 }
 
@@ -58,11 +60,25 @@ pub enum Quantity {
     CouplingDamping,
     /// mass·length²
     Inertia,
+    /// a dimensionless ratio (a taper, a loss factor)
+    Ratio,
 }
 
 impl UnitSystem {
+    /// `"si"` or `"us"`, as written in a file.
+    pub fn parse(s: &str) -> Option<UnitSystem> {
+        match s {
+            "si" => Some(UnitSystem::Si),
+            "us" => Some(UnitSystem::Us),
+            _ => None,
+        }
+    }
+
     /// Factor that converts a value in this system's unit of `q` to SI.
     pub fn to_si(self, q: Quantity) -> f64 {
+        if q == Quantity::Ratio {
+            return 1.0;
+        }
         match self {
             UnitSystem::Si => 1.0,
             UnitSystem::Us => {
@@ -83,6 +99,7 @@ impl UnitSystem {
                     Quantity::CouplingStiffness => f,
                     Quantity::CouplingDamping => f,
                     Quantity::Inertia => m * l * l,
+                    Quantity::Ratio => 1.0,
                 }
             }
         }

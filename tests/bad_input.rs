@@ -9,7 +9,7 @@ const BASE: &str = include_str!("../examples/friswell_5_9_1.toml");
 fn bad(from: &str, to: &str, line_of: &str, needle: &str) {
     assert!(BASE.contains(from), "test setup: '{from}' not in the base model");
     let text = BASE.replacen(from, to, 1);
-    let err = whirl::input::parse(Path::new("model.toml"), &text).expect_err(&format!("'{to}' must be refused"));
+    let err = whirl::io::model_file::parse(Path::new("model.toml"), &text).expect_err(&format!("'{to}' must be refused"));
     let want_line = text.lines().position(|l| l.contains(line_of)).expect("line marker") + 1;
     let msg = err.to_string();
     assert!(msg.starts_with(&format!("model.toml:{want_line}:")), "expected line {want_line}: {msg}");
@@ -53,14 +53,32 @@ fn non_positive_diameter() {
 
 #[test]
 fn inner_diameter_not_below_outer() {
-    bad("od = 0.05\n", "od = 0.05\n  id = 0.06\n", "[[shaft.element]]", "id must be smaller than od");
+    bad("od = 0.05\n", "od = 0.05\n  bore = 0.06\n", "[[shaft.element]]", "bore must be smaller than the outer diameter");
+    // the deprecated spelling is read the same way
+    bad("od = 0.05\n", "od = 0.05\n  id = 0.06\n", "[[shaft.element]]", "bore must be smaller than the outer diameter");
+    bad("od = 0.05\n", "od = 0.05\n  id = 0.01\n  bore = 0.01\n", "id = 0.01", "not both bore and its old name id");
+}
+
+/// Renamed keys still work, leave a note that names the line, and give the same model.
+#[test]
+fn deprecated_keys_are_read_with_a_note() {
+    let new = BASE.replacen("od = 0.05\n", "od = 0.05\n  bore = 0.01\n", 1);
+    let old = BASE.replacen("od = 0.05\n", "od = 0.05\n  id = 0.01\n", 1);
+    let a = whirl::io::model_file::parse(Path::new("model.toml"), &new).unwrap();
+    let b = whirl::io::model_file::parse(Path::new("model.toml"), &old).unwrap();
+    assert!(a.notes.is_empty());
+    let line = old.lines().position(|l| l.contains("id = 0.01")).unwrap() + 1;
+    assert_eq!(b.notes.len(), 1);
+    assert!(b.notes[0].contains(&format!("model.toml:{line}:")) && b.notes[0].contains("write `bore`"), "{}", b.notes[0]);
+    assert_eq!(a.elements[0].bore, b.elements[0].bore);
+    assert_eq!(a.elements[0].bore.0, 0.01);
 }
 
 #[test]
 fn speed_table_not_increasing() {
     bad(
-        "kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"",
-        "speeds_rpm = [0, 3000, 2000]\nkxx = [1e6, 1e6, 1e6]\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"",
+        "kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "speeds_rpm = [0, 3000, 2000]\nkxx = [1e6, 1e6, 1e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
         "speeds_rpm = [0, 3000, 2000]",
         "strictly increasing",
     );
@@ -68,13 +86,13 @@ fn speed_table_not_increasing() {
 
 #[test]
 fn table_length_mismatch() {
-    bad("kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"", "speeds_rpm = [0, 3000]\nkxx = [1e6]\nkyy = 1e6\n\n[[bearing]]\nid = \"right\"", "kxx = [1e6]", "one value per speed");
+    bad("kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"", "speeds_rpm = [0, 3000]\nkxx = [1e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"", "kxx = [1e6]", "one value per speed");
 }
 
 #[test]
 fn unconstrained_rigid_body_mode() {
     // without the right bearing the rotor can pivot about the left one
-    bad("[[bearing]]\nid = \"right\"\nstations = [7, 0]\nkxx = 1e6\nkyy = 1e6\n", "", "[[shaft]]", "unconstrained rigid-body mode");
+    bad("[[bearing]]\nname = \"right\"\nstations = [7, 0]\nkxx = 1e6\nkyy = 1e6\n", "", "[[shaft]]", "unconstrained rigid-body mode");
 }
 
 #[test]
@@ -111,14 +129,15 @@ fn cli_exits_nonzero_with_the_place() {
 fn negative_loss_factor_and_interface_models() {
     bad("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = -0.1\n", "loss_factor = -0.1", "must be zero or positive");
     let with_fit = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"coulomb\"\nmoment_damping = 1.0\n";
-    let e = whirl::input::parse(Path::new("model.toml"), &with_fit).unwrap_err().to_string();
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &with_fit).unwrap_err().to_string();
     assert!(e.contains("time-domain solver") && e.starts_with(&format!("model.toml:{}:", with_fit.lines().position(|l| l.contains("coulomb")).unwrap() + 1)), "{e}");
     let hyst = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nmoment_damping = 1.0\n";
-    let e = whirl::input::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
     assert!(e.contains("needs hysteretic_damping"), "{e}");
     // and a good one parses, with the loss factor read from the file
     let ok = BASE.replacen("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = 0.002\n", 1) + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nhysteretic_damping = 50.0\n";
-    let m = whirl::input::parse(Path::new("model.toml"), &ok).unwrap();
+    let m = whirl::io::model_file::parse(Path::new("model.toml"), &ok).unwrap();
     assert_eq!(m.shafts[0].loss_factor, 0.002);
-    assert_eq!(m.connections[2].hysteretic_moment_damping, 50.0);
+    let law = m.connections[2].law.as_any().downcast_ref::<whirl::model::law::HystereticInterface>().expect("a hysteretic law");
+    assert_eq!(law.hysteretic_damping, 50.0);
 }

@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 
-use whirl::modes::Whirl;
+use whirl::analysis::modes::Whirl;
 
 /// One model written in either unit system. Every number is a US value times the SI factor of
 /// its quantity; the factors are written here from their definitions (1 in = 0.0254 m,
@@ -37,13 +37,13 @@ nu = 0.28
   length = {l2:.17e}
   od_left = {d1:.17e}
   od_right = {d2:.17e}
-  id_left = {di:.17e}
-  id_right = {di:.17e}
+  bore_left = {di:.17e}
+  bore_right = {di:.17e}
   material = "steel"
   subelements = 3
     [[shaft.element.layer]]
     od = {dl:.17e}
-    id = {d1:.17e}
+    bore = {d1:.17e}
     material = "alu"
     stiffness = false
 [[shaft]]
@@ -58,7 +58,7 @@ spin_ratio = 0.0
 station = 3
 weight = {wdisk:.17e}
 ip = {ip:.17e}
-id = {id:.17e}
+it = {id:.17e}
 [[bearing]]
 stations = [1, 0]
 speeds_rpm = [0, 5000, 10000]
@@ -131,9 +131,11 @@ fn si_and_us_give_the_same_modes() {
             assert_rel(x.frequency_hz, y.frequency_hz, 1e-9, "frequency");
             assert!((x.damping_ratio - y.damping_ratio).abs() < 1e-9, "ζ {} vs {}", x.damping_ratio, y.damping_ratio);
         }
-        // shapes are reported in the model's own length unit
+        // results are SI whatever the model's units: positions and rotations per metre agree
         let (sa, sb) = (&a.modes[0].shape[2], &b.modes[0].shape[2]);
-        assert_rel(sa.z * 0.0254, sb.z, 1e-12, "station position");
+        assert_rel(sa.z, sb.z, 1e-12, "station position");
+        let largest = |m: &whirl::analysis::modes::Mode| m.shape.iter().map(|s| s.theta_x[0].hypot(s.theta_x[1]).max(s.theta_y[0].hypot(s.theta_y[1]))).fold(0.0, f64::max);
+        assert_rel(largest(&a.modes[0]), largest(&b.modes[0]), 1e-6, "largest rotation per metre");
     }
 }
 
@@ -225,7 +227,7 @@ fn gyroscopic_forward_modes_rise_and_backward_modes_fall() {
     let m = load("examples/friswell_5_9_1.toml");
     let sys = whirl::assembly::System::new(&m).unwrap();
     let speeds: Vec<f64> = (0..=8).map(|k| k as f64 * 500.0).collect();
-    let c = whirl::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
+    let c = whirl::analysis::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
     for t in &c.modes {
         let w = *t.whirl.last().unwrap();
         for k in 2..speeds.len() {
@@ -288,9 +290,9 @@ kyy = 1e6
 fn synchronous_criticals_match_campbell_crossings() {
     let m = load("examples/friswell_5_9_1.toml");
     let sys = whirl::assembly::System::new(&m).unwrap();
-    let (fwd, _) = whirl::critical_map::synchronous_criticals(&sys, 3).unwrap();
+    let (fwd, _) = whirl::analysis::critical_map::synchronous_criticals(&sys, 3).unwrap();
     let speeds: Vec<f64> = (0..=500).map(|k| k as f64 * 20.0).collect();
-    let c = whirl::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
+    let c = whirl::analysis::campbell::campbell(&sys, &speeds, 6, Default::default()).unwrap();
     for (k, f) in fwd.iter().take(2).enumerate() {
         let cross = c.critical_speeds_rpm[k];
         assert_rel(*f, cross, 1e-3, &format!("forward critical {}", k + 1));

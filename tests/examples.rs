@@ -40,9 +40,22 @@ fn every_example_runs_campbell_and_threshold() {
         }
         assert!(c["critical_speeds_rpm"].is_array(), "{f}");
         let t = run_json(&["threshold", f, "--range", "0:15000", "--step", "500", "--json"]);
-        assert!(t["threshold_rpm"].is_null() || t["threshold_rpm"].is_number(), "{f}");
-        for key in ["frequency_cpm", "whirl", "mode_shape"] {
-            assert!(t.get(key).is_some(), "{f}: threshold JSON lacks {key}");
+        // the command line gives what the library gives
+        let sys = whirl::assembly::System::new(&whirl::io::model_file::load(&p).unwrap()).unwrap();
+        let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) };
+        let lib = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
+        match lib.threshold_rpm {
+            Some(at) => {
+                assert!((t["threshold_rpm"].as_f64().unwrap() - at).abs() < 1e-6, "{f}");
+                let um = &t["unstable_mode"];
+                assert!(um["frequency_cpm"].as_f64().unwrap() > 0.0, "{f}: {um}");
+                assert!(["forward", "backward", "planar"].contains(&um["whirl"].as_str().unwrap()), "{f}");
+                assert!(!um["mode"]["shape"].as_array().unwrap().is_empty(), "{f}");
+            }
+            None => {
+                assert!(t["threshold_rpm"].is_null() && t["unstable_mode"].is_null(), "{f}");
+                assert!(t["least_stable_at_end"]["frequency_cpm"].as_f64().unwrap() > 0.0, "{f}");
+            }
         }
         let m = run_json(&["modes", f, "--speed", "3000", "--json"]);
         let md = &m["modes"][0];

@@ -179,7 +179,7 @@ fn three_rings_against_an_independent_assembly() {
 /// differs, docs/fit.md says by how much and why.
 #[test]
 fn seed_figure_readings_for_the_three_cylinders() {
-    let (m, units, _) = whirl::input::load_fit(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fit/two_disk_sleeve.toml")).unwrap();
+    let (m, units, _) = whirl::io::fit_file::load_fit(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fit/two_disk_sleeve.toml")).unwrap();
     let _ = units;
     let mil = 1e-3 * 0.0254;
     // Fig. A3: the aluminum sleeve starts to yield at about 16 mils radial outer fit
@@ -204,7 +204,7 @@ fn bad_fit_files_name_the_line() {
     for (from, to, needle) in cases {
         assert!(base.contains(from), "{from}");
         let text = base.replacen(from, to, 1);
-        let err = whirl::input::parse_fit(Path::new("fit.toml"), &text).expect_err(to).to_string();
+        let err = whirl::io::fit_file::parse_fit(Path::new("fit.toml"), &text).expect_err(to).to_string();
         assert!(err.starts_with("fit.toml:") && err.split(':').nth(1).unwrap().parse::<usize>().unwrap() > 0, "{err}");
         assert!(err.contains(needle), "{err}");
     }
@@ -219,16 +219,17 @@ fn unit_systems_agree_and_cli_prints_the_acceptance_keys() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let f = &v["interfaces"][0];
-    // eq. A46 in psi: 30e6 · 0.00116 · (25 − 1.5625) / (2 · 1.25 · 25) = 13 050 psi
-    assert!((f["pressure"].as_f64().unwrap() - 13050.0).abs() < 1e-6);
+    // eq. A46 in psi: 30e6 · 0.00116 · (25 − 1.5625) / (2 · 1.25 · 25) = 13 050 psi; JSON is SI
+    let psi = whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Stress);
+    assert!(rel(f["pressure"].as_f64().unwrap(), 13050.0 * psi) < 1e-12, "{}", f["pressure"]);
     let cl = f["contact_loss_rpm"].as_f64().unwrap();
     let rho: f64 = 0.283 / 386.088_582_677_165_4;
     let want = rad_to_rpm((4.0 * 30e6 * 0.00116 / (3.3 * rho * 1.25 * 25.0)).sqrt());
     assert!(rel(cl, want) < 1e-9, "{cl} vs {want}");
     // the SI version of the same file gives the same pressure in Pa
-    let (us, _, _) = whirl::input::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
+    let (us, _, _) = whirl::io::fit_file::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
     let si_text = "units = \"si\"\n[[ring]]\ninner_radius = 0.0\nouter_radius = 0.03175\ne = 206842718795.3\nnu = 0.3\nweight_density = 76819.20407\nyield = 344737864.7\n[[ring]]\ninner_radius = 0.03175\nouter_radius = 0.127\ne = 206842718795.3\nnu = 0.3\nweight_density = 76819.20407\nyield = 344737864.7\n[[interface]]\ninterference = 0.000029464\n";
-    let (si, _, _) = whirl::input::parse_fit(Path::new("si.toml"), si_text).unwrap();
+    let (si, _, _) = whirl::io::fit_file::parse_fit(Path::new("si.toml"), si_text).unwrap();
     assert!(rel(us.state(0.0).pressure[0], si.state(0.0).pressure[0]) < 1e-9);
 }
 

@@ -54,7 +54,7 @@ fn example_5_9_9_overhung_rotor() {
 fn example_5_9_1_whirl_directions() {
     let m = load("examples/friswell_5_9_1.toml");
     let r = modes_at(&m, 4000.0);
-    use whirl::modes::Whirl::*;
+    use whirl::analysis::modes::Whirl::*;
     let w: Vec<_> = r.modes.iter().take(6).map(|m| m.whirl).collect();
     assert_eq!(w, vec![Backward, Forward, Backward, Forward, Backward, Forward]);
 }

@@ -13,7 +13,7 @@ use common::*;
 use std::f64::consts::PI;
 
 use whirl::assembly::System;
-use whirl::modes::{ModalOptions, Whirl};
+use whirl::analysis::modes::{ModalOptions, Whirl};
 use whirl::units::{rad_to_rpm, rpm_to_rad};
 
 const E: f64 = 2.0e11;
@@ -48,7 +48,7 @@ rotating_damping = {beta:e}
 [[disk]]
 station = 2
 mass = {M:e}
-id = {id:e}
+it = {id:e}
 [[tie]]
 stations = [1, 0]
 [[tie]]
@@ -74,7 +74,7 @@ stations = [2, 0]
 cxx = {ce:e}
 cyy = {ce:e}
 [[connection]]
-id = "rotating-damping"
+name = "rotating-damping"
 stations = [2, 0]
 speeds_rpm = [0, 100000]
 c = {{ xx = {ci:e}, yy = {ci:e} }}
@@ -95,11 +95,11 @@ fn angular(ci: f64, ce: f64) -> whirl::Model {
         &format!(
             r#"
 [[interface]]
-id = "fit"
+name = "fit"
 stations = [2, 0]
 moment_damping = {ci:e}
 [[connection]]
-id = "external"
+name = "external"
 stations = [2, 0]
 c = {{ axax = {ce:e}, ayay = {ce:e} }}
 "#
@@ -151,11 +151,11 @@ fn translational_jeffcott_threshold() {
         let m = translational(ci, ce);
         let sys = System::new(&m).unwrap();
         let want = rad_to_rpm(wn * (1.0 + ce / ci));
-        let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 20.0, ModalOptions::default()).unwrap();
+        let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
         let got = t.threshold_rpm.expect("unstable in range");
         assert_rel(got, want, 1e-6, &format!("threshold ci={ci} ce={ce}"));
-        assert_eq!(t.whirl, Some(Whirl::Forward));
-        assert_rel(t.frequency_cpm.unwrap(), rad_to_rpm(wn), 1e-4, "unstable mode frequency = ω_n");
+        assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
+        assert_rel(t.unstable_mode.as_ref().unwrap().frequency_cpm, rad_to_rpm(wn), 1e-4, "unstable mode frequency = ω_n");
     }
 }
 
@@ -196,11 +196,11 @@ fn interface_moment_damping_is_a_rotating_damping() {
     let wn = (kt / ID).sqrt();
     let want = rad_to_rpm(wn * (1.0 + ce / ci));
     let sys = System::new(&m).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
     assert_rel(t.threshold_rpm.unwrap(), want, 1e-6, "interface threshold");
-    assert_eq!(t.whirl, Some(Whirl::Forward));
+    assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // the interface's slip in the unstable mode is a circular forward orbit
-    let slip = &t.interface_slip[0];
+    let slip = &t.unstable_mode.as_ref().unwrap().interface_slip[0];
     assert!(slip.whirl_ratio > 0.999 && slip.forward_fraction > 0.999, "{slip:?}");
 }
 
@@ -217,9 +217,9 @@ fn shaft_material_damping_threshold() {
     let wn = (k / M).sqrt();
     let want = rad_to_rpm(wn * (1.0 + ce / (beta * k)));
     let sys = System::new(&model).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 20.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-6, "material-damping threshold");
-    assert_eq!(t.whirl, Some(Whirl::Forward));
+    assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // and the eigenvalues are the Jeffcott roots with ci = β k
     check_eigenvalues(&model, M, k, beta * k, ce, 4000.0);
 }
@@ -247,9 +247,9 @@ fn hysteretic_interface_threshold_is_the_forward_critical() {
     let want = rad_to_rpm(wn);
     // C = 3 ce Ω_n: unstable from the forward critical speed on
     let sys = System::new(&model(3.0 * ce * wn)).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "hysteretic threshold = forward critical");
-    assert_eq!(t.whirl, Some(Whirl::Forward));
+    assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // above it the growth rate is close to (C − ce Ω_n)/(2 Id Ω_n)
     let r = modes_at(&model(3.0 * ce * wn), 1.5 * want);
     let f = r.modes.iter().filter(|m| m.whirl == Whirl::Forward).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).unwrap();
@@ -257,7 +257,7 @@ fn hysteretic_interface_threshold_is_the_forward_critical() {
     assert!(f.eigenvalue[0] > 0.5 * sigma && f.eigenvalue[0] < 2.0 * sigma, "σ {} vs about {sigma}", f.eigenvalue[0]);
     // C = ce Ω_n / 3: stable at every speed
     let sys = System::new(&model(ce * wn / 3.0)).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 3.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) }).unwrap();
     assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
 }
 
@@ -278,10 +278,10 @@ fn loss_factor_threshold_is_the_forward_critical() {
     let eta = 0.01;
     let ce_unstable = eta * k / wn / 3.0;
     let sys = System::new(&model(eta, ce_unstable)).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 2.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "loss-factor threshold");
-    assert_eq!(t.whirl, Some(Whirl::Forward));
+    assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     let sys = System::new(&model(eta, 3.0 * eta * k / wn)).unwrap();
-    let t = whirl::threshold::threshold(&sys, 0.0, 3.0 * want, want / 25.0, ModalOptions::default()).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) }).unwrap();
     assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
 }

@@ -21,10 +21,13 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
     assert!((t - 5800.0).abs() <= 10.0, "threshold {t}");
     // independent check: the model with that C, through the ordinary threshold command
     let text = std::fs::read_to_string(common::root().join("examples/jafri/single_disk_loose.toml")).unwrap();
-    let text = text.replace("moment_damping = 6923.2 ", &format!("moment_damping = {c:e} "));
+    // JSON is SI; the model file is in US units (lbf·in·s/rad)
+    let c_us = whirl::units::UnitSystem::Us.from_si(whirl::units::Quantity::MomentDamping, c);
+    assert!(text.contains("moment_damping = 6923.2 "));
+    let text = text.replace("moment_damping = 6923.2 ", &format!("moment_damping = {c_us:e} "));
     let m = common::parse(&text);
     let sys = whirl::assembly::System::new(&m).unwrap();
-    let th = whirl::threshold::threshold(&sys, 0.0, 20000.0, 100.0, Default::default()).unwrap();
+    let th = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 20000.0) }).unwrap();
     assert!((th.threshold_rpm.unwrap() - 5800.0).abs() <= 10.0);
     // more damping, lower threshold (the sensitivity's sign)
     assert!(v["threshold_sensitivity"].as_f64().unwrap() < 0.0);
@@ -39,18 +42,26 @@ fn calibrate_says_why_a_target_is_out_of_reach() {
     assert!(e.contains("stays stable") && e.contains("external damping"), "{e}");
     // a bearing is not an interface
     let out = whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "coupling-end", "--target-threshold", "5800"]);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not an [[interface]]"));
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("it is a bearing") && e.contains("viscous [[interface]]"), "{e}");
 }
 
 #[test]
 fn app_c_study_files_run() {
-    let dir = std::env::temp_dir().join(format!("whirl-study-{}", std::process::id()));
-    for (base, study, n) in [
+    let root = std::env::temp_dir().join(format!("whirl-study-{}", std::process::id()));
+    for (k, (base, study, n)) in [
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_c.toml", 13),
         ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 10),
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_b.toml", 7),
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_assumptions.toml", 7),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // a fresh folder per study, so that each study's files are its own
+        let dir = root.join(k.to_string());
+        std::fs::create_dir_all(&dir).unwrap();
         let out = whirl(&["study", base, study, "--json", "--out", dir.to_str().unwrap()]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -2,7 +2,7 @@
 use std::path::Path;
 
 use whirl::assembly::System;
-use whirl::modes::{self, ModalResult};
+use whirl::analysis::modes::{self, ModalResult};
 use whirl::Model;
 
 pub fn root() -> &'static Path {
@@ -10,11 +10,11 @@ pub fn root() -> &'static Path {
 }
 
 pub fn load(rel: &str) -> Model {
-    whirl::input::load(&root().join(rel)).unwrap_or_else(|e| panic!("{e}"))
+    whirl::io::model_file::load(&root().join(rel)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn parse(text: &str) -> Model {
-    whirl::input::parse(Path::new("inline.toml"), text).unwrap_or_else(|e| panic!("{e}"))
+    whirl::io::model_file::parse(Path::new("inline.toml"), text).unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn modes_at(m: &Model, rpm: f64) -> ModalResult {

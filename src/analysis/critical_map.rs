@@ -9,22 +9,25 @@
 //! exactly (they carry neither mass nor gyroscopic terms). Real positive eigenvalues `μ = Ω²`
 //! are the criticals; their whirl (forward/backward) comes from the mode shape.
 
+use std::sync::Arc;
+
 use faer::linalg::solvers::Solve;
 use faer::prelude::*;
 use faer::Mat;
 use serde::Serialize;
 
+use crate::analysis::modes::{Orbit, Whirl};
 use crate::assembly::{AssemblyOptions, System};
+use crate::model::law::Tabulated;
 use crate::model::{ConnectionKind, Model};
-use crate::modes::{Whirl, PLANAR};
-use crate::table::SpeedTable;
+use crate::solver::state::pick;
 use crate::units::rad_to_rpm;
 
+/// Critical speeds versus bearing stiffness.
 #[derive(Clone, Debug, Serialize)]
 pub struct CriticalMap {
-    /// swept bearing stiffness, in the model's unit (N/m or lbf/in)
+    /// swept bearing stiffness, N/m
     pub stiffness: Vec<f64>,
-    pub stiffness_unit: String,
     /// forward synchronous critical speeds (rpm) at each stiffness, lowest first
     pub forward_rpm: Vec<Vec<f64>>,
     /// backward synchronous critical speeds (rpm)
@@ -39,19 +42,12 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
     let g = &sys.g;
     let massive: Vec<usize> = (0..n).filter(|&i| (0..n).any(|k| mats.m[(i, k)] != 0.0 || g[(i, k)] != 0.0)).collect();
     let stat: Vec<usize> = (0..n).filter(|i| !massive.contains(i)).collect();
-    let pick = |a: &Mat<f64>, r: &[usize], c: &[usize]| Mat::from_fn(r.len(), c.len(), |i, j| a[(r[i], c[j])]);
-    let mut k = pick(&mats.k, &massive, &massive);
-    if !stat.is_empty() {
-        let kss = pick(&mats.k, &stat, &stat);
-        let lu = kss.full_piv_lu();
-        let r = lu.solve(&pick(&mats.k, &stat, &massive));
-        k = k - pick(&mats.k, &massive, &stat) * r;
-    }
+    let k = if stat.is_empty() { pick(&mats.k, &massive, &massive) } else { crate::solver::condense(&mats.k, &massive, &stat)?.0 };
     let nm = massive.len();
     let b = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(mats.m[(massive[i], massive[j])], -g[(massive[i], massive[j])]));
     let kc = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(k[(i, j)], 0.0));
     let a = b.partial_piv_lu().solve(&kc);
-    let eig = a.eigen().map_err(|e| crate::Error::Model(format!("eigensolver failed: {e:?}")))?;
+    let eig = a.eigen().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
     let (s, u) = (eig.S(), eig.U());
     let mut fwd = Vec::new();
     let mut bwd = Vec::new();
@@ -65,7 +61,7 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
         // whirl from the largest translation pair of the shape
         let (mut best, mut amp) = (None, 0.0);
         for (p, &gi) in massive.iter().enumerate() {
-            let (node, comp) = sys.labels[gi];
+            let (node, comp) = sys.reduction.labels[gi];
             if comp == 0 {
                 let a = u[(p, kk)].norm();
                 if a > amp {
@@ -76,11 +72,10 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
         }
         let whirl = match best {
             Some((p, node)) => {
-                let py = massive.iter().position(|&gi| sys.labels[gi] == (node, 1));
+                let py = massive.iter().position(|&gi| sys.reduction.labels[gi] == (node, 1));
                 let x = u[(p, kk)];
                 let y = py.map(|q| u[(q, kk)]).unwrap_or(c64::new(0.0, 0.0));
-                let r = 2.0 * (x * y.conj()).im / (x.norm_sqr() + y.norm_sqr());
-                if r.abs() < PLANAR { Whirl::Planar } else if r > 0.0 { Whirl::Forward } else { Whirl::Backward }
+                Orbit::of([x.re, x.im], [y.re, y.im]).whirl()
             }
             None => Whirl::Planar,
         };
@@ -104,47 +99,38 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     } else {
         which
             .iter()
-            .map(|w| model.find_connection(w).ok_or_else(|| crate::Error::Model(format!("no connection '{w}' in the model"))))
+            .map(|w| model.find_connection(w).ok_or_else(|| crate::Error::UnknownConnection { key: w.clone(), valid: model.connections.iter().map(|c| c.name.clone()).collect() }))
             .collect::<crate::Result<_>>()?
     };
     if idx.is_empty() {
-        return Err(crate::Error::Model("the model has no [[bearing]] to sweep; name connections with --bearings".into()));
+        return Err(crate::Error::NoResult { analysis: "critical-speed map", why: "the model has no [[bearing]] to sweep; name connections with --bearings".into() });
     }
-    if !(k_lo > 0.0 && k_hi > k_lo) || points < 2 {
-        return Err(crate::Error::Model("need 0 < k_min < k_max and at least 2 points".into()));
+    if !(k_lo > 0.0 && k_hi > k_lo && k_hi.is_finite()) || !(2..=10_000).contains(&points) {
+        return Err(crate::Error::InvalidArgument {
+            name: "stiffness range".into(),
+            value: format!("{k_lo}..{k_hi} N/m, {points} points"),
+            expected: "need 0 < k_min < k_max (finite) and 2 to 10000 points".into(),
+        });
     }
-    let f = model.units.to_si(crate::units::Quantity::Stiffness);
-    let mut out = CriticalMap {
-        stiffness: Vec::new(),
-        stiffness_unit: model.units.label(crate::units::Quantity::Stiffness).to_string(),
-        forward_rpm: Vec::new(),
-        backward_rpm: Vec::new(),
-        bearings: idx.iter().map(|&i| model.connections[i].id.clone()).collect(),
-    };
+    let mut out = CriticalMap { stiffness: Vec::new(), forward_rpm: Vec::new(), backward_rpm: Vec::new(), bearings: idx.iter().map(|&i| model.connections[i].name.clone()).collect() };
     for p in 0..points {
         let k = k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64);
         let mut m = model.clone();
-        for c in m.connections.iter_mut() {
-            for a in 0..4 {
-                for b in 0..4 {
-                    if let Some(t) = &c.k[a][b] {
-                        c.k[a][b] = Some(SpeedTable::Constant(t.at(0.0)));
-                    }
-                }
-            }
-        }
         for &i in &idx {
-            let c = &mut m.connections[i];
-            c.k = Default::default();
-            c.c = Default::default();
-            c.k[0][0] = Some(SpeedTable::Constant(k));
-            c.k[1][1] = Some(SpeedTable::Constant(k));
+            m.connections[i].law = Arc::new(Tabulated::isotropic(k, 0.0));
         }
         let sys = System::new(&m)?;
         let (fw, bw) = synchronous_criticals(&sys, n_modes)?;
-        out.stiffness.push(k / f);
+        out.stiffness.push(k);
         out.forward_rpm.push(fw);
         out.backward_rpm.push(bw);
     }
     Ok(out)
+}
+
+/// Mean `kxx` at 0 rpm of the model's bearings (N/m), the centre of the default sweep.
+pub fn mean_bearing_stiffness(model: &Model) -> Option<f64> {
+    let ctx = crate::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true };
+    let ks: Vec<f64> = model.connections.iter().filter(|c| c.kind == ConnectionKind::Bearing).map(|c| c.coefficients(&ctx).k[0][0]).filter(|k| *k > 0.0).collect();
+    (!ks.is_empty()).then(|| ks.iter().sum::<f64>() / ks.len() as f64)
 }

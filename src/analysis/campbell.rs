@@ -10,9 +10,11 @@
 
 use serde::Serialize;
 
+use crate::analysis::modes::{self, mac, ModalOptions, ModalResult, Mode, Whirl};
+use crate::analysis::sweep::sweep;
 use crate::assembly::System;
-use crate::modes::{self, mac, ModalOptions, ModalResult, Mode, Whirl};
 
+/// One mode followed across the speeds.
 #[derive(Clone, Debug, Serialize)]
 pub struct TrackedMode {
     /// 1-based index in the order of the first speed
@@ -26,6 +28,7 @@ pub struct TrackedMode {
     pub mac: Vec<f64>,
 }
 
+/// A 1X crossing of a tracked mode.
 #[derive(Clone, Debug, Serialize)]
 pub struct CriticalSpeed {
     pub speed_rpm: f64,
@@ -35,6 +38,7 @@ pub struct CriticalSpeed {
     pub damping_ratio: f64,
 }
 
+/// A Campbell diagram.
 #[derive(Clone, Debug, Serialize)]
 pub struct Campbell {
     pub speeds_rpm: Vec<f64>,
@@ -48,30 +52,10 @@ pub struct Campbell {
     pub warnings: Vec<String>,
 }
 
-/// `f` over `items` on all cores, in order: one contiguous chunk per core (each call is an
-/// eigen-solve of similar cost). The one parallel loop of the speed sweeps.
-pub fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(items.len().max(1));
-    let chunk = items.len().div_ceil(threads.max(1)).max(1);
-    let f = &f;
-    std::thread::scope(|s| {
-        let handles: Vec<_> = items.chunks(chunk).map(|part| s.spawn(move || part.iter().map(f).collect::<Vec<R>>())).collect();
-        handles.into_iter().flat_map(|h| h.join().expect("a sweep worker thread panicked")).collect()
-    })
-}
-
-/// Modal results at every speed, computed on all cores (the order is preserved).
-pub fn sweep(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<ModalResult>> {
-    par_map(speeds, |&rpm| modes::analyze(sys, rpm, opt)).into_iter().collect()
-}
-
 /// Build the Campbell diagram over `speeds` (rpm, increasing) following `n_modes` modes.
 pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions) -> crate::Result<Campbell> {
-    if speeds.is_empty() {
-        return Err(crate::Error::Model("the speed list is empty".into()));
-    }
-    if speeds.windows(2).any(|w| !(w[1] > w[0])) {
-        return Err(crate::Error::Model("speeds must be strictly increasing".into()));
+    if speeds.is_empty() || speeds.windows(2).any(|w| !(w[1] > w[0])) || !speeds.iter().all(|s| s.is_finite() && *s >= 0.0) {
+        return Err(crate::Error::InvalidArgument { name: "speeds".into(), value: format!("{} speeds", speeds.len()), expected: "a non-empty list of finite, strictly increasing speeds ≥ 0 rpm".into() });
     }
     let lo = speeds[0];
     let hi = speeds[speeds.len() - 1];
@@ -161,55 +145,4 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
     let critical_speeds_rpm = critical.iter().filter(|c| c.whirl == Whirl::Forward).map(|c| c.speed_rpm).collect();
     let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| t.damping_ratio[k] < -modes::STABILITY_TOL)).map(|k| speeds[k]);
     Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
-}
-
-/// `START:STOP` → (START, STOP) in rpm, with 0 ≤ START < STOP.
-pub fn parse_span(s: &str) -> Result<(f64, f64), String> {
-    let bad = || format!("range '{s}' must be START:STOP in rpm with 0 ≤ START < STOP, e.g. 0:15000");
-    let (a, b) = s.split_once(':').ok_or_else(bad)?;
-    let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
-    if !(a >= 0.0 && b > a && b.is_finite()) {
-        return Err(bad());
-    }
-    Ok((a, b))
-}
-
-/// `START:STOP:STEP` → speeds (STOP included when it falls on the grid within 1e-9).
-pub fn parse_range(s: &str) -> Result<Vec<f64>, String> {
-    let parts: Vec<&str> = s.split(':').collect();
-    let bad = || format!("speed range '{s}' must be START:STOP:STEP in rpm, e.g. 0:10000:100");
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let v: Vec<f64> = parts.iter().map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
-    let (a, b, h) = (v[0], v[1], v[2]);
-    if !(h > 0.0) || !(b > a) || a < 0.0 || !b.is_finite() {
-        return Err(format!("speed range '{s}': need 0 ≤ START < STOP and STEP > 0"));
-    }
-    let n = ((b - a) / h + 1e-9).floor() as usize;
-    if n > 100_000 {
-        return Err(format!("speed range '{s}' has {n} speeds; at most 100000"));
-    }
-    let mut out: Vec<f64> = (0..=n).map(|k| a + k as f64 * h).collect();
-    if (out[n] - b).abs() > 1e-9 * b.max(1.0) {
-        out.push(b);
-    }
-    Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges() {
-        assert_eq!(parse_range("0:1000:250").unwrap(), vec![0.0, 250.0, 500.0, 750.0, 1000.0]);
-        assert_eq!(parse_range("0:1000:300").unwrap(), vec![0.0, 300.0, 600.0, 900.0, 1000.0]);
-        assert!(parse_range("0:1000").is_err());
-        assert!(parse_range("10:0:1").is_err());
-        assert!(parse_range("0:10:-1").is_err());
-        assert_eq!(parse_span("0:15000").unwrap(), (0.0, 15000.0));
-        assert!(parse_span("15000:0").is_err());
-        assert!(parse_span("0-15000").is_err());
-    }
 }

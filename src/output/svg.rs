@@ -1,15 +1,13 @@
 //! Plots as self-contained SVG (text in the viewer's sans-serif font; no font files or system
 //! libraries needed): Campbell diagram, stability map, mode shape, critical speed map, model
-//! geometry. Files are written atomically (temporary file, then rename), so a plot is never
-//! half-written.
+//! geometry, fits and studies, in the model's units. [`crate::io::write`] writes them safely.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
-use crate::campbell::Campbell;
-use crate::critical_map::CriticalMap;
+use crate::analysis::campbell::Campbell;
+use crate::analysis::critical_map::CriticalMap;
 use crate::model::{ConnectionKind, Model};
-use crate::modes::{Mode, Whirl};
+use crate::analysis::modes::{Mode, Whirl};
 use crate::units::Quantity;
 
 const FWD: &str = "#1f5fb4";
@@ -172,18 +170,6 @@ impl Chart {
     }
 }
 
-/// Write `text` to `path` atomically.
-pub fn write_atomic(path: &Path, text: &str) -> crate::Result<()> {
-    let tmp = path.with_extension("tmp~");
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(|e| crate::Error::Io(format!("{}: {e}", dir.display())))?;
-        }
-    }
-    std::fs::write(&tmp, text).map_err(|e| crate::Error::Io(format!("{}: {e}", tmp.display())))?;
-    std::fs::rename(&tmp, path).map_err(|e| crate::Error::Io(format!("{}: {e}", path.display())))
-}
-
 fn max_of<'a>(it: impl Iterator<Item = &'a f64>) -> f64 {
     it.fold(0.0f64, |a, &b| if b.is_finite() { a.max(b) } else { a })
 }
@@ -204,7 +190,7 @@ pub fn campbell_svg(c: &Campbell, title: &str) -> String {
             ch.svg.polyline(&pts, whirl_color(w), 2.0, dash);
         }
         for k in 0..s.len() {
-            if m.damping_ratio[k] < -crate::modes::STABILITY_TOL && m.frequency_cpm[k] <= ymax {
+            if m.damping_ratio[k] < -crate::analysis::modes::STABILITY_TOL && m.frequency_cpm[k] <= ymax {
                 let (x, y) = (ch.px(s[k]), ch.py(m.frequency_cpm[k]));
                 ch.svg.line(x - 3.0, y - 3.0, x + 3.0, y + 3.0, "black", 1.2, None);
                 ch.svg.line(x - 3.0, y + 3.0, x + 3.0, y - 3.0, "black", 1.2, None);
@@ -264,7 +250,8 @@ pub fn stability_svg(c: &Campbell, threshold: Option<f64>, title: &str) -> Strin
 /// drawn separately, stations marked.
 pub fn mode_shape_svg(model: &Model, mode: &Mode, speed_rpm: f64) -> String {
     let lu = model.units.label(Quantity::Length);
-    let zs: Vec<f64> = mode.shape.iter().map(|s| s.z).collect();
+    let lf = model.units.to_si(Quantity::Length);
+    let zs: Vec<f64> = mode.shape.iter().map(|s| s.z / lf).collect();
     let (z0, z1) = (zs.iter().cloned().fold(f64::INFINITY, f64::min), zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
     let title = format!(
         "mode at {speed_rpm:.0} rpm: {:.1} cpm ({:.2} Hz), ζ = {:.4}, log dec = {:.4}, {}",
@@ -273,41 +260,40 @@ pub fn mode_shape_svg(model: &Model, mode: &Mode, speed_rpm: f64) -> String {
     let mut ch = Chart::new(&title, &format!("axial position ({lu})"), "relative displacement", (z0, z1.max(z0 + 1e-9)), (-1.1, 1.1), false);
     let colors = ["#1f5fb4", "#2e7d32", "#ef6c00", "#6a1b9a", "#00838f"];
     for (k, sh) in model.shafts.iter().enumerate() {
-        let st: Vec<&crate::modes::StationShape> = mode.shape.iter().filter(|s| s.station >= sh.stations.0 && s.station <= sh.stations.1).collect();
+        let st: Vec<&crate::analysis::modes::StationShape> = mode.shape.iter().filter(|s| s.station >= sh.stations.0 && s.station <= sh.stations.1).collect();
         let col = colors[k % colors.len()];
-        let px: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.x[0])).collect();
-        let py: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.y[0])).collect();
-        let pyi: Vec<(f64, f64)> = st.iter().map(|s| (s.z, s.y[1])).collect();
-        ch.svg.polyline(&ch.clip(&px), col, 2.2, None);
-        ch.svg.polyline(&ch.clip(&py), col, 1.6, Some("7,4"));
-        ch.svg.polyline(&ch.clip(&pyi), col, 1.2, Some("2,3"));
+        let curve = |f: &dyn Fn(&crate::analysis::modes::StationShape) -> f64| -> Vec<(f64, f64)> { st.iter().map(|s| (s.z / lf, f(s))).collect() };
+        ch.svg.polyline(&ch.clip(&curve(&|s| s.x[0])), col, 2.2, None);
+        ch.svg.polyline(&ch.clip(&curve(&|s| s.x[1])), col, 1.2, Some("9,3,2,3"));
+        ch.svg.polyline(&ch.clip(&curve(&|s| s.y[0])), col, 1.6, Some("7,4"));
+        ch.svg.polyline(&ch.clip(&curve(&|s| s.y[1])), col, 1.2, Some("2,3"));
         for s in &st {
-            ch.svg.circle(ch.px(s.z), ch.py(s.x[0]), 2.5, col, col);
+            ch.svg.circle(ch.px(s.z / lf), ch.py(s.x[0]), 2.5, col, col);
         }
         if let Some(last) = st.last() {
-            ch.svg.text(ch.px(last.z) + 3.0, ch.py(last.x[0]) - 6.0, &sh.name, 11.0, "start", col);
+            ch.svg.text(ch.px(last.z / lf) + 3.0, ch.py(last.x[0]) - 6.0, &sh.name, 11.0, "start", col);
         }
     }
-    ch.legend(&[("Re x", "#333", None), ("Re y", "#333", Some("7,4")), ("Im y", "#333", Some("2,3"))]);
+    ch.legend(&[("Re x", "#333", None), ("Im x", "#333", Some("9,3,2,3")), ("Re y", "#333", Some("7,4")), ("Im y", "#333", Some("2,3"))]);
     ch.finish()
 }
 
 /// Critical speed map: forward synchronous critical speeds versus bearing stiffness (log x).
-pub fn critical_map_svg(cm: &CriticalMap) -> String {
-    let kmin = cm.stiffness[0];
-    let kmax = cm.stiffness[cm.stiffness.len() - 1];
+pub fn critical_map_svg(cm: &CriticalMap, u: crate::units::UnitSystem) -> String {
+    let ks: Vec<f64> = cm.stiffness.iter().map(|k| u.from_si(Quantity::Stiffness, *k)).collect();
+    let (kmin, kmax) = (ks[0], ks[ks.len() - 1]);
     let nmodes = cm.forward_rpm.iter().map(|v| v.len()).max().unwrap_or(0);
     let ymax = max_of(cm.forward_rpm.iter().flat_map(|v| v.iter())) * 1.05;
     let mut ch = Chart::new(
         &format!("undamped critical speed map (bearings: {})", cm.bearings.join(", ")),
-        &format!("bearing stiffness ({})", cm.stiffness_unit),
+        &format!("bearing stiffness ({})", u.label(Quantity::Stiffness)),
         "critical speed (rpm)",
         (kmin, kmax),
         (0.0, ymax.max(1.0)),
         true,
     );
     for m in 0..nmodes {
-        let pts: Vec<(f64, f64)> = cm.stiffness.iter().zip(&cm.forward_rpm).filter_map(|(k, v)| v.get(m).map(|f| (*k, *f))).collect();
+        let pts: Vec<(f64, f64)> = ks.iter().zip(&cm.forward_rpm).filter_map(|(k, v)| v.get(m).map(|f| (*k, *f))).collect();
         ch.svg.polyline(&ch.clip(&pts), FWD, 2.0, None);
         if let Some(p) = pts.last() {
             ch.svg.text(ch.px(p.0) - 4.0, ch.py(p.1) - 5.0, &format!("{}", m + 1), 11.0, "end", FWD);
@@ -426,7 +412,7 @@ pub fn geometry_svg(model: &Model) -> String {
                 svg.circle(xj, aj, 5.0, "none", col);
             }
         }
-        svg.text(xi + 7.0, ai + if c.j == 0 { 55.0 } else { -12.0 }, &c.id, 10.0, "start", col);
+        svg.text(xi + 7.0, ai + if c.j == 0 { 55.0 } else { -12.0 }, &c.name, 10.0, "start", col);
     }
     for t in &model.ties {
         let ni = model.node_of_station(t.i);

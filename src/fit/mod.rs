@@ -1,7 +1,7 @@
-//! Interference fits of N concentric rotating rings (seed App. A; physics.md §6).
+//! Interference fits of N concentric rotating rings (Jafri 2007, App. A; physics.md §6).
 //!
 //! Each ring k (from the inside out, the innermost may be solid) obeys the plane-stress
-//! rotating-annulus solution (Timoshenko & Goodier, *Theory of Elasticity*, §32; seed eq. A1–A2)
+//! rotating-annulus solution (Timoshenko & Goodier, *Theory of Elasticity*, §32; Jafri 2007, eq. A1–A2)
 //! ```text
 //! σr(r) = A − B/r² − (3 + ν)/8 ρω²r²
 //! σt(r) = A + B/r² − (1 + 3ν)/8 ρω²r²
@@ -10,13 +10,13 @@
 //! with B = 0 for a solid ring. Plane strain (long cylinders) is the same solution with
 //! E' = E/(1 − ν²), ν' = ν/(1 − ν). The 2N constants follow from: free inner and outer
 //! surfaces (σr = 0), and at each closed interface k of radius b continuous radial stress
-//! σr_k(b) = σr_{k+1}(b) = −p_k and the radial interference u_{k+1}(b) − u_k(b) = δ_k (seed
+//! σr_k(b) = σr_{k+1}(b) = −p_k and the radial interference u_{k+1}(b) − u_k(b) = δ_k (Jafri 2007,
 //! eq. A7–A14 for N = 3). An interface whose pressure would be negative is **open**: both
 //! faces are then free (σr = 0) and the rings on either side move separately; the contact set
 //! is found by iterating until no open interface overlaps and no closed one pulls.
 //!
 //! The **fit at speed** of an interface is the static fit less the centrifugal growth
-//! difference of the two rings rotating free (seed eq. A38):
+//! difference of the two rings rotating free (Jafri 2007, eq. A38):
 //! `δ(ω) = δ0 − (u_{k+1,free}(b) − u_{k,free}(b))`; for a solid shaft in a ring of the same
 //! material it is eq. A57, `δ(ω) = δ0 − (3 + ν)/(4E) ρω² Ri Ro²`. The **contact-loss speed** is
 //! where p_k reaches zero, found by root finding in ω² (p is piecewise linear in ω²), so it is
@@ -78,14 +78,14 @@ pub struct FitState {
     pub closed: Vec<bool>,
 }
 
-/// Tapered-sleeve fit (seed eq. 1–2): radial interference `δR = (T/2)(S − D)` for taper T
+/// Tapered-sleeve fit (Jafri 2007, eq. 1–2): radial interference `δR = (T/2)(S − D)` for taper T
 /// (diametral change per length), sleeve reference S and measured position D.
 pub fn tapered_sleeve(taper: f64, s: f64, d: f64) -> f64 {
     0.5 * taper * (s - d)
 }
 
 /// Coulomb friction moment capacity of an interface, `|M| = 4 μ p L R²` (physics.md §4,
-/// seed eq. 40–43).
+/// Jafri 2007, eq. 40–43).
 pub fn friction_moment_capacity(mu: f64, pressure: f64, length: f64, radius: f64) -> f64 {
     4.0 * mu * pressure * length * radius * radius
 }
@@ -233,7 +233,7 @@ impl FitModel {
         single.displacement(0, r, w, ab[0])
     }
 
-    /// Fit at speed of interface k (seed eq. A38), radial.
+    /// Fit at speed of interface k (Jafri 2007, eq. A38), radial.
     pub fn fit_at_speed(&self, k: usize, w: f64) -> f64 {
         let b = self.radius(k);
         self.interfaces[k].interference - (self.free_growth(k + 1, b, w) - self.free_growth(k, b, w))
@@ -373,15 +373,14 @@ mod tests {
 
     #[test]
     fn tapered_sleeve_formula() {
-        // seed eq. 2: δR = 0.02083 (1.596 − D) in with T = 1/24 (0.02083 is 1/48 rounded)
+        // Jafri 2007, eq. 2: δR = 0.02083 (1.596 − D) in with T = 1/24 (0.02083 is 1/48 rounded)
         let d = tapered_sleeve(1.0 / 24.0, 1.596, 1.54);
         assert!((d - (1.596 - 1.54) / 48.0).abs() < 1e-15);
         assert!((d / (0.02083 * (1.596 - 1.54)) - 1.0).abs() < 2e-4);
     }
 }
 
-/// Results of `whirl fit`, in the file's units (lengths in m or in, stresses in Pa or psi,
-/// moments in N·m or lbf·in).
+/// Results of `whirl fit`, SI (lengths m, stresses and pressures Pa, moments N·m).
 #[derive(Clone, Debug, Serialize)]
 pub struct FitReport {
     pub plane: Plane,
@@ -421,7 +420,7 @@ pub struct InterfaceReport {
 pub struct SpeedReport {
     pub speed_rpm: f64,
     pub pressure: Vec<f64>,
-    /// fit at speed (seed eq. A38), radial and diametral
+    /// fit at speed (Jafri 2007, eq. A38), radial and diametral
     pub fit: Vec<f64>,
     pub fit_diametral: Vec<f64>,
     pub contact: Vec<bool>,
@@ -456,35 +455,32 @@ pub struct RingDistribution {
 
 /// Evaluate a fit model over `speeds_rpm`; `fit_target` (SI, m) asks for the speed at which
 /// each fit is down to it; `stress_rpm` is the speed of the stress distribution.
-pub fn report(m: &FitModel, units: crate::units::UnitSystem, speeds_rpm: &[f64], fit_target: Option<f64>, stress_rpm: f64) -> FitReport {
-    use crate::units::{rad_to_rpm, rpm_to_rad, Quantity as Q};
-    let l = units.to_si(Q::Length);
-    let p = units.to_si(Q::Stress);
-    let mo = units.to_si(Q::MomentStiffness);
+pub fn report(m: &FitModel, speeds_rpm: &[f64], fit_target: Option<f64>, stress_rpm: f64) -> FitReport {
+    use crate::units::{rad_to_rpm, rpm_to_rad};
     let w_max = rpm_to_rad(1.0e6);
     let rest = m.state(0.0);
     let cap = |k: usize, press: f64| {
         let f = &m.interfaces[k];
         match (f.friction, f.contact_length) {
-            (Some(mu), Some(len)) => Some(friction_moment_capacity(mu, press, len, m.radius(k)) / mo),
+            (Some(mu), Some(len)) => Some(friction_moment_capacity(mu, press, len, m.radius(k))),
             _ => None,
         }
     };
     let rings = (0..m.rings.len())
         .map(|k| RingReport {
             name: m.rings[k].name.clone(),
-            inner_radius: m.rings[k].inner_radius / l,
-            outer_radius: m.rings[k].outer_radius / l,
-            yield_interference: (0..m.interfaces.len()).map(|i| m.yield_interference(i, k).map(|d| d / l)).collect(),
+            inner_radius: m.rings[k].inner_radius,
+            outer_radius: m.rings[k].outer_radius,
+            yield_interference: (0..m.interfaces.len()).map(|i| m.yield_interference(i, k)).collect(),
         })
         .collect();
     let interfaces = (0..m.interfaces.len())
         .map(|k| InterfaceReport {
             index: k + 1,
-            radius: m.radius(k) / l,
-            interference: m.interfaces[k].interference / l,
-            interference_diametral: 2.0 * m.interfaces[k].interference / l,
-            pressure: rest.pressure[k] / p,
+            radius: m.radius(k),
+            interference: m.interfaces[k].interference,
+            interference_diametral: 2.0 * m.interfaces[k].interference,
+            pressure: rest.pressure[k],
             contact_loss_rpm: m.contact_loss(k, w_max).map(rad_to_rpm),
             friction_moment_capacity: cap(k, rest.pressure[k]),
             speed_at_fit_target_rpm: fit_target.and_then(|t| m.speed_at_fit(k, t, w_max)).map(rad_to_rpm),
@@ -498,16 +494,16 @@ pub fn report(m: &FitModel, units: crate::units::UnitSystem, speeds_rpm: &[f64],
             let n = m.interfaces.len();
             SpeedReport {
                 speed_rpm: rpm,
-                pressure: st.pressure.iter().map(|x| x / p).collect(),
-                fit: (0..n).map(|k| m.fit_at_speed(k, w) / l).collect(),
-                fit_diametral: (0..n).map(|k| 2.0 * m.fit_at_speed(k, w) / l).collect(),
+                pressure: st.pressure.clone(),
+                fit: (0..n).map(|k| m.fit_at_speed(k, w)).collect(),
+                fit_diametral: (0..n).map(|k| 2.0 * m.fit_at_speed(k, w)).collect(),
                 contact: st.closed.clone(),
-                assembled_radius: (0..n).map(|k| (m.radius(k) + m.displacement(k, m.radius(k), w, st.constants[k])) / l).collect(),
+                assembled_radius: (0..n).map(|k| (m.radius(k) + m.displacement(k, m.radius(k), w, st.constants[k]))).collect(),
                 friction_moment_capacity: (0..n).map(|k| cap(k, st.pressure[k])).collect(),
                 rings: (0..m.rings.len())
                     .map(|k| {
                         let (t, v, r) = m.max_equivalent(k, &st);
-                        RingStress { name: m.rings[k].name.clone(), max_tresca_over_yield: t, max_von_mises_over_yield: v, von_mises_max_at_radius: r / l }
+                        RingStress { name: m.rings[k].name.clone(), max_tresca_over_yield: t, max_von_mises_over_yield: v, von_mises_max_at_radius: r }
                     })
                     .collect(),
             }
@@ -523,10 +519,10 @@ pub fn report(m: &FitModel, units: crate::units::UnitSystem, speeds_rpm: &[f64],
                 let s: Vec<(f64, f64)> = rs.iter().map(|&r| m.stresses(k, r, ws, st.constants[k])).collect();
                 RingDistribution {
                     name: m.rings[k].name.clone(),
-                    radius: rs.iter().map(|r| r / l).collect(),
-                    sigma_r: s.iter().map(|x| x.0 / p).collect(),
-                    sigma_t: s.iter().map(|x| x.1 / p).collect(),
-                    von_mises: rs.iter().map(|&r| m.equivalent(k, r, ws, st.constants[k]).1 / p).collect(),
+                    radius: rs.clone(),
+                    sigma_r: s.iter().map(|x| x.0).collect(),
+                    sigma_t: s.iter().map(|x| x.1).collect(),
+                    von_mises: rs.iter().map(|&r| m.equivalent(k, r, ws, st.constants[k]).1).collect(),
                 }
             })
             .collect(),
@@ -535,7 +531,7 @@ pub fn report(m: &FitModel, units: crate::units::UnitSystem, speeds_rpm: &[f64],
 }
 
 /// At rest, the largest von Mises stress / yield of every ring as interface `i`'s interference
-/// goes from 0 to `d_max` (SI), the others as given (seed Fig. A3, A4, A7): `(δ, [ratio per ring])`.
+/// goes from 0 to `d_max` (SI), the others as given (Jafri 2007, Fig. A3, A4, A7): `(δ, [ratio per ring])`.
 pub fn stress_versus_fit(m: &FitModel, i: usize, d_max: f64, points: usize) -> Vec<(f64, Vec<f64>)> {
     let base: Vec<f64> = m.interfaces.iter().map(|x| x.interference).collect();
     (0..=points)

@@ -3,12 +3,12 @@
 
 use std::fmt::Write as _;
 
-use crate::campbell::Campbell;
-use crate::critical_map::CriticalMap;
-use crate::model::{kind_name, Model};
-use crate::modes::ModalResult;
-use crate::threshold::Threshold;
-use crate::units::Quantity;
+use crate::analysis::campbell::Campbell;
+use crate::analysis::critical_map::CriticalMap;
+use crate::analysis::modes::ModalResult;
+use crate::analysis::threshold::Threshold;
+use crate::model::Model;
+use crate::units::{Quantity, UnitSystem};
 
 fn warnings(out: &mut String, w: &[String]) {
     for x in w {
@@ -16,7 +16,8 @@ fn warnings(out: &mut String, w: &[String]) {
     }
 }
 
-pub fn modes_table(r: &ModalResult, n: usize) -> String {
+/// Damped modes at one speed.
+pub fn modes_table(r: &ModalResult, n: usize, _u: UnitSystem) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "damped modes at {:.1} rpm", r.speed_rpm);
     let _ = writeln!(o, "{:>4} {:>12} {:>10} {:>11} {:>10} {:>9} {:>9}", "mode", "freq (cpm)", "freq (Hz)", "zeta", "log dec", "whirl", "stable");
@@ -44,6 +45,8 @@ pub fn modes_table(r: &ModalResult, n: usize) -> String {
     o
 }
 
+/// A Campbell diagram: frequency and log decrement of each tracked mode per speed, and the
+/// critical speeds.
 pub fn campbell_table(c: &Campbell) -> String {
     let mut o = String::new();
     let _ = write!(o, "{:>9}", "rpm");
@@ -78,6 +81,7 @@ pub fn campbell_table(c: &Campbell) -> String {
     o
 }
 
+/// The threshold speed and the unstable mode.
 pub fn threshold_table(t: &Threshold) -> String {
     let mut o = String::new();
     match t.threshold_rpm {
@@ -87,18 +91,14 @@ pub fn threshold_table(t: &Threshold) -> String {
             } else {
                 let _ = writeln!(o, "threshold speed of instability: {s:.2} rpm");
             }
-            let _ = writeln!(
-                o,
-                "unstable mode: {:.1} cpm ({:.3} Hz), {} whirl",
-                t.frequency_cpm.unwrap_or(f64::NAN),
-                t.frequency_hz.unwrap_or(f64::NAN),
-                t.whirl.map(|w| w.as_str()).unwrap_or("?")
-            );
-            if let Some(d) = t.damping_slope_per_krpm {
-                let _ = writeln!(o, "dζ/dΩ at the threshold: {d:.5} per 1000 rpm");
-            }
-            for sl in &t.interface_slip {
-                let _ = writeln!(o, "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e}", sl.id, sl.whirl_ratio, 100.0 * sl.forward_fraction, sl.magnitude);
+            if let Some(um) = &t.unstable_mode {
+                let _ = writeln!(o, "unstable mode: {:.1} cpm ({:.3} Hz), {} whirl", um.frequency_cpm, um.frequency_hz, um.whirl.as_str());
+                if let Some(d) = um.damping_slope_per_krpm {
+                    let _ = writeln!(o, "dζ/dΩ at the threshold: {d:.5} per 1000 rpm");
+                }
+                for sl in &um.interface_slip {
+                    let _ = writeln!(o, "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e} rad/m", sl.name, sl.whirl_ratio, 100.0 * sl.forward_fraction, sl.magnitude);
+                }
             }
         }
         None => {
@@ -113,17 +113,18 @@ pub fn threshold_table(t: &Threshold) -> String {
     o
 }
 
-pub fn critical_map_table(c: &CriticalMap) -> String {
+/// Forward critical speeds versus bearing stiffness, stiffness in the model's unit.
+pub fn critical_map_table(c: &CriticalMap, u: UnitSystem) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "undamped forward critical speeds (rpm) versus bearing stiffness; bearings: {}", c.bearings.join(", "));
     let n = c.forward_rpm.iter().map(|v| v.len()).max().unwrap_or(0).min(6);
-    let _ = write!(o, "{:>14}", format!("k ({})", c.stiffness_unit));
+    let _ = write!(o, "{:>14}", format!("k ({})", u.label(Quantity::Stiffness)));
     for m in 0..n {
         let _ = write!(o, " {:>10}", format!("crit {}", m + 1));
     }
     let _ = writeln!(o);
     for (k, v) in c.stiffness.iter().zip(&c.forward_rpm) {
-        let _ = write!(o, "{k:>14.4e}");
+        let _ = write!(o, "{:>14.4e}", u.from_si(Quantity::Stiffness, *k));
         for m in 0..n {
             match v.get(m) {
                 Some(f) => {
@@ -139,6 +140,7 @@ pub fn critical_map_table(c: &CriticalMap) -> String {
     o
 }
 
+/// The model's stations, shafts, connections and ties.
 pub fn geometry_table(m: &Model) -> String {
     let mut o = String::new();
     let lu = m.units.to_si(Quantity::Length);
@@ -155,7 +157,7 @@ pub fn geometry_table(m: &Model) -> String {
     let total: f64 = m.elements.iter().map(|e| e.section.rho_a * e.length).sum::<f64>() + m.disks.iter().map(|d| d.mass).sum::<f64>();
     let _ = writeln!(o, "mass of elements and disks: {:.5} {}", total / mu, m.units.label(Quantity::Mass));
     for c in &m.connections {
-        let _ = writeln!(o, "{} '{}': stations {}", kind_name(c.kind), c.id, c.stations_label());
+        let _ = writeln!(o, "{} '{}': stations {}", c.kind.as_str(), c.name, c.stations_label());
     }
     for t in &m.ties {
         let _ = writeln!(o, "rigid tie: stations {}-{}", t.i, t.j);
@@ -163,8 +165,10 @@ pub fn geometry_table(m: &Model) -> String {
     o
 }
 
-pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+/// A fit report in the file's units.
+pub fn fit_table(r: &crate::fit::FitReport, u: UnitSystem, title: &str) -> String {
     let mut o = String::new();
+    let (l, p) = (u.to_si(Quantity::Length), u.to_si(Quantity::Stress));
     let (ll, pl) = (u.label(Quantity::Length), u.label(Quantity::Stress));
     let _ = writeln!(o, "{title}  (plane {:?})", r.plane);
     for f in &r.interfaces {
@@ -172,21 +176,21 @@ pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: 
             o,
             "interface {} at r = {:.4} {ll}: interference {:.6} {ll} radial ({:.6} diametral), pressure at rest {:.1} {pl}, contact lost at {}",
             f.index,
-            f.radius,
-            f.interference,
-            f.interference_diametral,
-            f.pressure,
+            f.radius / l,
+            f.interference / l,
+            f.interference_diametral / l,
+            f.pressure / p,
             f.contact_loss_rpm.map(|x| format!("{x:.1} rpm")).unwrap_or_else(|| "no speed below 1e6 rpm".into())
         );
         if let Some(m) = f.friction_moment_capacity {
-            let _ = writeln!(o, "  Coulomb moment capacity 4μpLR² at rest: {m:.1} {}", u.label(Quantity::MomentStiffness).replace("/rad", ""));
+            let _ = writeln!(o, "  Coulomb moment capacity 4μpLR² at rest: {:.1} {}", u.from_si(Quantity::MomentStiffness, m), u.label(Quantity::MomentStiffness).replace("/rad", ""));
         }
         if let Some(s) = f.speed_at_fit_target_rpm {
             let _ = writeln!(o, "  fit down to the target at {s:.1} rpm");
         }
     }
     for ring in &r.rings {
-        let y: Vec<String> = ring.yield_interference.iter().map(|d| d.map(|d| format!("{d:.6} {ll}")).unwrap_or_else(|| "-".into())).collect();
+        let y: Vec<String> = ring.yield_interference.iter().map(|d| d.map(|d| format!("{:.6} {ll}", d / l)).unwrap_or_else(|| "-".into())).collect();
         let _ = writeln!(o, "ring '{}': starts to yield at rest at interference [{}] (per interface)", ring.name, y.join(", "));
     }
     let _ = write!(o, "{:>8}", "rpm");
@@ -200,7 +204,7 @@ pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: 
     for s in &r.at_speed {
         let _ = write!(o, "{:>8.0}", s.speed_rpm);
         for k in 0..s.pressure.len() {
-            let _ = write!(o, " {:>12.1} {:>12.6}", s.pressure[k], s.fit[k]);
+            let _ = write!(o, " {:>12.1} {:>12.6}", s.pressure[k] / p, s.fit[k] / l);
         }
         for ring in &s.rings {
             let _ = write!(o, " {:>10.4}", ring.max_von_mises_over_yield);
@@ -210,11 +214,12 @@ pub fn fit_table(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: 
     o
 }
 
-pub fn calibration_table(c: &crate::calibrate::Calibration, u: crate::units::UnitSystem) -> String {
+/// A calibration in the model's units.
+pub fn calibration_table(c: &crate::calibrate::Calibration, u: UnitSystem) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "interface '{}' calibrated to a threshold of {} rpm{}", c.connection, c.target_threshold_rpm, c.target_frequency_cpm.map(|f| format!(" at {f} cpm")).unwrap_or_default());
-    let _ = writeln!(o, "moment damping  C = {:.6e} {}", c.moment_damping, u.label(Quantity::MomentDamping));
-    let _ = writeln!(o, "moment stiffness K = {:.6e} {}", c.moment_stiffness, u.label(Quantity::MomentStiffness));
+    let _ = writeln!(o, "moment damping  C = {:.6e} {}", u.from_si(Quantity::MomentDamping, c.moment_damping), u.label(Quantity::MomentDamping));
+    let _ = writeln!(o, "moment stiffness K = {:.6e} {}", u.from_si(Quantity::MomentStiffness, c.moment_stiffness), u.label(Quantity::MomentStiffness));
     let _ = writeln!(
         o,
         "achieved threshold {} rpm, unstable mode {} cpm, {} whirl",
@@ -223,7 +228,7 @@ pub fn calibration_table(c: &crate::calibrate::Calibration, u: crate::units::Uni
         c.whirl.map(|w| w.as_str()).unwrap_or("?")
     );
     if let (Some(s), Some(e)) = (c.threshold_sensitivity, c.threshold_elasticity) {
-        let _ = writeln!(o, "sensitivity dΩ/dC = {s:.4e} rpm per unit of C; elasticity d ln Ω / d ln C = {e:.3}");
+        let _ = writeln!(o, "sensitivity dΩ/dC = {:.4e} rpm per {}; elasticity d ln Ω / d ln C = {e:.3}", s * u.to_si(Quantity::MomentDamping), u.label(Quantity::MomentDamping));
     }
     for n in &c.notes {
         let _ = writeln!(o, "note: {n}");

@@ -42,6 +42,12 @@ pub struct Material {
 }
 
 impl Material {
+    /// A material from its density (kg/m³), Young's modulus (Pa) and Poisson's ratio.
+    pub fn new(name: &str, rho: f64, e: f64, nu: f64) -> Material {
+        Material { name: name.to_string(), rho, e, g: e / (2.0 * (1.0 + nu)) }
+    }
+
+    /// Poisson's ratio `E/(2G) − 1`.
     pub fn poisson(&self) -> f64 {
         self.e / (2.0 * self.g) - 1.0
     }
@@ -50,8 +56,10 @@ impl Material {
 /// One concentric tube of a section (SI).
 #[derive(Clone, Debug)]
 pub struct Layer {
+    /// outer diameter, m
     pub od: f64,
-    pub id: f64,
+    /// inner diameter, m
+    pub bore: f64,
     pub material: Material,
     /// whether the layer adds bending and shear stiffness (always adds mass and inertia)
     pub stiffness: bool,
@@ -78,26 +86,26 @@ pub struct Section {
 }
 
 /// Area and second moment of a tube.
-fn tube(od: f64, id: f64) -> (f64, f64) {
+fn tube(od: f64, bore: f64) -> (f64, f64) {
     let pi = std::f64::consts::PI;
-    (pi / 4.0 * (od * od - id * id), pi / 64.0 * (od.powi(4) - id.powi(4)))
+    (pi / 4.0 * (od * od - bore * bore), pi / 64.0 * (od.powi(4) - bore.powi(4)))
 }
 
 impl Section {
-    /// Section of one layer with (possibly linearly varying) diameters: `od(t)`, `id(t)` for
+    /// Section of one layer with (possibly linearly varying) diameters: `od(t)`, `bore(t)` for
     /// t ∈ [0, 1] over the sub-element. Area and I are averaged by 3-point Gauss quadrature,
     /// exact for the quartic variation of I with a linear taper.
-    pub fn of_layer(od: (f64, f64), id: (f64, f64), mat: &Material, stiffness: bool) -> Section {
+    pub fn of_layer(od: (f64, f64), bore: (f64, f64), mat: &Material, stiffness: bool) -> Section {
         let gp = [(0.5 - 0.5 * (0.6f64).sqrt(), 5.0 / 18.0), (0.5, 8.0 / 18.0), (0.5 + 0.5 * (0.6f64).sqrt(), 5.0 / 18.0)];
         let (mut a, mut i) = (0.0, 0.0);
         for (t, w) in gp {
             let o = od.0 + t * (od.1 - od.0);
-            let n = id.0 + t * (id.1 - id.0);
+            let n = bore.0 + t * (bore.1 - bore.0);
             let (aa, ii) = tube(o, n);
             a += w * aa;
             i += w * ii;
         }
-        let r = (id.0 + id.1) / (od.0 + od.1);
+        let r = (bore.0 + bore.1) / (od.0 + od.1);
         let kappa = shear_coefficient(mat.poisson(), r);
         Section {
             ei: if stiffness { mat.e * i } else { 0.0 },
@@ -107,6 +115,7 @@ impl Section {
         }
     }
 
+    /// The section of two layers together (properties add).
     pub fn add(self, o: Section) -> Section {
         Section { ei: self.ei + o.ei, kga: self.kga + o.kga, rho_a: self.rho_a + o.rho_a, rho_i: self.rho_i + o.rho_i }
     }

@@ -1,13 +1,10 @@
 //! Damped modes at one speed: eigenvalue, damped frequency, damping ratio, logarithmic
-//! decrement, whirl direction and mode shape (physics.md §5).
+//! decrement, whirl direction and mode shape (theory manual §5).
 //!
 //! - `λ = σ + i ω_d`; damping ratio `ζ = −σ/|λ|`; log decrement `δ = 2πζ/√(1 − ζ²)`; a mode is
 //!   unstable when `σ > 0` (ζ < 0, δ < 0). Reported frequencies are the damped `ω_d`.
 //! - Whirl direction comes from the orbit of the node with the largest translation on a
-//!   rotating shaft (on any shaft when none rotates): with
-//!   `x = Re(X e^{λt})`, `y = Re(Y e^{λt})` the orbit turns from +X to +Y (forward) when
-//!   `Im(X Ȳ) > 0`. The signed ratio `w = 2 Im(X Ȳ)/(|X|² + |Y|²)` is +1 for a circular forward
-//!   orbit, −1 for a circular backward one; `|w| < 10⁻³` is called planar.
+//!   rotating shaft (on any shaft when none rotates), by [`Orbit`].
 //! - Shapes are normalised so that the largest translation is 1 + 0i (the largest rotation for
 //!   a pure tilt mode, whose translations are all below 1e-6 of rotation × model length; its
 //!   whirl is then read from (θx, θy), which turn like (x, y)).
@@ -16,8 +13,8 @@ use serde::Serialize;
 
 use crate::assembly::{AssemblyOptions, System};
 use crate::solver;
-use crate::units::{Quantity, UnitSystem};
 
+/// Direction of a mode's orbit relative to the spin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Whirl {
@@ -27,6 +24,7 @@ pub enum Whirl {
 }
 
 impl Whirl {
+    /// `forward`, `backward` or `planar`.
     pub fn as_str(self) -> &'static str {
         match self {
             Whirl::Forward => "forward",
@@ -36,18 +34,58 @@ impl Whirl {
     }
 }
 
-/// Planar-orbit threshold on |w|.
+/// Planar-orbit threshold on |w| of [`Orbit::ratio`].
 pub const PLANAR: f64 = 1e-3;
+
+/// The elliptical orbit `x = Re(X e^{iωt})`, `y = Re(Y e^{iωt})` of complex amplitudes X, Y
+/// (given as `[re, im]`), split into a forward circle of radius `|X + iY|/2` and a backward one
+/// of radius `|X − iY|/2`. It turns from +X to +Y (forward) when `Im(X Ȳ) > 0`; the signed ratio
+/// `w = 2 Im(X Ȳ)/(|X|² + |Y|²)` is +1 for a circular forward orbit and −1 for a circular
+/// backward one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orbit {
+    /// the signed ratio w
+    pub ratio: f64,
+    /// radius of the forward-whirling part
+    pub forward: f64,
+    /// radius of the backward-whirling part
+    pub backward: f64,
+}
+
+impl Orbit {
+    /// The orbit of amplitudes X and Y.
+    pub fn of(x: [f64; 2], y: [f64; 2]) -> Orbit {
+        let im_xy = x[1] * y[0] - x[0] * y[1];
+        let den = x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1];
+        Orbit {
+            ratio: if den > 0.0 { 2.0 * im_xy / den } else { 0.0 },
+            forward: (x[0] - y[1]).hypot(x[1] + y[0]) / 2.0,
+            backward: (x[0] + y[1]).hypot(x[1] - y[0]) / 2.0,
+        }
+    }
+
+    /// The whirl direction, planar when `|w| <` [`PLANAR`].
+    pub fn whirl(&self) -> Whirl {
+        if self.ratio.abs() < PLANAR {
+            Whirl::Planar
+        } else if self.ratio > 0.0 {
+            Whirl::Forward
+        } else {
+            Whirl::Backward
+        }
+    }
+}
 /// A mode is called unstable when ζ < −STABILITY_TOL (round-off of an undamped system is
 /// ~1e-13).
 pub const STABILITY_TOL: f64 = 1e-9;
 
 /// Displacement of one station in a mode: complex amplitudes `[re, im]`; translations relative
-/// to the largest one, rotations in rad per unit of the model's length (so per inch in US units).
+/// to the largest one (so dimensionless), rotations θx, θy in rad per metre of that largest
+/// translation.
 #[derive(Clone, Debug, Serialize)]
 pub struct StationShape {
     pub station: usize,
-    /// axial position in model length units
+    /// axial position, m
     pub z: f64,
     pub x: [f64; 2],
     pub y: [f64; 2],
@@ -55,6 +93,7 @@ pub struct StationShape {
     pub theta_y: [f64; 2],
 }
 
+/// One damped mode.
 #[derive(Clone, Debug, Serialize)]
 pub struct Mode {
     /// eigenvalue λ = [σ, ω_d] in rad/s
@@ -119,12 +158,12 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<V
         return Ok(v);
     }
     let mats = sys.at(rpm, opt.assembly);
-    let sol = solver::solve(&mats, false)?;
+    let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
     Ok(sol.pairs.iter().map(|p| (p.lambda.re, p.lambda.im)).collect())
 }
 
 /// |λ| below this fraction of the largest |λ| is a rigid-body (zero) eigenvalue.
-const RIGID: f64 = 1e-7;
+pub const RIGID: f64 = 1e-7;
 
 /// Modes of one solved pencil: (oscillatory modes by frequency, real roots, rigid-body count).
 fn modes_of(sys: &System, sol: &solver::Eigensolution) -> (Vec<Mode>, Vec<f64>, usize) {
@@ -146,7 +185,7 @@ fn modes_of(sys: &System, sol: &solver::Eigensolution) -> (Vec<Mode>, Vec<f64>, 
             continue;
         }
         let (fr, fi) = sys.expand(&p.re, &p.im);
-        modes.push(make_mode(model, model.units, s, w, &fr, &fi));
+        modes.push(make_mode(model, s, w, &fr, &fi));
     }
     modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
     real_roots.sort_by(|a, b| b.total_cmp(a));
@@ -170,8 +209,8 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     let mut warnings = sys.model().check_speed(rpm)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = match opt.lowest {
-        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&mats, k)?,
-        _ => solver::solve(&mats, true)?,
+        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&mats, k).map_err(|e| e.at_speed(rpm))?,
+        _ => solver::solve(&mats, true).map_err(|e| e.at_speed(rpm))?,
     };
     let (mut modes, mut real_roots, rigid) = modes_of(sys, &sol);
     if sys.has_hysteresis() && !opt.assembly.undamped {
@@ -183,7 +222,7 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
             let mut converged = false;
             for _ in 0..40 {
                 let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
-                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true)?);
+                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?);
                 let Some(next) = ms.iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
                 let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
                 cur = next.clone();
@@ -212,7 +251,7 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     Ok(ModalResult { speed_rpm: rpm, modes, real_roots, rigid_body_modes: rigid, stable, warnings })
 }
 
-fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64], fi: &[f64]) -> Mode {
+fn make_mode(model: &crate::Model, s: f64, w: f64, fr: &[f64], fi: &[f64]) -> Mode {
     use std::f64::consts::PI;
     let nn = model.nodes.len();
     // physical node vector (x, y, θx, θy) = (x, y, −sy, sx)
@@ -260,31 +299,13 @@ fn make_mode(model: &crate::Model, units: UnitSystem, s: f64, w: f64, fr: &[f64]
     let rotating = |n: usize| model.shafts[model.nodes[n].shaft].spin_ratio != 0.0;
     let any_rot = (0..nn).any(rotating);
     let node = largest(&v, comps, &mut (0..nn).filter(|&n| !any_rot || rotating(n))).0 / 4;
-    let (x, y) = (v[4 * node + comps[0]], v[4 * node + comps[1]]);
-    let im_xy = x[1] * y[0] - x[0] * y[1]; // Im(X Ȳ)
-    let den = x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1];
-    let ratio = if den > 0.0 { 2.0 * im_xy / den } else { 0.0 };
-    let whirl = if ratio.abs() < PLANAR {
-        Whirl::Planar
-    } else if ratio > 0.0 {
-        Whirl::Forward
-    } else {
-        Whirl::Backward
-    };
+    let orbit = Orbit::of(v[4 * node + comps[0]], v[4 * node + comps[1]]);
+    let (ratio, whirl) = (orbit.ratio, orbit.whirl());
     let zeta = damping_ratio(s, w);
-    let lu = units.to_si(Quantity::Length);
     let shape = (1..=model.n_stations())
         .map(|st| {
             let n = model.node_of_station(st);
-            let r = |k: usize| [v[4 * n + k][0] * lu, v[4 * n + k][1] * lu];
-            StationShape {
-                station: st,
-                z: model.nodes[n].z / lu,
-                x: v[4 * n],
-                y: v[4 * n + 1],
-                theta_x: r(2),
-                theta_y: r(3),
-            }
+            StationShape { station: st, z: model.nodes[n].z, x: v[4 * n], y: v[4 * n + 1], theta_x: v[4 * n + 2], theta_y: v[4 * n + 3] }
         })
         .collect();
     Mode {

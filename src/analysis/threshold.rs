@@ -1,0 +1,194 @@
+//! Threshold speed of instability (theory manual §5.2): the lowest speed in a range at which
+//! some mode's damping ratio crosses zero.
+//!
+//! The instability measure `u(Ω) = max_k Re λ_k / |λ_k| = −min_k ζ_k` over every finite,
+//! non-rigid eigenvalue (oscillatory or real) is continuous in speed, and the threshold is its
+//! first zero crossing. The range is scanned on a grid (eigenvalues only), the first interval
+//! where `u` passes [`STABILITY_TOL`] is bracketed, and the crossing is found by the Illinois
+//! (modified regula falsi) method to 10⁻³ rpm ([`crate::root::illinois`]). The unstable mode —
+//! frequency, whirl, shape, the slip of each interface — is then reported just above the
+//! threshold. Taking the max over all modes at each speed gives the same first crossing as
+//! following the least-stable mode by tracking, without the risk of a tracking swap.
+
+use serde::Serialize;
+
+use crate::analysis::modes::{self, mac, ModalOptions, Mode, Orbit, RIGID, STABILITY_TOL};
+use crate::analysis::sweep::par_map;
+use crate::assembly::System;
+use crate::model::ConnectionKind;
+
+/// What to search and how.
+#[derive(Clone, Copy, Debug)]
+pub struct ThresholdSettings {
+    /// speed range, rpm
+    pub lo: f64,
+    pub hi: f64,
+    /// scan step before root finding, rpm
+    pub step: f64,
+    pub modal: ModalOptions,
+}
+
+impl ThresholdSettings {
+    /// Search `[lo, hi]` rpm with a 100 rpm scan.
+    pub fn new(lo: f64, hi: f64) -> ThresholdSettings {
+        ThresholdSettings { lo, hi, step: 100.0, modal: ModalOptions::default() }
+    }
+}
+
+/// The mode that goes unstable at the threshold, just above it.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnstableMode {
+    pub frequency_cpm: f64,
+    pub frequency_hz: f64,
+    pub whirl: modes::Whirl,
+    /// `dζ/dΩ` of the mode at the threshold, per 1000 rpm (negative: it loses damping as the
+    /// speed rises)
+    pub damping_slope_per_krpm: Option<f64>,
+    /// the slip (relative rotation Δθ = θ_i − θ_j) of every interface in this mode: internal
+    /// friction feeds a mode through the forward-whirling part of its slip (Jafri 2007,
+    /// eq. 21), which can differ from the rotor's own orbit
+    pub interface_slip: Vec<InterfaceSlip>,
+    /// the mode itself (eigenvalue, shape)
+    pub mode: Mode,
+}
+
+/// Result of a threshold search.
+#[derive(Clone, Debug, Serialize)]
+pub struct Threshold {
+    /// threshold speed of instability, `None` (JSON null) when stable over the range
+    pub threshold_rpm: Option<f64>,
+    /// the unstable mode, when there is a threshold
+    pub unstable_mode: Option<UnstableMode>,
+    /// true when the model is already unstable at the start of the range
+    pub unstable_at_start: bool,
+    pub range_rpm: [f64; 2],
+    pub scan_step_rpm: f64,
+    /// least damping ratio at each scan speed (for the stability map)
+    pub scan_speeds_rpm: Vec<f64>,
+    pub scan_min_damping_ratio: Vec<f64>,
+    /// least-stable mode at the end of the range when no threshold was found
+    pub least_stable_at_end: Option<Mode>,
+    pub evaluations: usize,
+    pub warnings: Vec<String>,
+}
+
+/// The slip of one interface in a mode.
+#[derive(Clone, Debug, Serialize)]
+pub struct InterfaceSlip {
+    /// the interface's name
+    pub name: String,
+    /// signed orbit ratio of Δθ: +1 circular forward … −1 circular backward
+    pub whirl_ratio: f64,
+    /// |forward component| / (|forward| + |backward|) of Δθ
+    pub forward_fraction: f64,
+    /// |Δθ| relative to the mode's normalisation (largest translation 1), rad per metre
+    pub magnitude: f64,
+}
+
+/// Slip of each interface in a mode (see [`UnstableMode::interface_slip`]).
+pub fn interface_slip(model: &crate::Model, m: &Mode) -> Vec<InterfaceSlip> {
+    let th = |s: usize| -> ([f64; 2], [f64; 2]) {
+        if s == 0 {
+            return ([0.0; 2], [0.0; 2]);
+        }
+        let sh = &m.shape[s - 1];
+        (sh.theta_x, sh.theta_y)
+    };
+    model
+        .connections
+        .iter()
+        .filter(|c| c.kind == ConnectionKind::Interface)
+        .map(|c| {
+            let (xi, yi) = th(c.i);
+            let (xj, yj) = th(c.j);
+            let x = [xi[0] - xj[0], xi[1] - xj[1]];
+            let y = [yi[0] - yj[0], yi[1] - yj[1]];
+            let o = Orbit::of(x, y);
+            InterfaceSlip {
+                name: c.name.clone(),
+                whirl_ratio: o.ratio,
+                forward_fraction: if o.forward + o.backward > 0.0 { o.forward / (o.forward + o.backward) } else { 0.0 },
+                magnitude: (x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1]).sqrt(),
+            }
+        })
+        .collect()
+}
+
+/// `u(Ω)` of the module docs.
+pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<f64> {
+    let ev = modes::eigenvalues(sys, rpm, opt)?;
+    let lmax = ev.iter().map(|(s, w)| s.hypot(*w)).fold(0.0, f64::max);
+    Ok(ev.iter().filter(|(s, w)| s.hypot(*w) > RIGID * lmax).map(|(s, w)| s / s.hypot(*w)).fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// Find the threshold (module docs).
+pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Threshold> {
+    let (lo, hi, step, opt) = (set.lo, set.hi, set.step, set.modal);
+    if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
+        return Err(crate::Error::InvalidArgument { name: "range".into(), value: format!("{lo}:{hi}"), expected: "need 0 ≤ START < STOP, both finite (rpm)".into() });
+    }
+    if !(step > 0.0) || (hi - lo) / step > 100_000.0 {
+        return Err(crate::Error::InvalidArgument {
+            name: "step".into(),
+            value: format!("{step}"),
+            expected: format!("need a positive scan step with at most 100000 steps over {lo}..{hi} rpm"),
+        });
+    }
+    let warnings = sys.model().check_range(lo, hi)?;
+    let n = ((hi - lo) / step).ceil() as usize;
+    let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
+    let u: Vec<f64> = par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect::<crate::Result<_>>()?;
+    let mut evaluations = speeds.len();
+    let mut out = Threshold {
+        threshold_rpm: None,
+        unstable_mode: None,
+        unstable_at_start: false,
+        range_rpm: [lo, hi],
+        scan_step_rpm: step,
+        scan_speeds_rpm: speeds.clone(),
+        scan_min_damping_ratio: u.iter().map(|x| -x).collect(),
+        least_stable_at_end: None,
+        evaluations: 0,
+        warnings,
+    };
+    let Some(kb) = u.iter().position(|&x| x > STABILITY_TOL) else {
+        let r = modes::analyze(sys, hi, opt)?;
+        out.least_stable_at_end = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+        out.evaluations = evaluations + 1;
+        return Ok(out);
+    };
+    let root = if kb == 0 {
+        out.unstable_at_start = true;
+        lo
+    } else {
+        let (a, b) = (speeds[kb - 1], speeds[kb]);
+        let (fa, fb) = (u[kb - 1], u[kb]);
+        if fa >= 0.0 {
+            a
+        } else {
+            let ((a, b), n) = crate::root::illinois(|x| instability(sys, x, opt), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+            evaluations += n;
+            0.5 * (a + b)
+        }
+    };
+    // the unstable mode just above the threshold, and the same mode just below, by MAC
+    let h = (1e-4 * step).max(1e-3);
+    let (up, down) = ((root + h).min(hi), (root - h).max(lo));
+    let above = modes::analyze(sys, up, opt)?;
+    let below = modes::analyze(sys, down, opt)?;
+    evaluations += 2;
+    if let Some(m) = above.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
+        let mb = below.modes.iter().max_by(|a, b| mac(&a.vector, &m.vector).total_cmp(&mac(&b.vector, &m.vector)));
+        out.unstable_mode = Some(UnstableMode {
+            frequency_cpm: m.frequency_cpm,
+            frequency_hz: m.frequency_hz,
+            whirl: m.whirl,
+            damping_slope_per_krpm: mb.map(|mb| (m.damping_ratio - mb.damping_ratio) / (up - down) * 1000.0),
+            interface_slip: interface_slip(sys.model(), m),
+            mode: m.clone(),
+        });
+    }
+    out.threshold_rpm = Some(root);
+    out.evaluations = evaluations;
+    Ok(out)
+}

@@ -1,0 +1,355 @@
+//! Assembly of `M q̈ + (C + ω G) q̇ + (K + K_circ(ω)) q = F` (theory manual §1) over the
+//! reduced coordinates that remain after rigid ties are eliminated ([`ties`]).
+//!
+//! Internally each node carries `(x, y, sx, sy)` with slopes `sx = dx/dz`, `sy = dy/dz`
+//! ([`crate::model::beam`]); connections speak `(x, y, θx, θy)` and are converted here with
+//! [`phys_to_int`]. The reduced matrices are `Tᵀ M T` etc., built by scattering every element
+//! and connection block through `T` directly. What is constant (beams, disks, support masses)
+//! is assembled once in [`System::new`]; connections are evaluated through their law at each
+//! speed in [`System::at`] and [`System::at_whirl`].
+
+pub mod constraint;
+pub mod ties;
+
+use faer::Mat;
+
+pub use constraint::{unconstrained_mode, RigidMode};
+pub use ties::Reduction;
+
+use crate::model::beam::beam_matrices;
+use crate::model::law::{slip_rate, Block, LinearContext};
+use crate::model::Model;
+use crate::units::rpm_to_rad;
+
+/// `phys = P · int` at a node: `(x, y, θx, θy) = (x, y, −sy, sx)` (theory manual §1).
+pub const PHYS_FROM_INT: Block = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, 0.0]];
+
+/// Convert a 4×4 matrix over physical coordinates to internal ones: `Pᵀ A P`.
+pub fn phys_to_int(a: &Block) -> Block {
+    let p = PHYS_FROM_INT;
+    let mut out = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            let mut s = 0.0;
+            for k in 0..4 {
+                for l in 0..4 {
+                    s += p[k][i] * a[k][l] * p[l][j];
+                }
+            }
+            out[i][j] = s;
+        }
+    }
+    out
+}
+
+/// The hysteretic loss-factor blocks of one shaft: `η K_e` in both planes and its cross blocks
+/// `+η K_e` (x rows, y cols) / `−η K_e` (y rows, x cols), divided by `|Ω − Ω_s|` at assembly.
+#[derive(Clone)]
+struct LossFactor {
+    spin_ratio: f64,
+    damping: Mat<f64>,
+    circulatory: Mat<f64>,
+}
+
+/// The assembled, tie-reduced system of a model.
+#[derive(Clone)]
+pub struct System {
+    /// the tie reduction `q_full = T q`
+    pub reduction: Reduction,
+    /// number of reduced coordinates
+    pub n: usize,
+    /// mass matrix (constant)
+    pub m: Mat<f64>,
+    /// constant stiffness (beams)
+    pub k0: Mat<f64>,
+    /// constant damping (rotating material damping of shafts, β K_e)
+    pub c0: Mat<f64>,
+    /// gyroscopic matrix per unit reference speed (rad/s), spin ratios included
+    pub g: Mat<f64>,
+    /// circulatory stiffness per unit reference speed from rotating material damping
+    pub kcirc: Mat<f64>,
+    loss_factors: Vec<LossFactor>,
+    model: Model,
+}
+
+/// The matrices at one speed.
+pub struct Matrices {
+    pub m: Mat<f64>,
+    pub c: Mat<f64>,
+    pub k: Mat<f64>,
+}
+
+/// Options that change what is assembled.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AssemblyOptions {
+    /// drop all damping (C and the circulatory terms it creates): the undamped problem
+    pub undamped: bool,
+}
+
+/// Full coordinates of the x-plane `(w, s)` and y-plane pairs of an element's two nodes.
+fn planes(left: usize, right: usize) -> ([usize; 4], [usize; 4]) {
+    ([4 * left, 4 * left + 2, 4 * right, 4 * right + 2], [4 * left + 1, 4 * left + 3, 4 * right + 1, 4 * right + 3])
+}
+
+fn scaled(a: &Block, f: f64) -> Block {
+    a.map(|row| row.map(|v| v * f))
+}
+
+impl System {
+    /// Assemble the constant parts of a model.
+    pub fn new(model: &Model) -> crate::Result<System> {
+        let reduction = Reduction::new(model);
+        let n = reduction.n();
+        if n == 0 {
+            return Err(crate::Error::NoFreeDegree);
+        }
+        let z = || Mat::zeros(n, n);
+        let mut sys = System { reduction, n, m: z(), k0: z(), c0: z(), g: z(), kcirc: z(), loss_factors: Vec::new(), model: model.clone() };
+        sys.add_beams();
+        sys.add_loss_factors();
+        sys.add_masses();
+        Ok(sys)
+    }
+
+    /// Beam elements: M, K, G and the rotating material damping `C_r = β K_e`, which the fixed
+    /// frame sees as damping `C_r` in each plane and circulatory stiffness `+Ω_s C_r` (x rows,
+    /// y cols), `−Ω_s C_r` (y rows, x cols) (Zorzi & Nelson 1977; theory manual §2.3).
+    fn add_beams(&mut self) {
+        let model = &self.model;
+        for e in &model.elements {
+            let sh = &model.shafts[e.shaft];
+            let bm = beam_matrices(&e.section, e.length, sh.theory);
+            let (xp, yp) = planes(e.left, e.right);
+            let cr = scaled(&bm.k, sh.rotating_damping);
+            for p in [&xp, &yp] {
+                scatter(&self.reduction.map, &mut self.m, p, p, &bm.m);
+                scatter(&self.reduction.map, &mut self.k0, p, p, &bm.k);
+                scatter(&self.reduction.map, &mut self.c0, p, p, &cr);
+            }
+            scatter(&self.reduction.map, &mut self.g, &xp, &yp, &scaled(&bm.g, sh.spin_ratio));
+            scatter(&self.reduction.map, &mut self.g, &yp, &xp, &scaled(&bm.g, -sh.spin_ratio));
+            if sh.rotating_damping > 0.0 {
+                scatter(&self.reduction.map, &mut self.kcirc, &xp, &yp, &scaled(&cr, sh.spin_ratio));
+                scatter(&self.reduction.map, &mut self.kcirc, &yp, &xp, &scaled(&cr, -sh.spin_ratio));
+            }
+        }
+    }
+
+    /// The loss-factor blocks of each shaft with η > 0 (see [`LossFactor`]).
+    fn add_loss_factors(&mut self) {
+        let (n, model) = (self.n, &self.model);
+        for (k, sh) in model.shafts.iter().enumerate() {
+            if sh.loss_factor <= 0.0 {
+                continue;
+            }
+            let (mut damping, mut circulatory) = (Mat::zeros(n, n), Mat::zeros(n, n));
+            for e in model.elements.iter().filter(|e| e.shaft == k) {
+                let bm = beam_matrices(&e.section, e.length, sh.theory);
+                let (xp, yp) = planes(e.left, e.right);
+                let hk = scaled(&bm.k, sh.loss_factor);
+                scatter(&self.reduction.map, &mut damping, &xp, &xp, &hk);
+                scatter(&self.reduction.map, &mut damping, &yp, &yp, &hk);
+                scatter(&self.reduction.map, &mut circulatory, &xp, &yp, &hk);
+                scatter(&self.reduction.map, &mut circulatory, &yp, &xp, &scaled(&hk, -1.0));
+            }
+            self.loss_factors.push(LossFactor { spin_ratio: sh.spin_ratio, damping, circulatory });
+        }
+    }
+
+    /// Disks (`m`, `It`, and `Ip` in G: `It s̈x + Ip ω ṡy = …`, `It s̈y − Ip ω ṡx = …`, theory
+    /// manual §1 in slopes) and support masses.
+    fn add_masses(&mut self) {
+        let model = &self.model;
+        let node4 = |s: usize| {
+            let nd = model.node_of_station(s);
+            [4 * nd, 4 * nd + 1, 4 * nd + 2, 4 * nd + 3]
+        };
+        for d in &model.disks {
+            let p = node4(d.station);
+            let sr = model.shafts[model.shaft_of_station(d.station)].spin_ratio;
+            let mm = [[d.mass, 0.0, 0.0, 0.0], [0.0, d.mass, 0.0, 0.0], [0.0, 0.0, d.it, 0.0], [0.0, 0.0, 0.0, d.it]];
+            let gg = [[0.0; 4], [0.0; 4], [0.0, 0.0, 0.0, d.ip * sr], [0.0, 0.0, -d.ip * sr, 0.0]];
+            scatter(&self.reduction.map, &mut self.m, &p, &p, &mm);
+            scatter(&self.reduction.map, &mut self.g, &p, &p, &gg);
+        }
+        for c in model.connections.iter().filter(|c| c.mass != (0.0, 0.0)) {
+            let p = node4(c.i);
+            let mut mm = [[0.0; 4]; 4];
+            mm[0][0] = c.mass.0;
+            mm[1][1] = c.mass.1;
+            scatter(&self.reduction.map, &mut self.m, &p, &p, &mm);
+        }
+    }
+
+    /// The model this system was assembled from.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Whether the model has whirl-frequency-dependent (hysteretic) terms that need per-mode
+    /// iteration.
+    pub fn has_hysteresis(&self) -> bool {
+        !self.loss_factors.is_empty() || self.model.connections.iter().any(|c| c.law.whirl_dependent())
+    }
+
+    /// Spin of station `s`'s shaft at reference speed `w` (rad/s).
+    fn spin_at(&self, s: usize, w: f64) -> f64 {
+        w * self.model.shafts[self.model.shaft_of_station(s)].spin_ratio
+    }
+
+    /// Matrices at `rpm` (the reference shaft's speed, spin ratio 1) for the base pencil:
+    /// whirl-dependent (hysteretic) terms are left out.
+    pub fn at(&self, rpm: f64, opt: AssemblyOptions) -> Matrices {
+        self.assemble(rpm, opt, None)
+    }
+
+    /// Matrices at `rpm` with the hysteretic terms as equivalent viscous rotating damping for a
+    /// whirl at `whirl_rad` (signed: > 0 forward): `c_eq = C_h/|Ω − Ω_s|` with Ω_s the spin of
+    /// the shaft concerned (theory manual §2.3 and §4.2; Jafri 2007, eq. 52), floored as in
+    /// [`slip_rate`].
+    pub fn at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> Matrices {
+        self.assemble(rpm, opt, Some(whirl_rad))
+    }
+
+    fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> Matrices {
+        let w = rpm_to_rad(rpm);
+        let n = self.n;
+        let mut k = self.k0.clone();
+        let mut c = Mat::from_fn(n, n, |i, j| w * self.g[(i, j)]);
+        if !opt.undamped {
+            c += &self.c0;
+            k += &self.kcirc * faer::Scale(w);
+            if let Some(om) = whirl {
+                for lf in &self.loss_factors {
+                    let nu = slip_rate(om, lf.spin_ratio * w);
+                    c += &lf.damping * faer::Scale(1.0 / nu);
+                    k += &lf.circulatory * faer::Scale(lf.spin_ratio * w / nu);
+                }
+            }
+        }
+        for con in &self.model.connections {
+            let ctx = LinearContext { rpm, spin: self.spin_at(con.i, w), whirl, undamped: opt.undamped };
+            let co = con.coefficients(&ctx);
+            self.add_connection(&mut k, con.i, con.j, &phys_to_int(&co.k));
+            if !opt.undamped {
+                self.add_connection(&mut c, con.i, con.j, &phys_to_int(&co.c));
+            }
+        }
+        Matrices { m: self.m.clone(), c, k }
+    }
+
+    /// Add a connection block `A` (internal coordinates) between stations i and j (j = 0:
+    /// ground): `+A` on (i,i) and (j,j), `−A` on (i,j) and (j,i).
+    fn add_connection(&self, mat: &mut Mat<f64>, i: usize, j: usize, a: &Block) {
+        let node4 = |s: usize| {
+            let nd = self.model.node_of_station(s);
+            [4 * nd, 4 * nd + 1, 4 * nd + 2, 4 * nd + 3]
+        };
+        let pi = node4(i);
+        scatter(&self.reduction.map, mat, &pi, &pi, a);
+        if j != 0 {
+            let pj = node4(j);
+            let neg = scaled(a, -1.0);
+            scatter(&self.reduction.map, mat, &pj, &pj, a);
+            scatter(&self.reduction.map, mat, &pi, &pj, &neg);
+            scatter(&self.reduction.map, mat, &pj, &pi, &neg);
+        }
+    }
+
+    /// Expand a reduced vector (real and imaginary parts) to the full node coordinates.
+    pub fn expand(&self, re: &[f64], im: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        (self.reduction.expand(re), self.reduction.expand(im))
+    }
+
+    /// Project a force over the full node coordinates onto the reduced ones (`Tᵀ f`).
+    pub fn project(&self, f: &[f64]) -> Vec<f64> {
+        self.reduction.project(f)
+    }
+}
+
+/// `mat[T rows] += Tᵀ block T` for the full coordinates `rows` × `cols`.
+fn scatter(map: &[Vec<(usize, f64)>], mat: &mut Mat<f64>, rows: &[usize; 4], cols: &[usize; 4], block: &Block) {
+    for (a, &p) in rows.iter().enumerate() {
+        for (b, &q) in cols.iter().enumerate() {
+            let v = block[a][b];
+            if v == 0.0 {
+                continue;
+            }
+            for &(ra, ta) in &map[p] {
+                for &(rb, tb) in &map[q] {
+                    mat[(ra, rb)] += ta * v * tb;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phys_int_round_trip_of_interface_coupling() {
+        // K_θxθy = +Cω, K_θyθx = −Cω becomes K[sx][sy] = +Cω, K[sy][sx] = −Cω in slopes
+        let mut a = [[0.0; 4]; 4];
+        a[2][3] = 1.0;
+        a[3][2] = -1.0;
+        let b = phys_to_int(&a);
+        assert_eq!(b[2][3], 1.0);
+        assert_eq!(b[3][2], -1.0);
+        let mut a = [[0.0; 4]; 4];
+        a[0][2] = 5.0; // force in x per θx
+        let b = phys_to_int(&a);
+        assert_eq!(b[0][3], -5.0); // θx = −sy
+    }
+
+    /// `Tᵀ` is the adjoint of `T`: `(T v)·f = v·(Tᵀ f)` for any v, f, on a model with a tie
+    /// lever (z offsets).
+    #[test]
+    fn project_is_the_transpose_of_expand() {
+        let m = crate::io::model_file::parse(
+            std::path::Path::new("t.toml"),
+            r#"
+units = "si"
+[[material]]
+name = "s"
+density = 7800
+e = 2e11
+nu = 0.3
+[[shaft]]
+  [[shaft.element]]
+  length = 0.5
+  od = 0.05
+  material = "s"
+  repeat = 2
+[[shaft]]
+start = 0.1
+  [[shaft.element]]
+  length = 0.3
+  od = 0.2
+  material = "s"
+[[bearing]]
+stations = [1, 0]
+kxx = 1e7
+kyy = 1e7
+[[bearing]]
+stations = [3, 0]
+kxx = 1e7
+kyy = 1e7
+[[tie]]
+stations = [2, 4]
+"#,
+        )
+        .unwrap();
+        let sys = System::new(&m).unwrap();
+        let nf = sys.reduction.map.len();
+        let v: Vec<f64> = (0..sys.n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let f: Vec<f64> = (0..nf).map(|i| (i as f64 * 0.71).cos()).collect();
+        let tv = sys.reduction.expand(&v);
+        let lhs: f64 = tv.iter().zip(&f).map(|(a, b)| a * b).sum();
+        let rhs: f64 = v.iter().zip(sys.project(&f)).map(|(a, b)| a * b).sum();
+        assert!((lhs - rhs).abs() < 1e-12 * lhs.abs().max(1.0), "{lhs} vs {rhs}");
+        // and the tie is a lever: station 4 is not the master, so its x has two terms
+        assert!(sys.reduction.map.iter().any(|row| row.len() == 2));
+    }
+}

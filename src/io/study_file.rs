@@ -1,0 +1,126 @@
+//! Reading a study file against its base model (the format is in [`crate::study`]).
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Value;
+
+use super::source::SourceMap;
+use super::speeds::{parse_range, parse_span};
+use crate::error::InputError;
+use crate::study::{Analysis, Case, Study};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyIn {
+    study: Option<toml::Spanned<SettingsIn>>,
+    #[serde(default)]
+    case: Vec<toml::Spanned<CaseIn>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SettingsIn {
+    /// "stability" (default): first critical and threshold; "free-free": the first free-free mode
+    analysis: Option<String>,
+    speeds: Option<String>,
+    range: Option<String>,
+    step: Option<f64>,
+    #[serde(default)]
+    set: toml::Table,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseIn {
+    name: String,
+    note: Option<String>,
+    #[serde(default)]
+    set: toml::Table,
+}
+
+/// Put `value` at the dotted `path` of `doc`.
+fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut cur = doc;
+    for (n, p) in parts.iter().enumerate() {
+        let last = n + 1 == parts.len();
+        cur = match cur {
+            Value::Table(t) => {
+                if last {
+                    t.insert(p.to_string(), value);
+                    return Ok(());
+                }
+                t.get_mut(*p).ok_or_else(|| format!("'{}' has no key '{p}'", parts[..n].join(".")))?
+            }
+            Value::Array(a) => {
+                let i: usize = p.parse().map_err(|_| format!("'{}' is an array; '{p}' is not an index", parts[..n].join(".")))?;
+                if last {
+                    if i < a.len() {
+                        a[i] = value;
+                    } else if i == a.len() {
+                        a.push(value);
+                    } else {
+                        return Err(format!("'{}' has {} entries; index {i} would leave a gap", parts[..n].join("."), a.len()));
+                    }
+                    return Ok(());
+                }
+                let len = a.len();
+                a.get_mut(i).ok_or_else(|| format!("'{}' has {len} entries, no index {i}", parts[..n].join(".")))?
+            }
+            _ => return Err(format!("'{}' is a value, not a table or array", parts[..n].join("."))),
+        };
+    }
+    Err("empty path".into())
+}
+
+/// Read a study file against its base model.
+pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
+    let base_text = super::read_text(base, "base model")?;
+    // the base must be a valid model on its own
+    super::model_file::parse(base, &base_text)?;
+    let text = super::read_text(study, "study file")?;
+    let map = SourceMap::new(study, &text);
+    let raw: StudyIn = toml::from_str(&text).map_err(|e| map.error(e.span().map(|s| s.start).unwrap_or(0), e.message().trim().to_string()))?;
+    let base_doc: Value = toml::from_str(&base_text).map_err(|e| InputError { file: base.to_path_buf(), line: 0, col: 0, message: e.to_string() })?;
+    let analysis = match raw.study.as_ref().and_then(|s| s.get_ref().analysis.clone()).as_deref() {
+        None | Some("stability") => Analysis::Stability,
+        Some("free-free") => Analysis::FreeFree,
+        Some(o) => return Err(map.error(raw.study.as_ref().unwrap().span().start, format!("analysis = \"{o}\": valid values are \"stability\" (default) and \"free-free\""))),
+    };
+    let (speeds, range, step, common, sspan) = match &raw.study {
+        Some(s) => {
+            let span = s.span().start;
+            let s = s.get_ref();
+            let sp = parse_range(s.speeds.as_deref().unwrap_or("0:15000:250")).map_err(|e| map.error(span, e))?;
+            let range = parse_span(s.range.as_deref().unwrap_or("0:15000")).map_err(|e| map.error(span, e))?;
+            let step = s.step.unwrap_or(100.0);
+            if !(step > 0.0) || (range.1 - range.0) / step > 100_000.0 {
+                return Err(map.error(span, format!("step = {step}: the threshold scan step must be positive, with at most 100000 steps over the range")));
+            }
+            (sp, range, step, s.set.clone(), span)
+        }
+        None => ((0..=60).map(|k| 250.0 * k as f64).collect(), (0.0, 15000.0), 100.0, toml::Table::new(), 0),
+    };
+    if raw.case.is_empty() {
+        return Err(map.whole("the study has no [[case]]; the first case is the reference for the trends"));
+    }
+    let mut cases = Vec::new();
+    for c in &raw.case {
+        let span = c.span().start;
+        let c = c.get_ref();
+        let mut doc = base_doc.clone();
+        for (k, v) in common.iter() {
+            set_path(&mut doc, k, v.clone()).map_err(|e| map.error(sspan, format!("[study] set \"{k}\": {e}")))?;
+        }
+        for (k, v) in c.set.iter() {
+            set_path(&mut doc, k, v.clone()).map_err(|e| map.error(span, format!("case '{}': set \"{k}\": {e}", c.name)))?;
+        }
+        let t = toml::to_string(&doc).map_err(|e| map.error(span, format!("case '{}': {e}", c.name)))?;
+        let name = PathBuf::from(format!("{} (case '{}')", study.display(), c.name));
+        let model = super::model_file::parse(&name, &t).map_err(|e| map.error(span, format!("case '{}' makes an invalid model: {}", c.name, e.message)))?;
+        cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model });
+    }
+    Ok(Study { analysis, speeds, range, step, cases })
+}
+

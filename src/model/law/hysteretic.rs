@@ -1,0 +1,62 @@
+//! Hysteretic friction at a shrink-fit interface (Jafri 2007, eq. 48–52).
+//!
+//! In the rotating frame `M = K α + C sgn(α̇) α`: the damping moment depends on the sign of
+//! the slip rate, not its size, so the energy removed per cycle is
+//! `E = 2πC [sgn(Ω − ω) |θf|² + sgn(Ω + ω) |θb|²]` (eq. 52), independent of the whirl
+//! frequency. In a linear analysis a mode whirling at Ω (signed, > 0 forward) sees it as the
+//! equivalent viscous moment damping `C / |Ω − ω|` with its circulatory stiffness; the analyses
+//! iterate each mode on its own Ω ([`crate::analysis::modes::analyze`]). `|Ω − ω|` is floored at
+//! 1e-6 |Ω| (and 1e-12 rad/s), so that a mode exactly at its synchronous point stays finite.
+
+use std::any::Any;
+
+use super::{add_rotating_moment_damping, Coefficients, ConnectionLaw, LinearContext};
+
+/// Hysteretic interface coefficients, SI.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HystereticInterface {
+    /// K, N·m/rad
+    pub moment_stiffness: f64,
+    /// the hysteretic C of eq. 48–51, N·m/rad
+    pub hysteretic_damping: f64,
+    /// radial stiffness between the two stations, N/m
+    pub translational_stiffness: f64,
+    /// radial damping, N·s/m
+    pub translational_damping: f64,
+}
+
+/// `|Ω − ω|` with the floor of the module docs.
+pub fn slip_rate(whirl: f64, spin: f64) -> f64 {
+    (whirl - spin).abs().max(1e-6 * whirl.abs()).max(1e-12)
+}
+
+impl ConnectionLaw for HystereticInterface {
+    fn name(&self) -> &'static str {
+        "hysteretic"
+    }
+
+    fn linear(&self, ctx: &LinearContext) -> Coefficients {
+        let mut co = Coefficients::default();
+        for a in 0..2 {
+            co.k[a][a] = self.translational_stiffness;
+            co.k[a + 2][a + 2] = self.moment_stiffness;
+        }
+        if !ctx.undamped {
+            for a in 0..2 {
+                co.c[a][a] = self.translational_damping;
+            }
+            if let Some(w) = ctx.whirl {
+                add_rotating_moment_damping(&mut co, self.hysteretic_damping / slip_rate(w, ctx.spin), ctx.spin);
+            }
+        }
+        co
+    }
+
+    fn whirl_dependent(&self) -> bool {
+        self.hysteretic_damping > 0.0
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}

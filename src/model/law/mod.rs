@@ -1,0 +1,136 @@
+//! The connection-law seam: how a connection between two stations (or a station and ground)
+//! acts on their relative motion.
+//!
+//! A connection joins station i to station j (j = 0: ground). On the relative coordinates
+//! `Δ = (x, y, θx, θy)_i − (x, y, θx, θy)_j` it applies the generalized force `−f` to i and
+//! `+f` to j (Jafri, Texas A&M, 2007, eq. 60; theory manual `docs/theory.md` §3). A
+//! [`ConnectionLaw`] says what `f` is:
+//!
+//! - for the **linear analyses** (modes, Campbell, threshold) its coefficients
+//!   `f = K Δ + C Δ̇` at a speed and, for laws whose damping depends on the whirl frequency
+//!   (hysteretic friction), at a mode's signed whirl frequency Ω ([`ConnectionLaw::linear`]);
+//! - for a **time integrator** its force and tangent as functions of the relative displacement,
+//!   velocity and internal state ([`ConnectionLaw::force`]). A linear law gets this from its
+//!   coefficients; a nonlinear one (Coulomb friction, a stick–slip slider) overrides it.
+//!
+//! Every coordinate here is physical: `(x, y, θx, θy)` with θ the rotation-vector components
+//! (θy = dx/dz, θx = −dy/dz). Adding a law is one file in this folder that implements the trait,
+//! plus its section in the model-file reader ([`crate::io::model_file`]).
+
+use std::any::Any;
+use std::fmt::Debug;
+
+use super::table::SpeedTable;
+
+mod hysteretic;
+mod tabulated;
+mod viscous;
+
+pub use hysteretic::{slip_rate, HystereticInterface};
+pub use tabulated::Tabulated;
+pub use viscous::ViscousInterface;
+
+/// A 4×4 matrix over `(x, y, θx, θy)`.
+pub type Block = [[f64; 4]; 4];
+
+/// Where a linear law is evaluated.
+#[derive(Clone, Copy, Debug)]
+pub struct LinearContext {
+    /// reference speed, rpm (speed tables are in rpm)
+    pub rpm: f64,
+    /// spin of station i's shaft, rad/s (the interface's rotating frame turns at this rate)
+    pub spin: f64,
+    /// signed whirl frequency of the mode being iterated, rad/s (> 0 forward); `None` for the
+    /// base pencil, where whirl-dependent terms are left out
+    pub whirl: Option<f64>,
+    /// the undamped problem: damping and the circulatory stiffness it creates are dropped
+    pub undamped: bool,
+}
+
+/// `f = K Δ + C Δ̇`: stiffness and damping over `(x, y, θx, θy)`, SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coefficients {
+    pub k: Block,
+    pub c: Block,
+}
+
+/// The force of a law in a time step and its tangent `∂f/∂Δ`, `∂f/∂Δ̇`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ForceTangent {
+    /// `f` over `(x, y, θx, θy)`: the connection applies `−f` to station i and `+f` to j
+    pub force: [f64; 4],
+    pub stiffness: Block,
+    pub damping: Block,
+}
+
+/// How one connection acts. Implementations are plain data (SI) and cheap to evaluate.
+pub trait ConnectionLaw: Debug + Send + Sync {
+    /// Short name of the law, as in the model file (`"table"`, `"viscous"`, …).
+    fn name(&self) -> &'static str;
+
+    /// Linear coefficients at a speed (and whirl frequency, see [`LinearContext`]).
+    fn linear(&self, ctx: &LinearContext) -> Coefficients;
+
+    /// Whether [`ConnectionLaw::linear`] depends on `ctx.whirl`, so that the linear analyses must
+    /// iterate each mode on its own whirl frequency.
+    fn whirl_dependent(&self) -> bool {
+        false
+    }
+
+    /// The speed tables of the law with their coefficient names (`kxx`, `cayay`, …), for the
+    /// check of a speed range against the tables' extrapolation policy.
+    fn tables(&self) -> Vec<(String, &SpeedTable)> {
+        Vec::new()
+    }
+
+    /// Number of internal state variables (a friction slider's position); 0 for a linear law.
+    fn internal_states(&self) -> usize {
+        0
+    }
+
+    /// Force and tangent at relative displacement `d` and velocity `v` (fixed frame), from the
+    /// internal state `state` of the last accepted step; writes the state this motion leads to
+    /// in `next` (same length as `state`). The default is the linear law at the base pencil:
+    /// `f = K d + C v`.
+    fn force(&self, ctx: &LinearContext, d: &[f64; 4], v: &[f64; 4], _state: &[f64], _next: &mut [f64]) -> ForceTangent {
+        let co = self.linear(&LinearContext { whirl: None, ..*ctx });
+        let mut force = [0.0; 4];
+        for (a, f) in force.iter_mut().enumerate() {
+            *f = (0..4).map(|b| co.k[a][b] * d[b] + co.c[a][b] * v[b]).sum();
+        }
+        ForceTangent { force, stiffness: co.k, damping: co.c }
+    }
+
+    /// The law as `Any`, so that a tool that edits one kind of law (calibration) can find it.
+    fn as_any(&self) -> &dyn Any;
+}
+
+/// The interface's moment coupling seen from the fixed frame (Jafri 2007, eq. 17–20): a moment
+/// damping `c` acting on the slip rate in the frame turning at `spin` gives
+/// `M_θx = c (θ̇x + spin·θy)`, `M_θy = c (θ̇y − spin·θx)`, i.e. damping `c` on θx, θy and the
+/// circulatory stiffness `K_θxθy = +c·spin`, `K_θyθx = −c·spin`.
+pub fn add_rotating_moment_damping(co: &mut Coefficients, c: f64, spin: f64) {
+    co.c[2][2] += c;
+    co.c[3][3] += c;
+    co.k[2][3] += c * spin;
+    co.k[3][2] -= c * spin;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default force of a linear law is `K d + C v` with the base-pencil coefficients.
+    #[test]
+    fn default_force_is_the_linear_law() {
+        let law = ViscousInterface { moment_stiffness: 5.0, moment_damping: 2.0, translational_stiffness: 7.0, translational_damping: 0.5 };
+        let ctx = LinearContext { rpm: 0.0, spin: 3.0, whirl: None, undamped: false };
+        let (d, v) = ([1.0, 2.0, 0.1, -0.2], [0.0, 1.0, 0.3, 0.4]);
+        let ft = law.force(&ctx, &d, &v, &[], &mut []);
+        // M_θx = K θx + C (θ̇x + ω θy), M_θy = K θy + C (θ̇y − ω θx)
+        let want = [7.0 * 1.0, 7.0 * 2.0 + 0.5 * 1.0, 5.0 * 0.1 + 2.0 * (0.3 + 3.0 * -0.2), 5.0 * -0.2 + 2.0 * (0.4 - 3.0 * 0.1)];
+        for a in 0..4 {
+            assert!((ft.force[a] - want[a]).abs() < 1e-14, "{a}: {} vs {}", ft.force[a], want[a]);
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! Tabulated linear law: a full 4×4 K and C over `(x, y, θx, θy)`, each coefficient a constant
+//! or a table versus speed (Jafri 2007, eq. 60: the Kxx … Kayay and Cxx … Cayay of a general
+//! connection). Bearings use its translational 2×2 part, supports with mass its diagonal.
+
+use std::any::Any;
+
+use super::{Coefficients, ConnectionLaw, LinearContext};
+use crate::model::connection::AXES;
+use crate::model::table::SpeedTable;
+
+/// Coefficients `K[a][b]`, `C[a][b]` (a row, b column, over `x, y, θx, θy`); `None` is zero.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tabulated {
+    pub k: [[Option<SpeedTable>; 4]; 4],
+    pub c: [[Option<SpeedTable>; 4]; 4],
+}
+
+impl Tabulated {
+    /// A bearing with constant, isotropic, uncoupled stiffness `k` and damping `c` (SI).
+    pub fn isotropic(k: f64, c: f64) -> Tabulated {
+        let mut t = Tabulated::default();
+        for a in 0..2 {
+            t.k[a][a] = Some(SpeedTable::Constant(k));
+            t.c[a][a] = Some(SpeedTable::Constant(c));
+        }
+        t
+    }
+}
+
+impl ConnectionLaw for Tabulated {
+    fn name(&self) -> &'static str {
+        "table"
+    }
+
+    fn linear(&self, ctx: &LinearContext) -> Coefficients {
+        let mut co = Coefficients::default();
+        for a in 0..4 {
+            for b in 0..4 {
+                if let Some(t) = &self.k[a][b] {
+                    co.k[a][b] = t.at(ctx.rpm);
+                }
+                if !ctx.undamped {
+                    if let Some(t) = &self.c[a][b] {
+                        co.c[a][b] = t.at(ctx.rpm);
+                    }
+                }
+            }
+        }
+        co
+    }
+
+    fn tables(&self) -> Vec<(String, &SpeedTable)> {
+        let mut out = Vec::new();
+        for (mat, name) in [(&self.k, "k"), (&self.c, "c")] {
+            for a in 0..4 {
+                for b in 0..4 {
+                    if let Some(t) = &mat[a][b] {
+                        out.push((format!("{name}{}{}", AXES[a], AXES[b]), t));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}

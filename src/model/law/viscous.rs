@@ -1,0 +1,54 @@
+//! Viscous friction at a shrink-fit interface (Jafri 2007, ch. III, eq. 17–20).
+//!
+//! In the interface's rotating frame the slip (α, β) is resisted by `M = K α + C α̇` (and the
+//! same in β). Seen from the fixed frame, with ω the spin of station i's shaft:
+//! ```text
+//! M_θx = K θx + C (θ̇x + ω θy)
+//! M_θy = K θy + C (θ̇y − ω θx)
+//! ```
+//! so the interface is a connection with moment stiffness K, moment damping C and the
+//! speed-proportional circulatory stiffness `K_θxθy = +Cω`, `K_θyθx = −Cω` (the dissertation's
+//! Tables 1–5). Its work per cycle (eq. 21) is negative for forward whirl below the spin: the
+//! source of the instability above the first forward critical speed.
+
+use std::any::Any;
+
+use super::{add_rotating_moment_damping, Coefficients, ConnectionLaw, LinearContext};
+
+/// Viscous interface coefficients, SI.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ViscousInterface {
+    /// K, N·m/rad
+    pub moment_stiffness: f64,
+    /// C, N·m·s/rad
+    pub moment_damping: f64,
+    /// radial stiffness between the two stations, N/m
+    pub translational_stiffness: f64,
+    /// radial damping, N·s/m (not rotating: no cross-coupling)
+    pub translational_damping: f64,
+}
+
+impl ConnectionLaw for ViscousInterface {
+    fn name(&self) -> &'static str {
+        "viscous"
+    }
+
+    fn linear(&self, ctx: &LinearContext) -> Coefficients {
+        let mut co = Coefficients::default();
+        for a in 0..2 {
+            co.k[a][a] = self.translational_stiffness;
+            co.k[a + 2][a + 2] = self.moment_stiffness;
+        }
+        if !ctx.undamped {
+            for a in 0..2 {
+                co.c[a][a] = self.translational_damping;
+            }
+            add_rotating_moment_damping(&mut co, self.moment_damping, ctx.spin);
+        }
+        co
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}

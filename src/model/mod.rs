@@ -1,0 +1,203 @@
+//! The validated rotor model, in SI units: shafts of beam elements, nodes and stations, disks,
+//! connections and rigid ties. Built from a file by [`crate::io::model_file`], or in code with
+//! [`ModelBuilder`].
+//!
+//! **Stations** are numbered 1, 2, … consecutively across shafts in input order (element
+//! boundaries), as in the dissertation (Jafri 2007) and XLTRC; station 0 is ground. **Nodes** are the finite-element
+//! nodes: every station is a node, and sub-elements add nodes that carry no station number.
+
+pub mod beam;
+pub mod builder;
+pub mod connection;
+pub mod law;
+pub mod table;
+
+pub use beam::{BeamTheory, Material, Section};
+pub use builder::{DiskSpec, ElementSpec, LayerSpec, ModelBuilder, ShaftSpec};
+pub use connection::{Connection, ConnectionKind, AXES};
+pub use table::{Extrapolation, SpeedTable};
+
+use crate::units::UnitSystem;
+use table::Coverage;
+
+/// A shaft: a chain of beam elements spinning at `spin_ratio` × the reference speed.
+#[derive(Clone, Debug)]
+pub struct Shaft {
+    pub name: String,
+    /// spin speed of this shaft / reference speed (1 rotor, 0 foundation or casing)
+    pub spin_ratio: f64,
+    pub theory: BeamTheory,
+    /// viscous rotating (internal) damping coefficient β, s: `C_r = β K_e` (theory manual §2.3)
+    pub rotating_damping: f64,
+    /// hysteretic loss factor η of the shaft material: an equivalent viscous rotating damping
+    /// `η K_e / |Ω − Ω_s|` at each mode's whirl frequency Ω (theory manual §2.3)
+    pub loss_factor: f64,
+    /// first and last station numbers
+    pub stations: (usize, usize),
+}
+
+/// A finite-element node.
+#[derive(Clone, Debug)]
+pub struct Node {
+    /// axial position, m
+    pub z: f64,
+    /// index of its shaft in [`Model::shafts`]
+    pub shaft: usize,
+    /// its station number, `None` for a node that a sub-element adds
+    pub station: Option<usize>,
+}
+
+/// A beam element between two nodes of one shaft.
+#[derive(Clone, Debug)]
+pub struct Element {
+    /// index of its shaft
+    pub shaft: usize,
+    /// left and right node indices
+    pub left: usize,
+    pub right: usize,
+    /// length, m
+    pub length: f64,
+    /// section properties, all layers summed
+    pub section: Section,
+    /// outer diameter of the main tube at the left and right ends, m (for plots)
+    pub od: (f64, f64),
+    /// bore (inner diameter) of the main tube at the left and right ends, m (for plots)
+    pub bore: (f64, f64),
+    /// largest layer OD, m (for plots)
+    pub layer_od: f64,
+}
+
+/// A rigid disk (point inertia) at a station: `m`, `Ip`, and the transverse (diametral) `It`.
+#[derive(Clone, Debug)]
+pub struct Disk {
+    pub station: usize,
+    /// mass, kg
+    pub mass: f64,
+    /// polar moment of inertia, kg·m²
+    pub ip: f64,
+    /// transverse (diametral) moment of inertia, kg·m²
+    pub it: f64,
+    /// outer diameter and width if given by geometry, m (for plots)
+    pub od: Option<f64>,
+    pub width: Option<f64>,
+}
+
+/// Two stations that move together in translation and rotation (or one station clamped, j = 0).
+#[derive(Clone, Debug)]
+pub struct Tie {
+    pub i: usize,
+    pub j: usize,
+}
+
+/// A complete rotor model, SI.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub title: String,
+    /// the unit system of its source (results are shown in it; the model itself is SI)
+    pub units: UnitSystem,
+    pub shafts: Vec<Shaft>,
+    pub nodes: Vec<Node>,
+    /// node index of station s at `station_node[s - 1]`
+    pub station_node: Vec<usize>,
+    pub elements: Vec<Element>,
+    pub disks: Vec<Disk>,
+    pub connections: Vec<Connection>,
+    pub ties: Vec<Tie>,
+    /// notes from building the model that every result should carry (deprecated keys)
+    pub notes: Vec<String>,
+}
+
+impl Model {
+    /// Number of stations.
+    pub fn n_stations(&self) -> usize {
+        self.station_node.len()
+    }
+
+    /// Node index of station `s` (1-based).
+    pub fn node_of_station(&self, s: usize) -> usize {
+        self.station_node[s - 1]
+    }
+
+    /// Axial position of station `s`, m.
+    pub fn station_z(&self, s: usize) -> f64 {
+        self.nodes[self.node_of_station(s)].z
+    }
+
+    /// Shaft index of station `s`.
+    pub fn shaft_of_station(&self, s: usize) -> usize {
+        self.nodes[self.node_of_station(s)].shaft
+    }
+
+    /// Find a connection by its name or its stations written `i-j`.
+    pub fn find_connection(&self, key: &str) -> Option<usize> {
+        self.connections.iter().position(|c| c.name == key).or_else(|| {
+            let (a, b) = key.split_once('-')?;
+            let (a, b): (usize, usize) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+            self.connections.iter().position(|c| (c.i, c.j) == (a, b) || (c.i, c.j) == (b, a))
+        })
+    }
+
+    /// Check every coefficient table at `rpm` against its connection's extrapolation policy.
+    /// Returns the warnings of held tables, or an error for a table whose policy is `error`.
+    pub fn check_speed(&self, rpm: f64) -> crate::Result<Vec<String>> {
+        let mut warnings = Vec::new();
+        for c in &self.connections {
+            for (coef, t) in c.law.tables() {
+                let cov = t.coverage(rpm);
+                if cov == Coverage::Inside {
+                    continue;
+                }
+                let (lo, hi) = t.range().unwrap_or((0.0, 0.0));
+                match c.extrapolation {
+                    Extrapolation::Error => {
+                        return Err(crate::Error::OutsideTable {
+                            speed_rpm: rpm,
+                            connection: c.name.clone(),
+                            kind: c.kind,
+                            coefficient: coef,
+                            range_rpm: (lo, hi),
+                        });
+                    }
+                    Extrapolation::Hold => {
+                        let w = format!(
+                            "{} '{}': {coef} held at its {} value outside {lo}..{hi} rpm",
+                            c.kind.as_str(),
+                            c.name,
+                            if cov == Coverage::Below { "first" } else { "last" }
+                        );
+                        if !warnings.contains(&w) {
+                            warnings.push(w);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(warnings)
+    }
+
+    /// Check a whole speed range (both ends and every table point inside it).
+    pub fn check_range(&self, lo: f64, hi: f64) -> crate::Result<Vec<String>> {
+        let mut w = self.check_speed(lo)?;
+        for x in self.check_speed(hi)? {
+            if !w.contains(&x) {
+                w.push(x);
+            }
+        }
+        Ok(w)
+    }
+
+    /// The model with every connection to ground, every non-rotating shaft and everything
+    /// attached to one removed: the rotor as hung for a free-free rap test (Jafri 2007, App. B).
+    /// Stations keep their numbers; the nodes of removed shafts keep their place but nothing is
+    /// attached to them, so the assembly gives them no degrees of freedom.
+    pub fn free_free(&self) -> Model {
+        let keep_shaft: Vec<bool> = self.shafts.iter().map(|s| s.spin_ratio != 0.0).collect();
+        let keep_station = |s: usize| s != 0 && keep_shaft[self.shaft_of_station(s)];
+        let mut m = self.clone();
+        m.connections.retain(|c| keep_station(c.i) && keep_station(c.j));
+        m.ties.retain(|t| keep_station(t.i) && keep_station(t.j));
+        m.disks.retain(|d| keep_station(d.station));
+        m.elements.retain(|e| keep_shaft[e.shaft]);
+        m
+    }
+}

@@ -1,0 +1,178 @@
+//! The damped eigenproblem `(λ² M + λ C + K) q = 0`: its first-order form with massless
+//! coordinates condensed exactly ([`state`]), the dense solver for every eigenpair ([`solve`])
+//! and the shift-invert partial solver for the lowest ones ([`solve_lowest`], [`partial`]).
+//! This is the one place the analyses reach the eigen-solve.
+
+pub mod partial;
+pub mod state;
+
+use faer::prelude::*;
+use faer::Mat;
+
+use crate::assembly::Matrices;
+pub use state::{condense, state_form, StateForm};
+
+/// One eigenpair in reduced coordinates.
+#[derive(Clone, Debug)]
+pub struct Eigenpair {
+    pub lambda: c64,
+    /// eigenvector over the reduced coordinates (real and imaginary parts), if computed
+    pub re: Vec<f64>,
+    pub im: Vec<f64>,
+}
+
+/// All finite eigenvalues of the pencil with `Im λ ≥ 0` (one of each conjugate pair).
+#[derive(Clone, Debug)]
+pub struct Eigensolution {
+    pub pairs: Vec<Eigenpair>,
+    /// size of the state-space problem solved
+    pub state_size: usize,
+}
+
+/// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
+pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
+    solve_state(&state_form(mats)?, vectors)
+}
+
+/// The full dense eigen-solve of a built state form.
+fn solve_state(sf: &StateForm, vectors: bool) -> crate::Result<Eigensolution> {
+    let (a, ns) = (&sf.a, sf.a.nrows());
+    let mut pairs = Vec::new();
+    if !vectors {
+        let ev = a.eigenvalues().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
+        for l in ev {
+            if l.im >= 0.0 {
+                pairs.push(Eigenpair { lambda: l, re: Vec::new(), im: Vec::new() });
+            }
+        }
+    } else {
+        let eig = a.eigen().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
+        let s = eig.S();
+        let u = eig.U();
+        for kk in 0..ns {
+            let l = s[kk];
+            if l.im < 0.0 {
+                continue;
+            }
+            let (re, im) = sf.coordinates(|r| (u[(r, kk)].re, u[(r, kk)].im));
+            pairs.push(Eigenpair { lambda: l, re, im });
+        }
+    }
+    Ok(Eigensolution { pairs, state_size: ns })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two masses in series with a massless middle point: k1 from ground to a massless point,
+    /// k2 from it to mass m. Exact: k = k1 k2/(k1 + k2), λ = ± i √(k/m).
+    #[test]
+    fn static_condensation_is_exact() {
+        let (k1, k2, m) = (3.0, 6.0, 2.0);
+        let mats = Matrices {
+            m: Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { m } else { 0.0 }),
+            c: Mat::zeros(2, 2),
+            k: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => k1 + k2,
+                (1, 1) => k2,
+                _ => -k2,
+            }),
+        };
+        let s = solve(&mats, true).unwrap();
+        assert_eq!(s.pairs.len(), 1);
+        let w = (k1 * k2 / (k1 + k2) / m).sqrt();
+        assert!((s.pairs[0].lambda.im - w).abs() < 1e-12);
+        // the massless point moves k2/(k1+k2) of the mass
+        let v = &s.pairs[0];
+        let ratio = (v.re[0] * v.re[1] + v.im[0] * v.im[1]) / (v.re[1].powi(2) + v.im[1].powi(2));
+        assert!((ratio - k2 / (k1 + k2)).abs() < 1e-12);
+    }
+
+    /// Mass m on spring k1 to ground, and a massless point joined to it by a damper c and to
+    /// ground by a spring k2 (a Maxwell element). The characteristic polynomial is
+    /// m c λ³ + m k2 λ² + c (k1 + k2) λ + k1 k2 = 0.
+    #[test]
+    fn massless_damped_coordinate_is_first_order() {
+        let (m, k1, k2, c) = (1.5, 4.0, 2.5, 0.7);
+        let mats = Matrices {
+            m: Mat::from_fn(2, 2, |i, j| if i == 0 && j == 0 { m } else { 0.0 }),
+            c: Mat::from_fn(2, 2, |i, j| if i == j { c } else { -c }),
+            k: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => k1,
+                (1, 1) => k2,
+                _ => 0.0,
+            }),
+        };
+        let s = solve(&mats, false).unwrap();
+        assert_eq!(s.state_size, 3);
+        for p in &s.pairs {
+            let l = p.lambda;
+            let r = l * l * l * (m * c) + l * l * (m * k2) + l * (c * (k1 + k2)) + c64::new(k1 * k2, 0.0);
+            assert!(r.norm() < 1e-10, "{l:?} residual {r:?}");
+        }
+    }
+}
+
+/// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by the shift-invert partial solver
+/// ([`partial`]), whose converged count is checked: when fewer than asked converge, or A is
+/// singular (free-free) or small, the dense solver gives every pair instead. Returns more than
+/// `k` pairs when they come at no extra cost.
+pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
+    let sf = state_form(mats)?;
+    let ns = sf.a.nrows();
+    // k pairs are 2k eigenvalues; a few more cover real (overdamped) roots among them
+    let count = 2 * k + 4;
+    if ns <= 160 || 2 * count >= ns {
+        return solve_state(&sf, true);
+    }
+    let Some((lambda, vecs)) = partial::smallest(&sf.a, count) else {
+        return solve_state(&sf, true);
+    };
+    let pairs = lambda
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.im >= 0.0)
+        .map(|(c, &l)| {
+            let (re, im) = sf.coordinates(|r| (vecs[(r, c)].re, vecs[(r, c)].im));
+            Eigenpair { lambda: l, re, im }
+        })
+        .collect();
+    Ok(Eigensolution { pairs, state_size: ns })
+}
+
+#[cfg(test)]
+mod partial_tests {
+    use super::*;
+
+    /// A chain of 120 masses and springs with damping and a skew (circulatory) coupling between
+    /// neighbours: the partial solver's lowest pairs equal the full solver's.
+    #[test]
+    fn arnoldi_matches_the_full_solver() {
+        let n = 120;
+        let m = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + (i % 7) as f64 * 0.1 } else { 0.0 });
+        let k = Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                2.0e4
+            } else if i + 1 == j {
+                -1.0e4 + 30.0
+            } else if j + 1 == i {
+                -1.0e4 - 30.0
+            } else {
+                0.0
+            }
+        });
+        let c = Mat::from_fn(n, n, |i, j| if i == j { 0.5 + (i % 3) as f64 * 0.2 } else { 0.0 });
+        let mats = Matrices { m, c, k };
+        let full = solve(&mats, true).unwrap();
+        let part = solve_lowest(&mats, 12).unwrap();
+        let mut f: Vec<c64> = full.pairs.iter().map(|p| p.lambda).collect();
+        f.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        let mut p: Vec<c64> = part.pairs.iter().map(|p| p.lambda).collect();
+        p.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        assert!(p.len() >= 12);
+        for i in 0..12 {
+            assert!((f[i] - p[i]).norm() < 1e-9 * f[i].norm(), "{i}: {:?} vs {:?}", f[i], p[i]);
+        }
+    }
+}
