@@ -3,8 +3,8 @@
 //! `bench/ross_compare.py` in the same session.
 use std::path::Path;
 
-use whirl::assembly::{AssemblyOptions, System};
 use whirl::analysis::modes::ModalOptions;
+use whirl::assembly::{AssemblyOptions, System};
 
 fn main() {
     // as the CLI does: parallel across speeds, sequential inside one solve
@@ -31,7 +31,13 @@ fn campbell_101_speeds(b: divan::Bencher, path: &str) {
 #[divan::bench(args = MODELS, sample_count = 5)]
 fn threshold_0_15000(b: divan::Bencher, path: &str) {
     let sys = system(path);
-    b.bench(|| whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) }).unwrap());
+    b.bench(|| {
+        whirl::analysis::threshold::threshold(
+            &sys,
+            &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) },
+        )
+        .unwrap()
+    });
 }
 
 /// The pieces of one speed: assembly, full eigen-solve, partial eigen-solve (20 modes).

@@ -15,7 +15,7 @@ use serde::Serialize;
 use std::sync::Arc;
 
 use crate::analysis::modes::Whirl;
-use crate::analysis::threshold::{threshold, ThresholdSettings};
+use crate::analysis::threshold::{ThresholdSettings, threshold};
 use crate::assembly::System;
 use crate::model::law::ViscousInterface;
 use crate::model::{ConnectionKind, Model};
@@ -72,6 +72,9 @@ fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> 
     m
 }
 
+/// Threshold (rpm), unstable-mode frequency (cpm) and whirl of one evaluation.
+type Outcome = (Option<f64>, Option<f64>, Option<Whirl>);
+
 struct Evaluator<'a> {
     model: &'a Model,
     idx: Vec<usize>,
@@ -82,7 +85,7 @@ struct Evaluator<'a> {
 
 impl Evaluator<'_> {
     /// Threshold (rpm) and unstable-mode frequency for C, K in SI.
-    fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<(Option<f64>, Option<f64>, Option<Whirl>)> {
+    fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<Outcome> {
         let m = set_interface(self.model, &self.idx, c, k);
         let sys = System::new(&m)?;
         let t = threshold(&sys, &ThresholdSettings { step: self.s.step, ..ThresholdSettings::new(self.s.range.0, self.s.range.1) })?;
@@ -93,7 +96,7 @@ impl Evaluator<'_> {
     }
 
     /// C (SI) giving the target threshold at stiffness k, with its result.
-    fn calibrate_c(&mut self, target: f64, k: Option<f64>, c_start: f64) -> crate::Result<(f64, Option<f64>, Option<f64>, Option<Whirl>)> {
+    fn calibrate_c(&mut self, target: f64, k: Option<f64>, c_start: f64) -> crate::Result<(f64, Outcome)> {
         let (c_min, c_max) = (self.s.c_min, self.s.c_max);
         let above = |t: Option<f64>| t.is_none_or(|t| t > target);
         let mut c = c_start.clamp(c_min, c_max);
@@ -105,21 +108,23 @@ impl Evaluator<'_> {
             loop {
                 if c >= c_max {
                     let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
-                    return Err(crate::Error::Calibration { message: if best.is_finite() {
-                        format!(
-                            "no moment damping up to {:.4e} N·m·s/rad reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
+                    return Err(crate::Error::Calibration {
+                        message: if best.is_finite() {
+                            format!(
+                                "no moment damping up to {:.4e} N·m·s/rad reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
                              More friction locks the interface instead of destabilising it; the floor lies near the first forward critical \
                              speed, and external damping (bearings, foundation) raises it",
-                            self.s.c_max
-                        )
-                    } else {
-                        format!(
-                            "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e} N·m·s/rad: the interface cannot \
+                                self.s.c_max
+                            )
+                        } else {
+                            format!(
+                                "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e} N·m·s/rad: the interface cannot \
                              destabilise it within the range (external damping too high, or the interface's relative rotation too small \
                              in the unstable mode); widen --range or check the model",
-                            self.s.range.1, self.s.c_max
-                        )
-                    } });
+                                self.s.range.1, self.s.c_max
+                            )
+                        },
+                    });
                 }
                 c = (c * 4.0).min(c_max);
                 r = self.eval(c, k)?;
@@ -154,7 +159,7 @@ impl Evaluator<'_> {
         // bisection in log C: lo is above the target (or stable), hi below
         let mut best = (hi, self.eval(hi, k)?);
         for _ in 0..60 {
-            if best.1 .0.is_some_and(|t| (t - target).abs() <= self.s.tol_rpm) {
+            if best.1.0.is_some_and(|t| (t - target).abs() <= self.s.tol_rpm) {
                 break;
             }
             let mid = (lo * hi).sqrt();
@@ -164,14 +169,14 @@ impl Evaluator<'_> {
             } else {
                 hi = mid;
             }
-            if rm.0.is_some_and(|t| (t - target).abs() < best.1 .0.map_or(f64::INFINITY, |b| (b - target).abs())) {
+            if rm.0.is_some_and(|t| (t - target).abs() < best.1.0.map_or(f64::INFINITY, |b| (b - target).abs())) {
                 best = (mid, rm);
             }
             if hi / lo < 1.0 + 1e-12 {
                 break;
             }
         }
-        Ok((best.0, best.1 .0, best.1 .1, best.1 .2))
+        Ok(best)
     }
 }
 
@@ -188,12 +193,17 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         if con.kind != ConnectionKind::Interface || viscous(model, i).is_none() {
             return Err(crate::Error::WrongConnection {
                 connection: k.to_string(),
-                problem: format!("it is a {} with the {} law; calibrate works on the moment damping of a viscous [[interface]]", con.kind.as_str(), con.law.name()),
+                problem: format!(
+                    "it is a {} with the {} law; calibrate works on the moment damping of a viscous [[interface]]",
+                    con.kind.as_str(),
+                    con.law.name()
+                ),
             });
         }
         idx.push(i);
     }
-    let bad = |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: format!("{value}"), expected: expected.into() };
+    let bad =
+        |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: format!("{value}"), expected: expected.into() };
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
         return Err(bad("target threshold", target_rpm, &format!("must lie inside the search range {}..{} rpm", s.range.0, s.range.1)));
     }
@@ -214,13 +224,13 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let notes = Vec::new();
     let (c, k, t, f, w) = match target_cpm {
         None => {
-            let (c, t, f, w) = ev.calibrate_c(target_rpm, None, c0)?;
+            let (c, (t, f, w)) = ev.calibrate_c(target_rpm, None, c0)?;
             (c, k0, t, f, w)
         }
         Some(fstar) => {
             // secant in log K on the frequency error
             let mut k_a = if k0 > 0.0 { k0 } else { 1e3 };
-            let (mut c, mut t, mut f, mut w) = ev.calibrate_c(target_rpm, Some(k_a), c0)?;
+            let (mut c, (mut t, mut f, mut w)) = ev.calibrate_c(target_rpm, Some(k_a), c0)?;
             let mut e_a = f.unwrap_or(f64::NAN) - fstar;
             let mut k_b = k_a * 2.0;
             let mut out = (c, k_a, t, f, w);
@@ -229,7 +239,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
                 if e_a.abs() <= 1.0 {
                     break;
                 }
-                (c, t, f, w) = ev.calibrate_c(target_rpm, Some(k_b), c)?;
+                (c, (t, f, w)) = ev.calibrate_c(target_rpm, Some(k_b), c)?;
                 if let Some(x) = f {
                     seen.push((k_b, x));
                 }

@@ -1,12 +1,16 @@
 //! `whirl` command line: a thin shell over the library. Each subcommand loads a model, calls
 //! one analysis and prints its table (or JSON with `--json`); `--svg` writes a plot.
 
+// `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
+use whirl::Error;
 use whirl::analysis::modes::ModalOptions;
 use whirl::analysis::threshold::ThresholdSettings;
 use whirl::analysis::{campbell, critical_map, free_free, modes, threshold};
@@ -16,7 +20,6 @@ use whirl::io::write::{write_all, write_atomic};
 use whirl::io::{fit_file, model_file};
 use whirl::output::{svg as plot, table as report};
 use whirl::units::Quantity;
-use whirl::Error;
 
 #[derive(Parser)]
 #[command(name = "whirl", version, about = "Rotordynamic stability of built-up rotors with slipping shrink fits")]
@@ -278,10 +281,20 @@ fn run(cli: Cli) -> Result<(), Error> {
             let m = load(&model)?;
             let sys = System::new(&m)?;
             let r = modes::analyze(&sys, speed, ModalOptions::default())?;
-            let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
+            let out = ModesOut {
+                speed_rpm: speed,
+                stable: r.stable,
+                modes: &r.modes[..n.min(r.modes.len())],
+                real_roots: &r.real_roots,
+                rigid_body_modes: r.rigid_body_modes,
+                warnings: &r.warnings,
+            };
             emit(json, &model, m.units, &out, || report::modes_table(&r, n, m.units))?;
             if svg.is_some() {
-                let md = r.modes.get(mode.wrapping_sub(1)).ok_or_else(|| arg_err("--mode", mode, format!("there are {} modes to draw (1..{})", r.modes.len(), r.modes.len())))?;
+                let md = r
+                    .modes
+                    .get(mode.wrapping_sub(1))
+                    .ok_or_else(|| arg_err("--mode", mode, format!("there are {} modes to draw (1..{})", r.modes.len(), r.modes.len())))?;
                 svg_out(&svg, || plot::mode_shape_svg(&m, md, speed))?;
             }
         }
@@ -309,7 +322,10 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             if mode_svg.is_some() {
                 let (Some(at), Some(um)) = (t.threshold_rpm, &t.unstable_mode) else {
-                    return Err(Error::NoResult { analysis: "--mode-svg", why: format!("the model is stable over {lo}..{hi} rpm, so there is no unstable mode to draw") });
+                    return Err(Error::NoResult {
+                        analysis: "--mode-svg",
+                        why: format!("the model is stable over {lo}..{hi} rpm, so there is no unstable mode to draw"),
+                    });
                 };
                 svg_out(&mode_svg, || plot::mode_shape_svg(&m, &um.mode, at))?;
             }
@@ -329,8 +345,17 @@ fn run(cli: Cli) -> Result<(), Error> {
             let n = count_arg("--modes", n, 1, 10_000)?;
             let m = load(&model)?;
             let r = free_free::free_free(&m, speed, ModalOptions::default())?;
-            let out = ModesOut { speed_rpm: speed, stable: r.stable, modes: &r.modes[..n.min(r.modes.len())], real_roots: &r.real_roots, rigid_body_modes: r.rigid_body_modes, warnings: &r.warnings };
-            emit(json, &model, m.units, &out, || format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n, m.units)))?;
+            let out = ModesOut {
+                speed_rpm: speed,
+                stable: r.stable,
+                modes: &r.modes[..n.min(r.modes.len())],
+                real_roots: &r.real_roots,
+                rigid_body_modes: r.rigid_body_modes,
+                warnings: &r.warnings,
+            };
+            emit(json, &model, m.units, &out, || {
+                format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n, m.units))
+            })?;
         }
         Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg, compare, mark, compare_svg } => {
             let sp = grid(&speeds)?;
@@ -372,7 +397,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                     return Err(Error::Io { path: dir.clone(), message: "the output folder does not exist; create it first".into() });
                 }
                 // a folder we cannot write to is found now, not after the whole study has run
-                write_atomic(&dir.join(".whirl-write-check"), "").and_then(|_| std::fs::remove_file(dir.join(".whirl-write-check")).map_err(|e| Error::Io { path: dir.clone(), message: e.to_string() }))?;
+                write_atomic(&dir.join(".whirl-write-check"), "")
+                    .and_then(|_| std::fs::remove_file(dir.join(".whirl-write-check")).map_err(|e| Error::Io { path: dir.clone(), message: e.to_string() }))?;
             }
             let n = st.cases.len();
             eprintln!("running {n} cases");
@@ -388,7 +414,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                 print_out(&md)?;
             }
             if let Some(dir) = out {
-                let mut files = vec![(dir.join("study.md"), md.clone()), (dir.join("study.csv"), whirl::output::study::csv(&rs)), (dir.join("study.json"), to_json(&rs)?)];
+                let mut files =
+                    vec![(dir.join("study.md"), md.clone()), (dir.join("study.csv"), whirl::output::study::csv(&rs)), (dir.join("study.json"), to_json(&rs)?)];
                 if st.analysis == whirl::study::Analysis::Stability {
                     files.push((dir.join("study.svg"), plot::study_svg(&rs, st.range.1)));
                 }

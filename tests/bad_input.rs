@@ -86,7 +86,12 @@ fn speed_table_not_increasing() {
 
 #[test]
 fn table_length_mismatch() {
-    bad("kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"", "speeds_rpm = [0, 3000]\nkxx = [1e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"", "kxx = [1e6]", "one value per speed");
+    bad(
+        "kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "speeds_rpm = [0, 3000]\nkxx = [1e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "kxx = [1e6]",
+        "one value per speed",
+    );
 }
 
 #[test]
@@ -130,12 +135,16 @@ fn negative_loss_factor_and_interface_models() {
     bad("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = -0.1\n", "loss_factor = -0.1", "must be zero or positive");
     let with_fit = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"coulomb\"\nmoment_damping = 1.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &with_fit).unwrap_err().to_string();
-    assert!(e.contains("time-domain solver") && e.starts_with(&format!("model.toml:{}:", with_fit.lines().position(|l| l.contains("coulomb")).unwrap() + 1)), "{e}");
+    assert!(
+        e.contains("time-domain solver") && e.starts_with(&format!("model.toml:{}:", with_fit.lines().position(|l| l.contains("coulomb")).unwrap() + 1)),
+        "{e}"
+    );
     let hyst = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nmoment_damping = 1.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
     assert!(e.contains("needs hysteretic_damping"), "{e}");
     // and a good one parses, with the loss factor read from the file
-    let ok = BASE.replacen("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = 0.002\n", 1) + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nhysteretic_damping = 50.0\n";
+    let ok = BASE.replacen("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = 0.002\n", 1)
+        + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nhysteretic_damping = 50.0\n";
     let m = whirl::io::model_file::parse(Path::new("model.toml"), &ok).unwrap();
     assert_eq!(m.shafts[0].loss_factor, 0.002);
     let law = m.connections[2].law.as_any().downcast_ref::<whirl::model::law::HystereticInterface>().expect("a hysteretic law");

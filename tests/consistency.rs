@@ -1,5 +1,7 @@
 //! Consistency checks that need no published number: unit systems, exact tie elimination,
 //! stiff connections converging to a tie, and gyroscopic trends.
+// index loops below keep the textbook form of the equations
+#![allow(clippy::needless_range_loop)]
 mod common;
 use common::*;
 
@@ -134,7 +136,9 @@ fn si_and_us_give_the_same_modes() {
         // results are SI whatever the model's units: positions and rotations per metre agree
         let (sa, sb) = (&a.modes[0].shape[2], &b.modes[0].shape[2]);
         assert_rel(sa.z, sb.z, 1e-12, "station position");
-        let largest = |m: &whirl::analysis::modes::Mode| m.shape.iter().map(|s| s.theta_x[0].hypot(s.theta_x[1]).max(s.theta_y[0].hypot(s.theta_y[1]))).fold(0.0, f64::max);
+        let largest = |m: &whirl::analysis::modes::Mode| {
+            m.shape.iter().map(|s| s.theta_x[0].hypot(s.theta_x[1]).max(s.theta_y[0].hypot(s.theta_y[1]))).fold(0.0, f64::max)
+        };
         assert_rel(largest(&a.modes[0]), largest(&b.modes[0]), 1e-6, "largest rotation per metre");
     }
 }
@@ -191,7 +195,10 @@ kyy = 0.8e6
 fn split_shaft_with_a_rigid_tie_equals_the_whole_shaft() {
     let whole = parse(
         &friswell_split("")
-            .replace("repeat = 3\n[[shaft]]\nstart = 0.75\n  [[shaft.element]]\n  length = 0.25\n  od = 0.05\n  material = \"steel\"\n  repeat = 3", "repeat = 6")
+            .replace(
+                "repeat = 3\n[[shaft]]\nstart = 0.75\n  [[shaft.element]]\n  length = 0.25\n  od = 0.05\n  material = \"steel\"\n  repeat = 3",
+                "repeat = 6",
+            )
             .replace("station = 6", "station = 5")
             .replace("stations = [8, 0]", "stations = [7, 0]"),
     );

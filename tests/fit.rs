@@ -1,6 +1,8 @@
 //! Interference fits of rotating rings (seed App. A) against closed forms: Lamé cylinders,
 //! Timoshenko & Goodier's rotating disks, the seed's eq. A46 and A57, the contact-loss speed,
 //! and an independent assembly of the seed's three-cylinder equations (A7–A14).
+// index loops below keep the textbook form of the equations
+#![allow(clippy::needless_range_loop)]
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -196,7 +198,11 @@ fn bad_fit_files_name_the_line() {
     let cases = [
         ("interference = 0.00116", "interference = -0.001", "must be zero or positive"),
         ("nu = 0.3\nweight_density = 0.283\nyield = 50e3\nlength", "nu = 0.7\nweight_density = 0.283\nyield = 50e3\nlength", "(−1, 0.5)"),
-        ("e = 30e6\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]", "e = -1.0\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]", "must be a positive number"),
+        (
+            "e = 30e6\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]",
+            "e = -1.0\nnu = 0.3\nweight_density = 0.283\nyield = 50e3\n\n[[ring]]",
+            "must be a positive number",
+        ),
         ("inner_radius = 1.25", "inner_radius = 1.5", "does not touch"),
         ("inner_radius = 1.25", "inner_radius = 0.0", "only the innermost ring may be solid"),
         ("weight_density = 0.283\nyield = 50e3\nlength", "weight_density = 0.0\nyield = 50e3\nlength", "must be a positive number"),
@@ -240,7 +246,8 @@ fn every_fit_example_runs() {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
-            let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["fit", p.to_str().unwrap(), "--fit-target", "0.001", "--json"]).output().unwrap();
+            let out =
+                std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["fit", p.to_str().unwrap(), "--fit-target", "0.001", "--json"]).output().unwrap();
             assert!(out.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&out.stderr));
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
             assert!(!v["interfaces"].as_array().unwrap().is_empty());
@@ -257,7 +264,16 @@ fn a_vanishing_outer_ring_reduces_to_two_rings() {
     let (two, _, _, _, _) = seed_two_ring(2.0e-3);
     let mut three = two.clone();
     let r = three.rings[1].clone();
-    three.rings.push(Ring { name: "film".into(), inner_radius: r.outer_radius, outer_radius: r.outer_radius * 1.2, e: r.e * 1e-10, nu: 0.3, rho: r.rho * 1e-10, yield_stress: 1e9, length: None });
+    three.rings.push(Ring {
+        name: "film".into(),
+        inner_radius: r.outer_radius,
+        outer_radius: r.outer_radius * 1.2,
+        e: r.e * 1e-10,
+        nu: 0.3,
+        rho: r.rho * 1e-10,
+        yield_stress: 1e9,
+        length: None,
+    });
     three.interfaces.push(Interface { interference: 0.0, friction: None, contact_length: None });
     for rpm in [0.0, 5000.0, 12000.0] {
         let w = rpm_to_rad(rpm);

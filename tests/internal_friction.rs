@@ -12,8 +12,8 @@ mod common;
 use common::*;
 use std::f64::consts::PI;
 
+use whirl::analysis::modes::Whirl;
 use whirl::assembly::System;
-use whirl::analysis::modes::{ModalOptions, Whirl};
 use whirl::units::{rad_to_rpm, rpm_to_rad};
 
 const E: f64 = 2.0e11;
@@ -151,7 +151,11 @@ fn translational_jeffcott_threshold() {
         let m = translational(ci, ce);
         let sys = System::new(&m).unwrap();
         let want = rad_to_rpm(wn * (1.0 + ce / ci));
-        let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
+        let t = whirl::analysis::threshold::threshold(
+            &sys,
+            &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) },
+        )
+        .unwrap();
         let got = t.threshold_rpm.expect("unstable in range");
         assert_rel(got, want, 1e-6, &format!("threshold ci={ci} ce={ce}"));
         assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
@@ -196,7 +200,11 @@ fn interface_moment_damping_is_a_rotating_damping() {
     let wn = (kt / ID).sqrt();
     let want = rad_to_rpm(wn * (1.0 + ce / ci));
     let sys = System::new(&m).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) },
+    )
+    .unwrap();
     assert_rel(t.threshold_rpm.unwrap(), want, 1e-6, "interface threshold");
     assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // the interface's slip in the unstable mode is a circular forward orbit
@@ -217,7 +225,11 @@ fn shaft_material_damping_threshold() {
     let wn = (k / M).sqrt();
     let want = rad_to_rpm(wn * (1.0 + ce / (beta * k)));
     let sys = System::new(&model).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 20.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) },
+    )
+    .unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-6, "material-damping threshold");
     assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // and the eigenvalues are the Jeffcott roots with ci = β k
@@ -247,7 +259,11 @@ fn hysteretic_interface_threshold_is_the_forward_critical() {
     let want = rad_to_rpm(wn);
     // C = 3 ce Ω_n: unstable from the forward critical speed on
     let sys = System::new(&model(3.0 * ce * wn)).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) },
+    )
+    .unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "hysteretic threshold = forward critical");
     assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     // above it the growth rate is close to (C − ce Ω_n)/(2 Id Ω_n)
@@ -257,7 +273,11 @@ fn hysteretic_interface_threshold_is_the_forward_critical() {
     assert!(f.eigenvalue[0] > 0.5 * sigma && f.eigenvalue[0] < 2.0 * sigma, "σ {} vs about {sigma}", f.eigenvalue[0]);
     // C = ce Ω_n / 3: stable at every speed
     let sys = System::new(&model(ce * wn / 3.0)).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) },
+    )
+    .unwrap();
     assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
 }
 
@@ -278,10 +298,18 @@ fn loss_factor_threshold_is_the_forward_critical() {
     let eta = 0.01;
     let ce_unstable = eta * k / wn / 3.0;
     let sys = System::new(&model(eta, ce_unstable)).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 2.0 * want) },
+    )
+    .unwrap();
     assert_rel(t.threshold_rpm.expect("unstable"), want, 1e-3, "loss-factor threshold");
     assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
     let sys = System::new(&model(eta, 3.0 * eta * k / wn)).unwrap();
-    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) }).unwrap();
+    let t = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: want / 25.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 3.0 * want) },
+    )
+    .unwrap();
     assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
 }

@@ -27,7 +27,11 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
     let text = text.replace("moment_damping = 6923.2 ", &format!("moment_damping = {c_us:e} "));
     let m = common::parse(&text);
     let sys = whirl::assembly::System::new(&m).unwrap();
-    let th = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 20000.0) }).unwrap();
+    let th = whirl::analysis::threshold::threshold(
+        &sys,
+        &whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 20000.0) },
+    )
+    .unwrap();
     assert!((th.threshold_rpm.unwrap() - 5800.0).abs() <= 10.0);
     // more damping, lower threshold (the sensitivity's sign)
     assert!(v["threshold_sensitivity"].as_f64().unwrap() < 0.0);
@@ -36,7 +40,20 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
 #[test]
 fn calibrate_says_why_a_target_is_out_of_reach() {
     // the two-disk configuration-3 model stays stable to 15 000 rpm for any undercut-end C
-    let out = whirl(&["calibrate", "examples/jafri/two_disk_config3.toml", "--connection", "22-44,24-46", "--target-threshold", "9600", "--range", "0:15000", "--step", "500", "--c-max", "1e7"]);
+    let out = whirl(&[
+        "calibrate",
+        "examples/jafri/two_disk_config3.toml",
+        "--connection",
+        "22-44,24-46",
+        "--target-threshold",
+        "9600",
+        "--range",
+        "0:15000",
+        "--step",
+        "500",
+        "--c-max",
+        "1e7",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("stays stable") && e.contains("external damping"), "{e}");

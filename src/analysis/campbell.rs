@@ -10,7 +10,7 @@
 
 use serde::Serialize;
 
-use crate::analysis::modes::{self, mac, ModalOptions, ModalResult, Mode, Whirl};
+use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::sweep;
 use crate::assembly::System;
 
@@ -55,7 +55,11 @@ pub struct Campbell {
 /// Build the Campbell diagram over `speeds` (rpm, increasing) following `n_modes` modes.
 pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions) -> crate::Result<Campbell> {
     if speeds.is_empty() || speeds.windows(2).any(|w| !(w[1] > w[0])) || !speeds.iter().all(|s| s.is_finite() && *s >= 0.0) {
-        return Err(crate::Error::InvalidArgument { name: "speeds".into(), value: format!("{} speeds", speeds.len()), expected: "a non-empty list of finite, strictly increasing speeds ≥ 0 rpm".into() });
+        return Err(crate::Error::InvalidArgument {
+            name: "speeds".into(),
+            value: format!("{} speeds", speeds.len()),
+            expected: "a non-empty list of finite, strictly increasing speeds ≥ 0 rpm".into(),
+        });
     }
     let lo = speeds[0];
     let hi = speeds[speeds.len() - 1];

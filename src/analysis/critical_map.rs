@@ -11,9 +11,9 @@
 
 use std::sync::Arc;
 
+use faer::Mat;
 use faer::linalg::solvers::Solve;
 use faer::prelude::*;
-use faer::Mat;
 use serde::Serialize;
 
 use crate::analysis::modes::{Orbit, Whirl};
@@ -99,20 +99,33 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     } else {
         which
             .iter()
-            .map(|w| model.find_connection(w).ok_or_else(|| crate::Error::UnknownConnection { key: w.clone(), valid: model.connections.iter().map(|c| c.name.clone()).collect() }))
+            .map(|w| {
+                model
+                    .find_connection(w)
+                    .ok_or_else(|| crate::Error::UnknownConnection { key: w.clone(), valid: model.connections.iter().map(|c| c.name.clone()).collect() })
+            })
             .collect::<crate::Result<_>>()?
     };
     if idx.is_empty() {
-        return Err(crate::Error::NoResult { analysis: "critical-speed map", why: "the model has no [[bearing]] to sweep; name connections with --bearings".into() });
+        return Err(crate::Error::NoResult {
+            analysis: "critical-speed map",
+            why: "the model has no [[bearing]] to sweep; name connections with --bearings".into(),
+        });
     }
-    if !(k_lo > 0.0 && k_hi > k_lo && k_hi.is_finite()) || !(2..=10_000).contains(&points) {
+    let range_ok = k_lo > 0.0 && k_hi > k_lo && k_hi.is_finite();
+    if !range_ok || !(2..=10_000).contains(&points) {
         return Err(crate::Error::InvalidArgument {
             name: "stiffness range".into(),
             value: format!("{k_lo}..{k_hi} N/m, {points} points"),
             expected: "need 0 < k_min < k_max (finite) and 2 to 10000 points".into(),
         });
     }
-    let mut out = CriticalMap { stiffness: Vec::new(), forward_rpm: Vec::new(), backward_rpm: Vec::new(), bearings: idx.iter().map(|&i| model.connections[i].name.clone()).collect() };
+    let mut out = CriticalMap {
+        stiffness: Vec::new(),
+        forward_rpm: Vec::new(),
+        backward_rpm: Vec::new(),
+        bearings: idx.iter().map(|&i| model.connections[i].name.clone()).collect(),
+    };
     for p in 0..points {
         let k = k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64);
         let mut m = model.clone();
@@ -131,6 +144,7 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
 /// Mean `kxx` at 0 rpm of the model's bearings (N/m), the centre of the default sweep.
 pub fn mean_bearing_stiffness(model: &Model) -> Option<f64> {
     let ctx = crate::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true };
-    let ks: Vec<f64> = model.connections.iter().filter(|c| c.kind == ConnectionKind::Bearing).map(|c| c.coefficients(&ctx).k[0][0]).filter(|k| *k > 0.0).collect();
+    let ks: Vec<f64> =
+        model.connections.iter().filter(|c| c.kind == ConnectionKind::Bearing).map(|c| c.coefficients(&ctx).k[0][0]).filter(|k| *k > 0.0).collect();
     (!ks.is_empty()).then(|| ks.iter().sum::<f64>() / ks.len() as f64)
 }

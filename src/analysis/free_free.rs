@@ -2,9 +2,9 @@
 //! to ground, every non-rotating shaft and everything attached to one removed
 //! ([`crate::Model::free_free`]). The zero (rigid-body) eigenvalues are counted, not reported.
 
+use crate::Model;
 use crate::analysis::modes::{self, ModalOptions, ModalResult};
 use crate::assembly::System;
-use crate::Model;
 
 /// Free-free modes of `model` at `rpm` (usually 0).
 pub fn free_free(model: &Model, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {

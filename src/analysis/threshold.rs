@@ -12,7 +12,7 @@
 
 use serde::Serialize;
 
-use crate::analysis::modes::{self, mac, ModalOptions, Mode, Orbit, RIGID, STABILITY_TOL};
+use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, RIGID, STABILITY_TOL, mac};
 use crate::analysis::sweep::par_map;
 use crate::assembly::System;
 use crate::model::ConnectionKind;
@@ -125,7 +125,11 @@ pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<f
 pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Threshold> {
     let (lo, hi, step, opt) = (set.lo, set.hi, set.step, set.modal);
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
-        return Err(crate::Error::InvalidArgument { name: "range".into(), value: format!("{lo}:{hi}"), expected: "need 0 ≤ START < STOP, both finite (rpm)".into() });
+        return Err(crate::Error::InvalidArgument {
+            name: "range".into(),
+            value: format!("{lo}:{hi}"),
+            expected: "need 0 ≤ START < STOP, both finite (rpm)".into(),
+        });
     }
     if !(step > 0.0) || (hi - lo) / step > 100_000.0 {
         return Err(crate::Error::InvalidArgument {

@@ -13,12 +13,12 @@ pub mod ties;
 
 use faer::Mat;
 
-pub use constraint::{unconstrained_mode, RigidMode};
+pub use constraint::{RigidMode, unconstrained_mode};
 pub use ties::Reduction;
 
-use crate::model::beam::beam_matrices;
-use crate::model::law::{slip_rate, Block, LinearContext};
 use crate::model::Model;
+use crate::model::beam::beam_matrices;
+use crate::model::law::{Block, LinearContext, slip_rate};
 use crate::units::rpm_to_rad;
 
 /// `phys = P · int` at a node: `(x, y, θx, θy) = (x, y, −sy, sx)` (theory manual §1).

@@ -25,8 +25,8 @@
 //! Plane stress is the default: the seed's rings are thin disks (a 5 in long disk on a
 //! 2.5 in shaft, sleeves over 2 in wide disks), and its App. A works in plane stress.
 
-use faer::linalg::solvers::Solve;
 use faer::Mat;
+use faer::linalg::solvers::Solve;
 use serde::Serialize;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -277,7 +277,11 @@ impl FitModel {
         let (mut lo, mut hi) = (0.0, w_max * w_max);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if f(mid) > 0.0 { lo = mid } else { hi = mid }
+            if f(mid) > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
             if hi - lo <= 1e-15 * hi {
                 break;
             }
@@ -337,7 +341,11 @@ impl FitModel {
         let (mut lo, mut hi) = (0.0, dmax);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if g(mid) < 0.0 { lo = mid } else { hi = mid }
+            if g(mid) < 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
             if hi - lo <= 1e-13 * dmax {
                 break;
             }
@@ -498,7 +506,7 @@ pub fn report(m: &FitModel, speeds_rpm: &[f64], fit_target: Option<f64>, stress_
                 fit: (0..n).map(|k| m.fit_at_speed(k, w)).collect(),
                 fit_diametral: (0..n).map(|k| 2.0 * m.fit_at_speed(k, w)).collect(),
                 contact: st.closed.clone(),
-                assembled_radius: (0..n).map(|k| (m.radius(k) + m.displacement(k, m.radius(k), w, st.constants[k]))).collect(),
+                assembled_radius: (0..n).map(|k| m.radius(k) + m.displacement(k, m.radius(k), w, st.constants[k])).collect(),
                 friction_moment_capacity: (0..n).map(|k| cap(k, st.pressure[k])).collect(),
                 rings: (0..m.rings.len())
                     .map(|k| {

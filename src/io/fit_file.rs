@@ -6,7 +6,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::model_file::{parse_units, Fields};
+use super::model_file::{Fields, parse_units};
 use super::source::SourceMap;
 use crate::error::InputError;
 use crate::fit::{FitModel, Interface, Plane, Ring};
@@ -99,10 +99,24 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
             Some(l) => Some(b.positive(l, "length", Q::Length)?),
             None => None,
         };
-        rings.push(Ring { name: x.name.clone().unwrap_or_else(|| format!("ring {}", k + 1)), inner_radius: ri, outer_radius: ro, e, nu, rho, yield_stress, length });
+        rings.push(Ring {
+            name: x.name.clone().unwrap_or_else(|| format!("ring {}", k + 1)),
+            inner_radius: ri,
+            outer_radius: ro,
+            e,
+            nu,
+            rho,
+            yield_stress,
+            length,
+        });
     }
     if raw.interface.len() != rings.len() - 1 {
-        return Err(map.whole(format!("{} rings need {} [[interface]] tables (one between each pair, inside out), found {}", rings.len(), rings.len() - 1, raw.interface.len())));
+        return Err(map.whole(format!(
+            "{} rings need {} [[interface]] tables (one between each pair, inside out), found {}",
+            rings.len(),
+            rings.len() - 1,
+            raw.interface.len()
+        )));
     }
     let mut interfaces = Vec::new();
     for (k, f) in raw.interface.iter().enumerate() {
@@ -110,14 +124,22 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
         let (ro, ri) = (rings[k].outer_radius, rings[k + 1].inner_radius);
         if (ro - ri).abs() > 1e-3 * ro {
             let l = b.units.to_si(Q::Length);
-            return b.err(raw.ring[k + 1].get_ref().inner_radius.span(), format!(
-                "ring {} (inner_radius {}) does not touch ring {} (outer_radius {}): nominal radii must agree within 0.1 %; give the fit as interference",
-                k + 2, ri / l, k + 1, ro / l));
+            return b.err(
+                raw.ring[k + 1].get_ref().inner_radius.span(),
+                format!(
+                    "ring {} (inner_radius {}) does not touch ring {} (outer_radius {}): nominal radii must agree within 0.1 %; give the fit as interference",
+                    k + 2,
+                    ri / l,
+                    k + 1,
+                    ro / l
+                ),
+            );
         }
         let delta = match (&x.interference, &x.tapered_sleeve) {
             (Some(d), None) => {
                 if *d.get_ref() < 0.0 {
-                    return b.err(d.span(), format!("interference = {}: a radial interference must be zero or positive (a clearance is not a fit)", d.get_ref()));
+                    return b
+                        .err(d.span(), format!("interference = {}: a radial interference must be zero or positive (a clearance is not a fit)", d.get_ref()));
                 }
                 b.nonneg(d, "interference", Q::Length)?
             }
@@ -127,7 +149,8 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
                 let (sd, dd) = (b.positive(&t.s, "s", Q::Length)?, b.positive(&t.d, "d", Q::Length)?);
                 let d = crate::fit::tapered_sleeve(taper, sd, dd);
                 if !(d >= 0.0) {
-                    return b.err(t.d.span(), format!("the tapered-sleeve fit (T/2)(S − D) = {} is negative; D must not exceed S", d / b.units.to_si(Q::Length)));
+                    return b
+                        .err(t.d.span(), format!("the tapered-sleeve fit (T/2)(S − D) = {} is negative; D must not exceed S", d / b.units.to_si(Q::Length)));
                 }
                 d
             }
@@ -152,4 +175,3 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
     }
     Ok((FitModel { rings, interfaces, plane }, b.units, raw.title.unwrap_or_default()))
 }
-

@@ -15,15 +15,17 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
 
-use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use toml::Spanned;
 
 use super::source::SourceMap;
 use crate::error::InputError;
 use crate::model::law::{HystereticInterface, Tabulated, ViscousInterface};
-use crate::model::{BeamTheory, Connection, ConnectionKind, DiskSpec, ElementSpec, Extrapolation, LayerSpec, Material, Model, ModelBuilder, ShaftSpec, SpeedTable, AXES};
-use crate::units::{Quantity as Q, UnitSystem, G0};
+use crate::model::{
+    AXES, BeamTheory, Connection, ConnectionKind, DiskSpec, ElementSpec, Extrapolation, LayerSpec, Material, Model, ModelBuilder, ShaftSpec, SpeedTable,
+};
+use crate::units::{G0, Quantity as Q, UnitSystem};
 
 type S<T> = Spanned<T>;
 
@@ -343,7 +345,14 @@ struct Reader<'a> {
 }
 
 /// The new key, or its deprecated spelling with a note; both given is an error.
-fn renamed<'v, T>(r: &mut Reader, new: &'v Option<S<T>>, old: &'v Option<S<T>>, what: &str, new_name: &str, old_name: &str) -> Result<&'v Option<S<T>>, InputError> {
+fn renamed<'v, T>(
+    r: &mut Reader,
+    new: &'v Option<S<T>>,
+    old: &'v Option<S<T>>,
+    what: &str,
+    new_name: &str,
+    old_name: &str,
+) -> Result<&'v Option<S<T>>, InputError> {
     match (new, old) {
         (Some(_), Some(o)) => r.f().err(o.span(), format!("give {new_name}, not both {new_name} and its old name {old_name}")),
         (None, Some(o)) => {
@@ -560,7 +569,15 @@ impl<'a> Reader<'a> {
     }
 
     /// Diameters at the left and right end from `name` (uniform) or `name_left`/`name_right`.
-    fn diameters(&self, el: &S<ElementIn>, uniform: &Option<S<f64>>, l: &Option<S<f64>>, r: &Option<S<f64>>, name: &str, required: bool) -> Result<(f64, f64), InputError> {
+    fn diameters(
+        &self,
+        el: &S<ElementIn>,
+        uniform: &Option<S<f64>>,
+        l: &Option<S<f64>>,
+        r: &Option<S<f64>>,
+        name: &str,
+        required: bool,
+    ) -> Result<(f64, f64), InputError> {
         let f = self.f();
         let conv = |v: &S<f64>, n: &str| if required { f.positive(v, n, Q::Length) } else { f.nonneg(v, n, Q::Length) };
         match (uniform, l, r) {
@@ -797,7 +814,9 @@ impl<'a> Reader<'a> {
         };
         match (hysteretic, &r.moment_damping, &r.hysteretic_damping) {
             (false, None, _) => return self.err(f.span(), "a viscous interface needs moment_damping (moment·time/rad)"),
-            (false, Some(_), Some(h)) => return self.err(h.span(), "hysteretic_damping belongs to model = \"hysteretic\"; a viscous interface takes moment_damping"),
+            (false, Some(_), Some(h)) => {
+                return self.err(h.span(), "hysteretic_damping belongs to model = \"hysteretic\"; a viscous interface takes moment_damping");
+            }
             (true, _, None) => return self.err(f.span(), "a hysteretic interface needs hysteretic_damping (moment/rad, Jafri 2007 eq. 48–51)"),
             (true, Some(d), Some(_)) => return self.err(d.span(), "a hysteretic interface takes hysteretic_damping, not moment_damping"),
             _ => {}
@@ -818,13 +837,11 @@ impl<'a> Reader<'a> {
     }
 }
 
-/// Split a coefficient key in the dissertation's style, like `axay`, like `axay` into axis indices (x, y, ax, ay).
+/// Split a coefficient key in the dissertation's style, like `axay`, into axis indices (x, y, ax, ay).
 fn split_axes(key: &str) -> Option<(usize, usize)> {
     for (a, na) in AXES.iter().enumerate() {
-        if let Some(rest) = key.strip_prefix(na) {
-            if let Some(b) = AXES.iter().position(|nb| *nb == rest) {
-                return Some((a, b));
-            }
+        if let Some(b) = key.strip_prefix(na).and_then(|rest| AXES.iter().position(|nb| *nb == rest)) {
+            return Some((a, b));
         }
     }
     None

@@ -86,7 +86,11 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
     let analysis = match raw.study.as_ref().and_then(|s| s.get_ref().analysis.clone()).as_deref() {
         None | Some("stability") => Analysis::Stability,
         Some("free-free") => Analysis::FreeFree,
-        Some(o) => return Err(map.error(raw.study.as_ref().unwrap().span().start, format!("analysis = \"{o}\": valid values are \"stability\" (default) and \"free-free\""))),
+        Some(o) => {
+            return Err(
+                map.error(raw.study.as_ref().unwrap().span().start, format!("analysis = \"{o}\": valid values are \"stability\" (default) and \"free-free\""))
+            );
+        }
     };
     let (speeds, range, step, common, sspan) = match &raw.study {
         Some(s) => {
@@ -123,4 +127,3 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
     }
     Ok(Study { analysis, speeds, range, step, cases })
 }
-

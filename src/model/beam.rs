@@ -107,16 +107,11 @@ impl Section {
         }
         let r = (bore.0 + bore.1) / (od.0 + od.1);
         let kappa = shear_coefficient(mat.poisson(), r);
-        Section {
-            ei: if stiffness { mat.e * i } else { 0.0 },
-            kga: if stiffness { kappa * mat.g * a } else { 0.0 },
-            rho_a: mat.rho * a,
-            rho_i: mat.rho * i,
-        }
+        Section { ei: if stiffness { mat.e * i } else { 0.0 }, kga: if stiffness { kappa * mat.g * a } else { 0.0 }, rho_a: mat.rho * a, rho_i: mat.rho * i }
     }
 
     /// The section of two layers together (properties add).
-    pub fn add(self, o: Section) -> Section {
+    pub fn with(self, o: Section) -> Section {
         Section { ei: self.ei + o.ei, kga: self.kga + o.kga, rho_a: self.rho_a + o.rho_a, rho_i: self.rho_i + o.rho_i }
     }
 }

@@ -243,7 +243,7 @@ impl ModelBuilder {
                 let (o, b) = ((lerp(od, t0), lerp(od, t1)), (lerp(bore, t0), lerp(bore, t1)));
                 let mut section = Section::of_layer(o, b, mat, true);
                 for ly in &layers {
-                    section = section.add(Section::of_layer((ly.od, ly.od), (ly.bore, ly.bore), &ly.material, ly.stiffness));
+                    section = section.with(Section::of_layer((ly.od, ly.od), (ly.bore, ly.bore), &ly.material, ly.stiffness));
                 }
                 z += spec.length / sub as f64;
                 let right = self.push_node(z, k, s + 1 == sub);

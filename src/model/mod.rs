@@ -14,7 +14,7 @@ pub mod table;
 
 pub use beam::{BeamTheory, Material, Section};
 pub use builder::{DiskSpec, ElementSpec, LayerSpec, ModelBuilder, ShaftSpec};
-pub use connection::{Connection, ConnectionKind, AXES};
+pub use connection::{AXES, Connection, ConnectionKind};
 pub use table::{Extrapolation, SpeedTable};
 
 use crate::units::UnitSystem;

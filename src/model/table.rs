@@ -80,10 +80,7 @@ impl SpeedTable {
     pub fn scaled(&self, f: f64) -> SpeedTable {
         match self {
             SpeedTable::Constant(v) => SpeedTable::Constant(v * f),
-            SpeedTable::Table { speeds_rpm, values } => SpeedTable::Table {
-                speeds_rpm: speeds_rpm.clone(),
-                values: values.iter().map(|v| v * f).collect(),
-            },
+            SpeedTable::Table { speeds_rpm, values } => SpeedTable::Table { speeds_rpm: speeds_rpm.clone(), values: values.iter().map(|v| v * f).collect() },
         }
     }
 }

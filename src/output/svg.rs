@@ -6,8 +6,8 @@ use std::fmt::Write as _;
 
 use crate::analysis::campbell::Campbell;
 use crate::analysis::critical_map::CriticalMap;
-use crate::model::{ConnectionKind, Model};
 use crate::analysis::modes::{Mode, Whirl};
+use crate::model::{ConnectionKind, Model};
 use crate::units::Quantity;
 
 const FWD: &str = "#1f5fb4";
@@ -37,6 +37,7 @@ impl Svg {
     pub fn new(w: f64, h: f64) -> Svg {
         Svg { w, h, body: String::new() }
     }
+    #[allow(clippy::too_many_arguments)]
     pub fn line(&mut self, x1: f64, y1: f64, x2: f64, y2: f64, stroke: &str, width: f64, dash: Option<&str>) {
         let d = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
         let _ = writeln!(self.body, "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"{stroke}\" stroke-width=\"{width}\"{d}/>");
@@ -47,19 +48,37 @@ impl Svg {
         }
         let d = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
         let p: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
-        let _ = writeln!(self.body, "<polyline points=\"{}\" fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{width}\" stroke-linejoin=\"round\"{d}/>", p.join(" "));
+        let _ = writeln!(
+            self.body,
+            "<polyline points=\"{}\" fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{width}\" stroke-linejoin=\"round\"{d}/>",
+            p.join(" ")
+        );
     }
     pub fn circle(&mut self, x: f64, y: f64, r: f64, fill: &str, stroke: &str) {
         let _ = writeln!(self.body, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{r}\" fill=\"{fill}\" stroke=\"{stroke}\"/>");
     }
+    #[allow(clippy::too_many_arguments)]
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: &str, stroke: &str, opacity: f64) {
-        let _ = writeln!(self.body, "<rect x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{fill}\" fill-opacity=\"{opacity}\" stroke=\"{stroke}\" stroke-width=\"0.8\"/>", w.max(0.0), h.max(0.0));
+        let _ = writeln!(
+            self.body,
+            "<rect x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{fill}\" fill-opacity=\"{opacity}\" stroke=\"{stroke}\" stroke-width=\"0.8\"/>",
+            w.max(0.0),
+            h.max(0.0)
+        );
     }
     pub fn text(&mut self, x: f64, y: f64, s: &str, size: f64, anchor: &str, color: &str) {
-        let _ = writeln!(self.body, "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"{anchor}\" fill=\"{color}\">{}</text>", esc(s));
+        let _ = writeln!(
+            self.body,
+            "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"{anchor}\" fill=\"{color}\">{}</text>",
+            esc(s)
+        );
     }
     pub fn vtext(&mut self, x: f64, y: f64, s: &str, size: f64) {
-        let _ = writeln!(self.body, "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"middle\" transform=\"rotate(-90 {x:.2} {y:.2})\">{}</text>", esc(s));
+        let _ = writeln!(
+            self.body,
+            "<text x=\"{x:.2}\" y=\"{y:.2}\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\" font-size=\"{size}\" text-anchor=\"middle\" transform=\"rotate(-90 {x:.2} {y:.2})\">{}</text>",
+            esc(s)
+        );
     }
     pub fn finish(self) -> String {
         format!(
@@ -189,9 +208,9 @@ pub fn campbell_svg(c: &Campbell, title: &str) -> String {
             let dash = if w == Whirl::Backward { Some("7,4") } else { None };
             ch.svg.polyline(&pts, whirl_color(w), 2.0, dash);
         }
-        for k in 0..s.len() {
+        for (k, &sk) in s.iter().enumerate() {
             if m.damping_ratio[k] < -crate::analysis::modes::STABILITY_TOL && m.frequency_cpm[k] <= ymax {
-                let (x, y) = (ch.px(s[k]), ch.py(m.frequency_cpm[k]));
+                let (x, y) = (ch.px(sk), ch.py(m.frequency_cpm[k]));
                 ch.svg.line(x - 3.0, y - 3.0, x + 3.0, y + 3.0, "black", 1.2, None);
                 ch.svg.line(x - 3.0, y + 3.0, x + 3.0, y - 3.0, "black", 1.2, None);
             }
@@ -220,7 +239,7 @@ pub fn stability_svg(c: &Campbell, threshold: Option<f64>, title: &str) -> Strin
     let ymin = vals.iter().cloned().fold(0.0f64, f64::min);
     let ymax0 = vals.iter().cloned().fold(0.0f64, f64::max);
     // keep the interesting band: heavily damped modes would flatten everything else
-    let ymax = ymax0.min(2.0).max(0.05);
+    let ymax = ymax0.clamp(0.05, 2.0);
     let ymin = ymin.max(-2.0).min(-0.05 * ymax);
     let pad = 0.05 * (ymax - ymin);
     let mut ch = Chart::new(title, "rotor speed (rpm)", "logarithmic decrement", (s[0], s[s.len() - 1]), (ymin - pad, ymax + pad), false);
@@ -255,7 +274,11 @@ pub fn mode_shape_svg(model: &Model, mode: &Mode, speed_rpm: f64) -> String {
     let (z0, z1) = (zs.iter().cloned().fold(f64::INFINITY, f64::min), zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
     let title = format!(
         "mode at {speed_rpm:.0} rpm: {:.1} cpm ({:.2} Hz), ζ = {:.4}, log dec = {:.4}, {}",
-        mode.frequency_cpm, mode.frequency_hz, mode.damping_ratio, mode.log_dec, mode.whirl.as_str()
+        mode.frequency_cpm,
+        mode.frequency_hz,
+        mode.damping_ratio,
+        mode.log_dec,
+        mode.whirl.as_str()
     );
     let mut ch = Chart::new(&title, &format!("axial position ({lu})"), "relative displacement", (z0, z1.max(z0 + 1e-9)), (-1.1, 1.1), false);
     let colors = ["#1f5fb4", "#2e7d32", "#ef6c00", "#6a1b9a", "#00838f"];
@@ -345,7 +368,14 @@ pub fn geometry_svg(model: &Model) -> String {
             let _ = writeln!(
                 svg.body,
                 "<polygon points=\"{:.1},{:.1} {:.1},{:.1} {:.1},{:.1} {:.1},{:.1}\" fill=\"{col}\" fill-opacity=\"0.55\"/>",
-                xa, ax - ra, xb, ax - rb, xb, ax + rb, xa, ax + ra
+                xa,
+                ax - ra,
+                xb,
+                ax - rb,
+                xb,
+                ax + rb,
+                xa,
+                ax + ra
             );
             if e.layer_od > e.od.0.max(e.od.1) {
                 let r = e.layer_od / lu_si / 2.0 * sy;
@@ -440,8 +470,22 @@ pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &s
     let pmax = max_of(r.at_speed.iter().flat_map(|s| s.pressure.iter())).max(1e-12) * 1.05;
     let fmin = r.at_speed.iter().flat_map(|s| s.fit.iter()).cloned().fold(0.0f64, f64::min);
     let fmax = max_of(r.at_speed.iter().flat_map(|s| s.fit.iter())).max(1e-12) * 1.05;
-    let mut a = Chart::new(&format!("{title}: contact pressure"), "speed (rpm)", &format!("interface pressure ({})", u.label(Quantity::Stress)), (x0, x1), (0.0, pmax), false);
-    let mut b = Chart::new(&format!("{title}: fit at speed (eq. A38)"), "speed (rpm)", &format!("radial fit ({})", u.label(Quantity::Length)), (x0, x1), (fmin.min(0.0) * 1.05, fmax), false);
+    let mut a = Chart::new(
+        &format!("{title}: contact pressure"),
+        "speed (rpm)",
+        &format!("interface pressure ({})", u.label(Quantity::Stress)),
+        (x0, x1),
+        (0.0, pmax),
+        false,
+    );
+    let mut b = Chart::new(
+        &format!("{title}: fit at speed (eq. A38)"),
+        "speed (rpm)",
+        &format!("radial fit ({})", u.label(Quantity::Length)),
+        (x0, x1),
+        (fmin.min(0.0) * 1.05, fmax),
+        false,
+    );
     let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a"];
     for k in 0..n {
         let col = palette[k % palette.len()];
@@ -449,8 +493,8 @@ pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &s
         let fp: Vec<(f64, f64)> = r.at_speed.iter().map(|s| (s.speed_rpm, s.fit[k])).collect();
         a.svg.polyline(&a.clip(&pp), col, 2.0, None);
         b.svg.polyline(&b.clip(&fp), col, 2.0, None);
-        if let Some(c) = r.interfaces[k].contact_loss_rpm {
-            if c >= x0 && c <= x1 {
+        if let Some(c) = r.interfaces[k].contact_loss_rpm.filter(|c| *c >= x0 && *c <= x1) {
+            {
                 let x = a.px(c);
                 a.svg.circle(x, a.py(0.0), 5.0, "none", col);
                 a.svg.text(x, a.py(0.0) - 9.0, &format!("contact lost {c:.0} rpm"), 11.0, "middle", col);
@@ -571,7 +615,13 @@ pub fn study_svg(rs: &[crate::study::CaseResult], range_top: f64) -> String {
             None => svg.text(x + bw, bottom - 6.0, "error", 10.0, "middle", "black"),
         }
         let lx = x + bw;
-        let _ = writeln!(svg.body, "<text x=\"{lx:.1}\" y=\"{:.1}\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"11\" text-anchor=\"end\" transform=\"rotate(-40 {lx:.1} {:.1})\">{}</text>", bottom + 14.0, bottom + 14.0, esc(&r.name));
+        let _ = writeln!(
+            svg.body,
+            "<text x=\"{lx:.1}\" y=\"{:.1}\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"11\" text-anchor=\"end\" transform=\"rotate(-40 {lx:.1} {:.1})\">{}</text>",
+            bottom + 14.0,
+            bottom + 14.0,
+            esc(&r.name)
+        );
     }
     svg.rect(left, top, right - left, bottom - top, "none", "black", 0.0);
     let ly = h - 18.0;
@@ -588,7 +638,14 @@ pub fn fit_compare_svg(curves: &[(String, &crate::fit::FitReport)], marks: &[f64
     let x1 = curves.iter().map(|(_, r)| *r.speeds_rpm.last().unwrap_or(&1.0)).fold(1.0, f64::max);
     let fmax = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::max) * 1.08;
     let fmin = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::min);
-    let mut c = Chart::new("fit at speed (eq. A38) and measured threshold speeds", "speed (rpm)", &format!("radial fit ({})", u.label(Quantity::Length)), (0.0, x1), (fmin.min(0.0), fmax), false);
+    let mut c = Chart::new(
+        "fit at speed (eq. A38) and measured threshold speeds",
+        "speed (rpm)",
+        &format!("radial fit ({})", u.label(Quantity::Length)),
+        (0.0, x1),
+        (fmin.min(0.0), fmax),
+        false,
+    );
     let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a"];
     for (k, (name, r)) in curves.iter().enumerate() {
         let col = palette[k % palette.len()];

@@ -97,14 +97,22 @@ pub fn threshold_table(t: &Threshold) -> String {
                     let _ = writeln!(o, "dζ/dΩ at the threshold: {d:.5} per 1000 rpm");
                 }
                 for sl in &um.interface_slip {
-                    let _ = writeln!(o, "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e} rad/m", sl.name, sl.whirl_ratio, 100.0 * sl.forward_fraction, sl.magnitude);
+                    let _ = writeln!(
+                        o,
+                        "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e} rad/m",
+                        sl.name,
+                        sl.whirl_ratio,
+                        100.0 * sl.forward_fraction,
+                        sl.magnitude
+                    );
                 }
             }
         }
         None => {
             let _ = writeln!(o, "stable over {:.0}..{:.0} rpm (no threshold)", t.range_rpm[0], t.range_rpm[1]);
             if let Some(m) = &t.least_stable_at_end {
-                let _ = writeln!(o, "least-stable mode at {:.0} rpm: {:.1} cpm, ζ = {:.5}, {}", t.range_rpm[1], m.frequency_cpm, m.damping_ratio, m.whirl.as_str());
+                let _ =
+                    writeln!(o, "least-stable mode at {:.0} rpm: {:.1} cpm, ζ = {:.5}, {}", t.range_rpm[1], m.frequency_cpm, m.damping_ratio, m.whirl.as_str());
             }
         }
     }
@@ -183,7 +191,12 @@ pub fn fit_table(r: &crate::fit::FitReport, u: UnitSystem, title: &str) -> Strin
             f.contact_loss_rpm.map(|x| format!("{x:.1} rpm")).unwrap_or_else(|| "no speed below 1e6 rpm".into())
         );
         if let Some(m) = f.friction_moment_capacity {
-            let _ = writeln!(o, "  Coulomb moment capacity 4μpLR² at rest: {:.1} {}", u.from_si(Quantity::MomentStiffness, m), u.label(Quantity::MomentStiffness).replace("/rad", ""));
+            let _ = writeln!(
+                o,
+                "  Coulomb moment capacity 4μpLR² at rest: {:.1} {}",
+                u.from_si(Quantity::MomentStiffness, m),
+                u.label(Quantity::MomentStiffness).replace("/rad", "")
+            );
         }
         if let Some(s) = f.speed_at_fit_target_rpm {
             let _ = writeln!(o, "  fit down to the target at {s:.1} rpm");
@@ -217,7 +230,13 @@ pub fn fit_table(r: &crate::fit::FitReport, u: UnitSystem, title: &str) -> Strin
 /// A calibration in the model's units.
 pub fn calibration_table(c: &crate::calibrate::Calibration, u: UnitSystem) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "interface '{}' calibrated to a threshold of {} rpm{}", c.connection, c.target_threshold_rpm, c.target_frequency_cpm.map(|f| format!(" at {f} cpm")).unwrap_or_default());
+    let _ = writeln!(
+        o,
+        "interface '{}' calibrated to a threshold of {} rpm{}",
+        c.connection,
+        c.target_threshold_rpm,
+        c.target_frequency_cpm.map(|f| format!(" at {f} cpm")).unwrap_or_default()
+    );
     let _ = writeln!(o, "moment damping  C = {:.6e} {}", u.from_si(Quantity::MomentDamping, c.moment_damping), u.label(Quantity::MomentDamping));
     let _ = writeln!(o, "moment stiffness K = {:.6e} {}", u.from_si(Quantity::MomentStiffness, c.moment_stiffness), u.label(Quantity::MomentStiffness));
     let _ = writeln!(
@@ -228,7 +247,12 @@ pub fn calibration_table(c: &crate::calibrate::Calibration, u: UnitSystem) -> St
         c.whirl.map(|w| w.as_str()).unwrap_or("?")
     );
     if let (Some(s), Some(e)) = (c.threshold_sensitivity, c.threshold_elasticity) {
-        let _ = writeln!(o, "sensitivity dΩ/dC = {:.4e} rpm per {}; elasticity d ln Ω / d ln C = {e:.3}", s * u.to_si(Quantity::MomentDamping), u.label(Quantity::MomentDamping));
+        let _ = writeln!(
+            o,
+            "sensitivity dΩ/dC = {:.4e} rpm per {}; elasticity d ln Ω / d ln C = {e:.3}",
+            s * u.to_si(Quantity::MomentDamping),
+            u.label(Quantity::MomentDamping)
+        );
     }
     for n in &c.notes {
         let _ = writeln!(o, "note: {n}");

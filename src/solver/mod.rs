@@ -7,10 +7,9 @@ pub mod partial;
 pub mod state;
 
 use faer::prelude::*;
-use faer::Mat;
 
 use crate::assembly::Matrices;
-pub use state::{condense, state_form, StateForm};
+pub use state::{StateForm, condense, state_form};
 
 /// One eigenpair in reduced coordinates.
 #[derive(Clone, Debug)]

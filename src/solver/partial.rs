@@ -4,8 +4,8 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::{PartialPivLu, Solve};
-use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
 use faer::matrix_free::LinOp;
+use faer::matrix_free::eigen::{PartialEigenParams, partial_eigen, partial_eigen_scratch};
 use faer::prelude::*;
 use faer::{Mat, MatMut, MatRef, Par};
 
@@ -56,7 +56,8 @@ pub fn smallest(a: &Mat<f64>, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
         (seed % 10_000) as f64 / 10_000.0 - 0.5
     });
     v0 /= v0.norm_l2();
-    let params = PartialEigenParams { min_dim: (2 * count).max(30).min(ns), max_dim: (4 * count + 20).max(60).min(ns), max_restarts: 1000, ..Default::default() };
+    let params =
+        PartialEigenParams { min_dim: (2 * count).max(30).min(ns), max_dim: (4 * count + 20).max(60).min(ns), max_restarts: 1000, ..Default::default() };
     let par = Par::Seq;
     let mut mem = MemBuffer::new(partial_eigen_scratch(&op, count, par, params));
     let mut vecs = Mat::<c64>::zeros(ns, count);

@@ -180,4 +180,3 @@ impl StateForm {
         (re, im)
     }
 }
-

@@ -28,7 +28,7 @@ use serde::Serialize;
 use crate::analysis::campbell;
 use crate::analysis::modes::{ModalOptions, Whirl};
 use crate::analysis::sweep::par_map_with;
-use crate::analysis::threshold::{threshold, Threshold, ThresholdSettings};
+use crate::analysis::threshold::{Threshold, ThresholdSettings, threshold};
 use crate::assembly::System;
 
 /// A case ready to run: its name and the full model text after the changes.
@@ -102,8 +102,9 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
     let n = study.cases.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let mut out: Vec<CaseResult> = par_map_with(&study.cases, workers, |c| {
-        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(study, c)))
-            .unwrap_or_else(|_| Err(crate::Error::NoResult { analysis: "study case", why: "internal error (a bug in whirl; please report it with the model)".into() }));
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(study, c))).unwrap_or_else(|_| {
+            Err(crate::Error::NoResult { analysis: "study case", why: "internal error (a bug in whirl; please report it with the model)".into() })
+        });
         let r = match outcome {
             Ok(o) => {
                 let um = o.threshold.as_ref().and_then(|t| t.unstable_mode.as_ref());
@@ -154,4 +155,3 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
     out[0].trend = "baseline".into();
     out
 }
-

@@ -1,9 +1,9 @@
 #![allow(dead_code)]
 use std::path::Path;
 
-use whirl::assembly::System;
-use whirl::analysis::modes::{self, ModalResult};
 use whirl::Model;
+use whirl::analysis::modes::{self, ModalResult};
+use whirl::assembly::System;
 
 pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -26,7 +26,7 @@ mod hysteretic;
 mod tabulated;
 mod viscous;
 
-pub use hysteretic::{slip_rate, HystereticInterface};
+pub use hysteretic::{HystereticInterface, slip_rate};
 pub use tabulated::Tabulated;
 pub use viscous::ViscousInterface;
 
@@ -129,8 +129,8 @@ mod tests {
         let ft = law.force(&ctx, &d, &v, &[], &mut []);
         // M_θx = K θx + C (θ̇x + ω θy), M_θy = K θy + C (θ̇y − ω θx)
         let want = [7.0 * 1.0, 7.0 * 2.0 + 0.5 * 1.0, 5.0 * 0.1 + 2.0 * (0.3 + 3.0 * -0.2), 5.0 * -0.2 + 2.0 * (0.4 - 3.0 * 0.1)];
-        for a in 0..4 {
-            assert!((ft.force[a] - want[a]).abs() < 1e-14, "{a}: {} vs {}", ft.force[a], want[a]);
+        for (a, w) in want.iter().enumerate() {
+            assert!((ft.force[a] - w).abs() < 1e-14, "{a}: {} vs {w}", ft.force[a]);
         }
     }
 }

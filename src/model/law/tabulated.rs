@@ -39,10 +39,8 @@ impl ConnectionLaw for Tabulated {
                 if let Some(t) = &self.k[a][b] {
                     co.k[a][b] = t.at(ctx.rpm);
                 }
-                if !ctx.undamped {
-                    if let Some(t) = &self.c[a][b] {
-                        co.c[a][b] = t.at(ctx.rpm);
-                    }
+                if let Some(t) = self.c[a][b].as_ref().filter(|_| !ctx.undamped) {
+                    co.c[a][b] = t.at(ctx.rpm);
                 }
             }
         }

@@ -13,7 +13,7 @@
 
 use std::any::Any;
 
-use super::{add_rotating_moment_damping, Coefficients, ConnectionLaw, LinearContext};
+use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping};
 
 /// Viscous interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
