@@ -70,7 +70,9 @@ fn jafri_threshold_acceptance_command() {
     // the acceptance command of the core-engine issue, with the default scan step
     let f = common::root().join("examples/jafri/single_disk_loose.toml");
     let t = run_json(&["threshold", f.to_str().unwrap(), "--range", "0:15000", "--json"]);
-    assert!(t.get("threshold_rpm").is_some());
+    // the README's headline: with the dissertation's Table 1 coefficients, stable to 15 000 rpm
+    assert!(t["threshold_rpm"].is_null(), "{}", t["threshold_rpm"]);
+    assert!(t["least_stable_at_end"]["damping_ratio"].as_f64().unwrap() > 0.0);
     // the Table D4 bearing tables end at 10 000 rpm and are held above: reported
     let w = t["warnings"].as_array().unwrap();
     assert!(w.iter().any(|x| x.as_str().unwrap().contains("held at its last value")), "{w:?}");

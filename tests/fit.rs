@@ -282,3 +282,20 @@ fn a_vanishing_outer_ring_reduces_to_two_rings() {
         assert!(b.pressure[1] < 1e-8 * a.pressure[0]);
     }
 }
+
+/// Tresca at rest in the single-disk fit, against Lamé: in the outer ring at its bore
+/// σr = −p, σt = p (b² + a²)/(b² − a²), σz = 0, so Tresca = σt − σr = 2 p b²/(b² − a²); in the
+/// solid shaft σr = σt = −p, Tresca = p.
+#[test]
+fn tresca_at_rest_is_lame() {
+    let (m, _, _) = whirl::io::fit_file::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
+    let r = whirl::fit::report(&m, &[0.0], None, 0.0);
+    let p = r.interfaces[0].pressure;
+    let (a, b) = (m.rings[1].inner_radius, m.rings[1].outer_radius);
+    let rings = &r.at_speed[0].rings;
+    assert!(rel(rings[1].max_tresca_over_yield * m.rings[1].yield_stress, 2.0 * p * b * b / (b * b - a * a)) < 1e-9);
+    assert!(rel(rings[0].max_tresca_over_yield * m.rings[0].yield_stress, p) < 1e-9);
+    // von Mises of the ring's bore: √(σr² − σr σt + σt²)
+    let st = p * (b * b + a * a) / (b * b - a * a);
+    assert!(rel(rings[1].max_von_mises_over_yield * m.rings[1].yield_stress, (p * p + p * st + st * st).sqrt()) < 1e-9);
+}

@@ -159,7 +159,14 @@ fn translational_jeffcott_threshold() {
         let got = t.threshold_rpm.expect("unstable in range");
         assert_rel(got, want, 1e-6, &format!("threshold ci={ci} ce={ce}"));
         assert_eq!(t.unstable_mode.as_ref().map(|u| u.whirl), Some(Whirl::Forward));
-        assert_rel(t.unstable_mode.as_ref().unwrap().frequency_cpm, rad_to_rpm(wn), 1e-4, "unstable mode frequency = ω_n");
+        let um = t.unstable_mode.as_ref().unwrap();
+        assert_rel(um.frequency_cpm, rad_to_rpm(wn), 1e-4, "unstable mode frequency = ω_n");
+        // the damping slope, from dλ/dΩ = i ci / (2 m λ + ce + ci) at λ = i ω_n:
+        // dζ/dΩ = −2 m ci / ((ce + ci)² + 4 m² ω_n²) per rad/s, negative (damping lost)
+        let c = ce + ci;
+        let slope = -2.0 * M * ci / (c * c + 4.0 * M * M * wn * wn) * rpm_to_rad(1000.0);
+        assert_rel(um.damping_slope_per_krpm.unwrap(), slope, 1e-3, "dζ/dΩ at the threshold");
+        assert!(slope < 0.0);
     }
 }
 

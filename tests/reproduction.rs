@@ -35,6 +35,19 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
     assert!((th.threshold_rpm.unwrap() - 5800.0).abs() <= 10.0);
     // more damping, lower threshold (the sensitivity's sign)
     assert!(v["threshold_sensitivity"].as_f64().unwrap() < 0.0);
+    // the README's figure: 149 455 lbf·in·s/rad (the bisection stops within 0.5 rpm of 5800)
+    assert!((c_us - 149_455.0).abs() < 0.002 * 149_455.0, "{c_us}");
+}
+
+/// A frequency target the interface cannot reach is an error that says how close it came.
+#[test]
+fn calibrate_with_an_unreachable_frequency_target_fails_and_says_why() {
+    let out =
+        whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--target-frequency", "3100"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("frequency target 3100 cpm not reached") && e.contains("closest"), "{e}");
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

@@ -273,19 +273,10 @@ impl FitModel {
         if f(w_max * w_max) > 0.0 {
             return None;
         }
-        // δ(ω) − target is linear in ω²: one secant step is exact; bisect to be safe
-        let (mut lo, mut hi) = (0.0, w_max * w_max);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-            if hi - lo <= 1e-15 * hi {
-                break;
-            }
-        }
+        // δ(ω) − target is linear in ω²: the Illinois method's first secant step is exact
+        let top = w_max * w_max;
+        let g = |w2: f64| Ok::<f64, std::convert::Infallible>(f(w2));
+        let Ok(((hi, _), _)) = crate::root::illinois(g, (top, f(top)), (0.0, f(0.0)), |neg, pos| (neg - pos).abs() <= 1e-15 * neg, 200);
         Some(hi.sqrt())
     }
 
@@ -335,21 +326,12 @@ impl FitModel {
             return Some(0.0);
         }
         let dmax = 0.1 * self.radius(i);
-        if g(dmax) < 0.0 {
-            return None;
+        let gmax = g(dmax);
+        if gmax <= 0.0 {
+            return (gmax == 0.0).then_some(dmax);
         }
-        let (mut lo, mut hi) = (0.0, dmax);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if g(mid) < 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-            if hi - lo <= 1e-13 * dmax {
-                break;
-            }
-        }
+        let h = |d: f64| Ok::<f64, std::convert::Infallible>(g(d));
+        let Ok(((lo, hi), _)) = crate::root::illinois(h, (0.0, g(0.0)), (dmax, gmax), |neg, pos| (neg - pos).abs() <= 1e-13 * dmax, 200);
         Some(0.5 * (lo + hi))
     }
 }
