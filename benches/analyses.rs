@@ -1,4 +1,4 @@
-//! Benchmarks of the analyses on the Friswell 5.9.1 model (6 and 48 elements) and the seed's
+//! Benchmarks of the analyses on the Friswell 5.9.1 model (6 and 48 elements) and the dissertation's
 //! single-disk rotor: `cargo bench`. Figures in the README are ratios against ROSS measured by
 //! `bench/ross_compare.py` in the same session.
 use std::path::Path;

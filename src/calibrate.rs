@@ -1,5 +1,5 @@
 //! Calibration of an interface's coefficients to a measured threshold speed (and unstable-mode
-//! frequency), the workflow the seed did "by trial and error until the simulated results match
+//! frequency), the workflow the dissertation did "by trial and error until the simulated results match
 //! the experimental values" (ch. VIII).
 //!
 //! For a target threshold Ω*, the interface's moment damping C is found by bracketing and

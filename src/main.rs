@@ -114,7 +114,7 @@ enum Cmd {
         json: bool,
     },
     /// Interference fits of concentric rotating rings: pressure and fit versus speed,
-    /// contact loss, stresses, yield (seed App. A)
+    /// contact loss, stresses, yield (Jafri 2007, App. A)
     Fit {
         file: PathBuf,
         /// START:STOP:STEP in rpm

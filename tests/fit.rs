@@ -1,6 +1,6 @@
-//! Interference fits of rotating rings (seed App. A) against closed forms: Lamé cylinders,
-//! Timoshenko & Goodier's rotating disks, the seed's eq. A46 and A57, the contact-loss speed,
-//! and an independent assembly of the seed's three-cylinder equations (A7–A14).
+//! Interference fits of rotating rings (Jafri 2007, App. A) against closed forms: Lamé cylinders,
+//! Timoshenko & Goodier's rotating disks, the dissertation's eq. A46 and A57, the contact-loss speed,
+//! and an independent assembly of the dissertation's three-cylinder equations (A7–A14).
 // index loops below keep the textbook form of the equations
 #![allow(clippy::needless_range_loop)]
 use std::f64::consts::PI;
@@ -76,7 +76,7 @@ fn lame_shrink_fit_of_two_materials() {
 }
 
 fn seed_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
-    // seed App. A p. 139-142: steel shaft Ri = 1.25 in in a steel disk Ro = 5 in (SI here)
+    // Jafri 2007, App. A p. 139-142: steel shaft Ri = 1.25 in in a steel disk Ro = 5 in (SI here)
     let l = 0.0254;
     let e = 30e6 * 4.448_221_615_260_5 / (l * l);
     let rho = 0.283 * 4.448_221_615_260_5 / (l * l * l) / 9.806_65;
@@ -112,7 +112,7 @@ fn seed_eq_a46_a57_and_contact_loss() {
     }
 }
 
-/// The seed's three-cylinder equations (A7–A14) assembled independently: unknowns
+/// The dissertation's three-cylinder equations (A7–A14) assembled independently: unknowns
 /// (A1, A2, B2, A3, B3) with B1 = 0 (solid shaft), written out term by term.
 #[test]
 fn three_rings_against_an_independent_assembly() {
@@ -177,7 +177,7 @@ fn three_rings_against_an_independent_assembly() {
     let _ = PI;
 }
 
-/// The seed's Fig. A3 and A5 readings, with the tolerance of reading a figure. Where whirl
+/// The dissertation's Fig. A3 and A5 readings, with the tolerance of reading a figure. Where whirl
 /// differs, docs/fit.md says by how much and why.
 #[test]
 fn seed_figure_readings_for_the_three_cylinders() {

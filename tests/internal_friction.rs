@@ -1,5 +1,5 @@
-//! Internal (rotating) friction against the analytic Jeffcott rotor (physics.md §4; seed
-//! ch. IV; Friswell §3.?; Crandall's classical result): a rotor with external damping ce and
+//! Internal (rotating) friction against the analytic Jeffcott rotor (theory manual §4; Jafri 2007,
+//! ch. IV; Friswell et al. 2010, ch. 3; Crandall's classical result): a rotor with external damping ce and
 //! rotating damping ci on rigid supports satisfies, with z = x + iy,
 //! `m z̈ + (ce + ci) ż + (k − i ci ω) z = 0`, so its eigenvalues are the roots of
 //! `m λ² + (ce + ci) λ + k − i ci ω = 0` and it becomes unstable at `ω_th = ω_n (1 + ce/ci)`,
@@ -86,7 +86,7 @@ k = {{ xy = [0.0, {kxy:e}], yx = [0.0, {kyx:e}] }}
     )
 }
 
-/// Angular Jeffcott: the interface connection (viscous model, physics.md §4) gives the rotating
+/// Angular Jeffcott: the interface connection (viscous model, theory manual §4) gives the rotating
 /// moment damping; external moment damping through a 4×4 connection.
 fn angular(ci: f64, ce: f64) -> whirl::Model {
     jeffcott(
@@ -219,7 +219,7 @@ fn interface_moment_damping_is_a_rotating_damping() {
     assert!(slip.whirl_ratio > 0.999 && slip.forward_fraction > 0.999, "{slip:?}");
 }
 
-/// Shaft material hysteresis as viscous rotating damping `C_r = β K_e` (physics.md §2). On the
+/// Shaft material hysteresis as viscous rotating damping `C_r = β K_e` (theory manual §2). On the
 /// massless clamped–clamped shaft the massless coordinates obey (1 + βs)(K_rr θ + K_rx x) = 0,
 /// so the rotor is exactly a Jeffcott rotor with ci = β k and the threshold is
 /// ω_n (1 + ce/(β k)).
@@ -243,7 +243,7 @@ fn shaft_material_damping_threshold() {
     check_eigenvalues(&model, M, k, beta * k, ce, 4000.0);
 }
 
-/// Hysteretic friction (seed eq. 48–52): the rotating-frame moment C sgn(α̇) α adds energy at
+/// Hysteretic friction (Jafri 2007, eq. 48–52): the rotating-frame moment C sgn(α̇) α adds energy at
 /// a rate independent of frequency once the rotor runs above the forward whirl frequency. On
 /// the tilting disk with external moment damping ce, in complex form
 /// `Id λ² + ce λ + kθ + i C sgn(Ω − ω) = 0`: the forward mode is unstable exactly when
@@ -288,7 +288,7 @@ fn hysteretic_interface_threshold_is_the_forward_critical() {
     assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
 }
 
-/// Shaft material hysteresis with a loss factor η (physics.md §2): the same law with C = η k
+/// Shaft material hysteresis with a loss factor η (theory manual §2): the same law with C = η k
 /// for the translational Jeffcott rotor on the massless shaft: unstable from ω_n when
 /// η k > ce ω_n, stable otherwise.
 #[test]

@@ -1,4 +1,4 @@
-//! Reproduction workflow on the seed's rotors: calibration to a measured threshold (seed
+//! Reproduction workflow on the dissertation's rotors: calibration to a measured threshold (Jafri 2007,
 //! ch. VII: single-disk loose fit unstable at 5800 rpm), its independent re-check, the
 //! unreachable case, and the shipped App. C study files.
 mod common;

@@ -1,4 +1,4 @@
-//! Interference fits of N concentric rotating rings (Jafri 2007, App. A; physics.md §6).
+//! Interference fits of N concentric rotating rings (Jafri 2007, App. A; theory manual §6).
 //!
 //! Each ring k (from the inside out, the innermost may be solid) obeys the plane-stress
 //! rotating-annulus solution (Timoshenko & Goodier, *Theory of Elasticity*, §32; Jafri 2007, eq. A1–A2)
@@ -22,7 +22,7 @@
 //! where p_k reaches zero, found by root finding in ω² (p is piecewise linear in ω²), so it is
 //! exact for two rings: `ω = √(4Eδ0 / ((3 + ν)ρ Ri Ro²))`.
 //!
-//! Plane stress is the default: the seed's rings are thin disks (a 5 in long disk on a
+//! Plane stress is the default: the dissertation's rings are thin disks (a 5 in long disk on a
 //! 2.5 in shaft, sleeves over 2 in wide disks), and its App. A works in plane stress.
 
 use faer::Mat;
@@ -84,7 +84,7 @@ pub fn tapered_sleeve(taper: f64, s: f64, d: f64) -> f64 {
     0.5 * taper * (s - d)
 }
 
-/// Coulomb friction moment capacity of an interface, `|M| = 4 μ p L R²` (physics.md §4,
+/// Coulomb friction moment capacity of an interface, `|M| = 4 μ p L R²` (theory manual §4,
 /// Jafri 2007, eq. 40–43).
 pub fn friction_moment_capacity(mu: f64, pressure: f64, length: f64, radius: f64) -> f64 {
     4.0 * mu * pressure * length * radius * radius

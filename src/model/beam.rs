@@ -4,7 +4,7 @@
 //!
 //! **Coordinates.** Inside whirl each node carries `(x, y, sx, sy)` with slopes `sx = dx/dz`,
 //! `sy = dy/dz`, so that the x–z and y–z planes have *identical* element matrices over
-//! `(w1, s1, w2, s2)`. The rotation-vector components of the spec (physics.md §1) are
+//! `(w1, s1, w2, s2)`. The rotation-vector components (theory manual §1) are
 //! `θx = −sy`, `θy = sx`; connections and reports are converted at the boundary
 //! ([`crate::assembly::PHYS_FROM_INT`]).
 //!
@@ -19,7 +19,7 @@
 //! - gyroscopic matrix: the polar inertia per length is `ρJ = 2ρI`, so the fixed-frame
 //!   coupling is `G_xy = +2 M_R`, `G_yx = −2 M_R` (rows x-plane, columns y-plane), which is the
 //!   element form of the disk's `Id s̈x + Ip ω ṡy = …`, `Id s̈y − Ip ω ṡx = …`
-//!   (physics.md §1 rewritten in slopes).
+//!   (theory manual §1 rewritten in slopes).
 
 /// Beam theory of a shaft.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

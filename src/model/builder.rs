@@ -7,7 +7,7 @@
 //!
 //! A Jeffcott rotor — a massless shaft of stiffness `k` carrying a disk, on rigid bearings, with
 //! rotating (internal) damping `c_i` and external damping `c_e` at the disk — becomes unstable at
-//! `ω_n (1 + c_e/c_i)` (Jafri 2007, ch. III; Friswell et al. 2010, §3.7). Built here with a
+//! `ω_n (1 + c_e/c_i)` (Jafri 2007, ch. III; Friswell et al. 2010, ch. 3). Built here with a
 //! massless Euler–Bernoulli shaft clamped at both ends (rigid ties to ground), of material
 //! damping `C_r = β K_e`, and a damper to ground at the disk:
 //!

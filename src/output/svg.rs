@@ -327,7 +327,7 @@ pub fn critical_map_svg(cm: &CriticalMap, u: crate::units::UnitSystem) -> String
 
 /// Geometry of the model: each shaft's outline (rotating shafts above, non-rotating ones drawn
 /// below them), disks, bearings and supports (springs), interfaces and connections, ties, and
-/// station numbers, like the seed's Fig. 47–49.
+/// station numbers, like the dissertation's Fig. 47–49.
 pub fn geometry_svg(model: &Model) -> String {
     let lu_si = model.units.to_si(Quantity::Length);
     let lu = model.units.label(Quantity::Length);
@@ -462,7 +462,7 @@ pub fn geometry_svg(model: &Model) -> String {
     svg.finish()
 }
 
-/// Pressure (left) and fit at speed (right) of every interface versus speed (seed Fig. A5, A8).
+/// Pressure (left) and fit at speed (right) of every interface versus speed (Jafri 2007, Fig. A5, A8).
 pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
     let sp = &r.speeds_rpm;
     let n = r.interfaces.len();
@@ -549,7 +549,7 @@ pub fn fit_stress_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, ti
 }
 
 /// Normalised von Mises stress of every ring versus one interface's interference at rest, with
-/// the yield line (seed Fig. A3, A4, A7).
+/// the yield line (Jafri 2007, Fig. A3, A4, A7).
 pub fn fit_yield_svg(m: &crate::fit::FitModel, u: crate::units::UnitSystem, interface: usize, title: &str) -> String {
     let l = u.to_si(Quantity::Length);
     let ys: Vec<Option<f64>> = (0..m.rings.len()).map(|k| m.yield_interference(interface, k)).collect();
