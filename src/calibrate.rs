@@ -29,16 +29,23 @@ pub struct Calibration {
     pub moment_damping: f64,
     /// moment stiffness used (calibrated when a frequency target was given), N·m/rad
     pub moment_stiffness: f64,
+    /// the threshold of the calibrated model, rpm
     pub threshold_rpm: Option<f64>,
+    /// its unstable mode's frequency, cpm
     pub frequency_cpm: Option<f64>,
+    /// its unstable mode's whirl
     pub whirl: Option<Whirl>,
+    /// the target threshold, rpm
     pub target_threshold_rpm: f64,
+    /// the target frequency, cpm
     pub target_frequency_cpm: Option<f64>,
     /// dΩ_th/dC (rpm per N·m·s/rad) and the elasticity d ln Ω_th / d ln C at the solution
     pub threshold_sensitivity: Option<f64>,
+    /// d ln Ω_th / d ln C at the solution
     pub threshold_elasticity: Option<f64>,
     /// (C, threshold) pairs evaluated, N·m·s/rad and rpm (null: stable over the range)
     pub history: Vec<(f64, Option<f64>)>,
+    /// threshold searches used
     pub threshold_evaluations: usize,
     /// why a target was not met, when it was not
     pub notes: Vec<String>,
@@ -49,9 +56,11 @@ pub struct Calibration {
 pub struct Settings {
     /// threshold search range and scan step, rpm
     pub range: (f64, f64),
+    /// threshold scan step, rpm
     pub step: f64,
     /// bounds of C, N·m·s/rad (0 < c_min < c_max)
     pub c_min: f64,
+    /// upper bound of C, N·m·s/rad
     pub c_max: f64,
     /// stop when |Ω_th − Ω*| is below this (rpm)
     pub tol_rpm: f64,

@@ -10,11 +10,13 @@ use crate::model::ConnectionKind;
 /// An error in a model (or other input) file.
 #[derive(Debug, Clone)]
 pub struct InputError {
+    /// the file
     pub file: PathBuf,
     /// 1-based line, 0 when the problem concerns the whole file.
     pub line: usize,
     /// 1-based column.
     pub col: usize,
+    /// what is wrong and what would be valid
     pub message: String,
 }
 
@@ -47,29 +49,94 @@ pub enum Error {
     /// a problem in an input file, with its place
     Input(InputError),
     /// a bad argument of an analysis or a command (a range, a count, a bound)
-    InvalidArgument { name: String, value: String, expected: String },
-    /// a model built in code that breaks a rule (`item` says which part)
-    InvalidModel { item: String, problem: String },
+    InvalidArgument {
+        /// the argument (`--speed`, `range`, …)
+        name: String,
+        /// the value given
+        value: String,
+        /// what would be valid
+        expected: String,
+    },
+    /// a model built in code that breaks a rule
+    InvalidModel {
+        /// which part (`element of shaft 'rotor'`, `disk`, …)
+        item: String,
+        /// what is wrong and what would be valid
+        problem: String,
+    },
     /// a rigid-body mode that nothing holds
-    Unconstrained { shaft: usize, shaft_name: String, station: usize, direction: &'static str },
+    Unconstrained {
+        /// index of the shaft that floats
+        shaft: usize,
+        /// its name
+        shaft_name: String,
+        /// the station that moves most in the free mode
+        station: usize,
+        /// `x`, `y`, `θx` or `θy`
+        direction: &'static str,
+    },
     /// a speed outside a coefficient table whose policy is `error`
-    OutsideTable { speed_rpm: f64, connection: String, kind: ConnectionKind, coefficient: String, range_rpm: (f64, f64) },
+    OutsideTable {
+        /// the speed asked for
+        speed_rpm: f64,
+        /// the connection's name
+        connection: String,
+        /// its kind
+        kind: ConnectionKind,
+        /// the coefficient (`kxx`, …)
+        coefficient: String,
+        /// the table's range
+        range_rpm: (f64, f64),
+    },
     /// a singular linear system
-    Singular { part: SingularPart, speed_rpm: Option<f64> },
+    Singular {
+        /// which part of the model
+        part: SingularPart,
+        /// the speed, when known
+        speed_rpm: Option<f64>,
+    },
     /// no coordinate is left free (everything is tied to ground)
     NoFreeDegree,
     /// the eigen-solver failed to converge
-    EigenSolver { speed_rpm: Option<f64>, detail: String },
+    EigenSolver {
+        /// the speed, when known
+        speed_rpm: Option<f64>,
+        /// the solver's own words
+        detail: String,
+    },
     /// a connection named on the command line or in a study does not exist
-    UnknownConnection { key: String, valid: Vec<String> },
+    UnknownConnection {
+        /// the name or `i-j` given
+        key: String,
+        /// the model's connections
+        valid: Vec<String>,
+    },
     /// a connection exists but cannot be used as asked
-    WrongConnection { connection: String, problem: String },
+    WrongConnection {
+        /// the name given
+        connection: String,
+        /// why not
+        problem: String,
+    },
     /// calibration could not meet its target
-    Calibration { message: String },
+    Calibration {
+        /// how close it came and why
+        message: String,
+    },
     /// an analysis that ran but has no answer to give (e.g. no elastic mode)
-    NoResult { analysis: &'static str, why: String },
+    NoResult {
+        /// the analysis or option
+        analysis: &'static str,
+        /// why there is no answer
+        why: String,
+    },
     /// reading or writing a file
-    Io { path: PathBuf, message: String },
+    Io {
+        /// the file (the target, never a temporary file)
+        path: PathBuf,
+        /// what went wrong
+        message: String,
+    },
 }
 
 impl Error {

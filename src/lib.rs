@@ -29,6 +29,7 @@
 //!
 //! Theory, sign conventions and sources: `docs/theory.md`.
 
+#![warn(missing_docs)]
 // `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 

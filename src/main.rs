@@ -333,9 +333,8 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::CriticalMap { model, kmin, kmax, points, modes: n, bearings, json, svg } => {
             let m = load(&model)?;
             let f = m.units.to_si(Quantity::Stiffness);
-            let mean = critical_map::mean_bearing_stiffness(&m).unwrap_or(1e7);
-            let lo = kmin.map(|k| k * f).unwrap_or(mean * 1e-2);
-            let hi = kmax.map(|k| k * f).unwrap_or(mean * 1e2);
+            let (dlo, dhi) = critical_map::default_range(&m);
+            let (lo, hi) = (kmin.map_or(dlo, |k| k * f), kmax.map_or(dhi, |k| k * f));
             let c = critical_map::critical_map(&m, &bearings, lo, hi, points, count_arg("--modes", n, 1, 100)?)?;
             emit(json, &model, m.units, &c, || report::critical_map_table(&c, m.units))?;
             svg_out(&svg, || plot::critical_map_svg(&c, m.units))?;

@@ -37,8 +37,11 @@ pub enum UnitSystem {
 /// A physical quantity kind; `UnitSystem::to_si(kind)` is the factor from the file's unit to SI.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
+    /// m or in
     Length,
+    /// N or lbf
     Force,
+    /// kg or lbf·s²/in
     Mass,
     /// mass density
     Density,

@@ -6,7 +6,7 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use whirl::fit::{FitModel, Interface, Plane, Ring};
+use whirl::fit::{FitInterface, FitModel, Plane, Ring};
 use whirl::units::{rad_to_rpm, rpm_to_rad};
 
 fn ring(name: &str, a: f64, b: f64, e: f64, nu: f64, rho: f64) -> Ring {
@@ -26,7 +26,7 @@ fn rotating_disk_and_annulus_closed_forms() {
     // solid disk as the inner ring of a pair with a vanishing outer ring and no interference
     let m = FitModel {
         rings: vec![ring("disk", 0.0, 0.2, e, nu, rho), ring("film", 0.2, 0.2001, e * 1e-9, nu, rho * 1e-9)],
-        interfaces: vec![Interface { interference: 0.0, friction: None, contact_length: None }],
+        interfaces: vec![FitInterface { interference: 0.0, friction: None, contact_length: None }],
         plane: Plane::Stress,
     };
     let st = m.state(w);
@@ -59,7 +59,7 @@ fn lame_shrink_fit_of_two_materials() {
     let d = 40e-6;
     let m = FitModel {
         rings: vec![ring("in", a, b, ei, ni, 7800.0), ring("out", b, c, eo, no, 2700.0)],
-        interfaces: vec![Interface { interference: d, friction: None, contact_length: None }],
+        interfaces: vec![FitInterface { interference: d, friction: None, contact_length: None }],
         plane: Plane::Stress,
     };
     let p = m.state(0.0).pressure[0];
@@ -75,7 +75,7 @@ fn lame_shrink_fit_of_two_materials() {
     }
 }
 
-fn seed_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
+fn jafri_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
     // Jafri 2007, App. A p. 139-142: steel shaft Ri = 1.25 in in a steel disk Ro = 5 in (SI here)
     let l = 0.0254;
     let e = 30e6 * 4.448_221_615_260_5 / (l * l);
@@ -83,7 +83,7 @@ fn seed_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
     let (ri, ro) = (1.25 * l, 5.0 * l);
     let m = FitModel {
         rings: vec![ring("shaft", 0.0, ri, e, 0.3, rho), ring("disk", ri, ro, e, 0.3, rho)],
-        interfaces: vec![Interface { interference: delta * l, friction: None, contact_length: None }],
+        interfaces: vec![FitInterface { interference: delta * l, friction: None, contact_length: None }],
         plane: Plane::Stress,
     };
     (m, e, rho, ri, ro)
@@ -92,7 +92,7 @@ fn seed_two_ring(delta: f64) -> (FitModel, f64, f64, f64, f64) {
 #[test]
 fn seed_eq_a46_a57_and_contact_loss() {
     for d_mils in [1.16, 2.2, 3.0] {
-        let (m, e, rho, ri, ro) = seed_two_ring(d_mils * 1e-3);
+        let (m, e, rho, ri, ro) = jafri_two_ring(d_mils * 1e-3);
         let d = d_mils * 1e-3 * 0.0254;
         // eq. A46: p = E δ (Ro² − Ri²) / (2 Ri Ro²)
         let p = m.state(0.0).pressure[0];
@@ -127,8 +127,8 @@ fn three_rings_against_an_independent_assembly() {
     let m = FitModel {
         rings: vec![ring("shaft", 0.0, a, e1, n1, r1), ring("disk", a, b, e2, n2, r2), ring("sleeve", b, c, e3, n3, r3)],
         interfaces: vec![
-            Interface { interference: d1, friction: None, contact_length: None },
-            Interface { interference: d2, friction: None, contact_length: None },
+            FitInterface { interference: d1, friction: None, contact_length: None },
+            FitInterface { interference: d2, friction: None, contact_length: None },
         ],
         plane: Plane::Stress,
     };
@@ -261,7 +261,7 @@ fn every_fit_example_runs() {
 /// reduce to the N − 1 ring answer.
 #[test]
 fn a_vanishing_outer_ring_reduces_to_two_rings() {
-    let (two, _, _, _, _) = seed_two_ring(2.0e-3);
+    let (two, _, _, _, _) = jafri_two_ring(2.0e-3);
     let mut three = two.clone();
     let r = three.rings[1].clone();
     three.rings.push(Ring {
@@ -274,7 +274,7 @@ fn a_vanishing_outer_ring_reduces_to_two_rings() {
         yield_stress: 1e9,
         length: None,
     });
-    three.interfaces.push(Interface { interference: 0.0, friction: None, contact_length: None });
+    three.interfaces.push(FitInterface { interference: 0.0, friction: None, contact_length: None });
     for rpm in [0.0, 5000.0, 12000.0] {
         let w = rpm_to_rad(rpm);
         let (a, b) = (two.state(w), three.state(w));

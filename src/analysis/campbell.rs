@@ -19,10 +19,15 @@ use crate::assembly::System;
 pub struct TrackedMode {
     /// 1-based index in the order of the first speed
     pub index: usize,
+    /// frequency at each speed, cpm
     pub frequency_cpm: Vec<f64>,
+    /// frequency at each speed, Hz
     pub frequency_hz: Vec<f64>,
+    /// damping ratio ζ at each speed
     pub damping_ratio: Vec<f64>,
+    /// logarithmic decrement at each speed
     pub log_dec: Vec<f64>,
+    /// whirl direction at each speed
     pub whirl: Vec<Whirl>,
     /// MAC with the previous speed's shape (1 at the first speed)
     pub mac: Vec<f64>,
@@ -31,17 +36,22 @@ pub struct TrackedMode {
 /// A 1X crossing of a tracked mode.
 #[derive(Clone, Debug, Serialize)]
 pub struct CriticalSpeed {
+    /// the crossing speed, rpm (linear interpolation between grid speeds)
     pub speed_rpm: f64,
     /// tracked mode index
     pub mode: usize,
+    /// whirl of the mode at the crossing
     pub whirl: Whirl,
+    /// damping ratio at the crossing
     pub damping_ratio: f64,
 }
 
 /// A Campbell diagram.
 #[derive(Clone, Debug, Serialize)]
 pub struct Campbell {
+    /// the speeds, rpm
     pub speeds_rpm: Vec<f64>,
+    /// the tracked modes
     pub modes: Vec<TrackedMode>,
     /// damped critical speeds of forward-whirling modes
     pub critical_speeds_rpm: Vec<f64>,
@@ -49,10 +59,23 @@ pub struct Campbell {
     pub critical_speeds: Vec<CriticalSpeed>,
     /// lowest speed where any tracked mode has ζ < 0 on this grid (see `threshold` for the exact value)
     pub first_unstable_rpm: Option<f64>,
+    /// held speed tables and similar notes
     pub warnings: Vec<String>,
 }
 
 /// Build the Campbell diagram over `speeds` (rpm, increasing) following `n_modes` modes.
+///
+/// ```
+/// use whirl::analysis::campbell::campbell;
+/// let m = whirl::io::model_file::load(std::path::Path::new("examples/friswell_5_9_1.toml")).unwrap();
+/// let sys = whirl::assembly::System::new(&m).unwrap();
+/// let c = campbell(&sys, &[0.0, 2000.0, 4000.0], 4, Default::default()).unwrap();
+/// // Friswell et al. 2010, Example 5.9.1: the first pair splits to 85.39 (backward) and
+/// // 87.80 rad/s (forward) at 4000 rpm
+/// let w = |k: usize| c.modes[k].frequency_hz[2] * 2.0 * std::f64::consts::PI;
+/// let (lo, hi) = (w(0).min(w(1)), w(0).max(w(1)));
+/// assert!((lo - 85.39).abs() < 0.01 && (hi - 87.80).abs() < 0.01);
+/// ```
 pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions) -> crate::Result<Campbell> {
     if speeds.is_empty() || speeds.windows(2).any(|w| !(w[1] > w[0])) || !speeds.iter().all(|s| s.is_finite() && *s >= 0.0) {
         return Err(crate::Error::InvalidArgument {

@@ -32,6 +32,7 @@ pub struct CriticalMap {
     pub forward_rpm: Vec<Vec<f64>>,
     /// backward synchronous critical speeds (rpm)
     pub backward_rpm: Vec<Vec<f64>>,
+    /// the swept connections
     pub bearings: Vec<String>,
 }
 
@@ -141,7 +142,14 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     Ok(out)
 }
 
-/// Mean `kxx` at 0 rpm of the model's bearings (N/m), the centre of the default sweep.
+/// The default sweep: two decades either side of the bearings' mean `kxx` at 0 rpm (1e7 N/m
+/// when no bearing has one), N/m.
+pub fn default_range(model: &Model) -> (f64, f64) {
+    let mean = mean_bearing_stiffness(model).unwrap_or(1e7);
+    (mean * 1e-2, mean * 1e2)
+}
+
+/// Mean `kxx` at 0 rpm of the model's bearings (N/m).
 pub fn mean_bearing_stiffness(model: &Model) -> Option<f64> {
     let ctx = crate::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true };
     let ks: Vec<f64> =

@@ -18,8 +18,11 @@ use crate::solver;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Whirl {
+    /// in the sense of the spin
     Forward,
+    /// against the spin
     Backward,
+    /// a straight-line orbit (|w| below [`PLANAR`])
     Planar,
 }
 
@@ -84,12 +87,17 @@ pub const STABILITY_TOL: f64 = 1e-9;
 /// translation.
 #[derive(Clone, Debug, Serialize)]
 pub struct StationShape {
+    /// station number
     pub station: usize,
     /// axial position, m
     pub z: f64,
+    /// x translation `[re, im]`
     pub x: [f64; 2],
+    /// y translation `[re, im]`
     pub y: [f64; 2],
+    /// θx, rad/m
     pub theta_x: [f64; 2],
+    /// θy, rad/m
     pub theta_y: [f64; 2],
 }
 
@@ -98,16 +106,23 @@ pub struct StationShape {
 pub struct Mode {
     /// eigenvalue λ = [σ, ω_d] in rad/s
     pub eigenvalue: [f64; 2],
+    /// damped frequency ω_d/2π, Hz
     pub frequency_hz: f64,
+    /// damped frequency, cpm
     pub frequency_cpm: f64,
     /// undamped-equivalent |λ| in Hz
     pub natural_frequency_hz: f64,
+    /// damping ratio ζ = −σ/|λ| (negative: unstable)
     pub damping_ratio: f64,
+    /// logarithmic decrement δ = 2πζ/√(1 − ζ²)
     pub log_dec: f64,
+    /// whirl direction
     pub whirl: Whirl,
     /// signed orbit ratio w (see module docs)
     pub whirl_ratio: f64,
+    /// ζ ≥ −[`STABILITY_TOL`]
     pub stable: bool,
+    /// the shape at every station
     pub shape: Vec<StationShape>,
     /// full node vector over (x, y, θx, θy), SI, normalised; for mode tracking
     #[serde(skip)]
@@ -117,6 +132,7 @@ pub struct Mode {
 /// All modes of a model at one speed.
 #[derive(Clone, Debug, Serialize)]
 pub struct ModalResult {
+    /// the speed, rpm
     pub speed_rpm: f64,
     /// oscillatory modes (ω_d > 0) by increasing damped frequency
     pub modes: Vec<Mode>,
@@ -124,13 +140,16 @@ pub struct ModalResult {
     pub real_roots: Vec<f64>,
     /// rigid-body (zero) eigenvalues that were left out (free-free)
     pub rigid_body_modes: usize,
+    /// every mode and real root stable
     pub stable: bool,
+    /// held speed tables, unconverged iterations
     pub warnings: Vec<String>,
 }
 
 /// Options of a modal solve.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ModalOptions {
+    /// what is assembled
     pub assembly: AssemblyOptions,
     /// `Some(k)`: only the `k` modes of smallest |λ| are needed, so the partial (shift-invert
     /// Arnoldi) solver may be used; `None`: every mode, full dense solver.
@@ -205,6 +224,16 @@ fn signed_whirl(m: &Mode) -> f64 {
 /// until Ω changes by less than 1e-9 relative (at most 40 passes; a mode that has not
 /// converged is reported with a warning). The modes are those of the base pencil without the
 /// hysteretic terms to start with.
+///
+/// ```
+/// use whirl::analysis::modes::{analyze, ModalOptions};
+/// let m = whirl::io::model_file::load(std::path::Path::new("examples/friswell_5_9_1.toml")).unwrap();
+/// let sys = whirl::assembly::System::new(&m).unwrap();
+/// let r = analyze(&sys, 0.0, ModalOptions::default()).unwrap();
+/// // Friswell et al. 2010, Example 5.9.1: the first natural frequency at rest is 86.66 rad/s
+/// assert!((r.modes[0].eigenvalue[1] - 86.66).abs() < 0.01);
+/// assert!(r.stable);
+/// ```
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
     let mut warnings = sys.model().check_speed(rpm)?;
     let mats = sys.at(rpm, opt.assembly);

@@ -22,9 +22,11 @@ use crate::model::ConnectionKind;
 pub struct ThresholdSettings {
     /// speed range, rpm
     pub lo: f64,
+    /// upper end of the range, rpm
     pub hi: f64,
     /// scan step before root finding, rpm
     pub step: f64,
+    /// options of each modal solve
     pub modal: ModalOptions,
 }
 
@@ -38,8 +40,11 @@ impl ThresholdSettings {
 /// The mode that goes unstable at the threshold, just above it.
 #[derive(Clone, Debug, Serialize)]
 pub struct UnstableMode {
+    /// damped frequency, cpm
     pub frequency_cpm: f64,
+    /// damped frequency, Hz
     pub frequency_hz: f64,
+    /// whirl direction
     pub whirl: modes::Whirl,
     /// `dζ/dΩ` of the mode at the threshold, per 1000 rpm (negative: it loses damping as the
     /// speed rises)
@@ -61,14 +66,19 @@ pub struct Threshold {
     pub unstable_mode: Option<UnstableMode>,
     /// true when the model is already unstable at the start of the range
     pub unstable_at_start: bool,
+    /// the range searched, rpm
     pub range_rpm: [f64; 2],
+    /// the scan step, rpm
     pub scan_step_rpm: f64,
     /// least damping ratio at each scan speed (for the stability map)
     pub scan_speeds_rpm: Vec<f64>,
+    /// the least damping ratio at each scan speed
     pub scan_min_damping_ratio: Vec<f64>,
     /// least-stable mode at the end of the range when no threshold was found
     pub least_stable_at_end: Option<Mode>,
+    /// eigen-solves used
     pub evaluations: usize,
+    /// held speed tables and similar notes
     pub warnings: Vec<String>,
 }
 

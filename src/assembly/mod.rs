@@ -74,8 +74,11 @@ pub struct System {
 
 /// The matrices at one speed.
 pub struct Matrices {
+    /// mass
     pub m: Mat<f64>,
+    /// damping, gyroscopic terms included
     pub c: Mat<f64>,
+    /// stiffness, circulatory terms included
     pub k: Mat<f64>,
 }
 

@@ -31,50 +31,68 @@ use serde::Serialize;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
+/// The stress state assumed in the rings.
 pub enum Plane {
+    /// thin disks (σz = 0), the default
     Stress,
+    /// long cylinders (εz = 0)
     Strain,
 }
 
 /// One ring, SI.
 #[derive(Clone, Debug, Serialize)]
 pub struct Ring {
+    /// its name (for reports)
     pub name: String,
     /// nominal inner radius (0: solid)
     pub inner_radius: f64,
+    /// outer radius, m
     pub outer_radius: f64,
+    /// Young's modulus, Pa
     pub e: f64,
+    /// Poisson's ratio
     pub nu: f64,
+    /// density, kg/m³
     pub rho: f64,
+    /// yield stress, Pa
     pub yield_stress: f64,
+    /// axial length, m, if given
     pub length: Option<f64>,
 }
 
 /// The interface between ring k and k + 1, SI.
 #[derive(Clone, Debug, Serialize)]
-pub struct Interface {
+pub struct FitInterface {
     /// radial interference at rest (nominal outer radius of the inner ring minus nominal inner
     /// radius of the outer one), m
     pub interference: f64,
+    /// friction coefficient μ, for the Coulomb moment capacity
     pub friction: Option<f64>,
+    /// axial contact length L, m, for the Coulomb moment capacity
     pub contact_length: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// Concentric rings and their fits, SI.
 pub struct FitModel {
+    /// rings from the inside out
     pub rings: Vec<Ring>,
-    pub interfaces: Vec<Interface>,
+    /// the interfaces between neighbouring rings, inside out
+    pub interfaces: Vec<FitInterface>,
+    /// plane stress or plane strain
     pub plane: Plane,
 }
 
 /// The solution at one speed.
 #[derive(Clone, Debug)]
 pub struct FitState {
+    /// the speed, rad/s
     pub omega: f64,
     /// (A, B) per ring, SI
     pub constants: Vec<(f64, f64)>,
     /// interface pressures (≥ 0), Pa
     pub pressure: Vec<f64>,
+    /// whether each interface is in contact
     pub closed: Vec<bool>,
 }
 
@@ -221,6 +239,7 @@ impl FitModel {
         FitState { omega: w, constants: ab, pressure, closed }
     }
 
+    /// The state at speed `w` (rad/s) with the interferences as given.
     pub fn state(&self, w: f64) -> FitState {
         let d: Vec<f64> = self.interfaces.iter().map(|i| i.interference).collect();
         self.state_with(w, &d)
@@ -373,18 +392,28 @@ mod tests {
 /// Results of `whirl fit`, SI (lengths m, stresses and pressures Pa, moments N·m).
 #[derive(Clone, Debug, Serialize)]
 pub struct FitReport {
+    /// plane stress or plane strain
     pub plane: Plane,
+    /// per ring
     pub rings: Vec<RingReport>,
+    /// per interface
     pub interfaces: Vec<InterfaceReport>,
+    /// the speeds, rpm
     pub speeds_rpm: Vec<f64>,
+    /// per speed
     pub at_speed: Vec<SpeedReport>,
+    /// across the rings at the `--stress-speed`
     pub stress_distribution: StressDistribution,
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// One ring of a fit report.
 pub struct RingReport {
+    /// its name
     pub name: String,
+    /// inner radius, m
     pub inner_radius: f64,
+    /// outer radius, m
     pub outer_radius: f64,
     /// at rest: radial interference of each interface (others as given) at which this ring
     /// starts to yield (von Mises); null when not below 10 % of the radius
@@ -392,13 +421,19 @@ pub struct RingReport {
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// One interface of a fit report.
 pub struct InterfaceReport {
+    /// 1-based, inside out
     pub index: usize,
+    /// nominal radius, m
     pub radius: f64,
+    /// radial interference at rest, m
     pub interference: f64,
+    /// diametral interference at rest, m
     pub interference_diametral: f64,
     /// contact pressure at rest
     pub pressure: f64,
+    /// the lowest speed at which contact is lost, rpm
     pub contact_loss_rpm: Option<f64>,
     /// Coulomb moment capacity 4 μ p L R² at rest, when friction and contact_length are given
     pub friction_moment_capacity: Option<f64>,
@@ -407,39 +442,60 @@ pub struct InterfaceReport {
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// A fit at one speed.
 pub struct SpeedReport {
+    /// the speed, rpm
     pub speed_rpm: f64,
+    /// contact pressure of each interface, Pa
     pub pressure: Vec<f64>,
     /// fit at speed (Jafri 2007, eq. A38), radial and diametral
     pub fit: Vec<f64>,
+    /// fit at speed, diametral, m
     pub fit_diametral: Vec<f64>,
+    /// whether each interface is in contact
     pub contact: Vec<bool>,
     /// interface radius after assembly and spin (radius + displacement of the inner ring)
     pub assembled_radius: Vec<f64>,
+    /// Coulomb moment capacity 4 μ p L R² of each interface, N·m
     pub friction_moment_capacity: Vec<Option<f64>>,
+    /// equivalent stresses of each ring
     pub rings: Vec<RingStress>,
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// The stresses of one ring at one speed.
 pub struct RingStress {
+    /// its name
     pub name: String,
+    /// largest Tresca stress over yield
     pub max_tresca_over_yield: f64,
+    /// largest von Mises stress over yield
     pub max_von_mises_over_yield: f64,
+    /// radius of the largest von Mises stress, m
     pub von_mises_max_at_radius: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// Stresses across the rings at one speed.
 pub struct StressDistribution {
+    /// the speed, rpm
     pub speed_rpm: f64,
+    /// per ring
     pub rings: Vec<RingDistribution>,
 }
 
 #[derive(Clone, Debug, Serialize)]
+/// Stresses across one ring.
 pub struct RingDistribution {
+    /// its name
     pub name: String,
+    /// sample radii, m
     pub radius: Vec<f64>,
+    /// radial stress, Pa
     pub sigma_r: Vec<f64>,
+    /// tangential stress, Pa
     pub sigma_t: Vec<f64>,
+    /// von Mises stress, Pa
     pub von_mises: Vec<f64>,
 }
 

@@ -9,7 +9,7 @@ use toml::Spanned;
 use super::model_file::{Fields, parse_units};
 use super::source::SourceMap;
 use crate::error::InputError;
-use crate::fit::{FitModel, Interface, Plane, Ring};
+use crate::fit::{FitInterface, FitModel, Plane, Ring};
 use crate::units::{Quantity as Q, UnitSystem};
 
 type S<T> = Spanned<T>;
@@ -171,7 +171,7 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
             Some(l) => Some(b.positive(l, "contact_length", Q::Length)?),
             None => None,
         };
-        interfaces.push(Interface { interference: delta, friction, contact_length });
+        interfaces.push(FitInterface { interference: delta, friction, contact_length });
     }
     Ok((FitModel { rings, interfaces, plane }, b.units, raw.title.unwrap_or_default()))
 }

@@ -32,7 +32,9 @@ type S<T> = Spanned<T>;
 /// A coefficient in a file: one number, or one number per entry of `speeds_rpm`.
 #[derive(Clone, Debug)]
 pub enum Coef {
+    /// one value for every speed
     Scalar(f64),
+    /// one value per entry of `speeds_rpm`
     Array(Vec<f64>),
 }
 

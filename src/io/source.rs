@@ -8,11 +8,13 @@ use crate::error::InputError;
 /// Maps byte offsets of a source text to line and column.
 #[derive(Clone)]
 pub struct SourceMap {
+    /// the file
     pub file: PathBuf,
     line_starts: Vec<usize>,
 }
 
 impl SourceMap {
+    /// The map of `text`, the contents of `file`.
     pub fn new(file: &Path, text: &str) -> Self {
         let mut line_starts = vec![0];
         for (i, b) in text.bytes().enumerate() {

@@ -25,13 +25,16 @@
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BeamTheory {
+    /// with shear deformation (φ = 12EI/(κGAL²))
     Timoshenko,
+    /// without (φ = 0)
     EulerBernoulli,
 }
 
 /// An isotropic linear-elastic material in SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
+    /// its name in the model file
     pub name: String,
     /// mass density, kg/m³
     pub rho: f64,
@@ -60,6 +63,7 @@ pub struct Layer {
     pub od: f64,
     /// inner diameter, m
     pub bore: f64,
+    /// its material
     pub material: Material,
     /// whether the layer adds bending and shear stiffness (always adds mass and inertia)
     pub stiffness: bool,
@@ -119,6 +123,7 @@ impl Section {
 /// The per-plane 4×4 matrices of one beam element over `(w1, s1, w2, s2)`.
 #[derive(Clone, Debug)]
 pub struct BeamMatrices {
+    /// stiffness
     pub k: [[f64; 4]; 4],
     /// translational + rotary inertia
     pub m: [[f64; 4]; 4],

@@ -54,11 +54,13 @@ use crate::units::UnitSystem;
 /// A new shaft.
 #[derive(Clone, Debug)]
 pub struct ShaftSpec {
+    /// its name (for messages and plots)
     pub name: String,
     /// axial position of its first station, m
     pub start: f64,
     /// spin / reference speed: 1 for the rotor, 0 for a foundation or casing
     pub spin_ratio: f64,
+    /// Timoshenko or Euler–Bernoulli
     pub theory: BeamTheory,
     /// viscous rotating damping β, s (`C_r = β K_e`)
     pub rotating_damping: f64,
@@ -83,7 +85,9 @@ impl ShaftSpec {
 pub struct LayerSpec {
     /// outer and inner diameter, m
     pub od: f64,
+    /// inner diameter, m
     pub bore: f64,
+    /// its material
     pub material: Material,
     /// whether it adds bending and shear stiffness (it always adds mass and inertia)
     pub stiffness: bool,
@@ -98,11 +102,13 @@ pub struct ElementSpec {
     pub od: (f64, f64),
     /// bore (inner diameter) at the left and right ends, m
     pub bore: (f64, f64),
+    /// its material
     pub material: Material,
     /// finite elements per element; they add nodes but no station numbers
     pub subelements: usize,
     /// how many times the element is repeated (each adds a station)
     pub repeat: usize,
+    /// extra concentric layers
     pub layers: Vec<LayerSpec>,
 }
 
@@ -120,9 +126,11 @@ pub struct DiskSpec {
     pub mass: f64,
     /// polar and transverse (diametral) moments of inertia, kg·m²
     pub ip: f64,
+    /// transverse (diametral) moment of inertia, kg·m²
     pub it: f64,
     /// outer diameter and width, m, if known (for plots)
     pub od: Option<f64>,
+    /// width, m, if known (for plots)
     pub width: Option<f64>,
 }
 

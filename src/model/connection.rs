@@ -44,10 +44,13 @@ pub const AXES: [&str; 4] = ["x", "y", "ax", "ay"];
 pub struct Connection {
     /// unique name (`bearing1`, or the `name` of the file)
     pub name: String,
+    /// what it is
     pub kind: ConnectionKind,
+    /// the stations it joins (j = 0: ground)
     pub i: usize,
     /// 0 for ground
     pub j: usize,
+    /// what it does
     pub law: Arc<dyn ConnectionLaw>,
     /// mass added at station i in x and y (a support's modal mass), kg
     pub mass: (f64, f64),

@@ -23,9 +23,11 @@ use table::Coverage;
 /// A shaft: a chain of beam elements spinning at `spin_ratio` × the reference speed.
 #[derive(Clone, Debug)]
 pub struct Shaft {
+    /// its name (for messages and plots)
     pub name: String,
     /// spin speed of this shaft / reference speed (1 rotor, 0 foundation or casing)
     pub spin_ratio: f64,
+    /// Timoshenko or Euler–Bernoulli
     pub theory: BeamTheory,
     /// viscous rotating (internal) damping coefficient β, s: `C_r = β K_e` (theory manual §2.3)
     pub rotating_damping: f64,
@@ -54,6 +56,7 @@ pub struct Element {
     pub shaft: usize,
     /// left and right node indices
     pub left: usize,
+    /// right node index
     pub right: usize,
     /// length, m
     pub length: f64,
@@ -70,6 +73,7 @@ pub struct Element {
 /// A rigid disk (point inertia) at a station: `m`, `Ip`, and the transverse (diametral) `It`.
 #[derive(Clone, Debug)]
 pub struct Disk {
+    /// its station
     pub station: usize,
     /// mass, kg
     pub mass: f64,
@@ -79,29 +83,39 @@ pub struct Disk {
     pub it: f64,
     /// outer diameter and width if given by geometry, m (for plots)
     pub od: Option<f64>,
+    /// width, m, if given by geometry (for plots)
     pub width: Option<f64>,
 }
 
 /// Two stations that move together in translation and rotation (or one station clamped, j = 0).
 #[derive(Clone, Debug)]
 pub struct Tie {
+    /// the stations (j = 0: ground)
     pub i: usize,
+    /// the other station, 0 to clamp i
     pub j: usize,
 }
 
 /// A complete rotor model, SI.
 #[derive(Clone, Debug)]
 pub struct Model {
+    /// title (for reports and plots)
     pub title: String,
     /// the unit system of its source (results are shown in it; the model itself is SI)
     pub units: UnitSystem,
+    /// the shafts, in file order
     pub shafts: Vec<Shaft>,
+    /// finite-element nodes, shaft by shaft
     pub nodes: Vec<Node>,
     /// node index of station s at `station_node[s - 1]`
     pub station_node: Vec<usize>,
+    /// beam elements
     pub elements: Vec<Element>,
+    /// rigid disks
     pub disks: Vec<Disk>,
+    /// bearings, supports, connections and interfaces
     pub connections: Vec<Connection>,
+    /// rigid ties
     pub ties: Vec<Tie>,
     /// notes from building the model that every result should carry (deprecated keys)
     pub notes: Vec<String>,

@@ -12,22 +12,34 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Extrapolation {
+    /// refuse the speed (the default)
     Error,
+    /// hold the end value and say so
     Hold,
 }
 
 /// A coefficient as a function of speed (SI value; speeds in rpm).
 #[derive(Clone, Debug, PartialEq)]
 pub enum SpeedTable {
+    /// the same value at every speed
     Constant(f64),
-    Table { speeds_rpm: Vec<f64>, values: Vec<f64> },
+    /// values at strictly increasing speeds, linear in rpm between them
+    Table {
+        /// the speeds, rpm
+        speeds_rpm: Vec<f64>,
+        /// the value at each speed, SI
+        values: Vec<f64>,
+    },
 }
 
 /// Whether a speed lies inside, below or above a table's range.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Coverage {
+    /// inside the table's range (or a constant)
     Inside,
+    /// below its first speed
     Below,
+    /// above its last speed
     Above,
 }
 

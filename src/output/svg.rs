@@ -34,14 +34,17 @@ fn esc(s: &str) -> String {
 }
 
 impl Svg {
+    /// An empty drawing of `w` × `h` px.
     pub fn new(w: f64, h: f64) -> Svg {
         Svg { w, h, body: String::new() }
     }
     #[allow(clippy::too_many_arguments)]
+    /// A line segment.
     pub fn line(&mut self, x1: f64, y1: f64, x2: f64, y2: f64, stroke: &str, width: f64, dash: Option<&str>) {
         let d = dash.map(|d| format!(" stroke-dasharray=\"{d}\"")).unwrap_or_default();
         let _ = writeln!(self.body, "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"{stroke}\" stroke-width=\"{width}\"{d}/>");
     }
+    /// A polyline (nothing for fewer than two points).
     pub fn polyline(&mut self, pts: &[(f64, f64)], stroke: &str, width: f64, dash: Option<&str>) {
         if pts.len() < 2 {
             return;
@@ -54,10 +57,12 @@ impl Svg {
             p.join(" ")
         );
     }
+    /// A circle.
     pub fn circle(&mut self, x: f64, y: f64, r: f64, fill: &str, stroke: &str) {
         let _ = writeln!(self.body, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{r}\" fill=\"{fill}\" stroke=\"{stroke}\"/>");
     }
     #[allow(clippy::too_many_arguments)]
+    /// A rectangle.
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: &str, stroke: &str, opacity: f64) {
         let _ = writeln!(
             self.body,
@@ -66,6 +71,7 @@ impl Svg {
             h.max(0.0)
         );
     }
+    /// Text anchored `start`, `middle` or `end`.
     pub fn text(&mut self, x: f64, y: f64, s: &str, size: f64, anchor: &str, color: &str) {
         let _ = writeln!(
             self.body,
@@ -73,6 +79,7 @@ impl Svg {
             esc(s)
         );
     }
+    /// Text rotated to read upwards (a y-axis label).
     pub fn vtext(&mut self, x: f64, y: f64, s: &str, size: f64) {
         let _ = writeln!(
             self.body,
@@ -80,6 +87,7 @@ impl Svg {
             esc(s)
         );
     }
+    /// The finished SVG document.
     pub fn finish(self) -> String {
         format!(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n{}</svg>\n",
@@ -124,6 +132,7 @@ fn fmt_tick(v: f64) -> String {
 
 /// A chart area with linear (or log-x) axes.
 pub struct Chart {
+    /// the drawing
     pub svg: Svg,
     x: (f64, f64),
     y: (f64, f64),
@@ -135,6 +144,7 @@ pub struct Chart {
 }
 
 impl Chart {
+    /// A chart with axes over the ranges `x` and `y` (log x when `logx`).
     pub fn new(title: &str, xlabel: &str, ylabel: &str, x: (f64, f64), y: (f64, f64), logx: bool) -> Chart {
         let (w, h) = (900.0, 600.0);
         let mut svg = Svg::new(w, h);
@@ -146,10 +156,12 @@ impl Chart {
         c.frame();
         c
     }
+    /// Pixel x of data x.
     pub fn px(&self, x: f64) -> f64 {
         let t = if self.logx { (x.log10() - self.x.0.log10()) / (self.x.1.log10() - self.x.0.log10()) } else { (x - self.x.0) / (self.x.1 - self.x.0) };
         self.left + t * (self.right - self.left)
     }
+    /// Pixel y of data y.
     pub fn py(&self, y: f64) -> f64 {
         self.bottom - (y - self.y.0) / (self.y.1 - self.y.0) * (self.bottom - self.top)
     }
@@ -173,9 +185,11 @@ impl Chart {
         }
         self.svg.rect(self.left, self.top, self.right - self.left, self.bottom - self.top, "none", "black", 0.0);
     }
+    /// The points inside the plot area (a line leaving it is cut there).
     pub fn clip(&self, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
         pts.iter().map(|&(x, y)| (self.px(x), self.py(y.clamp(self.y.0, self.y.1)))).collect()
     }
+    /// A legend: label, colour and dash pattern of each entry.
     pub fn legend(&mut self, items: &[(&str, &str, Option<&str>)]) {
         let (mut x, y) = (self.left + 12.0, self.top + 18.0);
         for (label, color, dash) in items {
@@ -184,6 +198,7 @@ impl Chart {
             x += 40.0 + 7.0 * label.len() as f64;
         }
     }
+    /// The finished SVG document.
     pub fn finish(self) -> String {
         self.svg.finish()
     }

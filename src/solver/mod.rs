@@ -14,15 +14,18 @@ pub use state::{StateForm, condense, state_form};
 /// One eigenpair in reduced coordinates.
 #[derive(Clone, Debug)]
 pub struct Eigenpair {
+    /// the eigenvalue λ = σ + iω_d, rad/s
     pub lambda: c64,
     /// eigenvector over the reduced coordinates (real and imaginary parts), if computed
     pub re: Vec<f64>,
+    /// imaginary part of the eigenvector
     pub im: Vec<f64>,
 }
 
 /// All finite eigenvalues of the pencil with `Im λ ≥ 0` (one of each conjugate pair).
 #[derive(Clone, Debug)]
 pub struct Eigensolution {
+    /// the eigenpairs
     pub pairs: Vec<Eigenpair>,
     /// size of the state-space problem solved
     pub state_size: usize,

@@ -53,7 +53,7 @@ pub fn smallest(a: &Mat<f64>, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
         seed ^= seed << 13;
         seed ^= seed >> 7;
         seed ^= seed << 17;
-        (Jafri 2007, % 10_000) as f64 / 10_000.0 - 0.5
+        (seed % 10_000) as f64 / 10_000.0 - 0.5
     });
     v0 /= v0.norm_l2();
     let params =

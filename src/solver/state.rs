@@ -57,6 +57,7 @@ fn row_or_col_nonzero(a: &Mat<f64>, i: usize) -> bool {
 /// The first-order form of the module docs: `ẋ = A x` and what is needed to map a state
 /// vector back to the reduced coordinates.
 pub struct StateForm {
+    /// the state matrix A of `ẋ = A x`
     pub a: Mat<f64>,
     n: usize,
     nm: usize,

@@ -33,8 +33,11 @@ use crate::assembly::System;
 
 /// A case ready to run: its name and the full model text after the changes.
 pub struct Case {
+    /// the case's name
     pub name: String,
+    /// its note from the study file
     pub note: String,
+    /// the changed model
     pub model: crate::Model,
 }
 
@@ -49,28 +52,40 @@ pub enum Analysis {
 
 /// A study ready to run.
 pub struct Study {
+    /// what is computed
     pub analysis: Analysis,
+    /// Campbell grid for the first critical speed, rpm
     pub speeds: Vec<f64>,
+    /// threshold search range, rpm
     pub range: (f64, f64),
+    /// threshold scan step, rpm
     pub step: f64,
+    /// the cases; the first is the reference for the trends
     pub cases: Vec<Case>,
 }
 
 /// The result of one case.
 #[derive(Clone, Debug, Serialize)]
 pub struct CaseResult {
+    /// the case's name
     pub name: String,
+    /// its note
     pub note: String,
     /// first forward damped critical speed on the grid, rpm
     pub first_critical_rpm: Option<f64>,
+    /// threshold speed, rpm (null: stable over the range)
     pub threshold_rpm: Option<f64>,
+    /// unstable mode frequency, cpm
     pub frequency_cpm: Option<f64>,
+    /// unstable mode whirl
     pub whirl: Option<Whirl>,
     /// first free-free mode (free-free studies)
     pub free_free_hz: Option<f64>,
+    /// damping ratio of the first free-free mode (free-free studies)
     pub free_free_damping_ratio: Option<f64>,
     /// threshold relative to the first case: "more stable", "less stable", "same", "stable"
     pub trend: String,
+    /// why the case failed, when it did
     pub error: Option<String>,
 }
 

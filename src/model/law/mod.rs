@@ -50,7 +50,9 @@ pub struct LinearContext {
 /// `f = K Δ + C Δ̇`: stiffness and damping over `(x, y, θx, θy)`, SI.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coefficients {
+    /// stiffness ∂f/∂Δ
     pub k: Block,
+    /// damping ∂f/∂Δ̇
     pub c: Block,
 }
 
@@ -59,7 +61,9 @@ pub struct Coefficients {
 pub struct ForceTangent {
     /// `f` over `(x, y, θx, θy)`: the connection applies `−f` to station i and `+f` to j
     pub force: [f64; 4],
+    /// `∂f/∂Δ`
     pub stiffness: Block,
+    /// `∂f/∂Δ̇`
     pub damping: Block,
 }
 

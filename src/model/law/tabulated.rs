@@ -11,7 +11,9 @@ use crate::model::table::SpeedTable;
 /// Coefficients `K[a][b]`, `C[a][b]` (a row, b column, over `x, y, θx, θy`); `None` is zero.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tabulated {
+    /// stiffness coefficients
     pub k: [[Option<SpeedTable>; 4]; 4],
+    /// damping coefficients
     pub c: [[Option<SpeedTable>; 4]; 4],
 }
 
