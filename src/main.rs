@@ -271,6 +271,20 @@ struct ModesOut<'a> {
     warnings: &'a [String],
 }
 
+impl<'a> ModesOut<'a> {
+    /// The JSON of a modal result with its `n` lowest modes.
+    fn of(r: &'a modes::ModalResult, n: usize) -> Self {
+        ModesOut {
+            speed_rpm: r.speed_rpm,
+            stable: r.stable,
+            modes: &r.modes[..n.min(r.modes.len())],
+            real_roots: &r.real_roots,
+            rigid_body_modes: r.rigid_body_modes,
+            warnings: &r.warnings,
+        }
+    }
+}
+
 fn run(cli: Cli) -> Result<(), Error> {
     let span = |s: &str| parse_span(s).map_err(|e| arg_err("range", s, e));
     let grid = |s: &str| parse_range(s).map_err(|e| arg_err("speeds", s, e));
@@ -281,14 +295,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let m = load(&model)?;
             let sys = System::new(&m)?;
             let r = modes::analyze(&sys, speed, ModalOptions::default())?;
-            let out = ModesOut {
-                speed_rpm: speed,
-                stable: r.stable,
-                modes: &r.modes[..n.min(r.modes.len())],
-                real_roots: &r.real_roots,
-                rigid_body_modes: r.rigid_body_modes,
-                warnings: &r.warnings,
-            };
+            let out = ModesOut::of(&r, n);
             emit(json, &model, m.units, &out, || report::modes_table(&r, n, m.units))?;
             if svg.is_some() {
                 let md = r
@@ -344,14 +351,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let n = count_arg("--modes", n, 1, 10_000)?;
             let m = load(&model)?;
             let r = free_free::free_free(&m, speed, ModalOptions::default())?;
-            let out = ModesOut {
-                speed_rpm: speed,
-                stable: r.stable,
-                modes: &r.modes[..n.min(r.modes.len())],
-                real_roots: &r.real_roots,
-                rigid_body_modes: r.rigid_body_modes,
-                warnings: &r.warnings,
-            };
+            let out = ModesOut::of(&r, n);
             emit(json, &model, m.units, &out, || {
                 format!("free-free (ground connections and non-rotating shafts removed)\n{}", report::modes_table(&r, n, m.units))
             })?;

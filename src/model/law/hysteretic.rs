@@ -10,7 +10,7 @@
 
 use std::any::Any;
 
-use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping};
+use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
 
 /// Hysteretic interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -36,18 +36,9 @@ impl ConnectionLaw for HystereticInterface {
     }
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
-        let mut co = Coefficients::default();
-        for a in 0..2 {
-            co.k[a][a] = self.translational_stiffness;
-            co.k[a + 2][a + 2] = self.moment_stiffness;
-        }
-        if !ctx.undamped {
-            for a in 0..2 {
-                co.c[a][a] = self.translational_damping;
-            }
-            if let Some(w) = ctx.whirl {
-                add_rotating_moment_damping(&mut co, self.hysteretic_damping / slip_rate(w, ctx.spin), ctx.spin);
-            }
+        let mut co = interface_coefficients(self.translational_stiffness, self.translational_damping, self.moment_stiffness, ctx.undamped);
+        if let Some(w) = ctx.whirl.filter(|_| !ctx.undamped) {
+            add_rotating_moment_damping(&mut co, self.hysteretic_damping / slip_rate(w, ctx.spin), ctx.spin);
         }
         co
     }

@@ -109,6 +109,18 @@ pub trait ConnectionLaw: Debug + Send + Sync {
     fn as_any(&self) -> &dyn Any;
 }
 
+/// The common part of an interface law: translational stiffness and damping `kt`, `ct` on x and
+/// y and moment stiffness `km` on θx and θy (damping left out for the undamped problem).
+pub fn interface_coefficients(kt: f64, ct: f64, km: f64, undamped: bool) -> Coefficients {
+    let mut co = Coefficients::default();
+    for a in 0..2 {
+        co.k[a][a] = kt;
+        co.k[a + 2][a + 2] = km;
+        co.c[a][a] = if undamped { 0.0 } else { ct };
+    }
+    co
+}
+
 /// The interface's moment coupling seen from the fixed frame (Jafri 2007, eq. 17–20): a moment
 /// damping `c` acting on the slip rate in the frame turning at `spin` gives
 /// `M_θx = c (θ̇x + spin·θy)`, `M_θy = c (θ̇y − spin·θx)`, i.e. damping `c` on θx, θy and the

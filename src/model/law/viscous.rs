@@ -13,7 +13,7 @@
 
 use std::any::Any;
 
-use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping};
+use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
 
 /// Viscous interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -34,15 +34,8 @@ impl ConnectionLaw for ViscousInterface {
     }
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
-        let mut co = Coefficients::default();
-        for a in 0..2 {
-            co.k[a][a] = self.translational_stiffness;
-            co.k[a + 2][a + 2] = self.moment_stiffness;
-        }
+        let mut co = interface_coefficients(self.translational_stiffness, self.translational_damping, self.moment_stiffness, ctx.undamped);
         if !ctx.undamped {
-            for a in 0..2 {
-                co.c[a][a] = self.translational_damping;
-            }
             add_rotating_moment_damping(&mut co, self.moment_damping, ctx.spin);
         }
         co
