@@ -266,8 +266,9 @@ struct ModesOut<'a> {
     speed_rpm: f64,
     stable: bool,
     modes: &'a [modes::Mode],
-    real_roots: &'a [f64],
+    overdamped_roots: &'a [[f64; 2]],
     rigid_body_modes: usize,
+    neutral: bool,
     warnings: &'a [String],
 }
 
@@ -278,8 +279,9 @@ impl<'a> ModesOut<'a> {
             speed_rpm: r.speed_rpm,
             stable: r.stable,
             modes: &r.modes[..n.min(r.modes.len())],
-            real_roots: &r.real_roots,
+            overdamped_roots: &r.overdamped_roots,
             rigid_body_modes: r.rigid_body_modes,
+            neutral: r.neutral,
             warnings: &r.warnings,
         }
     }

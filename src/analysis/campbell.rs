@@ -10,7 +10,7 @@
 
 use serde::Serialize;
 
-use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
+use crate::analysis::modes::{ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::sweep;
 use crate::assembly::System;
 
@@ -29,6 +29,9 @@ pub struct TrackedMode {
     pub log_dec: Vec<f64>,
     /// whirl direction at each speed
     pub whirl: Vec<Whirl>,
+    /// stability verdict at each speed (the round-off allowance of
+    /// [`crate::analysis::modes::zeta_tolerance`], or neutral)
+    pub stable: Vec<bool>,
     /// MAC with the previous speed's shape (1 at the first speed)
     pub mac: Vec<f64>,
 }
@@ -103,6 +106,7 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
             frequency_hz: Vec::new(),
             damping_ratio: Vec::new(),
             log_dec: Vec::new(),
+            stable: Vec::new(),
             whirl: Vec::new(),
             mac: Vec::new(),
         })
@@ -113,6 +117,7 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
         t.frequency_hz.push(m.frequency_hz);
         t.damping_ratio.push(m.damping_ratio);
         t.log_dec.push(m.log_dec);
+        t.stable.push(m.stable);
         t.whirl.push(m.whirl);
         t.mac.push(mac);
     };
@@ -170,6 +175,6 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
     }
     critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
     let critical_speeds_rpm = critical.iter().filter(|c| c.whirl == Whirl::Forward).map(|c| c.speed_rpm).collect();
-    let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| t.damping_ratio[k] < -modes::STABILITY_TOL)).map(|k| speeds[k]);
+    let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| !t.stable[k])).map(|k| speeds[k]);
     Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
 }

@@ -78,8 +78,7 @@ impl Orbit {
         }
     }
 }
-/// A mode is called unstable when ζ < −STABILITY_TOL (round-off of an undamped system is
-/// ~1e-13).
+/// The floor of the round-off allowance on ζ ([`zeta_tolerance`]).
 pub const STABILITY_TOL: f64 = 1e-9;
 
 /// Displacement of one station in a mode: complex amplitudes `[re, im]`; translations relative
@@ -120,7 +119,7 @@ pub struct Mode {
     pub whirl: Whirl,
     /// signed orbit ratio w (see module docs)
     pub whirl_ratio: f64,
-    /// ζ ≥ −[`STABILITY_TOL`]
+    /// ζ ≥ −[`zeta_tolerance`] (or the model is neutral)
     pub stable: bool,
     /// the shape at every station
     pub shape: Vec<StationShape>,
@@ -134,13 +133,18 @@ pub struct Mode {
 pub struct ModalResult {
     /// the speed, rpm
     pub speed_rpm: f64,
-    /// oscillatory modes (ω_d > 0) by increasing damped frequency
+    /// vibration modes (ζ ≤ [`OVERDAMPED`]) by increasing damped frequency; numbered from 1 in
+    /// this order by every command
     pub modes: Vec<Mode>,
-    /// real (non-oscillatory) eigenvalues σ, rad/s; one > 0 is a divergence instability
-    pub real_roots: Vec<f64>,
+    /// roots that do not vibrate: real eigenvalues and complex ones with ζ > [`OVERDAMPED`], as
+    /// `[σ, ω_d]` in rad/s; one with σ > 0 is a divergence instability
+    pub overdamped_roots: Vec<[f64; 2]>,
     /// rigid-body (zero) eigenvalues that were left out (free-free)
     pub rigid_body_modes: usize,
-    /// every mode and real root stable
+    /// the model is conservative at this speed (no damping, symmetric positive definite
+    /// stiffness): every eigenvalue is on the imaginary axis, and ζ is reported as 0
+    pub neutral: bool,
+    /// every mode and root stable (or neutral)
     pub stable: bool,
     /// held speed tables, unconverged iterations
     pub warnings: Vec<String>,
@@ -167,48 +171,119 @@ pub fn log_dec(zeta: f64) -> f64 {
     2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).max(1e-300).sqrt()
 }
 
-/// Eigenvalues at `rpm` only: `(σ, ω_d)` pairs with ω_d ≥ 0. Cheaper than [`analyze`]; a model
-/// with hysteretic terms goes through [`analyze`]'s per-mode iteration.
-pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Vec<(f64, f64)>> {
-    if sys.has_hysteresis() {
-        let r = analyze(sys, rpm, opt)?;
-        let mut v: Vec<(f64, f64)> = r.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
-        v.extend(r.real_roots.iter().map(|&s| (s, 0.0)));
-        return Ok(v);
-    }
-    let mats = sys.at(rpm, opt.assembly);
-    let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
-    Ok(sol.pairs.iter().map(|p| (p.lambda.re, p.lambda.im)).collect())
+/// The round-off allowance on ζ of an eigenvalue of magnitude `abs_lambda` from a state
+/// matrix of norm `scale` (`‖A‖∞`): a backward-stable eigen-solver's σ is wrong by about
+/// `ε ‖A‖` times the eigenvalue's condition number, so a mode is called unstable only when
+/// `ζ < −max(STABILITY_TOL, 1e3 ε ‖A‖ / |λ|)` (theory manual §5.2; the factor 1e3 allows for
+/// the conditioning of near-repeated eigenvalues).
+pub fn zeta_tolerance(abs_lambda: f64, scale: f64) -> f64 {
+    STABILITY_TOL.max(1e3 * f64::EPSILON * scale / abs_lambda)
 }
 
-/// |λ| below this fraction of the largest |λ| is a rigid-body (zero) eigenvalue.
+/// ζ above which a root does not vibrate: its amplitude falls by more than e^140 in a cycle.
+pub const OVERDAMPED: f64 = 0.999;
+
+/// The eigenvalues at one speed, for the threshold search (see [`eigenvalues`]).
+#[derive(Clone, Debug)]
+pub struct Spectrum {
+    /// `(σ, ω_d)` of every finite, non-rigid eigenvalue with ω_d ≥ 0, rad/s
+    pub roots: Vec<(f64, f64)>,
+    /// `‖A‖∞` of the state matrix, for [`zeta_tolerance`]
+    pub scale: f64,
+    /// the model is conservative here ([`System::conservative_at`])
+    pub neutral: bool,
+}
+
+impl Spectrum {
+    /// The instability margin `max_k (−ζ_k − tol_k)`: positive when some root is unstable by
+    /// more than its round-off allowance; `−STABILITY_TOL` for a neutral model.
+    pub fn margin(&self) -> f64 {
+        if self.neutral {
+            return -STABILITY_TOL;
+        }
+        self.roots
+            .iter()
+            .map(|&(s, w)| {
+                let a = s.hypot(w);
+                s / a - zeta_tolerance(a, self.scale)
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Eigenvalues at `rpm` only. Cheaper than [`analyze`]; a model with hysteretic terms goes
+/// through [`analyze`]'s per-mode iteration.
+pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Spectrum> {
+    if sys.has_hysteresis() {
+        let r = analyze(sys, rpm, opt)?;
+        let mut roots: Vec<(f64, f64)> = r.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
+        roots.extend(r.overdamped_roots.iter().map(|e| (e[0], e[1])));
+        return Ok(Spectrum { roots, scale: r.modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).fold(0.0, f64::max), neutral: false });
+    }
+    check_speed_value(rpm)?;
+    let mats = sys.at(rpm, opt.assembly);
+    let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
+    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
+    Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
+}
+
+/// A speed the analyses accept: finite and ≥ 0 rpm.
+fn check_speed_value(rpm: f64) -> crate::Result<()> {
+    if rpm.is_finite() && rpm >= 0.0 {
+        Ok(())
+    } else {
+        Err(crate::Error::InvalidArgument { name: "speed".into(), value: format!("{rpm}"), expected: "a finite speed ≥ 0 rpm".into() })
+    }
+}
+
+/// |λ| below this fraction of the largest |λ| is a rigid-body (zero) eigenvalue — in a model
+/// that has rigid-body modes by the one rule of [`crate::assembly::constraint::rigid_body_count`];
+/// in any other model no eigenvalue is left out.
 pub const RIGID: f64 = 1e-7;
 
-/// Modes of one solved pencil: (oscillatory modes by frequency, real roots, rigid-body count).
-fn modes_of(sys: &System, sol: &solver::Eigensolution) -> (Vec<Mode>, Vec<f64>, usize) {
-    let model = sys.model();
+/// The eigenpairs that count (finite, not rigid-body) and how many rigid-body ones were left
+/// out; an error when an eigenvalue is not finite or none is left.
+fn finite_roots<'a>(sys: &System, sol: &'a solver::Eigensolution, rpm: f64) -> crate::Result<(Vec<&'a solver::Eigenpair>, usize)> {
+    if let Some(p) = sol.pairs.iter().find(|p| !(p.lambda.re.is_finite() && p.lambda.im.is_finite())) {
+        return Err(crate::Error::EigenSolver {
+            speed_rpm: Some(rpm),
+            detail: format!("a non-finite eigenvalue {}; check the model for extreme values", p.lambda),
+        });
+    }
     let lmax = sol.pairs.iter().map(|p| p.lambda.norm()).fold(0.0, f64::max);
+    let tiny = |p: &&solver::Eigenpair| p.lambda.norm() <= RIGID * lmax;
+    let (keep, rigid): (Vec<&solver::Eigenpair>, Vec<&solver::Eigenpair>) = if sol.pairs.iter().any(|p| tiny(&p)) && sys.rigid_body_modes() > 0 {
+        sol.pairs.iter().partition(|p| !tiny(p))
+    } else {
+        (sol.pairs.iter().collect(), Vec::new())
+    };
+    if keep.is_empty() {
+        return Err(crate::Error::NoResult { analysis: "eigen-solve", why: format!("no finite, non-rigid eigenvalue at {rpm} rpm") });
+    }
+    Ok((keep, rigid.len()))
+}
+
+/// Modes of one solved pencil: (vibration modes by frequency, overdamped roots, rigid-body count).
+fn modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crate::Result<(Vec<Mode>, Vec<[f64; 2]>, usize)> {
+    let model = sys.model();
+    let (keep, rigid) = finite_roots(sys, sol, rpm)?;
     let mut modes = Vec::new();
-    let mut real_roots = Vec::new();
-    let mut rigid = 0;
-    for p in &sol.pairs {
+    let mut roots = Vec::new();
+    for p in keep {
         let (s, w) = (p.lambda.re, p.lambda.im);
-        if p.lambda.norm() <= RIGID * lmax {
-            rigid += 1;
-            continue;
-        }
-        // ω_d below 1e-3 |λ| (ζ > 0.9999995) is an overdamped, real root: a real double root
-        // that round-off split into a complex pair is not a vibration mode
-        if w <= 1e-3 * p.lambda.norm() {
-            real_roots.push(s);
+        let tol = zeta_tolerance(p.lambda.norm(), sol.scale);
+        // a real double root that round-off split into a complex pair is not a vibration mode
+        // either: ω_d below 1e-3 |λ| means ζ > 0.9999995
+        if damping_ratio(s, w) > OVERDAMPED || w <= 1e-3 * p.lambda.norm() {
+            roots.push([s, w]);
             continue;
         }
         let (fr, fi) = sys.expand(&p.re, &p.im);
-        modes.push(make_mode(model, s, w, &fr, &fi));
+        modes.push(make_mode(model, s, w, tol, &fr, &fi));
     }
     modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
-    real_roots.sort_by(|a, b| b.total_cmp(a));
-    (modes, real_roots, rigid)
+    roots.sort_by(|a, b| b[0].total_cmp(&a[0]));
+    Ok((modes, roots, rigid))
 }
 
 /// Signed whirl frequency of a mode: +ω_d forward, −ω_d backward.
@@ -235,29 +310,28 @@ fn signed_whirl(m: &Mode) -> f64 {
 /// assert!(r.stable);
 /// ```
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
+    check_speed_value(rpm)?;
     let mut warnings = sys.model().check_speed(rpm)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = match opt.lowest {
         Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&mats, k).map_err(|e| e.at_speed(rpm))?,
         _ => solver::solve(&mats, true).map_err(|e| e.at_speed(rpm))?,
     };
-    let (mut modes, mut real_roots, rigid) = modes_of(sys, &sol);
+    let (mut modes, mut roots, rigid) = modes_of(sys, &sol, rpm)?;
     if sys.has_hysteresis() && !opt.assembly.undamped {
         let n = opt.lowest.unwrap_or(12).min(modes.len());
         let mut out = Vec::with_capacity(n);
-        let mut roots = Vec::new();
+        let mut first_roots = None;
         for start in modes.iter().take(n) {
             let mut cur = start.clone();
             let mut converged = false;
             for _ in 0..40 {
                 let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
-                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?);
+                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
                 let Some(next) = ms.iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
                 let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
                 cur = next.clone();
-                if roots.is_empty() {
-                    roots = rr;
-                }
+                first_roots.get_or_insert(rr);
                 if done {
                     converged = true;
                     break;
@@ -270,17 +344,26 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
         }
         out.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
         modes = out;
-        real_roots = roots;
+        roots = first_roots.unwrap_or(roots);
     }
     if let Some(k) = opt.lowest {
         modes.truncate(k.max(1));
     }
-    let lmax = modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).fold(0.0, f64::max);
-    let stable = modes.iter().all(|m| m.stable) && real_roots.iter().all(|&s| s <= STABILITY_TOL * lmax);
-    Ok(ModalResult { speed_rpm: rpm, modes, real_roots, rigid_body_modes: rigid, stable, warnings })
+    let neutral = !sys.has_hysteresis() && sys.conservative_at(rpm, opt.assembly);
+    if neutral {
+        // exactly imaginary by energy conservation; what the solver left is round-off
+        for m in modes.iter_mut() {
+            m.eigenvalue[0] = 0.0;
+            m.damping_ratio = 0.0;
+            m.log_dec = 0.0;
+            m.stable = true;
+        }
+    }
+    let stable = neutral || (modes.iter().all(|m| m.stable) && roots.iter().all(|r| r[0] <= zeta_tolerance(r[0].hypot(r[1]), sol.scale) * r[0].hypot(r[1])));
+    Ok(ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings })
 }
 
-fn make_mode(model: &crate::Model, s: f64, w: f64, fr: &[f64], fi: &[f64]) -> Mode {
+fn make_mode(model: &crate::Model, s: f64, w: f64, tol: f64, fr: &[f64], fi: &[f64]) -> Mode {
     use std::f64::consts::PI;
     let nn = model.nodes.len();
     // physical node vector (x, y, θx, θy) = (x, y, −sy, sx)
@@ -346,7 +429,7 @@ fn make_mode(model: &crate::Model, s: f64, w: f64, fr: &[f64], fi: &[f64]) -> Mo
         log_dec: log_dec(zeta),
         whirl,
         whirl_ratio: ratio,
-        stable: zeta >= -STABILITY_TOL,
+        stable: zeta >= -tol,
         shape,
         vector: v,
     }

@@ -12,7 +12,7 @@
 
 use serde::Serialize;
 
-use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, RIGID, STABILITY_TOL, mac};
+use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, mac};
 use crate::analysis::sweep::par_map;
 use crate::assembly::System;
 use crate::model::ConnectionKind;
@@ -28,12 +28,16 @@ pub struct ThresholdSettings {
     pub step: f64,
     /// options of each modal solve
     pub modal: ModalOptions,
+    /// the least-stable mode of a stable range is chosen among the modes below this frequency,
+    /// Hz; `None`: ten times the top speed's running frequency (modes far above the running
+    /// range, such as a stiff interface's, are not what a "least stable" report is for)
+    pub max_frequency_hz: Option<f64>,
 }
 
 impl ThresholdSettings {
     /// Search `[lo, hi]` rpm with a 100 rpm scan.
     pub fn new(lo: f64, hi: f64) -> ThresholdSettings {
-        ThresholdSettings { lo, hi, step: 100.0, modal: ModalOptions::default() }
+        ThresholdSettings { lo, hi, step: 100.0, modal: ModalOptions::default(), max_frequency_hz: None }
     }
 }
 
@@ -74,8 +78,13 @@ pub struct Threshold {
     pub scan_speeds_rpm: Vec<f64>,
     /// the least damping ratio at each scan speed
     pub scan_min_damping_ratio: Vec<f64>,
-    /// least-stable mode at the end of the range when no threshold was found
+    /// least-stable mode below the frequency limit at the end of the range, when no threshold
+    /// was found
     pub least_stable_at_end: Option<Mode>,
+    /// the frequency limit of that choice, Hz
+    pub max_frequency_hz: f64,
+    /// the model is conservative (undamped) at every scan speed: neutrally stable, no threshold
+    pub neutral: bool,
     /// eigen-solves used
     pub evaluations: usize,
     /// held speed tables and similar notes
@@ -124,11 +133,10 @@ pub fn interface_slip(model: &crate::Model, m: &Mode) -> Vec<InterfaceSlip> {
         .collect()
 }
 
-/// `u(Ω)` of the module docs.
-pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<f64> {
-    let ev = modes::eigenvalues(sys, rpm, opt)?;
-    let lmax = ev.iter().map(|(s, w)| s.hypot(*w)).fold(0.0, f64::max);
-    Ok(ev.iter().filter(|(s, w)| s.hypot(*w) > RIGID * lmax).map(|(s, w)| s / s.hypot(*w)).fold(f64::NEG_INFINITY, f64::max))
+/// `u(Ω)` of the module docs, and whether the model is neutral (conservative) there.
+pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(f64, bool)> {
+    let sp = modes::eigenvalues(sys, rpm, opt)?;
+    Ok((sp.margin(), sp.neutral))
 }
 
 /// Find the threshold (module docs).
@@ -151,7 +159,12 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     let warnings = sys.model().check_range(lo, hi)?;
     let n = ((hi - lo) / step).ceil() as usize;
     let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
-    let u: Vec<f64> = par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect::<crate::Result<_>>()?;
+    let scan: Vec<(f64, bool)> = par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect::<crate::Result<_>>()?;
+    let u: Vec<f64> = scan.iter().map(|x| x.0).collect();
+    let fmax = set.max_frequency_hz.unwrap_or(10.0 * hi / 60.0);
+    if !(fmax > 0.0 && fmax.is_finite()) {
+        return Err(crate::Error::InvalidArgument { name: "max_frequency_hz".into(), value: format!("{fmax}"), expected: "a positive frequency in Hz".into() });
+    }
     let mut evaluations = speeds.len();
     let mut out = Threshold {
         threshold_rpm: None,
@@ -162,12 +175,14 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
         scan_speeds_rpm: speeds.clone(),
         scan_min_damping_ratio: u.iter().map(|x| -x).collect(),
         least_stable_at_end: None,
+        max_frequency_hz: fmax,
+        neutral: scan.iter().all(|x| x.1),
         evaluations: 0,
         warnings,
     };
-    let Some(kb) = u.iter().position(|&x| x > STABILITY_TOL) else {
+    let Some(kb) = u.iter().position(|&x| x > 0.0) else {
         let r = modes::analyze(sys, hi, opt)?;
-        out.least_stable_at_end = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+        out.least_stable_at_end = r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
         out.evaluations = evaluations + 1;
         return Ok(out);
     };
@@ -180,7 +195,7 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
         if fa >= 0.0 {
             a
         } else {
-            let ((a, b), n) = crate::root::illinois(|x| instability(sys, x, opt), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+            let ((a, b), n) = crate::root::illinois(|x| instability(sys, x, opt).map(|r| r.0), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
             evaluations += n;
             0.5 * (a + b)
         }

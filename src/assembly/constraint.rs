@@ -15,9 +15,26 @@ pub struct RigidMode {
     pub direction: &'static str,
 }
 
-/// Whether the stiffness at 0 rpm (tables held at their first value) leaves a rigid-body mode:
-/// the smallest singular value of the Jacobi-scaled `D K D`, `D = diag(K)^(−1/2)`, below 1e-12
-/// of the largest. Returns the coordinate that moves most in that mode.
+/// The one rigid-body rule, for the load-time check and the analyses alike: the stiffness at
+/// 0 rpm (tables held at their first value) has a rigid-body mode for each singular value of
+/// the Jacobi-scaled `D K D`, `D = diag(K)^(−1/2)`, below 1e-12 of the largest (and for each
+/// coordinate without any stiffness). Returns how many there are.
+pub fn rigid_body_count(sys: &System) -> usize {
+    let mats = sys.at(0.0, AssemblyOptions { undamped: true });
+    let n = sys.n;
+    let loose = (0..n).filter(|&i| !(mats.k[(i, i)] > 0.0)).count();
+    if loose > 0 {
+        return loose;
+    }
+    let d: Vec<f64> = (0..n).map(|i| 1.0 / mats.k[(i, i)].sqrt()).collect();
+    let ks = Mat::<f64>::from_fn(n, n, |i, j| d[i] * mats.k[(i, j)] * d[j]);
+    let Ok(s) = ks.singular_values() else { return 0 };
+    let smax = s.iter().cloned().fold(0.0, f64::max);
+    s.iter().filter(|&&x| !(x > 1e-12 * smax)).count()
+}
+
+/// Whether the model has a rigid-body mode by the rule of [`rigid_body_count`], and which
+/// coordinate moves most in it.
 pub fn unconstrained_mode(sys: &System) -> Option<RigidMode> {
     let mats = sys.at(0.0, AssemblyOptions { undamped: true });
     let n = sys.n;

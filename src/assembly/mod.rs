@@ -21,6 +21,10 @@ use crate::model::beam::beam_matrices;
 use crate::model::law::{Block, LinearContext, slip_rate};
 use crate::units::rpm_to_rad;
 
+/// The most reduced coordinates a model may have: the dense state matrix of 2n states and the
+/// solver's work arrays take about 50 n² bytes (1.8 GB at this size).
+pub const MAX_COORDINATES: usize = 6000;
+
 /// `phys = P · int` at a node: `(x, y, θx, θy) = (x, y, −sy, sx)` (theory manual §1).
 pub const PHYS_FROM_INT: Block = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, 0.0]];
 
@@ -70,6 +74,8 @@ pub struct System {
     pub kcirc: Mat<f64>,
     loss_factors: Vec<LossFactor>,
     model: Model,
+    /// [`constraint::rigid_body_count`], computed when first asked for
+    rigid: std::sync::OnceLock<usize>,
 }
 
 /// The matrices at one speed.
@@ -107,7 +113,28 @@ impl System {
             return Err(crate::Error::NoFreeDegree);
         }
         let z = || Mat::zeros(n, n);
-        let mut sys = System { reduction, n, m: z(), k0: z(), c0: z(), g: z(), kcirc: z(), loss_factors: Vec::new(), model: model.clone() };
+        if n > MAX_COORDINATES {
+            return Err(crate::Error::InvalidModel {
+                item: "model".into(),
+                problem: format!(
+                    "it has {n} degrees of freedom after ties; whirl's dense eigen-solver handles at most {MAX_COORDINATES} \
+                     (its state matrix alone would need {:.1} GB); use fewer elements or subelements",
+                    (2.0 * n as f64).powi(2) * 8.0 * 6.0 / 1e9
+                ),
+            });
+        }
+        let mut sys = System {
+            reduction,
+            n,
+            m: z(),
+            k0: z(),
+            c0: z(),
+            g: z(),
+            kcirc: z(),
+            loss_factors: Vec::new(),
+            model: model.clone(),
+            rigid: std::sync::OnceLock::new(),
+        };
         sys.add_beams();
         sys.add_loss_factors();
         sys.add_masses();
@@ -193,6 +220,40 @@ impl System {
     /// iteration.
     pub fn has_hysteresis(&self) -> bool {
         !self.loss_factors.is_empty() || self.model.connections.iter().any(|c| c.law.whirl_dependent())
+    }
+
+    /// How many rigid-body modes the model has ([`constraint::rigid_body_count`]; 0 for any model
+    /// that passed the load-time check, more for a free-free rotor).
+    pub fn rigid_body_modes(&self) -> usize {
+        *self.rigid.get_or_init(|| constraint::rigid_body_count(self))
+    }
+
+    /// Whether the model is conservative at `rpm`: no damping anywhere (shaft material, loss
+    /// factors, connections) and a symmetric, positive definite stiffness. Its energy is then
+    /// conserved and positive, so every eigenvalue lies exactly on the imaginary axis: the
+    /// verdict is *neutral*, whatever round-off the eigen-solver leaves in the real parts
+    /// (theory manual §5.2).
+    pub fn conservative_at(&self, rpm: f64, opt: AssemblyOptions) -> bool {
+        if !opt.undamped {
+            let zero = |m: &Mat<f64>| (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)] == 0.0));
+            if !self.loss_factors.is_empty() || !zero(&self.c0) || !zero(&self.kcirc) {
+                return false;
+            }
+            let w = rpm_to_rad(rpm);
+            for con in &self.model.connections {
+                if con.law.whirl_dependent() {
+                    return false;
+                }
+                let co = con.coefficients(&LinearContext { rpm, spin: self.spin_at(con.i, w), whirl: None, undamped: false });
+                if co.c.iter().flatten().any(|&v| v != 0.0) || (0..4).any(|a| (0..4).any(|b| co.k[a][b] != co.k[b][a])) {
+                    return false;
+                }
+            }
+        }
+        let k = self.at(rpm, opt).k;
+        let symmetric =
+            (0..self.n).all(|j| (0..j).all(|i| k[(i, j)] == k[(j, i)] || (k[(i, j)] - k[(j, i)]).abs() <= 1e-14 * (k[(i, i)].abs() + k[(j, j)].abs())));
+        symmetric && k.llt(faer::Side::Lower).is_ok()
     }
 
     /// Spin of station `s`'s shaft at reference speed `w` (rad/s).

@@ -261,6 +261,17 @@ pub(crate) fn parse_units(map: &SourceMap, u: &S<String>) -> Result<UnitSystem, 
     UnitSystem::parse(u.get_ref()).ok_or_else(|| map.error(u.span().start, format!("units = \"{}\": valid values are \"si\" and \"us\"", u.get_ref())))
 }
 
+/// Every magnitude whirl accepts lies in `[1e-12, 1e18]` in SI units, or is zero: outside that
+/// no rotor quantity is physical, and such numbers wreck the conditioning of the eigenproblem
+/// (a "rigid" joint is a `[[tie]]`, not a huge stiffness).
+pub(crate) fn in_range(y: f64) -> bool {
+    y == 0.0 || (y.is_finite() && (1e-12..=1e18).contains(&y.abs()))
+}
+
+fn out_of_range(field: &str, x: f64) -> String {
+    format!("{field} = {x}: outside whirl's range of physical values (zero, or 1e-12 to 1e18 in SI units); a rigid joint is a [[tie]]")
+}
+
 /// Field checks with positions and unit conversion, shared by the model and fit readers.
 pub(crate) struct Fields<'a> {
     pub map: &'a SourceMap,
@@ -299,11 +310,11 @@ impl Fields<'_> {
         self.si(v, field, x, q)
     }
 
-    /// `x` in SI, refused when the conversion overflows.
+    /// `x` in SI, refused outside the physical range [`in_range`].
     fn si(&self, v: &S<f64>, field: &str, x: f64, q: Q) -> Result<f64, InputError> {
         let y = x * self.units.to_si(q);
-        if !y.is_finite() {
-            return self.err(v.span(), format!("{field} = {x}: too large to convert to SI"));
+        if !in_range(y) {
+            return self.err(v.span(), out_of_range(field, x));
         }
         Ok(y)
     }
@@ -496,20 +507,9 @@ impl<'a> Reader<'a> {
                 other => return self.err(b.span(), format!("beam = \"{other}\": valid values are \"timoshenko\" and \"euler-bernoulli\"")),
             },
         };
-        let coefficient = |v: &Option<S<f64>>, what: &str| -> Result<f64, InputError> {
-            match v {
-                Some(b) => {
-                    let x = *b.get_ref();
-                    if !(x >= 0.0 && x.is_finite()) {
-                        return self.err(b.span(), format!("{what}: must be zero or positive"));
-                    }
-                    Ok(x)
-                }
-                None => Ok(0.0),
-            }
-        };
-        let rotating_damping = coefficient(&r.rotating_damping, "rotating_damping (seconds; C_r = β K_e)")?;
-        let loss_factor = coefficient(&r.loss_factor, "loss_factor (the material's hysteretic loss factor η)")?;
+        // β in seconds (C_r = β K_e) and the loss factor η are the same in both unit systems
+        let rotating_damping = f.opt_nonneg(&r.rotating_damping, "rotating_damping", Q::Ratio)?;
+        let loss_factor = f.opt_nonneg(&r.loss_factor, "loss_factor", Q::Ratio)?;
         if r.element.is_empty() {
             return self.err(sh.span(), "a [[shaft]] needs at least one [[shaft.element]]");
         }
@@ -695,8 +695,8 @@ impl<'a> Reader<'a> {
         let f = self.units.to_si(q);
         match c.get_ref() {
             Coef::Scalar(v) => {
-                if !v.is_finite() {
-                    return self.err(c.span(), format!("{name} = {v}: must be finite"));
+                if !in_range(v * f) {
+                    return self.err(c.span(), out_of_range(name, *v));
                 }
                 Ok(SpeedTable::Constant(v * f))
             }
@@ -707,8 +707,8 @@ impl<'a> Reader<'a> {
                 if vals.len() != sp.len() {
                     return self.err(c.span(), format!("{name} has {} values but speeds_rpm has {}; give one value per speed", vals.len(), sp.len()));
                 }
-                if vals.iter().any(|v| !v.is_finite()) {
-                    return self.err(c.span(), format!("{name}: every value must be finite"));
+                if let Some(v) = vals.iter().find(|v| !in_range(*v * f)) {
+                    return self.err(c.span(), out_of_range(name, *v));
                 }
                 Ok(SpeedTable::Table { speeds_rpm: sp.clone(), values: vals.iter().map(|v| v * f).collect() })
             }

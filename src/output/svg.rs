@@ -107,13 +107,11 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
     let start = (lo / step).ceil() * step;
-    let mut v = Vec::new();
-    let mut t = start;
-    while t <= hi + 1e-9 * step {
-        v.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
-        t += step;
-    }
-    v
+    // ticks as start + k·step (not by repeated addition, which stalls when the step is below
+    // the float spacing of the values), at most 4n + 2 of them
+    let v: Vec<f64> =
+        (0..=4 * n + 1).map(|k| start + k as f64 * step).take_while(|&t| t <= hi + 1e-9 * step).map(|t| if t.abs() < 1e-12 * step { 0.0 } else { t }).collect();
+    if v.is_empty() { vec![lo] } else { v }
 }
 
 fn fmt_tick(v: f64) -> String {
@@ -224,7 +222,7 @@ pub fn campbell_svg(c: &Campbell, title: &str) -> String {
             ch.svg.polyline(&pts, whirl_color(w), 2.0, dash);
         }
         for (k, &sk) in s.iter().enumerate() {
-            if m.damping_ratio[k] < -crate::analysis::modes::STABILITY_TOL && m.frequency_cpm[k] <= ymax {
+            if !m.stable[k] && m.frequency_cpm[k] <= ymax {
                 let (x, y) = (ch.px(sk), ch.py(m.frequency_cpm[k]));
                 ch.svg.line(x - 3.0, y - 3.0, x + 3.0, y + 3.0, "black", 1.2, None);
                 ch.svg.line(x - 3.0, y + 3.0, x + 3.0, y - 3.0, "black", 1.2, None);
@@ -704,5 +702,15 @@ mod tests {
         assert_eq!(t.first(), Some(&0.0));
         assert_eq!(t.last(), Some(&10000.0));
         assert!(t.len() >= 5 && t.len() <= 12);
+    }
+
+    /// A range narrower than the float spacing of its values still ends (it looped for ever
+    /// when ticks were added one step at a time).
+    #[test]
+    fn ticks_end_on_ranges_below_the_float_spacing() {
+        let t = ticks(1e15, 1e15 + 0.25, 6);
+        assert!(!t.is_empty() && t.len() <= 26, "{}", t.len());
+        let t = ticks(1e300, f64::MAX, 6);
+        assert!(t.len() <= 26);
     }
 }

@@ -34,13 +34,20 @@ pub fn modes_table(r: &ModalResult, n: usize, _u: UnitSystem) -> String {
             if m.stable { "yes" } else { "NO" }
         );
     }
-    if !r.real_roots.is_empty() {
-        let _ = writeln!(o, "real (non-oscillatory) roots: {}", r.real_roots.len());
+    if !r.overdamped_roots.is_empty() {
+        let _ = writeln!(o, "overdamped (non-vibrating, ζ > 0.999) roots: {}", r.overdamped_roots.len());
     }
     if r.rigid_body_modes > 0 {
         let _ = writeln!(o, "rigid-body (zero) eigenvalue pairs left out: {}", r.rigid_body_modes);
     }
-    let _ = writeln!(o, "{}", if r.stable { "stable at this speed" } else { "UNSTABLE at this speed" });
+    let verdict = if r.neutral {
+        "neutral at this speed: the model is undamped (conservative), so every mode has ζ = 0"
+    } else if r.stable {
+        "stable at this speed"
+    } else {
+        "UNSTABLE at this speed"
+    };
+    let _ = writeln!(o, "{verdict}");
     warnings(&mut o, &r.warnings);
     o
 }
@@ -108,11 +115,24 @@ pub fn threshold_table(t: &Threshold) -> String {
                 }
             }
         }
+        None if t.neutral => {
+            let _ = writeln!(
+                o,
+                "neutral over {:.0}..{:.0} rpm: the model is undamped (conservative), so no mode can go unstable (no threshold)",
+                t.range_rpm[0], t.range_rpm[1]
+            );
+        }
         None => {
             let _ = writeln!(o, "stable over {:.0}..{:.0} rpm (no threshold)", t.range_rpm[0], t.range_rpm[1]);
             if let Some(m) = &t.least_stable_at_end {
-                let _ =
-                    writeln!(o, "least-stable mode at {:.0} rpm: {:.1} cpm, ζ = {:.5}, {}", t.range_rpm[1], m.frequency_cpm, m.damping_ratio, m.whirl.as_str());
+                let (f, r) = (t.max_frequency_hz, t.range_rpm[1]);
+                let _ = writeln!(
+                    o,
+                    "least-stable mode below {f:.0} Hz at {r:.0} rpm: {:.1} cpm, ζ = {:.5}, {}",
+                    m.frequency_cpm,
+                    m.damping_ratio,
+                    m.whirl.as_str()
+                );
             }
         }
     }

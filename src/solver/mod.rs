@@ -3,6 +3,7 @@
 //! and the shift-invert partial solver for the lowest ones ([`solve_lowest`], [`partial`]).
 //! This is the one place the analyses reach the eigen-solve.
 
+pub mod dense;
 pub mod partial;
 pub mod state;
 
@@ -29,6 +30,8 @@ pub struct Eigensolution {
     pub pairs: Vec<Eigenpair>,
     /// size of the state-space problem solved
     pub state_size: usize,
+    /// `‖A‖∞` of the state matrix ([`StateForm::norm`])
+    pub scale: f64,
 }
 
 /// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
@@ -38,29 +41,20 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
 
 /// The full dense eigen-solve of a built state form.
 fn solve_state(sf: &StateForm, vectors: bool) -> crate::Result<Eigensolution> {
-    let (a, ns) = (&sf.a, sf.a.nrows());
+    let ns = sf.a.nrows();
+    let (lambda, vecs) = dense::eigen(&sf.a, vectors)?;
     let mut pairs = Vec::new();
-    if !vectors {
-        let ev = a.eigenvalues().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
-        for l in ev {
-            if l.im >= 0.0 {
-                pairs.push(Eigenpair { lambda: l, re: Vec::new(), im: Vec::new() });
-            }
+    for (kk, &l) in lambda.iter().enumerate() {
+        if l.im < 0.0 {
+            continue;
         }
-    } else {
-        let eig = a.eigen().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
-        let s = eig.S();
-        let u = eig.U();
-        for kk in 0..ns {
-            let l = s[kk];
-            if l.im < 0.0 {
-                continue;
-            }
-            let (re, im) = sf.coordinates(|r| (u[(r, kk)].re, u[(r, kk)].im));
-            pairs.push(Eigenpair { lambda: l, re, im });
-        }
+        let (re, im) = match &vecs {
+            Some(u) => sf.coordinates(|r| (u[(r, kk)].re, u[(r, kk)].im)),
+            None => (Vec::new(), Vec::new()),
+        };
+        pairs.push(Eigenpair { lambda: l, re, im });
     }
-    Ok(Eigensolution { pairs, state_size: ns })
+    Ok(Eigensolution { pairs, state_size: ns, scale: sf.norm() })
 }
 
 #[cfg(test)]
@@ -140,7 +134,7 @@ pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
             Eigenpair { lambda: l, re, im }
         })
         .collect();
-    Ok(Eigensolution { pairs, state_size: ns })
+    Ok(Eigensolution { pairs, state_size: ns, scale: sf.norm() })
 }
 
 #[cfg(test)]

@@ -148,6 +148,13 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
 }
 
 impl StateForm {
+    /// `‖A‖∞`, the largest absolute row sum of the state matrix: the scale of the round-off in
+    /// its eigenvalues (a backward-stable solver's eigenvalues are exact for a matrix within
+    /// about `ε ‖A‖` of A).
+    pub fn norm(&self) -> f64 {
+        (0..self.a.nrows()).map(|i| (0..self.a.ncols()).map(|j| self.a[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    }
+
     /// Reduced coordinates (re, im) of the state vector given entry by entry by `x`.
     pub fn coordinates(&self, x: impl Fn(usize) -> (f64, f64)) -> (Vec<f64>, Vec<f64>) {
         let (n, nm, nd) = (self.n, self.nm, self.nd);

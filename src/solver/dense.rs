@@ -1,0 +1,86 @@
+//! The dense eigen-solve of a real state matrix, through faer's `evd_real` with the library's own
+//! choices: sequential (a sweep already runs one solve per core) and the unblocked Francis
+//! double-shift QR iteration for the Schur form.
+//!
+//! Why unblocked: faer's blocked multishift QR with aggressive early deflation never returns on
+//! some matrices with exactly repeated eigenvalues (an isotropic rotor at exactly 0 rpm loops in
+//! the deflation window's sorting); the unblocked iteration has an iteration limit and reports
+//! non-convergence as an error, which whirl returns naming the speed.
+
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::schur::SchurParams;
+use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
+use faer::prelude::*;
+use faer::{Auto, Mat, Par, Spec};
+
+fn params() -> Spec<EvdParams, f64> {
+    let auto = <EvdParams as Auto<f64>>::auto();
+    let schur = SchurParams { blocking_threshold: usize::MAX, ..<SchurParams as Auto<f64>>::auto() };
+    EvdParams { schur, ..auto }.into()
+}
+
+/// Every eigenvalue of `a` and, with `vectors`, the right eigenvectors (columns), complex.
+pub fn eigen(a: &Mat<f64>, vectors: bool) -> crate::Result<(Vec<c64>, Option<Mat<c64>>)> {
+    let n = a.nrows();
+    let par = Par::Seq;
+    let (mut s_re, mut s_im) = (Diag::<f64>::zeros(n), Diag::<f64>::zeros(n));
+    let mut u = vectors.then(|| Mat::<f64>::zeros(n, n));
+    let want = if vectors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };
+    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(n, ComputeEigenvectors::No, want, par, params()));
+    evd::evd_real(a.as_ref(), s_re.as_mut(), s_im.as_mut(), None, u.as_mut().map(|u| u.as_mut()), par, MemStack::new(&mut mem), params())
+        .map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
+    let lambda: Vec<c64> = (0..n).map(|k| c64::new(s_re[k], s_im[k])).collect();
+    // real Schur convention: a complex pair at columns k, k + 1 has the eigenvector
+    // u_k + i u_{k+1} for the eigenvalue with Im > 0 and its conjugate for the other
+    let vecs = u.map(|u| {
+        let mut v = Mat::<c64>::zeros(n, n);
+        let mut k = 0;
+        while k < n {
+            if s_im[k] != 0.0 && k + 1 < n {
+                let sign = if s_im[k] > 0.0 { 1.0 } else { -1.0 };
+                for r in 0..n {
+                    let (re, im) = (u[(r, k)], u[(r, k + 1)]);
+                    v[(r, k)] = c64::new(re, sign * im);
+                    v[(r, k + 1)] = c64::new(re, -sign * im);
+                }
+                k += 2;
+            } else {
+                for r in 0..n {
+                    v[(r, k)] = c64::new(u[(r, k)], 0.0);
+                }
+                k += 1;
+            }
+        }
+        v
+    });
+    Ok((lambda, vecs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Residuals `‖A v − λ v‖` of every pair of a non-symmetric matrix with complex and real
+    /// eigenvalues, and of a matrix with exactly repeated eigenvalues.
+    #[test]
+    fn eigenpairs_have_small_residuals() {
+        let n = 9;
+        let a = Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0 + if i == j { 0.5 } else { 0.0 } + if j == i + 1 { 3.0 } else { 0.0 });
+        let blocks = Mat::<f64>::from_fn(8, 8, |i, j| match (i / 2 == j / 2, i % 2, j % 2) {
+            (true, 0, 1) => 2.0,
+            (true, 1, 0) => -2.0,
+            _ => 0.0,
+        });
+        for m in [a, blocks] {
+            let (l, v) = eigen(&m, true).unwrap();
+            let v = v.unwrap();
+            let mc = Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
+            for k in 0..m.nrows() {
+                let col = v.col(k);
+                let r = &mc * col - col * faer::Scale(l[k]);
+                assert!(r.norm_l2() < 1e-10 * col.norm_l2().max(1.0), "{k}: λ = {}, residual {}", l[k], r.norm_l2());
+            }
+        }
+    }
+}
