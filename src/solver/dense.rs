@@ -76,10 +76,10 @@ mod tests {
             let (l, v) = eigen(&m, true).unwrap();
             let v = v.unwrap();
             let mc = Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
-            for k in 0..m.nrows() {
+            for (k, &lk) in l.iter().enumerate() {
                 let col = v.col(k);
-                let r = &mc * col - col * faer::Scale(l[k]);
-                assert!(r.norm_l2() < 1e-10 * col.norm_l2().max(1.0), "{k}: λ = {}, residual {}", l[k], r.norm_l2());
+                let r = &mc * col - col * faer::Scale(lk);
+                assert!(r.norm_l2() < 1e-10 * col.norm_l2().max(1.0), "{k}: λ = {lk}, residual {}", r.norm_l2());
             }
         }
     }
