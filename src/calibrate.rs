@@ -212,7 +212,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         idx.push(i);
     }
     let bad =
-        |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: format!("{value}"), expected: expected.into() };
+        |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: crate::io::num(value), expected: expected.into() };
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
         return Err(bad("target threshold", target_rpm, &format!("must lie inside the search range {}..{} rpm", s.range.0, s.range.1)));
     }

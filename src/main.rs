@@ -253,7 +253,7 @@ fn arg_err(name: &str, value: impl std::fmt::Display, expected: impl Into<String
 
 /// A speed given on the command line: finite and ≥ 0 rpm.
 fn speed_arg(name: &str, v: f64) -> Result<f64, Error> {
-    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(arg_err(name, v, "must be a speed from 0 to 1e7 rpm")) }
+    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(arg_err(name, whirl::io::num(v), "must be a speed from 0 to 1e7 rpm")) }
 }
 
 /// A count given on the command line.

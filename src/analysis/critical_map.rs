@@ -117,7 +117,7 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     if !range_ok || !(2..=10_000).contains(&points) {
         return Err(crate::Error::InvalidArgument {
             name: "stiffness range".into(),
-            value: format!("{k_lo}..{k_hi} N/m, {points} points"),
+            value: format!("{}..{} N/m, {points} points", crate::io::num(k_lo), crate::io::num(k_hi)),
             expected: "need 0 < k_min < k_max (finite) and 2 to 10000 points".into(),
         });
     }

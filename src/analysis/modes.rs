@@ -232,7 +232,7 @@ fn check_speed_value(rpm: f64) -> crate::Result<()> {
     if rpm.is_finite() && rpm >= 0.0 {
         Ok(())
     } else {
-        Err(crate::Error::InvalidArgument { name: "speed".into(), value: format!("{rpm}"), expected: "a finite speed ≥ 0 rpm".into() })
+        Err(crate::Error::InvalidArgument { name: "speed".into(), value: crate::io::num(rpm), expected: "a finite speed ≥ 0 rpm".into() })
     }
 }
 

@@ -145,14 +145,14 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
         return Err(crate::Error::InvalidArgument {
             name: "range".into(),
-            value: format!("{lo}:{hi}"),
+            value: format!("{}:{}", crate::io::num(lo), crate::io::num(hi)),
             expected: "need 0 ≤ START < STOP, both finite (rpm)".into(),
         });
     }
     if !(step > 0.0) || (hi - lo) / step > 100_000.0 {
         return Err(crate::Error::InvalidArgument {
             name: "step".into(),
-            value: format!("{step}"),
+            value: crate::io::num(step),
             expected: format!("need a positive scan step with at most 100000 steps over {lo}..{hi} rpm"),
         });
     }
@@ -163,7 +163,11 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     let u: Vec<f64> = scan.iter().map(|x| x.0).collect();
     let fmax = set.max_frequency_hz.unwrap_or(10.0 * hi / 60.0);
     if !(fmax > 0.0 && fmax.is_finite()) {
-        return Err(crate::Error::InvalidArgument { name: "max_frequency_hz".into(), value: format!("{fmax}"), expected: "a positive frequency in Hz".into() });
+        return Err(crate::Error::InvalidArgument {
+            name: "max_frequency_hz".into(),
+            value: crate::io::num(fmax),
+            expected: "a positive frequency in Hz".into(),
+        });
     }
     let mut evaluations = speeds.len();
     let mut out = Threshold {

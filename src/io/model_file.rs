@@ -19,6 +19,7 @@ use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use toml::Spanned;
 
+use super::num;
 use super::source::SourceMap;
 use crate::error::InputError;
 use crate::model::law::{HystereticInterface, Tabulated, ViscousInterface};
@@ -269,7 +270,7 @@ pub(crate) fn in_range(y: f64) -> bool {
 }
 
 fn out_of_range(field: &str, x: f64) -> String {
-    format!("{field} = {x}: outside whirl's range of physical values (zero, or 1e-12 to 1e18 in SI units); a rigid joint is a [[tie]]")
+    format!("{field} = {}: outside whirl's range of physical values (zero, or 1e-12 to 1e18 in SI units); a rigid joint is a [[tie]]", num(x))
 }
 
 /// Field checks with positions and unit conversion, shared by the model and fit readers.
@@ -287,7 +288,7 @@ impl Fields<'_> {
     pub fn positive(&self, v: &S<f64>, field: &str, q: Q) -> Result<f64, InputError> {
         let x = *v.get_ref();
         if !(x > 0.0) || !x.is_finite() {
-            return self.err(v.span(), format!("{field} = {x}: must be a positive number"));
+            return self.err(v.span(), format!("{field} = {}: must be a positive number", num(x)));
         }
         self.si(v, field, x, q)
     }
@@ -296,7 +297,7 @@ impl Fields<'_> {
     pub fn nonneg(&self, v: &S<f64>, field: &str, q: Q) -> Result<f64, InputError> {
         let x = *v.get_ref();
         if !(x >= 0.0) || !x.is_finite() {
-            return self.err(v.span(), format!("{field} = {x}: must be zero or positive"));
+            return self.err(v.span(), format!("{field} = {}: must be zero or positive", num(x)));
         }
         self.si(v, field, x, q)
     }
@@ -305,7 +306,7 @@ impl Fields<'_> {
     pub fn finite(&self, v: &S<f64>, field: &str, q: Q) -> Result<f64, InputError> {
         let x = *v.get_ref();
         if !x.is_finite() {
-            return self.err(v.span(), format!("{field} = {x}: must be a finite number"));
+            return self.err(v.span(), format!("{field} = {}: must be a finite number", num(x)));
         }
         self.si(v, field, x, q)
     }

@@ -100,7 +100,9 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
             let range = parse_span(s.range.as_deref().unwrap_or("0:15000")).map_err(|e| map.error(span, e))?;
             let step = s.step.unwrap_or(100.0);
             if !(step > 0.0) || (range.1 - range.0) / step > 100_000.0 {
-                return Err(map.error(span, format!("step = {step}: the threshold scan step must be positive, with at most 100000 steps over the range")));
+                return Err(
+                    map.error(span, format!("step = {}: the threshold scan step must be positive, with at most 100000 steps over the range", super::num(step)))
+                );
             }
             (sp, range, step, s.set.clone(), span)
         }

@@ -1,0 +1,213 @@
+//! Results a user can trust: each case here was wrong on an earlier whirl (a false
+//! instability, a hang, a panic, a NaN, a dropped mode, a broken promise of the command line)
+//! and is checked against what is true: an undamped rotor is neutral, a soft bearing keeps its
+//! mode, bad input is exit code 2 with a message, and so on.
+mod common;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+fn whirl(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).current_dir(common::root()).stdin(Stdio::null()).output().unwrap()
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("whirl-trust-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// An undamped rotor (Friswell Ex. 5.9.2: anisotropic bearings, no damping) is conservative:
+/// neutral at every speed, never a threshold (round-off once put ζ ≈ −1.2e-9 past the cut and
+/// reported a backward "threshold" at 1000 rpm).
+#[test]
+fn an_undamped_rotor_is_neutral_and_has_no_threshold() {
+    let m = common::load("examples/friswell_5_9_2.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let set = whirl::analysis::threshold::ThresholdSettings::new(0.0, 4000.0);
+    let t = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
+    assert_eq!(t.threshold_rpm, None);
+    assert!(t.neutral);
+    for rpm in [0.0, 1000.0, 4000.0] {
+        let r = common::modes_at(&m, rpm);
+        assert!(r.neutral && r.stable && r.modes.iter().all(|m| m.damping_ratio == 0.0 && m.stable), "{rpm}");
+    }
+    // one damper makes it an ordinary, damped (stable) model again
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml")).unwrap();
+    let damped = common::parse(&text.replacen("\nkxx = ", "\ncxx = 100.0\nkxx = ", 1));
+    let r = common::modes_at(&damped, 1000.0);
+    assert!(!r.neutral && r.stable);
+}
+
+/// A rotor with isotropic supports at exactly 0 rpm (repeated eigenvalues) returned from the
+/// dense eigen-solver only at 0.001 rpm; it must return at 0 and agree with 0.001 rpm.
+#[test]
+fn repeated_eigenvalues_at_rest_do_not_hang_the_solver() {
+    let text = std::fs::read_to_string(common::root().join("examples/jafri/single_disk_loose.toml")).unwrap();
+    let iso = text
+        .replace("ky = 1233333.3333333333", "ky = 98333.33333333333")
+        .replace("cy = 450.0", "cy = 21.833333333333333")
+        .replace("my = 2.1333333333333333", "my = 0.16");
+    assert_ne!(iso, text);
+    let m = common::parse(&iso);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let a = common::modes_at(&m, 0.0);
+        let b = common::modes_at(&m, 0.001);
+        tx.send((a, b)).unwrap();
+    });
+    let (a, b) = rx.recv_timeout(std::time::Duration::from_secs(60)).expect("the eigen-solve at 0 rpm returned");
+    for (x, y) in a.modes.iter().zip(&b.modes).take(8) {
+        common::assert_rel(x.frequency_hz, y.frequency_hz, 1e-5, "frequency at 0 and 0.001 rpm");
+    }
+}
+
+/// A soft bearing (kyy = 1 N/m on the 48-element rotor) passes the load-time constraint check, so its modes are real
+/// modes and must be reported (the relative rigid-body cut once dropped them and called the
+/// model stable). Only a model with rigid-body modes (free-free) leaves eigenvalues out.
+#[test]
+fn a_soft_bearing_keeps_its_modes() {
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml")).unwrap();
+    let soft = common::parse(&text.replace("kyy = 0.8e6", "kyy = 1.0"));
+    assert_ne!(soft.connections[0].coefficients(&whirl::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true }).k[1][1], 0.8e6);
+    let stiff = common::parse(&text);
+    let (a, b) = (common::modes_at(&soft, 1000.0), common::modes_at(&stiff, 1000.0));
+    assert_eq!(a.rigid_body_modes, 0);
+    assert_eq!(a.modes.len() + a.overdamped_roots.len(), b.modes.len() + b.overdamped_roots.len());
+    // the lowest soft mode: nearly a rigid bounce of the whole rotor on 2 × 1 N/m, ω ≈ √(2/m)
+    // (the disks sit off centre, so bounce and rock couple: 0.2 % lower)
+    let mass: f64 = soft.elements.iter().map(|e| e.section.rho_a * e.length).sum::<f64>() + soft.disks.iter().map(|d| d.mass).sum::<f64>();
+    let w0 = a.modes[0].eigenvalue[1];
+    common::assert_rel(w0, (2.0 / mass).sqrt(), 1e-2, "rigid bounce on the soft bearings");
+    assert!(w0 < 1e-2 * b.modes[0].eigenvalue[1]);
+    // free-free: the rigid-body modes are counted, not reported
+    let ff = whirl::analysis::free_free::free_free(&stiff, 0.0, Default::default()).unwrap();
+    assert!(ff.rigid_body_modes >= 2 && ff.modes[0].frequency_hz > 1.0);
+}
+
+/// Out-of-range and non-finite numbers in a model are refused with the line (1e300 once gave
+/// modes at 1e152 cpm and 41 "rigid-body" pairs).
+#[test]
+fn extreme_model_values_are_refused_with_their_line() {
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_1.toml")).unwrap();
+    for (from, to) in [("kxx = 1e6", "kxx = 1e300"), ("length = 0.25", "length = 1e-300"), ("[[shaft]]", "[[shaft]]\nspin_ratio = 1e300")] {
+        let bad = text.replacen(from, to, 1);
+        let e = whirl::io::model_file::parse(Path::new("m.toml"), &bad).unwrap_err().to_string();
+        let line = bad.lines().position(|l| l.contains(to.lines().last().unwrap())).unwrap() + 1;
+        assert!(e.starts_with(&format!("m.toml:{line}:")), "{to}: {e}");
+    }
+    // a model too large for the dense solver is refused, not allocated
+    let huge = text.replacen("repeat = 6", "repeat = 10000", 1);
+    let e = whirl::io::model_file::parse(Path::new("m.toml"), &huge).unwrap_err().to_string();
+    assert!(e.contains("degrees of freedom") && e.contains("at most"), "{e}");
+}
+
+/// A FIFO or a device is not read (a FIFO blocked, /dev/zero was read until memory ran out).
+#[test]
+fn non_regular_input_files_are_refused_at_once() {
+    let d = scratch("fifo");
+    let fifo = d.join("model.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for p in [fifo.as_path(), Path::new("/dev/zero"), d.as_path()] {
+        let e = whirl::io::model_file::load(p).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+    }
+}
+
+/// Bad command-line values exit with 2 and a message, like bad input in a file.
+#[test]
+fn bad_command_line_values_exit_with_2() {
+    let f = "examples/friswell_5_9_1.toml";
+    for args in [
+        vec!["modes", f, "--speed", "nan"],
+        vec!["modes", f, "--speed=-1"],
+        vec!["modes", f, "--speed", "1e200"],
+        vec!["modes", f, "--modes", "99999999999"],
+        vec!["modes", f, "--modes", "18446744073709551615"],
+        vec!["threshold", f, "--step", "1e-17"],
+        vec!["threshold", f, "--range", "0:1e300"],
+        vec!["threshold", f, "--range", "0:inf"],
+        vec!["campbell", f, "--speeds", "0:10:1e-300"],
+        vec!["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--c-max=0"],
+        vec!["fit", "examples/fit/single_disk_loose.toml", "--stress-speed", "nan"],
+        vec!["modes", f, "--svg", "/tmp/never.svg", "--mode", "99"],
+        vec!["modes", f, "--no-such-flag"],
+    ] {
+        let o = whirl(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+    }
+    // a plot that cannot be drawn is an error, not silence
+    let o = whirl(&["threshold", "examples/friswell_5_9_5.toml", "--range", "0:4000", "--mode-svg", "/tmp/whirl-never.svg"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no unstable mode to draw"), "{}", stderr(&o));
+}
+
+/// A closed stdout (`whirl … | head -1`) ends quietly, as Unix tools do.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["campbell", "examples/friswell_5_9_1.toml", "--speeds", "0:10000:10"])
+        .current_dir(common::root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(0));
+}
+
+/// Study settings are checked at load and a missing or read-only output folder before the
+/// study runs; the files are written all or none.
+#[test]
+fn study_settings_and_output_folder_are_checked_first() {
+    let d = scratch("study");
+    let st = d.join("s.toml");
+    std::fs::write(&st, "[study]\nstep = 1e-300\n[[case]]\nname = \"a\"\n").unwrap();
+    let o = whirl(&["study", "examples/jafri/single_disk_loose.toml", st.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("step = 1e-300"), "{}", stderr(&o));
+    std::fs::write(&st, "[study]\nrange = \"0:3000\"\nspeeds = \"0:3000:1000\"\n[[case]]\nname = \"a\"\n").unwrap();
+    let missing = d.join("no-such-folder");
+    let o = whirl(&["study", "examples/jafri/single_disk_loose.toml", st.to_str().unwrap(), "--out", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("does not exist") && !stderr(&o).contains("running"), "{}", stderr(&o));
+    assert!(!missing.exists());
+}
+
+/// A stable range names as least stable a mode below the frequency limit, not a stiff
+/// interface's mode at tens of kHz; overdamped roots are never numbered as modes, so `modes`
+/// and `campbell` number modes alike.
+#[test]
+fn least_stable_and_mode_numbering_mean_what_they_say() {
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) };
+    let t = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
+    let ls = t.least_stable_at_end.unwrap();
+    assert!(ls.frequency_hz <= t.max_frequency_hz && t.max_frequency_hz == 2500.0, "{} Hz", ls.frequency_hz);
+    let r = common::modes_at(&m, 3000.0);
+    assert!(r.modes.iter().all(|m| m.damping_ratio <= whirl::analysis::modes::OVERDAMPED));
+    assert!(!r.overdamped_roots.is_empty());
+    let c = whirl::analysis::campbell::campbell(&sys, &[3000.0, 3100.0], 6, Default::default()).unwrap();
+    for k in 0..6 {
+        common::assert_rel(c.modes[k].frequency_hz[0], r.modes[k].frequency_hz, 1e-9, &format!("mode {}", k + 1));
+    }
+}
+
+/// The library refuses a NaN or negative speed instead of indexing a speed table with it.
+#[test]
+fn the_library_refuses_non_finite_speeds() {
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    for rpm in [f64::NAN, -1.0, f64::INFINITY] {
+        let e = whirl::analysis::modes::analyze(&sys, rpm, Default::default()).unwrap_err();
+        assert!(e.is_input(), "{e}");
+    }
+}
