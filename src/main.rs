@@ -81,6 +81,10 @@ enum Cmd {
         /// mode shape of the unstable mode, SVG
         #[arg(long)]
         mode_svg: Option<PathBuf>,
+        /// report as "least stable" of a stable range only modes below this frequency, Hz
+        /// (default: ten times the top speed's running frequency)
+        #[arg(long)]
+        max_frequency: Option<f64>,
     },
     /// Undamped critical speeds versus bearing stiffness
     CriticalMap {
@@ -318,11 +322,11 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&svg, || plot::campbell_svg(&c, &title))?;
             svg_out(&stability_svg, || plot::stability_svg(&c, None, "stability map"))?;
         }
-        Cmd::Threshold { model, range, step, json, svg, mode_svg } => {
+        Cmd::Threshold { model, range, step, json, svg, mode_svg, max_frequency } => {
             let (lo, hi) = span(&range)?;
             let m = load(&model)?;
             let sys = System::new(&m)?;
-            let t = threshold::threshold(&sys, &ThresholdSettings { step, ..ThresholdSettings::new(lo, hi) })?;
+            let t = threshold::threshold(&sys, &ThresholdSettings { step, max_frequency_hz: max_frequency, ..ThresholdSettings::new(lo, hi) })?;
             emit(json, &model, m.units, &t, || report::threshold_table(&t))?;
             if svg.is_some() {
                 let g = parse_range(&format!("{lo}:{hi}:{}", step.max((hi - lo) / 400.0))).map_err(|e| arg_err("--step", step, e))?;

@@ -64,7 +64,25 @@ fn examples() -> Vec<(String, String)> {
 /// One mutation of a model text.
 fn mutate(text: &str, rng: &mut Rng) -> String {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let values = ["0", "-1", "1e300", "-1e300", "1e-300", "nan", "inf", "-inf", "1e18", "1e-12", "0.0", "99999999999999999999", "\"text\"", "[]", "[1, 2]", "[0, 0]", "true"];
+    let values = [
+        "0",
+        "-1",
+        "1e300",
+        "-1e300",
+        "1e-300",
+        "nan",
+        "inf",
+        "-inf",
+        "1e18",
+        "1e-12",
+        "0.0",
+        "99999999999999999999",
+        "\"text\"",
+        "[]",
+        "[1, 2]",
+        "[0, 0]",
+        "true",
+    ];
     for _ in 0..1 + rng.below(2) {
         let candidates: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].contains('=') && !lines[i].trim_start().starts_with('#')).collect();
         if candidates.is_empty() {
@@ -147,14 +165,16 @@ fn analyse(text: &str, rng_seed: u64) -> Result<(), String> {
 /// Run `f` with a watchdog; a panic or a time-out is reported as an error.
 fn guarded(what: String, f: impl FnOnce() -> Result<(), String> + Send + 'static) -> Result<(), String> {
     let (tx, rx) = mpsc::channel();
-    std::thread::Builder::new().name("fuzz-case".into()).spawn(move || {
-        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|p| {
-            let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
-            Err(format!("panic: {msg}"))
-        });
-        let _ = tx.send(r);
-    })
-    .unwrap();
+    std::thread::Builder::new()
+        .name("fuzz-case".into())
+        .spawn(move || {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|p| {
+                let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+                Err(format!("panic: {msg}"))
+            });
+            let _ = tx.send(r);
+        })
+        .unwrap();
     match rx.recv_timeout(Duration::from_secs(30)) {
         Ok(r) => r.map_err(|e| format!("{what}: {e}")),
         Err(_) => Err(format!("{what}: no answer within 30 s (a hang)")),
@@ -210,7 +230,14 @@ fn mutated_command_lines_exit_cleanly() {
             1 => vec!["threshold".into(), f.into(), "--range".into(), rng.pick(&spans).to_string(), "--step".into(), rng.pick(&nums).to_string()],
             2 => vec!["campbell".into(), f.into(), "--speeds".into(), rng.pick(&spans).to_string(), "--modes".into(), rng.pick(&nums).to_string()],
             3 => vec!["critical-map".into(), f.into(), "--kmin".into(), rng.pick(&nums).to_string(), "--points".into(), rng.pick(&nums).to_string()],
-            4 => vec!["fit".into(), "examples/fit/single_disk_loose.toml".into(), "--speeds".into(), rng.pick(&spans).to_string(), "--fit-target".into(), rng.pick(&nums).to_string()],
+            4 => vec![
+                "fit".into(),
+                "examples/fit/single_disk_loose.toml".into(),
+                "--speeds".into(),
+                rng.pick(&spans).to_string(),
+                "--fit-target".into(),
+                rng.pick(&nums).to_string(),
+            ],
             _ => vec!["free-free".into(), f.into(), "--speed".into(), rng.pick(&nums).to_string(), "--modes".into(), rng.pick(&nums).to_string()],
         };
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
@@ -257,7 +284,15 @@ fn random_rotor(rng: &mut Rng) -> Rotor {
     let disks = (0..1 + rng.below(3)).map(|_| (2 + rng.below(n - 1), 5.0 + 50.0 * rng.unit(), 0.05 + 0.5 * rng.unit(), 0.03 + 0.3 * rng.unit())).collect();
     let b0 = 1 + rng.below(2);
     let b1 = n + 1 - rng.below(2);
-    Rotor { rotor, pedestal, disks, bearings: [(b0, b0), (b1, b1)], k: 1e6 * (1.0 + 20.0 * rng.unit()), c: 100.0 + 2000.0 * rng.unit(), ground_k: 1e8 * (1.0 + rng.unit()) }
+    Rotor {
+        rotor,
+        pedestal,
+        disks,
+        bearings: [(b0, b0), (b1, b1)],
+        k: 1e6 * (1.0 + 20.0 * rng.unit()),
+        c: 100.0 + 2000.0 * rng.unit(),
+        ground_k: 1e8 * (1.0 + rng.unit()),
+    }
 }
 
 /// The rotor as a model file, in SI or US units, with the rotor shaft first or second.
@@ -275,7 +310,12 @@ fn rotor_text(r: &Rotor, us: bool, pedestal_first: bool) -> String {
         }
         o
     };
-    let mut o = format!("units = \"{}\"\n[[material]]\nname = \"steel\"\ndensity = {:e}\ne = {:e}\nnu = 0.3\n", if us { "us" } else { "si" }, 7800.0 * m / (l * l * l), 2.0e11 * f / (l * l));
+    let mut o = format!(
+        "units = \"{}\"\n[[material]]\nname = \"steel\"\ndensity = {:e}\ne = {:e}\nnu = 0.3\n",
+        if us { "us" } else { "si" },
+        7800.0 * m / (l * l * l),
+        2.0e11 * f / (l * l)
+    );
     if pedestal_first {
         o += &shaft("pedestal", 0.0, &r.pedestal);
         o += &shaft("rotor", 1.0, &r.rotor);
@@ -287,10 +327,26 @@ fn rotor_text(r: &Rotor, us: bool, pedestal_first: bool) -> String {
         o += &format!("[[disk]]\nstation = {}\nmass = {:e}\nip = {:e}\nit = {:e}\n", rs(s), mass * m, ip * m * l * l, it * m * l * l);
     }
     for (k, &(a, b)) in r.bearings.iter().enumerate() {
-        o += &format!("[[bearing]]\nname = \"b{k}\"\nstations = [{}, {}]\nkxx = {:e}\nkyy = {:e}\ncxx = {:e}\ncyy = {:e}\n", rs(a), ps(b), r.k * f / l, 1.3 * r.k * f / l, r.c * f / l, r.c * f / l);
+        o += &format!(
+            "[[bearing]]\nname = \"b{k}\"\nstations = [{}, {}]\nkxx = {:e}\nkyy = {:e}\ncxx = {:e}\ncyy = {:e}\n",
+            rs(a),
+            ps(b),
+            r.k * f / l,
+            1.3 * r.k * f / l,
+            r.c * f / l,
+            r.c * f / l
+        );
     }
     for (k, s) in [1, n].into_iter().enumerate() {
-        o += &format!("[[support]]\nname = \"g{k}\"\nstation = {}\nkx = {:e}\nky = {:e}\ncx = {:e}\ncy = {:e}\nmass = {:e}\n", ps(s), r.ground_k * f / l, r.ground_k * f / l, 1e3 * f / l, 1e3 * f / l, 3.0 * m);
+        o += &format!(
+            "[[support]]\nname = \"g{k}\"\nstation = {}\nkx = {:e}\nky = {:e}\ncx = {:e}\ncy = {:e}\nmass = {:e}\n",
+            ps(s),
+            r.ground_k * f / l,
+            r.ground_k * f / l,
+            1e3 * f / l,
+            1e3 * f / l,
+            3.0 * m
+        );
     }
     o
 }

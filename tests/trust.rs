@@ -77,13 +77,23 @@ fn a_soft_bearing_keeps_its_modes() {
     let stiff = common::parse(&text);
     let (a, b) = (common::modes_at(&soft, 1000.0), common::modes_at(&stiff, 1000.0));
     assert_eq!(a.rigid_body_modes, 0);
-    assert_eq!(a.modes.len() + a.overdamped_roots.len(), b.modes.len() + b.overdamped_roots.len());
+    assert_eq!(a.modes.len(), b.modes.len());
     // the lowest soft mode: nearly a rigid bounce of the whole rotor on 2 × 1 N/m, ω ≈ √(2/m)
     // (the disks sit off centre, so bounce and rock couple: 0.2 % lower)
     let mass: f64 = soft.elements.iter().map(|e| e.section.rho_a * e.length).sum::<f64>() + soft.disks.iter().map(|d| d.mass).sum::<f64>();
     let w0 = a.modes[0].eigenvalue[1];
     common::assert_rel(w0, (2.0 / mass).sqrt(), 1e-2, "rigid bounce on the soft bearings");
     assert!(w0 < 1e-2 * b.modes[0].eigenvalue[1]);
+    // a soft, heavily damped foundation direction (ky = 1 lbf/in with its 450 lbf·s/in) gives
+    // overdamped roots near zero: they are roots of the model, not rigid-body modes (the
+    // relative cut once dropped two of them)
+    let sd = std::fs::read_to_string(common::root().join("examples/jafri/single_disk_loose.toml")).unwrap();
+    let soft_sd = common::parse(&sd.replace("ky = 1233333.3333333333", "ky = 1.0"));
+    let (c, d) = (common::modes_at(&soft_sd, 0.0), common::modes_at(&common::parse(&sd), 0.0));
+    assert_eq!(c.rigid_body_modes, 0);
+    // every eigenvalue is accounted for: a mode or complex root is a conjugate pair, a real root one
+    let count = |r: &whirl::analysis::modes::ModalResult| 2 * r.modes.len() + r.overdamped_roots.iter().map(|x| if x[1] > 0.0 { 2 } else { 1 }).sum::<usize>();
+    assert_eq!(count(&c), count(&d));
     // free-free: the rigid-body modes are counted, not reported
     let ff = whirl::analysis::free_free::free_free(&stiff, 0.0, Default::default()).unwrap();
     assert!(ff.rigid_body_modes >= 2 && ff.modes[0].frequency_hz > 1.0);
@@ -210,4 +220,28 @@ fn the_library_refuses_non_finite_speeds() {
         let e = whirl::analysis::modes::analyze(&sys, rpm, Default::default()).unwrap_err();
         assert!(e.is_input(), "{e}");
     }
+}
+
+/// The critical-speed map follows each mode by its shape: a line is one mode, so it rises
+/// with the bearing stiffness (a stiffer support cannot lower a mode's critical speed) and
+/// never jumps to another branch (it once went from 28 800 to 7 170 rpm between two
+/// stiffnesses); the bearings' own stiffness curves come with it.
+#[test]
+fn the_critical_map_follows_modes() {
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let (lo, hi) = whirl::analysis::critical_map::default_range(&m);
+    let c = whirl::analysis::critical_map::critical_map(&m, &[], lo, hi, 25, 4).unwrap();
+    for k in 0..4 {
+        let line: Vec<f64> = c.forward_rpm.iter().filter_map(|row| row[k]).collect();
+        assert!(line.len() >= 20, "mode {k} is followed over the sweep");
+        for w in line.windows(2) {
+            assert!(w[1] >= w[0] * (1.0 - 1e-6), "mode {}: {} then {} rpm", k + 1, w[0], w[1]);
+            assert!(w[1] <= 2.0 * w[0], "mode {}: jumps from {} to {} rpm", k + 1, w[0], w[1]);
+        }
+    }
+    assert_eq!(c.bearing_curves.len(), 2);
+    let b = &c.bearing_curves[0];
+    assert_eq!(b.speeds_rpm.len(), 6);
+    let lbf_in = whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Stiffness);
+    common::assert_rel(b.kxx[0], 5.6e5 * lbf_in, 1e-12, "Table D4 kxx at 0 rpm");
 }

@@ -96,6 +96,34 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     Ok(track(speeds, &results, n_modes, warnings))
 }
 
+/// Match each previous shape to one candidate: pairs assigned greedily by decreasing MAC, ties
+/// broken by closeness in frequency; `(shape, frequency)` in, `(candidate, MAC)` per previous
+/// shape out (`None` when the candidates ran out). With `window = Some(r)`, a candidate whose
+/// frequency differs from the previous one by more than the factor r is not a continuation. The
+/// one mode matcher of the Campbell diagram and the critical-speed map.
+pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], window: Option<f64>) -> Vec<Option<(usize, f64)>> {
+    let mut scores = Vec::new();
+    for (a, p) in prev.iter().enumerate() {
+        for (b, c) in cands.iter().enumerate() {
+            if window.is_some_and(|r| !(c.1 <= r * p.1 && p.1 <= r * c.1)) {
+                continue;
+            }
+            let df = (p.1 - c.1).abs() / p.1.abs().max(1e-12);
+            scores.push((mac(p.0, c.0), df, a, b));
+        }
+    }
+    scores.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.total_cmp(&y.1)));
+    let mut got: Vec<Option<(usize, f64)>> = vec![None; prev.len()];
+    let mut used = vec![false; cands.len()];
+    for (s, _, a, b) in scores {
+        if got[a].is_none() && !used[b] {
+            got[a] = Some((b, s));
+            used[b] = true;
+        }
+    }
+    got
+}
+
 /// Track modes through precomputed modal results (see module docs).
 pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: Vec<String>) -> Campbell {
     let n = n_modes.min(results[0].modes.len());
@@ -126,22 +154,11 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
     }
     for r in &results[1..] {
         let cands: Vec<&Mode> = r.modes.iter().take(2 * n + 4).collect();
-        let mut scores = Vec::new();
-        for (a, p) in prev.iter().enumerate() {
-            for (b, c) in cands.iter().enumerate() {
-                let df = (p.frequency_hz - c.frequency_hz).abs() / p.frequency_hz.max(1e-12);
-                scores.push((mac(&p.vector, &c.vector), df, a, b));
-            }
-        }
-        scores.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.total_cmp(&y.1)));
-        let mut got: Vec<Option<(usize, f64)>> = vec![None; prev.len()];
-        let mut used = vec![false; cands.len()];
-        for (s, _, a, b) in scores {
-            if got[a].is_none() && !used[b] {
-                got[a] = Some((b, s));
-                used[b] = true;
-            }
-        }
+        let got = match_by_mac(
+            &prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
+            &cands.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
+            None,
+        );
         for (a, g) in got.iter().enumerate() {
             // fewer candidates than tracked modes cannot happen while `2n + 4 ≥ n`, unless the
             // model loses modes (then the mode keeps its last shape and frequency)

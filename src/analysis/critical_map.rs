@@ -7,7 +7,10 @@
 //! `(−Ω² M + iΩ·Ω G + K) q = 0`, i.e. the generalized problem `K q = Ω² (M − iG) q`
 //! (Friswell §5.8, undamped critical speeds). Massless coordinates are condensed statically,
 //! exactly (they carry neither mass nor gyroscopic terms). Real positive eigenvalues `μ = Ω²`
-//! are the criticals; their whirl (forward/backward) comes from the mode shape.
+//! are the criticals; their whirl (forward/backward) comes from the mode shape. Each forward
+//! critical is followed from one stiffness to the next by its shape (MAC,
+//! [`crate::analysis::campbell::match_by_mac`]), so that a line of the map is one mode, not the
+//! n-th lowest root; the bearings' own kxx and kyy versus speed are returned to overlay.
 
 use std::sync::Arc;
 
@@ -28,16 +31,48 @@ use crate::units::rad_to_rpm;
 pub struct CriticalMap {
     /// swept bearing stiffness, N/m
     pub stiffness: Vec<f64>,
-    /// forward synchronous critical speeds (rpm) at each stiffness, lowest first
-    pub forward_rpm: Vec<Vec<f64>>,
-    /// backward synchronous critical speeds (rpm)
+    /// forward synchronous critical speeds (rpm): `forward_rpm[p][k]` is mode k (followed from
+    /// stiffness to stiffness by its shape, MAC) at stiffness p; null where the mode has no
+    /// critical speed
+    pub forward_rpm: Vec<Vec<Option<f64>>>,
+    /// backward synchronous critical speeds (rpm) at each stiffness, lowest first
     pub backward_rpm: Vec<Vec<f64>>,
     /// the swept connections
     pub bearings: Vec<String>,
+    /// the swept bearings' own stiffness versus speed (from their tables), to overlay: where
+    /// a bearing's curve crosses a critical-speed line the rotor runs at that critical
+    pub bearing_curves: Vec<BearingCurve>,
 }
 
-/// Synchronous undamped critical speeds (rpm) of a system: (forward, backward).
+/// A bearing's direct stiffnesses versus speed.
+#[derive(Clone, Debug, Serialize)]
+pub struct BearingCurve {
+    /// the bearing's name
+    pub name: String,
+    /// speeds, rpm
+    pub speeds_rpm: Vec<f64>,
+    /// kxx at those speeds, N/m
+    pub kxx: Vec<f64>,
+    /// kyy at those speeds, N/m
+    pub kyy: Vec<f64>,
+}
+
+/// One synchronous critical speed and its shape over the massive coordinates.
+struct Critical {
+    rpm: f64,
+    whirl: Whirl,
+    shape: Vec<[f64; 2]>,
+}
+
+/// Synchronous undamped critical speeds (rpm) of a system: (forward, backward), lowest first.
 pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f64>, Vec<f64>)> {
+    let all = synchronous(sys)?;
+    let pick = |f: &dyn Fn(Whirl) -> bool| all.iter().filter(|c| f(c.whirl)).map(|c| c.rpm).take(n_max).collect();
+    Ok((pick(&|w| w != Whirl::Backward), pick(&|w| w == Whirl::Backward)))
+}
+
+/// Every synchronous critical, lowest first.
+fn synchronous(sys: &System) -> crate::Result<Vec<Critical>> {
     let mats = sys.at(0.0, AssemblyOptions { undamped: true });
     let n = sys.n;
     let g = &sys.g;
@@ -48,13 +83,9 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
     let b = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(mats.m[(massive[i], massive[j])], -g[(massive[i], massive[j])]));
     let kc = Mat::<c64>::from_fn(nm, nm, |i, j| c64::new(k[(i, j)], 0.0));
     let a = b.partial_piv_lu().solve(&kc);
-    let eig = a.eigen().map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
-    let (s, u) = (eig.S(), eig.U());
-    let mut fwd = Vec::new();
-    let mut bwd = Vec::new();
-    // node index of each massive coordinate, to find the largest translation
-    for kk in 0..nm {
-        let mu = s[kk];
+    let (s, u) = crate::solver::dense::eigen_complex(&a)?;
+    let mut out = Vec::new();
+    for (kk, mu) in s.iter().enumerate() {
         if !(mu.re > 0.0) || mu.im.abs() > 1e-6 * mu.re {
             continue;
         }
@@ -80,16 +111,10 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
             }
             None => Whirl::Planar,
         };
-        match whirl {
-            Whirl::Backward => bwd.push(rad_to_rpm(w)),
-            _ => fwd.push(rad_to_rpm(w)),
-        }
+        out.push(Critical { rpm: rad_to_rpm(w), whirl, shape: (0..nm).map(|p| [u[(p, kk)].re, u[(p, kk)].im]).collect() });
     }
-    fwd.sort_by(f64::total_cmp);
-    bwd.sort_by(f64::total_cmp);
-    fwd.truncate(n_max);
-    bwd.truncate(n_max);
-    Ok((fwd, bwd))
+    out.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+    Ok(out)
 }
 
 /// Sweep the stiffness of the bearings (all `[[bearing]]` when `which` is empty) over
@@ -126,20 +151,72 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
         forward_rpm: Vec::new(),
         backward_rpm: Vec::new(),
         bearings: idx.iter().map(|&i| model.connections[i].name.clone()).collect(),
+        bearing_curves: idx.iter().map(|&i| bearing_curve(&model.connections[i])).collect(),
     };
+    // the modes followed: the lowest `n_modes` forward criticals at the first stiffness
+    let mut prev: Vec<Critical> = Vec::new();
     for p in 0..points {
         let k = k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64);
         let mut m = model.clone();
         for &i in &idx {
             m.connections[i].law = Arc::new(Tabulated::isotropic(k, 0.0));
         }
-        let sys = System::new(&m)?;
-        let (fw, bw) = synchronous_criticals(&sys, n_modes)?;
+        let all = synchronous(&System::new(&m)?)?;
+        let (fw, bw): (Vec<Critical>, Vec<Critical>) = all.into_iter().partition(|c| c.whirl != Whirl::Backward);
+        let row = if p == 0 {
+            prev = fw.into_iter().take(n_modes).collect();
+            prev.iter().map(|c| Some(c.rpm)).collect()
+        } else {
+            let cands: Vec<Critical> = fw.into_iter().take(2 * n_modes + 4).collect();
+            let got = crate::analysis::campbell::match_by_mac(
+                &prev.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
+                &cands.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
+                Some(CONTINUATION),
+            );
+            let row: Vec<Option<f64>> = got.iter().map(|g| g.map(|(b, _)| cands[b].rpm)).collect();
+            let mut cands: Vec<Option<Critical>> = cands.into_iter().map(Some).collect();
+            for (a, g) in got.iter().enumerate() {
+                if let Some(c) = g.and_then(|(b, _)| cands[b].take()) {
+                    prev[a] = c;
+                }
+            }
+            row
+        };
         out.stiffness.push(k);
-        out.forward_rpm.push(fw);
-        out.backward_rpm.push(bw);
+        out.forward_rpm.push(row);
+        out.backward_rpm.push(bw.iter().take(n_modes).map(|c| c.rpm).collect());
     }
     Ok(out)
+}
+
+/// The largest factor by which a followed critical speed may change from one stiffness to the
+/// next (the sweep's steps change a bearing-dominated critical by √(k ratio) at most).
+const CONTINUATION: f64 = 2.0;
+
+/// A bearing's kxx and kyy over its table speeds (0 and 20 000 rpm for constants).
+fn bearing_curve(c: &crate::model::Connection) -> BearingCurve {
+    let mut speeds: Vec<f64> = c
+        .law
+        .tables()
+        .iter()
+        .filter_map(|(_, t)| match t {
+            crate::model::SpeedTable::Table { speeds_rpm, .. } => Some(speeds_rpm.clone()),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    if speeds.len() < 2 {
+        speeds = vec![0.0, 20_000.0];
+    }
+    let at = |rpm: f64| c.coefficients(&crate::model::law::LinearContext { rpm, spin: 0.0, whirl: None, undamped: true }).k;
+    BearingCurve {
+        name: c.name.clone(),
+        kxx: speeds.iter().map(|&r| at(r)[0][0]).collect(),
+        kyy: speeds.iter().map(|&r| at(r)[1][1]).collect(),
+        speeds_rpm: speeds,
+    }
 }
 
 /// The default sweep: two decades either side of the bearings' mean `kxx` at 0 rpm (1e7 N/m

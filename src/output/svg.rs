@@ -319,7 +319,7 @@ pub fn critical_map_svg(cm: &CriticalMap, u: crate::units::UnitSystem) -> String
     let ks: Vec<f64> = cm.stiffness.iter().map(|k| u.from_si(Quantity::Stiffness, *k)).collect();
     let (kmin, kmax) = (ks[0], ks[ks.len() - 1]);
     let nmodes = cm.forward_rpm.iter().map(|v| v.len()).max().unwrap_or(0);
-    let ymax = max_of(cm.forward_rpm.iter().flat_map(|v| v.iter())) * 1.05;
+    let ymax = max_of(cm.forward_rpm.iter().flatten().flatten()) * 1.05;
     let mut ch = Chart::new(
         &format!("undamped critical speed map (bearings: {})", cm.bearings.join(", ")),
         &format!("bearing stiffness ({})", u.label(Quantity::Stiffness)),
@@ -329,12 +329,28 @@ pub fn critical_map_svg(cm: &CriticalMap, u: crate::units::UnitSystem) -> String
         true,
     );
     for m in 0..nmodes {
-        let pts: Vec<(f64, f64)> = ks.iter().zip(&cm.forward_rpm).filter_map(|(k, v)| v.get(m).map(|f| (*k, *f))).collect();
+        let pts: Vec<(f64, f64)> = ks.iter().zip(&cm.forward_rpm).filter_map(|(k, v)| v.get(m).copied().flatten().map(|f| (*k, f))).collect();
         ch.svg.polyline(&ch.clip(&pts), FWD, 2.0, None);
         if let Some(p) = pts.last() {
             ch.svg.text(ch.px(p.0) - 4.0, ch.py(p.1) - 5.0, &format!("{}", m + 1), 11.0, "end", FWD);
         }
     }
+    // the bearings' own kxx (solid) and kyy (dashed) versus speed: where they cross a line, the
+    // rotor runs at that critical speed
+    let colors = ["#2e7d32", "#ef6c00", "#6a1b9a", "#00838f"];
+    let mut legend: Vec<(String, &str, Option<&str>)> = vec![("forward criticals".into(), FWD, None)];
+    for (b, curve) in cm.bearing_curves.iter().enumerate() {
+        let col = colors[b % colors.len()];
+        for (vals, dash) in [(&curve.kxx, None), (&curve.kyy, Some("6,4"))] {
+            let pts: Vec<(f64, f64)> =
+                vals.iter().zip(&curve.speeds_rpm).filter(|(k, _)| **k > 0.0).map(|(k, r)| (u.from_si(Quantity::Stiffness, *k), *r)).collect();
+            let inside: Vec<(f64, f64)> = pts.into_iter().filter(|p| p.0 >= kmin && p.0 <= kmax).collect();
+            ch.svg.polyline(&ch.clip(&inside), col, 1.4, dash);
+        }
+        legend.push((format!("{} kxx / kyy", curve.name), col, None));
+    }
+    let items: Vec<(&str, &str, Option<&str>)> = legend.iter().map(|(a, b, c)| (a.as_str(), *b, *c)).collect();
+    ch.legend(&items);
     ch.finish()
 }
 

@@ -154,7 +154,7 @@ pub fn critical_map_table(c: &CriticalMap, u: UnitSystem) -> String {
     for (k, v) in c.stiffness.iter().zip(&c.forward_rpm) {
         let _ = write!(o, "{:>14.4e}", u.from_si(Quantity::Stiffness, *k));
         for m in 0..n {
-            match v.get(m) {
+            match v.get(m).copied().flatten() {
                 Some(f) => {
                     let _ = write!(o, " {f:>10.1}");
                 }

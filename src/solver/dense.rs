@@ -57,6 +57,22 @@ pub fn eigen(a: &Mat<f64>, vectors: bool) -> crate::Result<(Vec<c64>, Option<Mat
     Ok((lambda, vecs))
 }
 
+/// Every eigenvalue and right eigenvector (columns) of a complex matrix, with the same choices
+/// as [`eigen`].
+pub fn eigen_complex(a: &Mat<c64>) -> crate::Result<(Vec<c64>, Mat<c64>)> {
+    let n = a.nrows();
+    let par = Par::Seq;
+    let auto = <EvdParams as Auto<c64>>::auto();
+    let schur = SchurParams { blocking_threshold: usize::MAX, ..<SchurParams as Auto<c64>>::auto() };
+    let params: Spec<EvdParams, c64> = EvdParams { schur, ..auto }.into();
+    let mut s = Diag::<c64>::zeros(n);
+    let mut u = Mat::<c64>::zeros(n, n);
+    let mut mem = MemBuffer::new(evd::evd_scratch::<c64>(n, ComputeEigenvectors::No, ComputeEigenvectors::Yes, par, params));
+    evd::evd_cplx(a.as_ref(), s.as_mut(), None, Some(u.as_mut()), par, MemStack::new(&mut mem), params)
+        .map_err(|e| crate::Error::EigenSolver { speed_rpm: None, detail: format!("{e:?}") })?;
+    Ok(((0..n).map(|k| s[k]).collect(), u))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
