@@ -370,7 +370,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             if let Some(t) = fit_target.filter(|t| !(t.is_finite() && *t >= 0.0)) {
                 return Err(arg_err("--fit-target", t, "must be a radial fit ≥ 0 in the file's length unit"));
             }
-            let r = whirl::fit::report(&fm, &sp, fit_target.map(|t| t * l), stress_speed);
+            let r = whirl::fit::report(&fm, &sp, fit_target.map(|t| t * l), stress_speed)?;
             emit(json, &file, units, &r, || report::fit_table(&r, units, &title))?;
             svg_out(&svg, || plot::fit_svg(&r, units, &title))?;
             svg_out(&stress_svg, || plot::fit_stress_svg(&r, units, &title))?;
@@ -379,7 +379,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 let mut others = Vec::new();
                 for f in &compare {
                     let (m2, _, t2) = fit_file::load_fit(f)?;
-                    others.push((t2, whirl::fit::report(&m2, &sp, None, 0.0)));
+                    others.push((t2, whirl::fit::report(&m2, &sp, None, 0.0)?));
                 }
                 let mut curves = vec![(title.clone(), &r)];
                 curves.extend(others.iter().map(|(t, rr)| (t.clone(), rr)));

@@ -289,7 +289,7 @@ fn a_vanishing_outer_ring_reduces_to_two_rings() {
 #[test]
 fn tresca_at_rest_is_lame() {
     let (m, _, _) = whirl::io::fit_file::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
-    let r = whirl::fit::report(&m, &[0.0], None, 0.0);
+    let r = whirl::fit::report(&m, &[0.0], None, 0.0).unwrap();
     let p = r.interfaces[0].pressure;
     let (a, b) = (m.rings[1].inner_radius, m.rings[1].outer_radius);
     let rings = &r.at_speed[0].rings;

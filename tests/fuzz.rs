@@ -384,3 +384,27 @@ fn random_rotors_have_symmetric_matrices_and_answers_independent_of_units_and_nu
         }
     }
 }
+
+#[test]
+fn mutated_fit_files_never_panic_or_give_nan() {
+    let dir = common::root().join("examples/fit");
+    let mut files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap()).collect();
+    files.sort();
+    let mut rng = Rng(env_usize("WHIRL_FUZZ_SEED", 1) as u64 ^ 0xf17);
+    let speeds: Vec<f64> = (0..=15).map(|k| 1000.0 * k as f64).collect();
+    for case in 0..env_usize("WHIRL_FUZZ_CASES", 300) {
+        let i = rng.below(files.len());
+        let text = mutate(&files[i], &mut rng);
+        let sp = speeds.clone();
+        let t = text.clone();
+        let r = guarded(format!("fit case {case}"), move || {
+            let Ok((m, _, _)) = whirl::io::fit_file::parse_fit(Path::new("fit.toml"), &t) else { return Ok(()) };
+            // an error is an orderly answer; a report must be finite throughout
+            match whirl::fit::report(&m, &sp, Some(1e-5), 5000.0) {
+                Ok(r) if r.interfaces.iter().any(|f| !f.pressure.is_finite()) => Err("a non-finite pressure".into()),
+                _ => Ok(()),
+            }
+        });
+        assert!(r.is_ok(), "{}\n--- fit file ---\n{text}", r.unwrap_err());
+    }
+}

@@ -501,7 +501,30 @@ pub struct RingDistribution {
 
 /// Evaluate a fit model over `speeds_rpm`; `fit_target` (SI, m) asks for the speed at which
 /// each fit is down to it; `stress_rpm` is the speed of the stress distribution.
-pub fn report(m: &FitModel, speeds_rpm: &[f64], fit_target: Option<f64>, stress_rpm: f64) -> FitReport {
+///
+/// An error when a number of the report is not finite (extreme inputs), naming what.
+pub fn report(m: &FitModel, speeds_rpm: &[f64], fit_target: Option<f64>, stress_rpm: f64) -> crate::Result<FitReport> {
+    let r = report_values(m, speeds_rpm, fit_target, stress_rpm);
+    let bad = |what: &str| {
+        Err(crate::Error::NoResult { analysis: "fit", why: format!("the {what} is not a finite number; check the rings' dimensions, moduli and densities") })
+    };
+    if r.interfaces.iter().any(|f| !(f.pressure.is_finite() && f.radius.is_finite() && f.friction_moment_capacity.is_none_or(f64::is_finite))) {
+        return bad("pressure at rest");
+    }
+    for s in &r.at_speed {
+        if s.pressure.iter().chain(&s.fit).chain(&s.assembled_radius).any(|x| !x.is_finite())
+            || s.rings.iter().any(|x| !(x.max_von_mises_over_yield.is_finite() && x.max_tresca_over_yield.is_finite()))
+        {
+            return bad(&format!("result at {} rpm", s.speed_rpm));
+        }
+    }
+    if r.stress_distribution.rings.iter().any(|x| x.sigma_r.iter().chain(&x.sigma_t).chain(&x.von_mises).any(|v| !v.is_finite())) {
+        return bad("stress distribution");
+    }
+    Ok(r)
+}
+
+fn report_values(m: &FitModel, speeds_rpm: &[f64], fit_target: Option<f64>, stress_rpm: f64) -> FitReport {
     use crate::units::{rad_to_rpm, rpm_to_rad};
     let w_max = rpm_to_rad(1.0e6);
     let rest = m.state(0.0);

@@ -1,11 +1,14 @@
 //! Speed ranges as written on the command line and in study files.
 
-/// `START:STOP` → (START, STOP) in rpm, with 0 ≤ START < STOP, both finite.
+/// The highest speed whirl analyses, rpm (well above any rotor's).
+pub const MAX_RPM: f64 = 1e7;
+
+/// `START:STOP` → (START, STOP) in rpm, with 0 ≤ START < STOP ≤ [`MAX_RPM`].
 pub fn parse_span(s: &str) -> Result<(f64, f64), String> {
-    let bad = || format!("range '{s}' must be START:STOP in rpm with 0 ≤ START < STOP, e.g. 0:15000");
+    let bad = || format!("range '{s}' must be START:STOP in rpm with 0 ≤ START < STOP ≤ 1e7, e.g. 0:15000");
     let (a, b) = s.split_once(':').ok_or_else(bad)?;
     let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
-    if !(a >= 0.0 && b > a && b.is_finite()) {
+    if !(a >= 0.0 && b > a && b <= MAX_RPM) {
         return Err(bad());
     }
     Ok((a, b))
@@ -24,8 +27,8 @@ pub fn parse_range(s: &str) -> Result<Vec<f64>, String> {
     }
     let v: Vec<f64> = parts.iter().map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     let (a, b, h) = (v[0], v[1], v[2]);
-    if !(h > 0.0) || !(b > a) || a < 0.0 || !b.is_finite() {
-        return Err(format!("speed range '{s}': need 0 ≤ START < STOP (finite) and STEP > 0"));
+    if !(h > 0.0) || !(b > a) || a < 0.0 || !(b <= MAX_RPM) {
+        return Err(format!("speed range '{s}': need 0 ≤ START < STOP ≤ 1e7 rpm and STEP > 0"));
     }
     let count = (b - a) / h + 1e-9;
     if !(count < MAX_SPEEDS as f64) {
