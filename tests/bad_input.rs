@@ -133,12 +133,13 @@ fn cli_exits_nonzero_with_the_place() {
 #[test]
 fn negative_loss_factor_and_interface_models() {
     bad("name = \"rotor\"\n", "name = \"rotor\"\nloss_factor = -0.1\n", "loss_factor = -0.1", "must be zero or positive");
-    let with_fit = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"coulomb\"\nmoment_damping = 1.0\n";
+    let with_fit = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"coulomb\"\nfriction_moment = 2.0\nmoment_damping = 1.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &with_fit).unwrap_err().to_string();
-    assert!(
-        e.contains("time-domain solver") && e.starts_with(&format!("model.toml:{}:", with_fit.lines().position(|l| l.contains("coulomb")).unwrap() + 1)),
-        "{e}"
-    );
+    let line = with_fit.lines().position(|l| l.contains("moment_damping")).unwrap() + 1;
+    assert!(e.contains("moment_damping does not belong to model = \"coulomb\"") && e.starts_with(&format!("model.toml:{line}:")), "{e}");
+    let slip = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"stick-slip\"\nfriction_moment = 2.0\n";
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &slip).unwrap_err().to_string();
+    assert!(e.contains("needs a positive moment_stiffness"), "{e}");
     let hyst = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nmoment_damping = 1.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
     assert!(e.contains("needs hysteretic_damping"), "{e}");

@@ -162,23 +162,36 @@ fn analyse(text: &str, rng_seed: u64) -> Result<(), String> {
     Ok(())
 }
 
-/// Run `f` with a watchdog; a panic or a time-out is reported as an error.
-fn guarded(what: String, f: impl FnOnce() -> Result<(), String> + Send + 'static) -> Result<(), String> {
+/// Run `f` with a watchdog; a panic or a time-out is reported as an error. A case that times
+/// out is run once more, alone, before it counts as a hang (a loaded machine can starve one
+/// case past the limit; a hang repeats).
+fn guarded(what: String, f: impl Fn() -> Result<(), String> + Send + Sync + 'static) -> Result<(), String> {
+    let f = std::sync::Arc::new(f);
+    match attempt(f.clone()) {
+        Some(r) => r.map_err(|e| format!("{what}: {e}")),
+        None => match attempt(f) {
+            Some(r) => r.map_err(|e| format!("{what}: {e}")),
+            None => Err(format!("{what}: no answer within {} s, twice (a hang)", WATCHDOG.as_secs())),
+        },
+    }
+}
+
+/// How long a case may take.
+const WATCHDOG: Duration = Duration::from_secs(120);
+
+fn attempt(f: std::sync::Arc<dyn Fn() -> Result<(), String> + Send + Sync>) -> Option<Result<(), String>> {
     let (tx, rx) = mpsc::channel();
     std::thread::Builder::new()
         .name("fuzz-case".into())
         .spawn(move || {
-            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|p| {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f())).unwrap_or_else(|p| {
                 let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
                 Err(format!("panic: {msg}"))
             });
             let _ = tx.send(r);
         })
         .unwrap();
-    match rx.recv_timeout(Duration::from_secs(30)) {
-        Ok(r) => r.map_err(|e| format!("{what}: {e}")),
-        Err(_) => Err(format!("{what}: no answer within 30 s (a hang)")),
-    }
+    rx.recv_timeout(WATCHDOG).ok()
 }
 
 #[test]

@@ -73,7 +73,7 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
 
 /// Every synchronous critical, lowest first.
 fn synchronous(sys: &System) -> crate::Result<Vec<Critical>> {
-    let mats = sys.at(0.0, AssemblyOptions { undamped: true });
+    let mats = sys.at(0.0, AssemblyOptions { undamped: true, amplitude: None });
     let n = sys.n;
     let g = &sys.g;
     let massive: Vec<usize> = (0..n).filter(|&i| (0..n).any(|k| mats.m[(i, k)] != 0.0 || g[(i, k)] != 0.0)).collect();
@@ -210,7 +210,7 @@ fn bearing_curve(c: &crate::model::Connection) -> BearingCurve {
     if speeds.len() < 2 {
         speeds = vec![0.0, 20_000.0];
     }
-    let at = |rpm: f64| c.coefficients(&crate::model::law::LinearContext { rpm, spin: 0.0, whirl: None, undamped: true }).k;
+    let at = |rpm: f64| c.coefficients(&crate::model::law::LinearContext { rpm, spin: 0.0, whirl: None, undamped: true, amplitude: None }).k;
     BearingCurve {
         name: c.name.clone(),
         kxx: speeds.iter().map(|&r| at(r)[0][0]).collect(),
@@ -228,7 +228,7 @@ pub fn default_range(model: &Model) -> (f64, f64) {
 
 /// Mean `kxx` at 0 rpm of the model's bearings (N/m).
 pub fn mean_bearing_stiffness(model: &Model) -> Option<f64> {
-    let ctx = crate::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true };
+    let ctx = crate::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true, amplitude: None };
     let ks: Vec<f64> =
         model.connections.iter().filter(|c| c.kind == ConnectionKind::Bearing).map(|c| c.coefficients(&ctx).k[0][0]).filter(|k| *k > 0.0).collect();
     (!ks.is_empty()).then(|| ks.iter().sum::<f64>() / ks.len() as f64)

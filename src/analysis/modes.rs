@@ -221,10 +221,28 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
         return Ok(Spectrum { roots, scale: r.modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).fold(0.0, f64::max), neutral: false });
     }
     check_speed_value(rpm)?;
+    check_linearizable(sys, opt)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
     let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
+}
+
+/// A model the linear analyses can solve as asked: a law without a small-amplitude
+/// linearization (a pure Coulomb slider sticks: a rigid joint) needs an amplitude.
+fn check_linearizable(sys: &System, opt: ModalOptions) -> crate::Result<()> {
+    if opt.assembly.amplitude.is_none() {
+        if let Some(c) = sys.model().connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
+            return Err(crate::Error::WrongConnection {
+                connection: c.name.clone(),
+                problem: format!(
+                    "its {} law has no small-amplitude linearization (the joint sticks); use `whirl limit-cycle` (amplitude-dependent), or model = \"stick-slip\" with a moment_stiffness for the stuck joint",
+                    c.law.name()
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// A speed the analyses accept: finite and ≥ 0 rpm.
@@ -311,6 +329,7 @@ fn signed_whirl(m: &Mode) -> f64 {
 /// ```
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
     check_speed_value(rpm)?;
+    check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = match opt.lowest {

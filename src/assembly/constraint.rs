@@ -20,7 +20,7 @@ pub struct RigidMode {
 /// the Jacobi-scaled `D K D`, `D = diag(K)^(−1/2)`, below 1e-12 of the largest (and for each
 /// coordinate without any stiffness). Returns how many there are.
 pub fn rigid_body_count(sys: &System) -> usize {
-    let mats = sys.at(0.0, AssemblyOptions { undamped: true });
+    let mats = sys.at(0.0, AssemblyOptions { undamped: true, amplitude: None });
     let n = sys.n;
     let loose = (0..n).filter(|&i| !(mats.k[(i, i)] > 0.0)).count();
     if loose > 0 {
@@ -36,7 +36,7 @@ pub fn rigid_body_count(sys: &System) -> usize {
 /// Whether the model has a rigid-body mode by the rule of [`rigid_body_count`], and which
 /// coordinate moves most in it.
 pub fn unconstrained_mode(sys: &System) -> Option<RigidMode> {
-    let mats = sys.at(0.0, AssemblyOptions { undamped: true });
+    let mats = sys.at(0.0, AssemblyOptions { undamped: true, amplitude: None });
     let n = sys.n;
     let model = sys.model();
     let name = |comp: usize| ["x", "y", "θy", "θx"][comp];

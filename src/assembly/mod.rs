@@ -93,6 +93,9 @@ pub struct Matrices {
 pub struct AssemblyOptions {
     /// drop all damping (C and the circulatory terms it creates): the undamped problem
     pub undamped: bool,
+    /// relative tilt amplitude (rad) at which friction laws are linearized (describing
+    /// functions); `None`: small amplitude
+    pub amplitude: Option<f64>,
 }
 
 /// Full coordinates of the x-plane `(w, s)` and y-plane pairs of an element's two nodes.
@@ -244,7 +247,7 @@ impl System {
                 if con.law.whirl_dependent() {
                     return false;
                 }
-                let co = con.coefficients(&LinearContext { rpm, spin: self.spin_at(con.i, w), whirl: None, undamped: false });
+                let co = con.coefficients(&LinearContext { rpm, spin: self.spin_at(con.i, w), whirl: None, undamped: false, amplitude: None });
                 if co.c.iter().flatten().any(|&v| v != 0.0) || (0..4).any(|a| (0..4).any(|b| co.k[a][b] != co.k[b][a])) {
                     return false;
                 }
@@ -292,7 +295,7 @@ impl System {
             }
         }
         for con in &self.model.connections {
-            let ctx = LinearContext { rpm, spin: self.spin_at(con.i, w), whirl, undamped: opt.undamped };
+            let ctx = LinearContext { rpm, spin: self.spin_at(con.i, w), whirl, undamped: opt.undamped, amplitude: opt.amplitude };
             let co = con.coefficients(&ctx);
             self.add_connection(&mut k, con.i, con.j, &phys_to_int(&co.k));
             if !opt.undamped {

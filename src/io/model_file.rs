@@ -22,7 +22,7 @@ use toml::Spanned;
 use super::num;
 use super::source::SourceMap;
 use crate::error::InputError;
-use crate::model::law::{HystereticInterface, Tabulated, ViscousInterface};
+use crate::model::law::{CoulombInterface, HystereticInterface, StickSlipInterface, Tabulated, ViscousInterface};
 use crate::model::{
     AXES, BeamTheory, Connection, ConnectionKind, DiskSpec, ElementSpec, Extrapolation, LayerSpec, Material, Model, ModelBuilder, ShaftSpec, SpeedTable,
 };
@@ -222,6 +222,7 @@ struct InterfaceIn {
     moment_stiffness: Option<S<f64>>,
     moment_damping: Option<S<f64>>,
     hysteretic_damping: Option<S<f64>>,
+    friction_moment: Option<S<f64>>,
     translational_stiffness: Option<S<f64>>,
     translational_damping: Option<S<f64>>,
 }
@@ -807,22 +808,46 @@ impl<'a> Reader<'a> {
     fn build_interface(&mut self, f: &S<InterfaceIn>, n: usize) -> Result<Connection, InputError> {
         let r = f.get_ref();
         let (i, j) = self.station_pair(&r.stations, false)?;
-        let hysteretic = match r.model.as_ref().map(|m| (m, m.get_ref().as_str())) {
-            None | Some((_, "viscous")) => false,
-            Some((_, "hysteretic")) => true,
-            Some((m, "coulomb")) => {
-                return self.err(m.span(), "model = \"coulomb\": the Coulomb interface is nonlinear and needs the time-domain solver, which whirl does not have yet; the linear analyses take \"viscous\" or \"hysteretic\"");
-            }
-            Some((m, o)) => return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default) and \"hysteretic\"")),
+        #[derive(PartialEq)]
+        enum Law {
+            Viscous,
+            Hysteretic,
+            Coulomb,
+            StickSlip,
+        }
+        let law = match r.model.as_ref().map(|m| (m, m.get_ref().as_str())) {
+            None | Some((_, "viscous")) => Law::Viscous,
+            Some((_, "hysteretic")) => Law::Hysteretic,
+            Some((_, "coulomb")) => Law::Coulomb,
+            Some((_, "stick-slip")) => Law::StickSlip,
+            Some((m, o)) => return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\"")),
         };
-        match (hysteretic, &r.moment_damping, &r.hysteretic_damping) {
-            (false, None, _) => return self.err(f.span(), "a viscous interface needs moment_damping (moment·time/rad)"),
-            (false, Some(_), Some(h)) => {
-                return self.err(h.span(), "hysteretic_damping belongs to model = \"hysteretic\"; a viscous interface takes moment_damping");
+        // which keys each law takes
+        let keys: [(&str, &Option<S<f64>>, [bool; 4]); 3] = [
+            ("moment_damping", &r.moment_damping, [true, false, false, false]),
+            ("hysteretic_damping", &r.hysteretic_damping, [false, true, false, false]),
+            ("friction_moment", &r.friction_moment, [false, false, true, true]),
+        ];
+        let li = match law {
+            Law::Viscous => 0,
+            Law::Hysteretic => 1,
+            Law::Coulomb => 2,
+            Law::StickSlip => 3,
+        };
+        let name_of = ["viscous", "hysteretic", "coulomb", "stick-slip"][li];
+        if let Some((key, ..)) = keys.iter().find(|(_, v, takes)| takes[li] && v.is_none()) {
+            return self.err(f.span(), format!("a {name_of} interface needs {key}"));
+        }
+        if let Some((key, Some(v), _)) = keys.iter().find(|(_, v, takes)| !takes[li] && v.is_some()) {
+            return self.err(v.span(), format!("{key} does not belong to model = \"{name_of}\""));
+        }
+        if law == Law::Coulomb {
+            if let Some(k) = &r.moment_stiffness {
+                return self.err(k.span(), "a coulomb interface has no moment_stiffness; a friction slider with an elastic spring is model = \"stick-slip\"");
             }
-            (true, _, None) => return self.err(f.span(), "a hysteretic interface needs hysteretic_damping (moment/rad, Jafri 2007 eq. 48–51)"),
-            (true, Some(d), Some(_)) => return self.err(d.span(), "a hysteretic interface takes hysteretic_damping, not moment_damping"),
-            _ => {}
+        }
+        if law == Law::StickSlip && r.moment_stiffness.as_ref().is_none_or(|k| !(*k.get_ref() > 0.0)) {
+            return self.err(f.span(), "a stick-slip interface needs a positive moment_stiffness (the elastic spring of the stuck joint)");
         }
         let fl = self.f();
         let translational_stiffness = fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?;
@@ -830,12 +855,18 @@ impl<'a> Reader<'a> {
         let moment_stiffness = fl.opt_nonneg(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?;
         let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
         let k = ConnectionKind::Interface;
-        Ok(if hysteretic {
-            let hysteretic_damping = self.f().opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
-            Connection::new(&name, k, i, j, HystereticInterface { moment_stiffness, hysteretic_damping, translational_stiffness, translational_damping })
-        } else {
-            let moment_damping = self.f().opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
-            Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
+        let friction_moment = fl.opt_nonneg(&r.friction_moment, "friction_moment", Q::MomentStiffness)?;
+        Ok(match law {
+            Law::Hysteretic => {
+                let hysteretic_damping = fl.opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
+                Connection::new(&name, k, i, j, HystereticInterface { moment_stiffness, hysteretic_damping, translational_stiffness, translational_damping })
+            }
+            Law::Viscous => {
+                let moment_damping = fl.opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
+                Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
+            }
+            Law::Coulomb => Connection::new(&name, k, i, j, CoulombInterface { friction_moment, translational_stiffness, translational_damping }),
+            Law::StickSlip => Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping }),
         })
     }
 }

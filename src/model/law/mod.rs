@@ -22,11 +22,15 @@ use std::fmt::Debug;
 
 use super::table::SpeedTable;
 
+mod coulomb;
 mod hysteretic;
+mod stick_slip;
 mod tabulated;
 mod viscous;
 
+pub use coulomb::CoulombInterface;
 pub use hysteretic::{HystereticInterface, slip_rate};
+pub use stick_slip::StickSlipInterface;
 pub use tabulated::Tabulated;
 pub use viscous::ViscousInterface;
 
@@ -45,6 +49,21 @@ pub struct LinearContext {
     pub whirl: Option<f64>,
     /// the undamped problem: damping and the circulatory stiffness it creates are dropped
     pub undamped: bool,
+    /// amplitude of a circular relative tilt whirl (rad) at which an amplitude-dependent
+    /// (friction) law is linearized by its describing function; `None`: small amplitude
+    pub amplitude: Option<f64>,
+}
+
+/// Where a law is evaluated in time integration.
+#[derive(Clone, Copy, Debug)]
+pub struct TimeContext {
+    /// reference speed, rpm
+    pub rpm: f64,
+    /// spin of station i's shaft, rad/s
+    pub spin: f64,
+    /// the angle that shaft has turned through, rad: the rotating frame of the interface is the
+    /// fixed frame turned by it
+    pub angle: f64,
 }
 
 /// `f = K Δ + C Δ̇`: stiffness and damping over `(x, y, θx, θy)`, SI.
@@ -87,6 +106,18 @@ pub trait ConnectionLaw: Debug + Send + Sync {
         Vec::new()
     }
 
+    /// Whether the law depends on the amplitude of the motion (friction), so that a linear
+    /// analysis needs an amplitude ([`LinearContext::amplitude`]) to linearize it.
+    fn amplitude_dependent(&self) -> bool {
+        false
+    }
+
+    /// Whether the law has a small-amplitude linearization: a pure Coulomb slider has none (it
+    /// sticks, a rigid joint), so the linear analyses refuse it without an amplitude.
+    fn linear_at_small_amplitude(&self) -> bool {
+        true
+    }
+
     /// Number of internal state variables (a friction slider's position); 0 for a linear law.
     fn internal_states(&self) -> usize {
         0
@@ -96,8 +127,8 @@ pub trait ConnectionLaw: Debug + Send + Sync {
     /// internal state `state` of the last accepted step; writes the state this motion leads to
     /// in `next` (same length as `state`). The default is the linear law at the base pencil:
     /// `f = K d + C v`.
-    fn force(&self, ctx: &LinearContext, d: &[f64; 4], v: &[f64; 4], _state: &[f64], _next: &mut [f64]) -> ForceTangent {
-        let co = self.linear(&LinearContext { whirl: None, ..*ctx });
+    fn force(&self, ctx: &TimeContext, d: &[f64; 4], v: &[f64; 4], _state: &[f64], _next: &mut [f64]) -> ForceTangent {
+        let co = self.linear(&LinearContext { rpm: ctx.rpm, spin: ctx.spin, whirl: None, undamped: false, amplitude: None });
         let mut force = [0.0; 4];
         for (a, f) in force.iter_mut().enumerate() {
             *f = (0..4).map(|b| co.k[a][b] * d[b] + co.c[a][b] * v[b]).sum();
@@ -140,7 +171,7 @@ mod tests {
     #[test]
     fn default_force_is_the_linear_law() {
         let law = ViscousInterface { moment_stiffness: 5.0, moment_damping: 2.0, translational_stiffness: 7.0, translational_damping: 0.5 };
-        let ctx = LinearContext { rpm: 0.0, spin: 3.0, whirl: None, undamped: false };
+        let ctx = TimeContext { rpm: 0.0, spin: 3.0, angle: 0.4 };
         let (d, v) = ([1.0, 2.0, 0.1, -0.2], [0.0, 1.0, 0.3, 0.4]);
         let ft = law.force(&ctx, &d, &v, &[], &mut []);
         // M_θx = K θx + C (θ̇x + ω θy), M_θy = K θy + C (θ̇y − ω θx)

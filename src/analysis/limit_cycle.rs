@@ -1,0 +1,109 @@
+//! Limit cycles of a rotor with an amplitude-dependent friction interface (Coulomb or
+//! stick–slip), by the describing function (theory manual §4.5).
+//!
+//! The interface's law is replaced by its equivalent linear coefficients for a circular relative
+//! whirl of amplitude a ([`crate::model::law::CoulombInterface`],
+//! [`crate::model::law::StickSlipInterface`]), each mode iterated on its own whirl frequency, and
+//! the instability margin `g(a)` of [`crate::analysis::modes::Spectrum::margin`] is found as a
+//! function of a: a steady whirl is an amplitude where it crosses zero. The one reported is the
+//! stable limit cycle — the largest a at which g passes from positive (growing below it) to
+//! negative (decaying above it), the amplitude the whirl settles at. The scan runs over
+//! `a_range` logarithmically and the crossing is refined by the Illinois method in ln a.
+//!
+//! Assumptions: one amplitude-dependent interface; the whirl at it circular (the describing
+//! function of an elliptical orbit differs); one mode dominating the motion.
+
+use serde::Serialize;
+
+use crate::analysis::modes::{self, ModalOptions};
+use crate::analysis::sweep::par_map;
+use crate::assembly::{AssemblyOptions, System};
+
+/// What to search.
+#[derive(Clone, Copy, Debug)]
+pub struct LimitCycleSettings {
+    /// the speed, rpm
+    pub rpm: f64,
+    /// relative tilt amplitudes searched, rad
+    pub a_range: (f64, f64),
+    /// scan points over the range (logarithmic)
+    pub points: usize,
+}
+
+impl LimitCycleSettings {
+    /// Amplitudes 1e-9 … 0.1 rad, 8 points a decade.
+    pub fn new(rpm: f64) -> LimitCycleSettings {
+        LimitCycleSettings { rpm, a_range: (1e-9, 0.1), points: 65 }
+    }
+}
+
+/// One interface's amplitude in the limit cycle.
+#[derive(Clone, Debug, Serialize)]
+pub struct InterfaceAmplitude {
+    /// the interface's name
+    pub id: String,
+    /// amplitude of the relative tilt across it, rad
+    pub tilt_amplitude: f64,
+}
+
+/// The steady whirl.
+#[derive(Clone, Debug, Serialize)]
+pub struct Cycle {
+    /// its frequency, Hz
+    pub frequency_hz: f64,
+    /// its whirl direction
+    pub whirl: modes::Whirl,
+    /// the interfaces' amplitudes
+    pub interfaces: Vec<InterfaceAmplitude>,
+}
+
+/// Result of a limit-cycle search.
+#[derive(Clone, Debug, Serialize)]
+pub struct LimitCycle {
+    /// the speed, rpm
+    pub speed_rpm: f64,
+    /// the stable limit cycle, `None` (null) when the motion decays at every amplitude
+    pub limit_cycle: Option<Cycle>,
+    /// the scan: amplitude (rad) and the instability margin g(a) (> 0: grows)
+    pub scan: Vec<[f64; 2]>,
+    /// why there is no limit cycle, or other notes
+    pub notes: Vec<String>,
+}
+
+/// Find the limit cycle (module docs).
+pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<LimitCycle> {
+    let model = sys.model();
+    let nl: Vec<usize> = (0..model.connections.len()).filter(|&i| model.connections[i].law.amplitude_dependent()).collect();
+    let [ci] = nl[..] else {
+        return Err(crate::Error::NoResult {
+            analysis: "limit-cycle",
+            why: format!("the model has {} amplitude-dependent (coulomb or stick-slip) interfaces; the describing-function search handles exactly one", nl.len()),
+        });
+    };
+    let (lo, hi) = set.a_range;
+    if !(lo > 0.0 && hi > lo && hi.is_finite() && (3..=10_000).contains(&set.points)) {
+        return Err(crate::Error::InvalidArgument { name: "amplitude range".into(), value: format!("{}..{}", crate::io::num(lo), crate::io::num(hi)), expected: "0 < low < high and 3 to 10000 points".into() });
+    }
+    let opt = |a: f64| ModalOptions { assembly: AssemblyOptions { amplitude: Some(a), ..Default::default() }, lowest: Some(6) };
+    let g = |a: f64| modes::eigenvalues(sys, set.rpm, opt(a)).map(|s| s.margin());
+    let amps: Vec<f64> = (0..set.points).map(|k| lo * (hi / lo).powf(k as f64 / (set.points - 1) as f64)).collect();
+    let margins: Vec<f64> = par_map(&amps, |&a| g(a)).into_iter().collect::<crate::Result<_>>()?;
+    let scan: Vec<[f64; 2]> = amps.iter().zip(&margins).map(|(a, m)| [*a, *m]).collect();
+    let mut out = LimitCycle { speed_rpm: set.rpm, limit_cycle: None, scan, notes: Vec::new() };
+    if margins[margins.len() - 1] > 0.0 {
+        out.notes.push(format!("the motion still grows at the largest amplitude searched, {} rad: no limit cycle within the range", crate::io::num(hi)));
+        return Ok(out);
+    }
+    let Some(k) = (1..margins.len()).rev().find(|&k| margins[k - 1] > 0.0 && margins[k] <= 0.0) else {
+        out.notes.push("the motion decays at every amplitude searched: no limit cycle".into());
+        return Ok(out);
+    };
+    // Illinois in ln a between the growing and the decaying amplitude
+    let f = |la: f64| g(la.exp());
+    let ((neg, pos), _) = crate::root::illinois(f, (amps[k].ln(), margins[k]), (amps[k - 1].ln(), margins[k - 1]), |a, b| (a - b).abs() < 1e-10, 200)?;
+    let a_star = (0.5 * (neg + pos)).exp();
+    let r = modes::analyze(sys, set.rpm, opt(a_star))?;
+    let m = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })?;
+    out.limit_cycle = Some(Cycle { frequency_hz: m.frequency_hz, whirl: m.whirl, interfaces: vec![InterfaceAmplitude { id: model.connections[ci].name.clone(), tilt_amplitude: a_star }] });
+    Ok(out)
+}
