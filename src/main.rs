@@ -188,6 +188,18 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Limit cycle of a friction (coulomb or stick-slip) interface by its describing function:
+    /// the steady whirl amplitude and frequency at one speed
+    LimitCycle {
+        model: PathBuf,
+        #[arg(long)]
+        speed: f64,
+        /// relative tilt amplitudes searched, rad, LOW:HIGH
+        #[arg(long, default_value = "1e-9:0.1")]
+        amplitudes: String,
+        #[arg(long)]
+        json: bool,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -427,6 +439,32 @@ fn run(cli: Cli) -> Result<(), Error> {
                 write_all(&files)?;
                 eprintln!("wrote the study's files in {}", dir.display());
             }
+        }
+        Cmd::LimitCycle { model, speed, amplitudes, json } => {
+            let speed = speed_arg("--speed", speed)?;
+            let bad = || arg_err("--amplitudes", &amplitudes, "must be LOW:HIGH in rad with 0 < LOW < HIGH");
+            let (lo, hi) = amplitudes.split_once(':').ok_or_else(bad)?;
+            let (lo, hi): (f64, f64) = (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?);
+            if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+                return Err(bad());
+            }
+            let m = load(&model)?;
+            let sys = System::new(&m)?;
+            let set = whirl::analysis::limit_cycle::LimitCycleSettings { a_range: (lo, hi), ..whirl::analysis::limit_cycle::LimitCycleSettings::new(speed) };
+            let lc = whirl::analysis::limit_cycle::limit_cycle(&sys, &set)?;
+            #[derive(Serialize)]
+            struct Out<'a> {
+                frequency_hz: Option<f64>,
+                interfaces: Vec<whirl::analysis::limit_cycle::InterfaceAmplitude>,
+                #[serde(flatten)]
+                result: &'a whirl::analysis::limit_cycle::LimitCycle,
+            }
+            let out = Out {
+                frequency_hz: lc.limit_cycle.as_ref().map(|c| c.frequency_hz),
+                interfaces: lc.limit_cycle.as_ref().map(|c| c.interfaces.clone()).unwrap_or_default(),
+                result: &lc,
+            };
+            emit(json, &model, m.units, &out, || report::limit_cycle_table(&lc))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

@@ -73,7 +73,10 @@ fn repeated_eigenvalues_at_rest_do_not_hang_the_solver() {
 fn a_soft_bearing_keeps_its_modes() {
     let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml")).unwrap();
     let soft = common::parse(&text.replace("kyy = 0.8e6", "kyy = 1.0"));
-    assert_ne!(soft.connections[0].coefficients(&whirl::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true, amplitude: None }).k[1][1], 0.8e6);
+    assert_ne!(
+        soft.connections[0].coefficients(&whirl::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: None, undamped: true, amplitude: None }).k[1][1],
+        0.8e6
+    );
     let stiff = common::parse(&text);
     let (a, b) = (common::modes_at(&soft, 1000.0), common::modes_at(&stiff, 1000.0));
     assert_eq!(a.rigid_body_modes, 0);

@@ -10,6 +10,9 @@
 //! negative (decaying above it), the amplitude the whirl settles at. The scan runs over
 //! `a_range` logarithmically and the crossing is refined by the Illinois method in ln a.
 //!
+//! A root that whirls with the interface's spin (within 1e-4) is a stuck joint turning with the
+//! shaft, which friction neither feeds nor damps; it is left out of the margin.
+//!
 //! Assumptions: one amplitude-dependent interface; the whirl at it circular (the describing
 //! function of an elliptical orbit differs); one mode dominating the motion.
 
@@ -77,15 +80,31 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let [ci] = nl[..] else {
         return Err(crate::Error::NoResult {
             analysis: "limit-cycle",
-            why: format!("the model has {} amplitude-dependent (coulomb or stick-slip) interfaces; the describing-function search handles exactly one", nl.len()),
+            why: format!(
+                "the model has {} amplitude-dependent (coulomb or stick-slip) interfaces; the describing-function search handles exactly one",
+                nl.len()
+            ),
         });
     };
     let (lo, hi) = set.a_range;
     if !(lo > 0.0 && hi > lo && hi.is_finite() && (3..=10_000).contains(&set.points)) {
-        return Err(crate::Error::InvalidArgument { name: "amplitude range".into(), value: format!("{}..{}", crate::io::num(lo), crate::io::num(hi)), expected: "0 < low < high and 3 to 10000 points".into() });
+        return Err(crate::Error::InvalidArgument {
+            name: "amplitude range".into(),
+            value: format!("{}..{}", crate::io::num(lo), crate::io::num(hi)),
+            expected: "0 < low < high and 3 to 10000 points".into(),
+        });
     }
     let opt = |a: f64| ModalOptions { assembly: AssemblyOptions { amplitude: Some(a), ..Default::default() }, lowest: Some(6) };
-    let g = |a: f64| modes::eigenvalues(sys, set.rpm, opt(a)).map(|s| s.margin());
+    // a root whirling with the interface's own spin does not slip: the joint is stuck and turns
+    // with the shaft, neither gaining nor losing energy through friction; it is no whirl of the
+    // friction's making and is left out of the margin
+    let spin = crate::units::rpm_to_rad(set.rpm) * model.shafts[model.shaft_of_station(model.connections[ci].i)].spin_ratio;
+    let g = |a: f64| {
+        modes::eigenvalues(sys, set.rpm, opt(a)).map(|mut s| {
+            s.roots.retain(|&(_, w)| (w - spin.abs()).abs() > 1e-4 * spin.abs());
+            s.margin()
+        })
+    };
     let amps: Vec<f64> = (0..set.points).map(|k| lo * (hi / lo).powf(k as f64 / (set.points - 1) as f64)).collect();
     let margins: Vec<f64> = par_map(&amps, |&a| g(a)).into_iter().collect::<crate::Result<_>>()?;
     let scan: Vec<[f64; 2]> = amps.iter().zip(&margins).map(|(a, m)| [*a, *m]).collect();
@@ -103,7 +122,16 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let ((neg, pos), _) = crate::root::illinois(f, (amps[k].ln(), margins[k]), (amps[k - 1].ln(), margins[k - 1]), |a, b| (a - b).abs() < 1e-10, 200)?;
     let a_star = (0.5 * (neg + pos)).exp();
     let r = modes::analyze(sys, set.rpm, opt(a_star))?;
-    let m = r.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })?;
-    out.limit_cycle = Some(Cycle { frequency_hz: m.frequency_hz, whirl: m.whirl, interfaces: vec![InterfaceAmplitude { id: model.connections[ci].name.clone(), tilt_amplitude: a_star }] });
+    let m = r
+        .modes
+        .iter()
+        .filter(|m| (m.eigenvalue[1] - spin.abs()).abs() > 1e-4 * spin.abs())
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })?;
+    out.limit_cycle = Some(Cycle {
+        frequency_hz: m.frequency_hz,
+        whirl: m.whirl,
+        interfaces: vec![InterfaceAmplitude { id: model.connections[ci].name.clone(), tilt_amplitude: a_star }],
+    });
     Ok(out)
 }

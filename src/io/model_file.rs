@@ -351,6 +351,10 @@ impl Fields<'_> {
     }
 }
 
+/// A key of an interface table and which of the four interface laws (viscous, hysteretic,
+/// coulomb, stick-slip) take it.
+type KeyUse<'a> = (&'static str, &'a Option<S<f64>>, [bool; 4]);
+
 /// Reads the tables of a model file into a [`ModelBuilder`].
 struct Reader<'a> {
     map: &'a SourceMap,
@@ -820,10 +824,12 @@ impl<'a> Reader<'a> {
             Some((_, "hysteretic")) => Law::Hysteretic,
             Some((_, "coulomb")) => Law::Coulomb,
             Some((_, "stick-slip")) => Law::StickSlip,
-            Some((m, o)) => return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\"")),
+            Some((m, o)) => {
+                return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\""));
+            }
         };
         // which keys each law takes
-        let keys: [(&str, &Option<S<f64>>, [bool; 4]); 3] = [
+        let keys: [KeyUse; 3] = [
             ("moment_damping", &r.moment_damping, [true, false, false, false]),
             ("hysteretic_damping", &r.hysteretic_damping, [false, true, false, false]),
             ("friction_moment", &r.friction_moment, [false, false, true, true]),
@@ -866,7 +872,9 @@ impl<'a> Reader<'a> {
                 Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
             }
             Law::Coulomb => Connection::new(&name, k, i, j, CoulombInterface { friction_moment, translational_stiffness, translational_damping }),
-            Law::StickSlip => Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping }),
+            Law::StickSlip => {
+                Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping })
+            }
         })
     }
 }

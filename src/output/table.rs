@@ -280,3 +280,24 @@ pub fn calibration_table(c: &crate::calibrate::Calibration, u: UnitSystem) -> St
     let _ = writeln!(o, "({} threshold searches)", c.threshold_evaluations);
     o
 }
+
+/// A limit-cycle search: the steady whirl, or why there is none.
+pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String {
+    let mut o = String::new();
+    match &l.limit_cycle {
+        Some(c) => {
+            let _ =
+                writeln!(o, "limit cycle at {:.1} rpm: {:.3} Hz ({:.1} cpm), {} whirl", l.speed_rpm, c.frequency_hz, c.frequency_hz * 60.0, c.whirl.as_str());
+            for f in &c.interfaces {
+                let _ = writeln!(o, "interface '{}': relative tilt amplitude {:.4e} rad", f.id, f.tilt_amplitude);
+            }
+        }
+        None => {
+            let _ = writeln!(o, "no limit cycle at {:.1} rpm", l.speed_rpm);
+        }
+    }
+    for n in &l.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    o
+}

@@ -160,7 +160,8 @@ mod tests {
                 tangential = m[0] * motion_dir[0] + m[1] * motion_dir[1];
             }
             let r = a_s / a;
-            let (want_t, want_r) = if a <= a_s { (0.0, law.moment_stiffness * a) } else { (law.friction_moment * (1.0 - r * r).sqrt(), law.friction_moment * r) };
+            let (want_t, want_r) =
+                if a <= a_s { (0.0, law.moment_stiffness * a) } else { (law.friction_moment * (1.0 - r * r).sqrt(), law.friction_moment * r) };
             assert!((tangential - want_t).abs() <= 2e-3 * law.friction_moment, "a/a_s = {}: tangential {tangential} vs {want_t}", a / a_s);
             assert!((radial - want_r).abs() <= 2e-3 * law.friction_moment.max(want_r), "a/a_s = {}: radial {radial} vs {want_r}", a / a_s);
             // and the describing function says the same

@@ -1,0 +1,98 @@
+//! Friction as friction: the Coulomb interface's steady whirl against the closed form.
+//!
+//! A disk tilting on a massless clamped–clamped shaft (tilt stiffness 16EI/L, transverse inertia
+//! It, tilt natural frequency ω_n = √(16EI/(L It))), external moment damping c_e, and a
+//! Coulomb interface of slip moment M_s between the disk and ground. For a circular forward
+//! whirl of amplitude a at ω_n the interface acts as a rotating damping M_s/(a(ω − ω_n))
+//! (its describing function, exact for a circle), and the rotor whirls steadily where that
+//! equals the Jeffcott threshold's rotating damping c_e ω_n/(ω − ω_n): at
+//! `a* = M_s / (c_e ω_n)`, the same at every speed above ω_n (the amplitude grows below a* and
+//! decays above it). Below ω_n the interface only damps: no limit cycle.
+mod common;
+use std::f64::consts::PI;
+
+const E: f64 = 2.0e11;
+const D: f64 = 0.02;
+const L: f64 = 1.0;
+const IT: f64 = 0.05;
+
+fn model(ms: f64, ce: f64) -> whirl::Model {
+    common::parse(&format!(
+        r#"
+units = "si"
+[[material]]
+name = "massless"
+density = 0.0
+e = {E:e}
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+  [[shaft.element]]
+  length = {h:e}
+  od = {D:e}
+  material = "massless"
+  repeat = 2
+[[disk]]
+station = 2
+mass = 10.0
+it = {IT:e}
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[interface]]
+name = "fit"
+stations = [2, 0]
+model = "coulomb"
+friction_moment = {ms:e}
+[[connection]]
+name = "external"
+stations = [2, 0]
+c = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}
+"#,
+        h = L / 2.0
+    ))
+}
+
+#[test]
+fn coulomb_interface_whirls_steadily_at_ms_over_ce_omega_n() {
+    let (ms, ce) = (2.0, 3.0);
+    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let wn = (kt / IT).sqrt();
+    let want = ms / (ce * wn);
+    let m = model(ms, ce);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    for factor in [1.5, 2.5, 4.0] {
+        let rpm = whirl::units::rad_to_rpm(factor * wn);
+        let lc = whirl::analysis::limit_cycle::limit_cycle(&sys, &whirl::analysis::limit_cycle::LimitCycleSettings::new(rpm)).unwrap();
+        let c = lc.limit_cycle.unwrap_or_else(|| panic!("a limit cycle at {factor} ω_n: {:?}", lc.notes));
+        common::assert_rel(c.interfaces[0].tilt_amplitude, want, 1e-6, &format!("a* at {factor} ω_n"));
+        common::assert_rel(c.frequency_hz * 2.0 * PI, wn, 1e-6, "whirl at ω_n");
+        assert_eq!(c.whirl, whirl::analysis::modes::Whirl::Forward);
+    }
+    // below the critical speed the interface only damps
+    let lc =
+        whirl::analysis::limit_cycle::limit_cycle(&sys, &whirl::analysis::limit_cycle::LimitCycleSettings::new(whirl::units::rad_to_rpm(0.5 * wn))).unwrap();
+    assert!(lc.limit_cycle.is_none(), "{:?}", lc.limit_cycle);
+    // the linear analyses refuse a Coulomb joint without an amplitude (it sticks)
+    let e = whirl::analysis::modes::analyze(&sys, 1000.0, Default::default()).unwrap_err().to_string();
+    assert!(e.contains("no small-amplitude linearization"), "{e}");
+}
+
+/// The command line gives the same, with the keys a user scripts against.
+#[test]
+fn limit_cycle_command_reports_frequency_and_amplitudes() {
+    let dir = std::env::temp_dir().join(format!("whirl-lc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("coulomb.toml");
+    let text = std::fs::read_to_string(common::root().join("examples/friction/coulomb_tilting_disk.toml")).unwrap();
+    std::fs::write(&f, text).unwrap();
+    let out =
+        std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["limit-cycle", f.to_str().unwrap(), "--speed", "12000", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["frequency_hz"].as_f64().unwrap() > 0.0);
+    assert!(v["interfaces"][0]["tilt_amplitude"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["interfaces"][0]["id"], "fit");
+    assert!(v["limit_cycle"].is_object());
+}
