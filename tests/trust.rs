@@ -107,7 +107,12 @@ fn a_soft_bearing_keeps_its_modes() {
 #[test]
 fn extreme_model_values_are_refused_with_their_line() {
     let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_1.toml")).unwrap();
-    for (from, to) in [("kxx = 1e6", "kxx = 1e300"), ("length = 0.25", "length = 1e-300"), ("[[shaft]]", "[[shaft]]\nspin_ratio = 1e300")] {
+    for (from, to) in [
+        ("kxx = 1e6", "kxx = 1e300"),
+        ("length = 0.25", "length = 1e-300"),
+        ("[[shaft]]", "[[shaft]]\nspin_ratio = 1e300"),
+        ("density = 7810.0", "density = 1e-300"),
+    ] {
         let bad = text.replacen(from, to, 1);
         let e = whirl::io::model_file::parse(Path::new("m.toml"), &bad).unwrap_err().to_string();
         let line = bad.lines().position(|l| l.contains(to.lines().last().unwrap())).unwrap() + 1;
@@ -247,4 +252,36 @@ fn the_critical_map_follows_modes() {
     assert_eq!(b.speeds_rpm.len(), 6);
     let lbf_in = whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Stiffness);
     common::assert_rel(b.kxx[0], 5.6e5 * lbf_in, 1e-12, "Table D4 kxx at 0 rpm");
+}
+
+/// A stiffness contrast from one absurdly long element (10 001 m among 0.25 m ones) once kept
+/// the eigen-solver busy for minutes; the model is undamped, so the answer is neutral, quickly.
+#[test]
+fn an_extreme_element_length_returns_a_verdict() {
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_1.toml")).unwrap();
+    let long = common::parse(&text.replacen("length = 0.25", "length = 10001", 1));
+    let t0 = std::time::Instant::now();
+    let r = common::modes_at(&long, 100.0);
+    assert!(t0.elapsed() < std::time::Duration::from_secs(30));
+    assert!(r.neutral && r.stable && r.modes.iter().all(|m| m.frequency_hz.is_finite()));
+}
+
+/// The mode-shape plot draws both planes, real and imaginary: a circular backward mode is not
+/// shown as planar.
+#[test]
+fn mode_shape_plots_show_both_planes() {
+    let m = common::load("examples/friswell_5_9_5.toml");
+    let r = common::modes_at(&m, 3000.0);
+    let svg = whirl::output::svg::mode_shape_svg(&m, &r.modes[0], 3000.0);
+    for label in ["Re x", "Im x", "Re y", "Im y"] {
+        assert!(svg.contains(label), "{label}");
+    }
+}
+
+/// A write to a device goes to the device (it is not replaced by a regular file).
+#[test]
+fn writes_to_devices_stay_devices() {
+    use std::os::unix::fs::FileTypeExt;
+    whirl::io::write::write_atomic(Path::new("/dev/null"), "x").unwrap();
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
 }
