@@ -812,48 +812,36 @@ impl<'a> Reader<'a> {
     fn build_interface(&mut self, f: &S<InterfaceIn>, n: usize) -> Result<Connection, InputError> {
         let r = f.get_ref();
         let (i, j) = self.station_pair(&r.stations, false)?;
-        #[derive(PartialEq)]
-        enum Law {
-            Viscous,
-            Hysteretic,
-            Coulomb,
-            StickSlip,
-        }
-        let law = match r.model.as_ref().map(|m| (m, m.get_ref().as_str())) {
-            None | Some((_, "viscous")) => Law::Viscous,
-            Some((_, "hysteretic")) => Law::Hysteretic,
-            Some((_, "coulomb")) => Law::Coulomb,
-            Some((_, "stick-slip")) => Law::StickSlip,
-            Some((m, o)) => {
-                return self.err(m.span(), format!("model = \"{o}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\""));
-            }
+        // the interface laws, and which of the keys below each takes
+        const LAWS: [&str; 4] = ["viscous", "hysteretic", "coulomb", "stick-slip"];
+        let li = match &r.model {
+            None => 0,
+            Some(m) => LAWS.iter().position(|l| l == m.get_ref()).ok_or_else(|| {
+                self.map.error(
+                    m.span().start,
+                    format!("model = \"{}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\"", m.get_ref()),
+                )
+            })?,
         };
-        // which keys each law takes
         let keys: [KeyUse; 3] = [
             ("moment_damping", &r.moment_damping, [true, false, false, false]),
             ("hysteretic_damping", &r.hysteretic_damping, [false, true, false, false]),
             ("friction_moment", &r.friction_moment, [false, false, true, true]),
         ];
-        let li = match law {
-            Law::Viscous => 0,
-            Law::Hysteretic => 1,
-            Law::Coulomb => 2,
-            Law::StickSlip => 3,
-        };
-        let name_of = ["viscous", "hysteretic", "coulomb", "stick-slip"][li];
         if let Some((key, ..)) = keys.iter().find(|(_, v, takes)| takes[li] && v.is_none()) {
-            return self.err(f.span(), format!("a {name_of} interface needs {key}"));
+            return self.err(f.span(), format!("a {} interface needs {key}", LAWS[li]));
         }
         if let Some((key, Some(v), _)) = keys.iter().find(|(_, v, takes)| !takes[li] && v.is_some()) {
-            return self.err(v.span(), format!("{key} does not belong to model = \"{name_of}\""));
+            return self.err(v.span(), format!("{key} does not belong to model = \"{}\"", LAWS[li]));
         }
-        if law == Law::Coulomb {
-            if let Some(k) = &r.moment_stiffness {
+        match (LAWS[li], &r.moment_stiffness) {
+            ("coulomb", Some(k)) => {
                 return self.err(k.span(), "a coulomb interface has no moment_stiffness; a friction slider with an elastic spring is model = \"stick-slip\"");
             }
-        }
-        if law == Law::StickSlip && r.moment_stiffness.as_ref().is_none_or(|k| !(*k.get_ref() > 0.0)) {
-            return self.err(f.span(), "a stick-slip interface needs a positive moment_stiffness (the elastic spring of the stuck joint)");
+            ("stick-slip", k) if k.as_ref().is_none_or(|k| !(*k.get_ref() > 0.0)) => {
+                return self.err(f.span(), "a stick-slip interface needs a positive moment_stiffness (the elastic spring of the stuck joint)");
+            }
+            _ => {}
         }
         let fl = self.f();
         let translational_stiffness = fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?;
@@ -862,19 +850,17 @@ impl<'a> Reader<'a> {
         let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
         let k = ConnectionKind::Interface;
         let friction_moment = fl.opt_nonneg(&r.friction_moment, "friction_moment", Q::MomentStiffness)?;
-        Ok(match law {
-            Law::Hysteretic => {
+        Ok(match LAWS[li] {
+            "hysteretic" => {
                 let hysteretic_damping = fl.opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
                 Connection::new(&name, k, i, j, HystereticInterface { moment_stiffness, hysteretic_damping, translational_stiffness, translational_damping })
             }
-            Law::Viscous => {
+            "viscous" => {
                 let moment_damping = fl.opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
                 Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
             }
-            Law::Coulomb => Connection::new(&name, k, i, j, CoulombInterface { friction_moment, translational_stiffness, translational_damping }),
-            Law::StickSlip => {
-                Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping })
-            }
+            "coulomb" => Connection::new(&name, k, i, j, CoulombInterface { friction_moment, translational_stiffness, translational_damping }),
+            _ => Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping }),
         })
     }
 }
