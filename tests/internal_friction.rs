@@ -10,54 +10,12 @@
 //! elements). Tilt (disk Id, Ip = 0): `kθ = 16 EI/L`, decoupled from translation by symmetry.
 mod common;
 use common::*;
-use std::f64::consts::PI;
 
 use whirl::analysis::modes::Whirl;
 use whirl::assembly::System;
 use whirl::units::{rad_to_rpm, rpm_to_rad};
 
-const E: f64 = 2.0e11;
-const D: f64 = 0.02;
-const L: f64 = 1.0;
-const M: f64 = 10.0;
-const ID: f64 = 0.05;
-
-fn ei() -> f64 {
-    E * PI * D.powi(4) / 64.0
-}
-
-/// The massless clamped–clamped shaft with the disk at station 2 (mass M, transverse inertia
-/// `id`, Ip = 0), shaft rotating damping β, and the connections in `extra`.
-fn jeffcott(id: f64, beta: f64, extra: &str) -> whirl::Model {
-    parse(&format!(
-        r#"
-units = "si"
-[[material]]
-name = "massless"
-density = 0.0
-e = {E:e}
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-rotating_damping = {beta:e}
-  [[shaft.element]]
-  length = {h:e}
-  od = {D:e}
-  material = "massless"
-  repeat = 2
-[[disk]]
-station = 2
-mass = {M:e}
-it = {id:e}
-[[tie]]
-stations = [1, 0]
-[[tie]]
-stations = [3, 0]
-{extra}
-"#,
-        h = L / 2.0
-    ))
-}
+use common::jeffcott::{ID, L, M, ei, jeffcott};
 
 /// Translational Jeffcott: rotating damping through a 4×4 connection whose K_xy = +ci ω,
 /// K_yx = −ci ω is a speed table linear in rpm (so linear interpolation is exact), external

@@ -11,35 +11,14 @@
 mod common;
 use std::f64::consts::PI;
 
-const E: f64 = 2.0e11;
-const D: f64 = 0.02;
-const L: f64 = 1.0;
-const IT: f64 = 0.05;
+use common::jeffcott::{D, E, ID as IT, L, jeffcott};
 
 fn model(ms: f64, ce: f64) -> whirl::Model {
-    common::parse(&format!(
-        r#"
-units = "si"
-[[material]]
-name = "massless"
-density = 0.0
-e = {E:e}
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-  [[shaft.element]]
-  length = {h:e}
-  od = {D:e}
-  material = "massless"
-  repeat = 2
-[[disk]]
-station = 2
-mass = 10.0
-it = {IT:e}
-[[tie]]
-stations = [1, 0]
-[[tie]]
-stations = [3, 0]
+    jeffcott(
+        IT,
+        0.0,
+        &format!(
+            r#"
 [[interface]]
 name = "fit"
 stations = [2, 0]
@@ -49,9 +28,9 @@ friction_moment = {ms:e}
 name = "external"
 stations = [2, 0]
 c = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}
-"#,
-        h = L / 2.0
-    ))
+"#
+        ),
+    )
 }
 
 #[test]

@@ -33,3 +33,59 @@ pub fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
     let r = (got - want).abs() / want.abs();
     assert!(r <= tol, "{what}: got {got}, expected {want} (relative error {r:.2e} > {tol:.0e})");
 }
+
+/// The Jeffcott rotor of the analytic friction tests: a disk at the middle of a massless
+/// clamped–clamped Euler–Bernoulli shaft, so that translation (k = 192EI/L³) and tilt
+/// (kθ = 16EI/L) are exact one-degree-of-freedom systems.
+pub mod jeffcott {
+    use std::f64::consts::PI;
+
+    /// Young's modulus, Pa
+    pub const E: f64 = 2.0e11;
+    /// shaft diameter, m
+    pub const D: f64 = 0.02;
+    /// span, m
+    pub const L: f64 = 1.0;
+    /// disk mass, kg
+    pub const M: f64 = 10.0;
+    /// disk transverse inertia, kg·m²
+    pub const ID: f64 = 0.05;
+
+    /// The shaft's EI.
+    pub fn ei() -> f64 {
+        E * PI * D.powi(4) / 64.0
+    }
+
+    /// The massless clamped–clamped shaft with the disk at station 2 (mass M, transverse inertia
+    /// `id`, Ip = 0), shaft rotating damping β, and the connections in `extra`.
+    pub fn jeffcott(id: f64, beta: f64, extra: &str) -> whirl::Model {
+        super::parse(&format!(
+            r#"
+    units = "si"
+    [[material]]
+    name = "massless"
+    density = 0.0
+    e = {E:e}
+    nu = 0.3
+    [[shaft]]
+    beam = "euler-bernoulli"
+    rotating_damping = {beta:e}
+      [[shaft.element]]
+      length = {h:e}
+      od = {D:e}
+      material = "massless"
+      repeat = 2
+    [[disk]]
+    station = 2
+    mass = {M:e}
+    it = {id:e}
+    [[tie]]
+    stations = [1, 0]
+    [[tie]]
+    stations = [3, 0]
+    {extra}
+    "#,
+            h = L / 2.0
+        ))
+    }
+}
