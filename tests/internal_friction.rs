@@ -175,6 +175,11 @@ fn interface_moment_damping_is_a_rotating_damping() {
     // the interface's slip in the unstable mode is a circular forward orbit
     let slip = &t.unstable_mode.as_ref().unwrap().interface_slip[0];
     assert!(slip.whirl_ratio > 0.999 && slip.forward_fraction > 0.999, "{slip:?}");
+    // and at the threshold the energy it feeds per cycle (eq. 21) is what the external damping
+    // removes, 2π c_e ω_n |θ|² for the circular whirl of radius |θf|
+    let fed = -slip.work_per_cycle;
+    let removed = 2.0 * std::f64::consts::PI * ce * wn * slip.forward_amplitude.powi(2);
+    assert_rel(fed, removed, 1e-4, "energy balance at the threshold");
 }
 
 /// Shaft material hysteresis as viscous rotating damping `C_r = β K_e` (theory manual §2). On the

@@ -102,10 +102,19 @@ pub struct InterfaceSlip {
     pub forward_fraction: f64,
     /// |Δθ| relative to the mode's normalisation (largest translation 1), rad per metre
     pub magnitude: f64,
+    /// radius |θf| of the forward-whirling circle of Δθ, in the same normalisation
+    pub forward_amplitude: f64,
+    /// radius |θb| of the backward-whirling circle
+    pub backward_amplitude: f64,
+    /// energy the interface removes per cycle of the mode, by the dissertation's eq. 21 with
+    /// the law's moment damping C at the mode's frequency Ω and the spin ω:
+    /// `E = 2π C [(Ω − ω)|θf|² + (Ω + ω)|θb|²]`, in J per (unit of the normalisation)²;
+    /// negative: the interface feeds the whirl
+    pub work_per_cycle: f64,
 }
 
-/// Slip of each interface in a mode (see [`UnstableMode::interface_slip`]).
-pub fn interface_slip(model: &crate::Model, m: &Mode) -> Vec<InterfaceSlip> {
+/// Slip of each interface in a mode at `rpm` (see [`UnstableMode::interface_slip`]).
+pub fn interface_slip(model: &crate::Model, m: &Mode, rpm: f64) -> Vec<InterfaceSlip> {
     let th = |s: usize| -> ([f64; 2], [f64; 2]) {
         if s == 0 {
             return ([0.0; 2], [0.0; 2]);
@@ -123,11 +132,18 @@ pub fn interface_slip(model: &crate::Model, m: &Mode) -> Vec<InterfaceSlip> {
             let x = [xi[0] - xj[0], xi[1] - xj[1]];
             let y = [yi[0] - yj[0], yi[1] - yj[1]];
             let o = Orbit::of(x, y);
+            let spin = crate::units::rpm_to_rad(rpm) * model.shafts[model.shaft_of_station(c.i)].spin_ratio;
+            let whirl = m.eigenvalue[1];
+            let co = c.coefficients(&crate::model::law::LinearContext { rpm, spin, whirl: Some(whirl), undamped: false, amplitude: None });
+            let cm = 0.5 * (co.c[2][2] + co.c[3][3]);
             InterfaceSlip {
                 name: c.name.clone(),
                 whirl_ratio: o.ratio,
                 forward_fraction: if o.forward + o.backward > 0.0 { o.forward / (o.forward + o.backward) } else { 0.0 },
                 magnitude: (x[0] * x[0] + x[1] * x[1] + y[0] * y[0] + y[1] * y[1]).sqrt(),
+                forward_amplitude: o.forward,
+                backward_amplitude: o.backward,
+                work_per_cycle: 2.0 * std::f64::consts::PI * cm * ((whirl - spin) * o.forward.powi(2) + (whirl + spin) * o.backward.powi(2)),
             }
         })
         .collect()
@@ -217,7 +233,7 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
             frequency_hz: m.frequency_hz,
             whirl: m.whirl,
             damping_slope_per_krpm: mb.map(|mb| (m.damping_ratio - mb.damping_ratio) / (up - down) * 1000.0),
-            interface_slip: interface_slip(sys.model(), m),
+            interface_slip: interface_slip(sys.model(), m, up),
             mode: m.clone(),
         });
     }

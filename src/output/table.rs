@@ -106,11 +106,13 @@ pub fn threshold_table(t: &Threshold) -> String {
                 for sl in &um.interface_slip {
                     let _ = writeln!(
                         o,
-                        "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e} rad/m",
+                        "interface '{}': slip orbit ratio {:+.3} ({:.0} % forward), |Δθ| {:.3e} rad/m; work per cycle (eq. 21) {:.3e} J/m² ({})",
                         sl.name,
                         sl.whirl_ratio,
                         100.0 * sl.forward_fraction,
-                        sl.magnitude
+                        sl.magnitude,
+                        sl.work_per_cycle,
+                        if sl.work_per_cycle < 0.0 { "feeds the whirl" } else { "damps it" }
                     );
                 }
             }
