@@ -200,6 +200,27 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Time integration with the nonlinear (friction) interface laws at constant speed: the
+    /// relative tilt across each friction interface and the steady whirl it settles at
+    Simulate {
+        model: PathBuf,
+        #[arg(long)]
+        speed: f64,
+        /// simulated time, s
+        #[arg(long)]
+        duration: f64,
+        /// time step, s
+        #[arg(long, default_value_t = 1e-4)]
+        dt: f64,
+        /// initial displacement STATION:DOF=VALUE (DOF x, y, ax, ay; m or rad), repeatable
+        #[arg(long)]
+        initial: Vec<String>,
+        /// initial velocity STATION:DOF=VALUE (m/s or rad/s), repeatable
+        #[arg(long)]
+        initial_velocity: Vec<String>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -270,6 +291,24 @@ fn arg_err(name: &str, value: impl std::fmt::Display, expected: impl Into<String
 /// A speed given on the command line: finite and ≥ 0 rpm.
 fn speed_arg(name: &str, v: f64) -> Result<f64, Error> {
     if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(arg_err(name, whirl::io::num(v), "must be a speed from 0 to 1e7 rpm")) }
+}
+
+/// `STATION:DOF=VALUE` with DOF one of x, y, ax, ay, the value in the model's units (length or
+/// rad, or per second for a velocity).
+fn initial_arg(s: &str, velocity: bool, m: &whirl::Model) -> Result<whirl::analysis::simulate::Initial, Error> {
+    let name = if velocity { "--initial-velocity" } else { "--initial" };
+    let bad = || arg_err(name, s, "must be STATION:DOF=VALUE with DOF one of x, y, ax, ay, e.g. 2:ax=1e-4");
+    let (st, rest) = s.split_once(':').ok_or_else(bad)?;
+    let (dof, val) = rest.split_once('=').ok_or_else(bad)?;
+    let station: usize = st.trim().parse().map_err(|_| bad())?;
+    let dof = ["x", "y", "ax", "ay"].iter().position(|d| *d == dof.trim()).ok_or_else(bad)?;
+    let value: f64 = val.trim().parse().map_err(|_| bad())?;
+    if !value.is_finite() {
+        return Err(bad());
+    }
+    // translations in the model's length unit, rotations in rad
+    let f = if dof < 2 { m.units.to_si(Quantity::Length) } else { 1.0 };
+    Ok(whirl::analysis::simulate::Initial { station, dof, value: value * f, velocity })
 }
 
 /// A count given on the command line.
@@ -465,6 +504,20 @@ fn run(cli: Cli) -> Result<(), Error> {
                 result: &lc,
             };
             emit(json, &model, m.units, &out, || report::limit_cycle_table(&lc))?;
+        }
+        Cmd::Simulate { model, speed, duration, dt, initial, initial_velocity, json } => {
+            let speed = speed_arg("--speed", speed)?;
+            let m = load(&model)?;
+            let mut ics = Vec::new();
+            for (list, velocity) in [(&initial, false), (&initial_velocity, true)] {
+                for s in list {
+                    ics.push(initial_arg(s, velocity, &m)?);
+                }
+            }
+            let sys = System::new(&m)?;
+            let set = whirl::analysis::simulate::SimulationSettings { rpm: speed, duration, dt, initial: ics };
+            let s = whirl::analysis::simulate::simulate(&sys, &set)?;
+            emit(json, &model, m.units, &s, || report::simulation_table(&s))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

@@ -75,3 +75,51 @@ fn limit_cycle_command_reports_frequency_and_amplitudes() {
     assert_eq!(v["interfaces"][0]["id"], "fit");
     assert!(v["limit_cycle"].is_object());
 }
+
+/// The same rotor integrated in time (Newmark, the Coulomb law's own force) settles at the
+/// same steady whirl, a* = M_s/(c_e ω_n), from below and from above, at the tilt frequency.
+#[test]
+fn coulomb_interface_settles_at_the_same_whirl_in_time() {
+    let (ms, ce) = (2.0, 3.0);
+    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let wn = (kt / IT).sqrt();
+    let want = ms / (ce * wn);
+    let m = model(ms, ce);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let rpm = whirl::units::rad_to_rpm(2.0 * wn);
+    for start in [0.3 * want, 3.0 * want] {
+        // a forward circular tilt whirl of radius `start` at ω_n
+        let initial = vec![
+            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: start, velocity: false },
+            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: start * wn, velocity: true },
+        ];
+        let set = whirl::analysis::simulate::SimulationSettings { rpm, duration: 1.5, dt: 2.0 * PI / wn / 80.0, initial };
+        let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+        let lc = s.limit_cycle.unwrap_or_else(|| panic!("from {start}: {:?}", s.notes));
+        println!("from {:.2} a*: a = {:.6e} (a* = {want:.6e}), {:.4} Hz, {} steps", start / want, lc.interfaces[0].tilt_amplitude, lc.frequency_hz, s.steps);
+        common::assert_rel(lc.interfaces[0].tilt_amplitude, want, 0.02, &format!("a* in time from {:.2} a*", start / want));
+        common::assert_rel(lc.frequency_hz * 2.0 * PI, wn, 0.02, "whirl frequency in time");
+    }
+}
+
+/// `whirl simulate` on the shipped friction example: the JSON key `limit_cycle` holds the
+/// frequency and the interfaces' relative tilt amplitudes.
+#[test]
+fn simulate_command_reports_the_limit_cycle() {
+    let f = common::root().join("examples/friction/coulomb_tilting_disk.toml");
+    let args =
+        ["simulate", f.to_str().unwrap(), "--speed", "13500", "--duration", "1.2", "--initial", "2:ax=3e-4", "--initial-velocity", "2:ay=0.21", "--json"];
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lc = &v["limit_cycle"];
+    common::assert_rel(lc["interfaces"][0]["tilt_amplitude"].as_f64().unwrap(), 2.0 / (3.0 * 709.0), 0.02, "a* from the command line");
+    assert_eq!(lc["interfaces"][0]["id"], "fit");
+    assert!(lc["frequency_hz"].as_f64().unwrap() > 100.0);
+    // a bad initial condition is bad input
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--initial", "2:az=1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

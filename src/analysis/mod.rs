@@ -9,5 +9,6 @@ pub mod critical_map;
 pub mod free_free;
 pub mod limit_cycle;
 pub mod modes;
+pub mod simulate;
 pub mod sweep;
 pub mod threshold;

@@ -323,6 +323,47 @@ impl System {
         }
     }
 
+    /// Add a connection's physical block `A` over `(x, y, θx, θy)` between stations i and j to a
+    /// reduced matrix (a tangent in time integration): `+A` on (i,i) and (j,j), `−A` across.
+    pub fn add_connection_block(&self, mat: &mut Mat<f64>, i: usize, j: usize, a: &Block) {
+        self.add_connection(mat, i, j, &phys_to_int(a));
+    }
+
+    /// The relative motion `Δ = q_i − q_j` over `(x, y, θx, θy)` of stations i and j (j = 0:
+    /// ground) for the reduced vector `q`.
+    pub fn relative(&self, q: &[f64], i: usize, j: usize) -> [f64; 4] {
+        let at = |s: usize| -> [f64; 4] {
+            if s == 0 {
+                return [0.0; 4];
+            }
+            let nd = self.model.node_of_station(s);
+            let c = |k: usize| self.reduction.map[4 * nd + k].iter().map(|&(r, t)| t * q[r]).sum::<f64>();
+            // (x, y, θx, θy) = (x, y, −sy, sx)
+            [c(0), c(1), -c(3), c(2)]
+        };
+        let (a, b) = (at(i), at(j));
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+
+    /// Add a connection's force `f` (physical, over `(x, y, θx, θy)`) to a reduced force
+    /// vector `r` as it enters the left-hand side: `+f` at station i, `−f` at j (the connection
+    /// applies `−f` to i, Jafri 2007 eq. 60).
+    pub fn add_connection_force(&self, r: &mut [f64], i: usize, j: usize, f: &[f64; 4]) {
+        // internal components of a physical force: Pᵀ f, with (x, y, θx, θy) = (x, y, −sy, sx)
+        let fi = [f[0], f[1], f[3], -f[2]];
+        for (s, sign) in [(i, 1.0), (j, -1.0)] {
+            if s == 0 {
+                continue;
+            }
+            let nd = self.model.node_of_station(s);
+            for (k, v) in fi.iter().enumerate() {
+                for &(red, t) in &self.reduction.map[4 * nd + k] {
+                    r[red] += sign * t * v;
+                }
+            }
+        }
+    }
+
     /// Expand a reduced vector (real and imaginary parts) to the full node coordinates.
     pub fn expand(&self, re: &[f64], im: &[f64]) -> (Vec<f64>, Vec<f64>) {
         (self.reduction.expand(re), self.reduction.expand(im))

@@ -303,3 +303,24 @@ pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String
     }
     o
 }
+
+/// A simulation's steady state.
+pub fn simulation_table(s: &crate::analysis::simulate::Simulation) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "simulated {:.4} s at {:.1} rpm ({} steps of {:.3e} s)", s.steps as f64 * s.dt, s.speed_rpm, s.steps, s.dt);
+    match &s.limit_cycle {
+        Some(c) => {
+            let _ = writeln!(o, "steady whirl: {:.3} Hz ({:.1} cpm)", c.frequency_hz, c.frequency_hz * 60.0);
+            for f in &c.interfaces {
+                let _ = writeln!(o, "interface '{}': relative tilt amplitude {:.4e} rad", f.id, f.tilt_amplitude);
+            }
+        }
+        None => {
+            let _ = writeln!(o, "no steady whirl");
+        }
+    }
+    for n in &s.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    o
+}
