@@ -123,3 +123,37 @@ fn simulate_command_reports_the_limit_cycle() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A linear model integrated in time grows at its eigenvalue: the tilting disk with a viscous
+/// interface above its threshold, the growth rate and frequency of the relative tilt against
+/// the unstable eigenvalue.
+#[test]
+fn a_linear_model_in_time_follows_its_eigenvalue() {
+    let (ci, ce) = (0.3, 0.1);
+    let m = jeffcott(
+        IT,
+        0.0,
+        &format!(
+            "[[interface]]\nname = \"fit\"\nstations = [2, 0]\nmoment_damping = {ci:e}\n[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}\n"
+        ),
+    );
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let wn = (kt / IT).sqrt();
+    let rpm = whirl::units::rad_to_rpm(2.5 * wn);
+    let r = common::modes_at(&m, rpm);
+    let un = r.modes.iter().find(|m| !m.stable).expect("unstable above ω_n(1 + ce/ci)");
+    let (sigma, wd) = (un.eigenvalue[0], un.eigenvalue[1]);
+    let initial = vec![whirl::analysis::simulate::Initial { station: 2, dof: 2, value: 1e-4, velocity: false }];
+    let set = whirl::analysis::simulate::SimulationSettings { rpm, duration: 1.0, dt: 2.0 * PI / wd / 200.0, initial };
+    let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+    let tr = &s.interface_tilt[0].1;
+    let amp = |k: usize| tr[k][0].hypot(tr[k][1]);
+    let (k1, k2) = (tr.len() / 2, tr.len() - 1);
+    let growth = (amp(k2) / amp(k1)).ln() / (s.time[k2] - s.time[k1]);
+    common::assert_rel(growth, sigma, 1e-2, "growth rate against Re λ");
+    // frequency from the zero crossings of θx over the second half
+    let cross: Vec<f64> = (k1 + 1..=k2).filter(|&k| (tr[k - 1][0] < 0.0) != (tr[k][0] < 0.0)).map(|k| s.time[k]).collect();
+    let period = 2.0 * (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
+    common::assert_rel(2.0 * PI / period, wd, 1e-3, "frequency against Im λ");
+}

@@ -70,7 +70,7 @@ pub struct Simulation {
     pub steps: usize,
     /// sample times, s (every `stride` steps)
     pub time: Vec<f64>,
-    /// per nonlinear interface: its name and the relative tilt (θx, θy) at the sample times
+    /// per interface: its name and the relative tilt (θx, θy) at the sample times
     pub interface_tilt: Vec<(String, Vec<[f64; 2]>)>,
     /// the steady whirl, `None` (null) when the motion decays or has not settled
     pub limit_cycle: Option<SteadyWhirl>,
@@ -155,8 +155,12 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     let steps = (set.duration / h).ceil() as usize;
     let stride = (steps / 20_000).max(1);
     let mut out = Simulation { speed_rpm: set.rpm, dt: h, steps, time: vec![0.0], interface_tilt: Vec::new(), limit_cycle: None, notes: Vec::new() };
+    // traced: every interface (friction or linear) and every other friction connection
+    let traced: Vec<usize> =
+        (0..model.connections.len()).filter(|&i| model.connections[i].kind == crate::model::ConnectionKind::Interface || nl.contains(&i)).collect();
     let tilt = |q: &[f64]| -> Vec<[f64; 2]> {
-        nl.iter()
+        traced
+            .iter()
             .map(|&ci| {
                 let d = sys.relative(q, model.connections[ci].i, model.connections[ci].j);
                 [d[2], d[3]]
@@ -218,7 +222,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             }
         }
     }
-    out.interface_tilt = nl.iter().map(|&ci| model.connections[ci].name.clone()).zip(traces).collect();
+    out.interface_tilt = traced.iter().map(|&ci| model.connections[ci].name.clone()).zip(traces).collect();
     let mut notes = Vec::new();
     out.limit_cycle = steady_whirl(&out, &mut notes);
     out.notes = notes;
