@@ -157,3 +157,30 @@ fn a_linear_model_in_time_follows_its_eigenvalue() {
     let period = 2.0 * (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
     common::assert_rel(2.0 * PI / period, wd, 1e-3, "frequency against Im λ");
 }
+
+/// The slip moment from the interference fit at speed, `4 μ p(Ω) L R²` (the fit module's
+/// pressure): the limit cycle follows it, a* = M_s(Ω)/(c_e ω_n), and once the fit has lost
+/// contact (12 958.6 rpm for the loose single-disk fit) there is no friction left to whirl.
+#[test]
+fn the_slip_moment_follows_the_fit_at_speed() {
+    let fit = common::root().join("examples/fit/single_disk_loose.toml");
+    let ce = 30.0;
+    let text = std::fs::read_to_string(common::root().join("examples/friction/coulomb_tilting_disk.toml"))
+        .unwrap()
+        .replace("friction_moment = 2.0        # M_s, N·m", &format!("fit = \"{}\"", fit.display()))
+        .replace("axax = 3.0, ayay = 3.0", &format!("axax = {ce:e}, ayay = {ce:e}"));
+    let m = common::parse(&text);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let wn = (kt / IT).sqrt();
+    let (fm, _, _) = whirl::io::fit_file::load_fit(&fit).unwrap();
+    let rpm = whirl::units::rad_to_rpm(1.5 * wn);
+    let report = whirl::fit::report(&fm, &[rpm], None, 0.0).unwrap();
+    let ms = report.at_speed[0].friction_moment_capacity[0].unwrap();
+    let set = whirl::analysis::limit_cycle::LimitCycleSettings { a_range: (1e-9, 10.0), ..whirl::analysis::limit_cycle::LimitCycleSettings::new(rpm) };
+    let lc = whirl::analysis::limit_cycle::limit_cycle(&sys, &set).unwrap().limit_cycle.unwrap();
+    common::assert_rel(lc.interfaces[0].tilt_amplitude, ms / (ce * wn), 1e-6, "a* with M_s from the fit");
+    // above the contact-loss speed the fit transmits no friction
+    let set = whirl::analysis::limit_cycle::LimitCycleSettings { a_range: (1e-9, 10.0), ..whirl::analysis::limit_cycle::LimitCycleSettings::new(13_500.0) };
+    assert!(whirl::analysis::limit_cycle::limit_cycle(&sys, &set).unwrap().limit_cycle.is_none());
+}

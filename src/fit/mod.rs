@@ -40,7 +40,7 @@ pub enum Plane {
 }
 
 /// One ring, SI.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Ring {
     /// its name (for reports)
     pub name: String,
@@ -61,7 +61,7 @@ pub struct Ring {
 }
 
 /// The interface between ring k and k + 1, SI.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FitInterface {
     /// radial interference at rest (nominal outer radius of the inner ring minus nominal inner
     /// radius of the outer one), m
@@ -72,7 +72,7 @@ pub struct FitInterface {
     pub contact_length: Option<f64>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 /// Concentric rings and their fits, SI.
 pub struct FitModel {
     /// rings from the inside out

@@ -22,7 +22,7 @@ use toml::Spanned;
 use super::num;
 use super::source::SourceMap;
 use crate::error::InputError;
-use crate::model::law::{CoulombInterface, HystereticInterface, StickSlipInterface, Tabulated, ViscousInterface};
+use crate::model::law::{CoulombInterface, HystereticInterface, SlipMoment, StickSlipInterface, Tabulated, ViscousInterface};
 use crate::model::{
     AXES, BeamTheory, Connection, ConnectionKind, DiskSpec, ElementSpec, Extrapolation, LayerSpec, Material, Model, ModelBuilder, ShaftSpec, SpeedTable,
 };
@@ -223,6 +223,12 @@ struct InterfaceIn {
     moment_damping: Option<S<f64>>,
     hysteretic_damping: Option<S<f64>>,
     friction_moment: Option<S<f64>>,
+    /// a fit file whose contact pressure at speed gives the slip moment
+    fit: Option<S<String>>,
+    /// which of its interfaces (1-based)
+    fit_interface: Option<S<i64>>,
+    /// friction coefficient μ (default: the fit file's)
+    friction: Option<S<f64>>,
     translational_stiffness: Option<S<f64>>,
     translational_damping: Option<S<f64>>,
 }
@@ -721,6 +727,52 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// The slip moment from a fit file (`fit`, `fit_interface`, `friction`), for a friction law;
+    /// `None` when the interface gives no `fit`.
+    fn slip_from_fit(&self, r: &InterfaceIn, f: &S<InterfaceIn>, friction_law: bool) -> Result<Option<SlipMoment>, InputError> {
+        let Some(file) = &r.fit else {
+            for (k, span) in [("fit_interface", r.fit_interface.as_ref().map(|v| v.span())), ("friction", r.friction.as_ref().map(|v| v.span()))] {
+                if let Some(span) = span {
+                    return self.err(span, format!("{k} goes with fit = \"FILE\""));
+                }
+            }
+            return Ok(None);
+        };
+        if !friction_law {
+            return self.err(file.span(), "fit gives the slip moment of a friction law: model = \"coulomb\" or \"stick-slip\"");
+        }
+        let dir = self.map.file.parent().unwrap_or(Path::new("."));
+        let path = dir.join(file.get_ref());
+        let (fm, _, _) = super::fit_file::load_fit(&path).map_err(|e| self.map.error(file.span().start, format!("fit = \"{}\": {e}", file.get_ref())))?;
+        let k = match &r.fit_interface {
+            None => 0,
+            Some(v) => {
+                let x = *v.get_ref();
+                if !(1..=fm.interfaces.len() as i64).contains(&x) {
+                    return self.err(v.span(), format!("fit_interface = {x}: the fit has interfaces 1..{}", fm.interfaces.len()));
+                }
+                (x - 1) as usize
+            }
+        };
+        let mu = match (&r.friction, fm.interfaces[k].friction) {
+            (Some(m), _) => {
+                let x = *m.get_ref();
+                if !(x > 0.0 && x.is_finite()) {
+                    return self.err(m.span(), format!("friction = {}: a friction coefficient must be positive", num(x)));
+                }
+                x
+            }
+            (None, Some(x)) if x > 0.0 => x,
+            _ => {
+                return self.err(f.span(), "a slip moment from a fit needs a friction coefficient: friction = μ here, or friction in the fit file's interface");
+            }
+        };
+        let Some(length) = fm.interfaces[k].contact_length else {
+            return self.err(file.span(), format!("the fit file's interface {} needs contact_length (the axial length L of 4 μ p L R²)", k + 1));
+        };
+        Ok(Some(SlipMoment::Fit { fit: std::sync::Arc::new(fm), interface: k, mu, length }))
+    }
+
     /// The connection's name: `name`, its deprecated spelling `id`, or `<kind><n>`.
     fn conn_name(&mut self, name: &Option<S<String>>, id: &Option<S<String>>, kind: ConnectionKind, n: usize) -> Result<String, InputError> {
         let key = renamed(self, name, id, &format!("a {}'s name", kind.as_str()), "name", "id")?;
@@ -828,7 +880,8 @@ impl<'a> Reader<'a> {
             ("hysteretic_damping", &r.hysteretic_damping, [false, true, false, false]),
             ("friction_moment", &r.friction_moment, [false, false, true, true]),
         ];
-        if let Some((key, ..)) = keys.iter().find(|(_, v, takes)| takes[li] && v.is_none()) {
+        let from_fit = self.slip_from_fit(r, f, li >= 2)?;
+        if let Some((key, ..)) = keys.iter().find(|(key, v, takes)| takes[li] && v.is_none() && !(*key == "friction_moment" && from_fit.is_some())) {
             return self.err(f.span(), format!("a {} interface needs {key}", LAWS[li]));
         }
         if let Some((key, Some(v), _)) = keys.iter().find(|(_, v, takes)| !takes[li] && v.is_some()) {
@@ -850,6 +903,15 @@ impl<'a> Reader<'a> {
         let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
         let k = ConnectionKind::Interface;
         let friction_moment = fl.opt_nonneg(&r.friction_moment, "friction_moment", Q::MomentStiffness)?;
+        let slip = match from_fit {
+            Some(s) => {
+                if let Some(v) = &r.friction_moment {
+                    return self.err(v.span(), "give friction_moment or fit, not both");
+                }
+                s
+            }
+            None => SlipMoment::Constant(friction_moment),
+        };
         Ok(match LAWS[li] {
             "hysteretic" => {
                 let hysteretic_damping = fl.opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
@@ -859,8 +921,10 @@ impl<'a> Reader<'a> {
                 let moment_damping = fl.opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
                 Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
             }
-            "coulomb" => Connection::new(&name, k, i, j, CoulombInterface { friction_moment, translational_stiffness, translational_damping }),
-            _ => Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment, translational_stiffness, translational_damping }),
+            "coulomb" => Connection::new(&name, k, i, j, CoulombInterface { friction_moment: slip, translational_stiffness, translational_damping }),
+            _ => {
+                Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment: slip, translational_stiffness, translational_damping })
+            }
         })
     }
 }

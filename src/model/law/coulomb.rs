@@ -20,7 +20,9 @@
 
 use std::any::Any;
 
-use super::{Coefficients, ConnectionLaw, ForceTangent, LinearContext, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate};
+use super::{
+    Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
+};
 
 /// The regularization scale of the slip rate in time integration, rad/s.
 pub const SLIP_RATE_SCALE: f64 = 1e-6;
@@ -28,8 +30,8 @@ pub const SLIP_RATE_SCALE: f64 = 1e-6;
 /// Coulomb interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CoulombInterface {
-    /// the slip moment M_s = 4 μ p L R², N·m
-    pub friction_moment: f64,
+    /// the slip moment M_s = 4 μ p L R², N·m, constant or from the fit at speed
+    pub friction_moment: SlipMoment,
     /// radial stiffness between the two stations, N/m
     pub translational_stiffness: f64,
     /// radial damping, N·s/m
@@ -39,7 +41,7 @@ pub struct CoulombInterface {
 impl CoulombInterface {
     /// The describing function's equivalent moment damping `M_s / (a |Ω − ω|)`.
     pub fn equivalent_damping(&self, amplitude: f64, whirl: f64, spin: f64) -> f64 {
-        self.friction_moment / (amplitude.max(1e-300) * slip_rate(whirl, spin))
+        self.friction_moment.at(spin) / (amplitude.max(1e-300) * slip_rate(whirl, spin))
     }
 }
 
@@ -78,7 +80,7 @@ impl ConnectionLaw for CoulombInterface {
         let w = ctx.spin;
         let (u, vv) = (v[2] + w * d[3], v[3] - w * d[2]);
         let r = (u * u + vv * vv + SLIP_RATE_SCALE * SLIP_RATE_SCALE).sqrt();
-        let ms = self.friction_moment;
+        let ms = self.friction_moment.at(w);
         // the connection applies −f to station i: f is the moment M_s s/|s| of the slip direction
         ft.force[2] = ms * u / r;
         ft.force[3] = ms * vv / r;

@@ -24,12 +24,14 @@ use super::table::SpeedTable;
 
 mod coulomb;
 mod hysteretic;
+mod slip_moment;
 mod stick_slip;
 mod tabulated;
 mod viscous;
 
 pub use coulomb::CoulombInterface;
 pub use hysteretic::{HystereticInterface, slip_rate};
+pub use slip_moment::SlipMoment;
 pub use stick_slip::StickSlipInterface;
 pub use tabulated::Tabulated;
 pub use viscous::ViscousInterface;

@@ -21,15 +21,17 @@
 
 use std::any::Any;
 
-use super::{Coefficients, ConnectionLaw, ForceTangent, LinearContext, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate};
+use super::{
+    Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
+};
 
 /// Stick–slip interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StickSlipInterface {
     /// the Jenkins spring k_j, N·m/rad
     pub moment_stiffness: f64,
-    /// the slip moment M_s, N·m
-    pub friction_moment: f64,
+    /// the slip moment M_s, N·m, constant or from the fit at speed
+    pub friction_moment: SlipMoment,
     /// radial stiffness between the two stations, N/m
     pub translational_stiffness: f64,
     /// radial damping, N·s/m
@@ -37,20 +39,20 @@ pub struct StickSlipInterface {
 }
 
 impl StickSlipInterface {
-    /// The slip amplitude `a_s = M_s / k_j`, rad.
-    pub fn slip_amplitude(&self) -> f64 {
-        self.friction_moment / self.moment_stiffness
+    /// The slip amplitude `a_s = M_s / k_j` at the shaft's spin, rad.
+    pub fn slip_amplitude(&self, spin: f64) -> f64 {
+        self.friction_moment.at(spin) / self.moment_stiffness
     }
 
-    /// The describing function at amplitude a and rotating-frame slip rate `ν = |Ω − ω|`:
-    /// `(K_eq, C_eq)` of the module docs.
-    pub fn describing(&self, a: f64, nu: f64) -> (f64, f64) {
-        let a_s = self.slip_amplitude();
+    /// The describing function at amplitude a, spin ω and rotating-frame slip rate
+    /// `ν = |Ω − ω|`: `(K_eq, C_eq)` of the module docs.
+    pub fn describing(&self, a: f64, spin: f64, nu: f64) -> (f64, f64) {
+        let a_s = self.slip_amplitude(spin);
         if a <= a_s {
             return (self.moment_stiffness, 0.0);
         }
         let r = a_s / a;
-        (self.moment_stiffness * r * r, self.friction_moment * (1.0 - r * r).sqrt() / (a * nu))
+        (self.moment_stiffness * r * r, self.friction_moment.at(spin) * (1.0 - r * r).sqrt() / (a * nu))
     }
 }
 
@@ -61,7 +63,7 @@ impl ConnectionLaw for StickSlipInterface {
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
         let (k, c) = match (ctx.amplitude, ctx.whirl) {
-            (Some(a), Some(w)) => self.describing(a, slip_rate(w, ctx.spin)),
+            (Some(a), Some(w)) => self.describing(a, ctx.spin, slip_rate(w, ctx.spin)),
             _ => (self.moment_stiffness, 0.0),
         };
         let mut co = interface_coefficients(self.translational_stiffness, self.translational_damping, k, ctx.undamped);
@@ -94,8 +96,9 @@ impl ConnectionLaw for StickSlipInterface {
         let x = [c * d[2] + s * d[3], -s * d[2] + c * d[3]];
         let e_trial = [x[0] - state[0], x[1] - state[1]];
         let len = e_trial[0].hypot(e_trial[1]);
-        let (k, a_s) = (self.moment_stiffness, self.slip_amplitude());
-        let (e, t) = if k * len <= self.friction_moment {
+        let (k, ms) = (self.moment_stiffness, self.friction_moment.at(ctx.spin));
+        let a_s = ms / k;
+        let (e, t) = if k * len <= ms {
             next[..2].copy_from_slice(&state[..2]);
             (e_trial, [[k, 0.0], [0.0, k]])
         } else {
@@ -134,8 +137,10 @@ mod tests {
     /// sticks and dissipates nothing.
     #[test]
     fn steady_circular_slip_gives_the_jenkins_moments() {
-        let law = StickSlipInterface { moment_stiffness: 2.0e4, friction_moment: 30.0, translational_stiffness: 0.0, translational_damping: 0.0 };
-        let a_s = law.slip_amplitude();
+        let ms = 30.0;
+        let law =
+            StickSlipInterface { moment_stiffness: 2.0e4, friction_moment: SlipMoment::Constant(ms), translational_stiffness: 0.0, translational_damping: 0.0 };
+        let a_s = law.slip_amplitude(100.0);
         for a in [0.5 * a_s, 1.5 * a_s, 4.0 * a_s] {
             let (spin, whirl) = (100.0, 40.0);
             let mut state = [0.0, 0.0];
@@ -160,14 +165,13 @@ mod tests {
                 tangential = m[0] * motion_dir[0] + m[1] * motion_dir[1];
             }
             let r = a_s / a;
-            let (want_t, want_r) =
-                if a <= a_s { (0.0, law.moment_stiffness * a) } else { (law.friction_moment * (1.0 - r * r).sqrt(), law.friction_moment * r) };
-            assert!((tangential - want_t).abs() <= 2e-3 * law.friction_moment, "a/a_s = {}: tangential {tangential} vs {want_t}", a / a_s);
-            assert!((radial - want_r).abs() <= 2e-3 * law.friction_moment.max(want_r), "a/a_s = {}: radial {radial} vs {want_r}", a / a_s);
+            let (want_t, want_r) = if a <= a_s { (0.0, law.moment_stiffness * a) } else { (ms * (1.0 - r * r).sqrt(), ms * r) };
+            assert!((tangential - want_t).abs() <= 2e-3 * ms, "a/a_s = {}: tangential {tangential} vs {want_t}", a / a_s);
+            assert!((radial - want_r).abs() <= 2e-3 * ms.max(want_r), "a/a_s = {}: radial {radial} vs {want_r}", a / a_s);
             // and the describing function says the same
-            let (keq, ceq) = law.describing(a, spin - whirl);
+            let (keq, ceq) = law.describing(a, spin, spin - whirl);
             assert!((keq * a - want_r).abs() <= 1e-12 * want_r.max(1.0));
-            assert!((ceq * a * (spin - whirl) - want_t).abs() <= 1e-12 * law.friction_moment);
+            assert!((ceq * a * (spin - whirl) - want_t).abs() <= 1e-12 * ms);
         }
     }
 }
