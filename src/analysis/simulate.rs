@@ -1,5 +1,5 @@
 //! Time integration of the rotor with its nonlinear (friction) interface laws, at constant
-//! speed (theory manual §4.6).
+//! speed (theory manual §4.7).
 //!
 //! The linear part `M q̈ + C q̇ + K q` is assembled at the speed without the amplitude-dependent
 //! connections; each of those adds its force `f(Δ, Δ̇, s)` and tangent from its law's time-domain

@@ -1,5 +1,5 @@
 //! The slip moment of a friction interface: a constant, or from the interference fit at the
-//! running speed (theory manual §4.7): `M_s(Ω) = 4 μ p(Ω) L R²` (Jafri 2007, eq. 40–43 with the
+//! running speed (theory manual §4.6): `M_s(Ω) = 4 μ p(Ω) L R²` (Jafri 2007, eq. 40–43 with the
 //! fit's contact pressure p from App. A), zero once the fit has lost contact.
 
 use std::sync::Arc;
