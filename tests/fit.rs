@@ -299,3 +299,15 @@ fn tresca_at_rest_is_lame() {
     let st = p * (b * b + a * a) / (b * b - a * a);
     assert!(rel(rings[1].max_von_mises_over_yield * m.rings[1].yield_stress, (p * p + p * st + st * st).sqrt()) < 1e-9);
 }
+
+/// Plots show the fit in the file's units: the loose fit's pressure axis in psi (about
+/// 13 000 at rest), its fit axis in inches (0.001), although the report is SI.
+#[test]
+fn fit_plots_are_in_the_files_units() {
+    let (m, u, title) = whirl::io::fit_file::load_fit(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"))).unwrap();
+    let sp: Vec<f64> = (0..=15).map(|k| 1000.0 * k as f64).collect();
+    let r = whirl::fit::report(&m, &sp, None, 0.0).unwrap();
+    let svg = whirl::output::svg::fit_svg(&r, u, &title);
+    assert!(svg.contains(">12000<") && svg.contains(">0.001<"), "psi and inch ticks expected");
+    assert!(!svg.contains("e7<") && !svg.contains("e-5<"), "no Pa or m ticks");
+}

@@ -491,8 +491,33 @@ pub fn geometry_svg(model: &Model) -> String {
     svg.finish()
 }
 
+/// A fit report (SI) with its lengths, stresses and moments in the unit system `u`, for plots.
+fn in_units(r: &crate::fit::FitReport, u: crate::units::UnitSystem) -> crate::fit::FitReport {
+    let (l, p, m) = (u.to_si(Quantity::Length), u.to_si(Quantity::Stress), u.to_si(Quantity::MomentStiffness));
+    let sl = |v: &[f64], f: f64| v.iter().map(|x| x / f).collect::<Vec<f64>>();
+    let mut o = r.clone();
+    for f in o.interfaces.iter_mut() {
+        (f.radius, f.interference, f.interference_diametral, f.pressure) = (f.radius / l, f.interference / l, f.interference_diametral / l, f.pressure / p);
+        f.friction_moment_capacity = f.friction_moment_capacity.map(|x| x / m);
+    }
+    for g in o.rings.iter_mut() {
+        (g.inner_radius, g.outer_radius) = (g.inner_radius / l, g.outer_radius / l);
+        g.yield_interference = g.yield_interference.iter().map(|d| d.map(|d| d / l)).collect();
+    }
+    for s in o.at_speed.iter_mut() {
+        (s.pressure, s.fit, s.fit_diametral, s.assembled_radius) = (sl(&s.pressure, p), sl(&s.fit, l), sl(&s.fit_diametral, l), sl(&s.assembled_radius, l));
+        s.friction_moment_capacity = s.friction_moment_capacity.iter().map(|x| x.map(|x| x / m)).collect();
+        s.rings.iter_mut().for_each(|g| g.von_mises_max_at_radius /= l);
+    }
+    for g in o.stress_distribution.rings.iter_mut() {
+        (g.radius, g.sigma_r, g.sigma_t, g.von_mises) = (sl(&g.radius, l), sl(&g.sigma_r, p), sl(&g.sigma_t, p), sl(&g.von_mises, p));
+    }
+    o
+}
+
 /// Pressure (left) and fit at speed (right) of every interface versus speed (Jafri 2007, Fig. A5, A8).
 pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+    let r = &in_units(r, u);
     let sp = &r.speeds_rpm;
     let n = r.interfaces.len();
     let (x0, x1) = (sp[0], sp[sp.len() - 1].max(sp[0] + 1.0));
@@ -548,6 +573,7 @@ pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &s
 
 /// Radial and tangential stress across the rings at one speed.
 pub fn fit_stress_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
+    let r = &in_units(r, u);
     let d = &r.stress_distribution;
     let all: Vec<f64> = d.rings.iter().flat_map(|g| g.sigma_r.iter().chain(g.sigma_t.iter()).cloned()).collect();
     let (lo, hi) = (all.iter().cloned().fold(0.0f64, f64::min), all.iter().cloned().fold(0.0f64, f64::max));
@@ -664,6 +690,9 @@ pub fn study_svg(rs: &[crate::study::CaseResult], range_top: f64) -> String {
 /// Fit at speed of several fit models' first interface on one chart, with vertical marks at
 /// given speeds (e.g. measured thresholds) and a horizontal line at a reference fit.
 pub fn fit_compare_svg(curves: &[(String, &crate::fit::FitReport)], marks: &[f64], reference_fit: Option<f64>, u: crate::units::UnitSystem) -> String {
+    let converted: Vec<(String, crate::fit::FitReport)> = curves.iter().map(|(t, r)| (t.clone(), in_units(r, u))).collect();
+    let curves: Vec<(String, &crate::fit::FitReport)> = converted.iter().map(|(t, r)| (t.clone(), r)).collect();
+    let reference_fit = reference_fit.map(|f| f / u.to_si(Quantity::Length));
     let x1 = curves.iter().map(|(_, r)| *r.speeds_rpm.last().unwrap_or(&1.0)).fold(1.0, f64::max);
     let fmax = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::max) * 1.08;
     let fmin = curves.iter().flat_map(|(_, r)| r.at_speed.iter().map(|s| s.fit[0])).fold(0.0, f64::min);
