@@ -220,6 +220,9 @@ enum Cmd {
         initial_velocity: Vec<String>,
         #[arg(long)]
         json: bool,
+        /// relative tilt versus time and its orbit, SVG
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// Station table and a geometry plot of the model
     Geometry {
@@ -505,7 +508,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             };
             emit(json, &model, m.units, &out, || report::limit_cycle_table(&lc))?;
         }
-        Cmd::Simulate { model, speed, duration, dt, initial, initial_velocity, json } => {
+        Cmd::Simulate { model, speed, duration, dt, initial, initial_velocity, json, svg } => {
             let speed = speed_arg("--speed", speed)?;
             let m = load(&model)?;
             let mut ics = Vec::new();
@@ -518,6 +521,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let set = whirl::analysis::simulate::SimulationSettings { rpm: speed, duration, dt, initial: ics };
             let s = whirl::analysis::simulate::simulate(&sys, &set)?;
             emit(json, &model, m.units, &s, || report::simulation_table(&s))?;
+            svg_out(&svg, || plot::simulation_svg(&s, if m.title.is_empty() { "simulation" } else { &m.title }))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

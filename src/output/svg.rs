@@ -561,7 +561,11 @@ pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &s
     let z = b.py(0.0);
     let (l, rr) = (b.px(x0), b.px(x1));
     b.svg.line(l, z, rr, z, "black", 1.2, None);
-    // two charts side by side in one SVG
+    side_by_side(a, b)
+}
+
+/// Two charts side by side in one SVG.
+fn side_by_side(a: Chart, b: Chart) -> String {
     let (sa, sb) = (a.finish(), b.finish());
     let inner = |s: &str| s.split_once('\n').map(|(_, r)| r.trim_end().trim_end_matches("</svg>").to_string()).unwrap_or_default();
     format!(
@@ -569,6 +573,43 @@ pub fn fit_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &s
         inner(&sa),
         inner(&sb)
     )
+}
+
+/// A simulation: the relative tilt across each interface versus time (left) and its orbit
+/// over the last quarter of the run (right), with the steady whirl's amplitude as a circle.
+pub fn simulation_svg(s: &crate::analysis::simulate::Simulation, title: &str) -> String {
+    let t1 = s.time.last().copied().unwrap_or(1.0).max(1e-12);
+    let amax = s.interface_tilt.iter().flat_map(|(_, tr)| tr.iter().map(|x| x[0].abs().max(x[1].abs()))).fold(0.0f64, f64::max).max(1e-300) * 1.1;
+    let mut a = Chart::new(
+        &format!("{title}: relative tilt across the interfaces at {:.0} rpm", s.speed_rpm),
+        "time (s)",
+        "relative tilt θx (rad)",
+        (0.0, t1),
+        (-amax, amax),
+        false,
+    );
+    let n = s.time.len();
+    let from = 3 * n / 4;
+    let tail = s.interface_tilt.iter().flat_map(|(_, tr)| tr[from.min(tr.len())..].iter().map(|x| x[0].hypot(x[1]))).fold(0.0f64, f64::max).max(1e-300) * 1.15;
+    let mut b = Chart::new("orbit of the relative tilt, last quarter of the run", "θx (rad)", "θy (rad)", (-tail, tail), (-tail, tail), false);
+    let palette = ["#1f5fb4", "#c62828", "#2e7d32", "#6a1b9a"];
+    for (k, (name, tr)) in s.interface_tilt.iter().enumerate() {
+        let col = palette[k % palette.len()];
+        let pts: Vec<(f64, f64)> = s.time.iter().zip(tr).map(|(t, x)| (*t, x[0])).collect();
+        a.svg.polyline(&a.clip(&pts), col, 1.0, None);
+        let orbit: Vec<(f64, f64)> = tr[from.min(tr.len())..].iter().map(|x| (x[0], x[1])).collect();
+        b.svg.polyline(&b.clip(&orbit), col, 1.4, None);
+        b.svg.text(b.px(-tail) + 8.0, b.py(tail) + 18.0 + 16.0 * k as f64, name, 12.0, "start", col);
+    }
+    if let Some(c) = &s.limit_cycle {
+        for f in &c.interfaces {
+            let r = f.tilt_amplitude;
+            let circle: Vec<(f64, f64)> = (0..=96).map(|k| std::f64::consts::TAU * k as f64 / 96.0).map(|p| (r * p.cos(), r * p.sin())).collect();
+            b.svg.polyline(&b.clip(&circle), "black", 1.0, Some("5,4"));
+        }
+        b.svg.text(b.px(tail) - 8.0, b.py(-tail) - 10.0, &format!("steady whirl {:.2} Hz", c.frequency_hz), 12.0, "end", "black");
+    }
+    side_by_side(a, b)
 }
 
 /// Radial and tangential stress across the rings at one speed.
