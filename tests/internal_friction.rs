@@ -15,7 +15,7 @@ use whirl::analysis::modes::Whirl;
 use whirl::assembly::System;
 use whirl::units::{rad_to_rpm, rpm_to_rad};
 
-use common::jeffcott::{ID, L, M, ei, jeffcott};
+use common::jeffcott::{ID, L, M, ei, jeffcott, tilt_stiffness};
 
 /// Translational Jeffcott: rotating damping through a 4×4 connection whose K_xy = +ci ω,
 /// K_yx = −ci ω is a speed table linear in rpm (so linear interpolation is exact), external
@@ -143,7 +143,7 @@ fn rotating_damping_adds_damping_below_the_critical_speed() {
 #[test]
 fn interface_moment_damping_is_a_rotating_damping() {
     let (ci, ce) = (80.0, 30.0);
-    let kt = 16.0 * ei() / L;
+    let kt = tilt_stiffness();
     let m = angular(ci, ce);
     // the tilt modes follow the Jeffcott equation with Id and kθ
     let w = rpm_to_rad(3000.0);
@@ -214,7 +214,7 @@ fn shaft_material_damping_threshold() {
 /// whirl's equivalent viscous damping C/|Ω − ω|, iterated per mode, must give the same.
 #[test]
 fn hysteretic_interface_threshold_is_the_forward_critical() {
-    let kt = 16.0 * ei() / L;
+    let kt = tilt_stiffness();
     let wn = (kt / ID).sqrt();
     let ce = 0.05;
     let model = |c: f64| {

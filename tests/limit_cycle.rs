@@ -11,7 +11,7 @@
 mod common;
 use std::f64::consts::PI;
 
-use common::jeffcott::{D, E, ID as IT, L, jeffcott};
+use common::jeffcott::{ID as IT, jeffcott, tilt_stiffness};
 
 fn model(ms: f64, ce: f64) -> whirl::Model {
     jeffcott(
@@ -36,7 +36,7 @@ c = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}
 #[test]
 fn coulomb_interface_whirls_steadily_at_ms_over_ce_omega_n() {
     let (ms, ce) = (2.0, 3.0);
-    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let kt = tilt_stiffness();
     let wn = (kt / IT).sqrt();
     let want = ms / (ce * wn);
     let m = model(ms, ce);
@@ -81,7 +81,7 @@ fn limit_cycle_command_reports_frequency_and_amplitudes() {
 #[test]
 fn coulomb_interface_settles_at_the_same_whirl_in_time() {
     let (ms, ce) = (2.0, 3.0);
-    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let kt = tilt_stiffness();
     let wn = (kt / IT).sqrt();
     let want = ms / (ce * wn);
     let m = model(ms, ce);
@@ -138,7 +138,7 @@ fn a_linear_model_in_time_follows_its_eigenvalue() {
         ),
     );
     let sys = whirl::assembly::System::new(&m).unwrap();
-    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let kt = tilt_stiffness();
     let wn = (kt / IT).sqrt();
     let rpm = whirl::units::rad_to_rpm(2.5 * wn);
     let r = common::modes_at(&m, rpm);
@@ -171,7 +171,7 @@ fn the_slip_moment_follows_the_fit_at_speed() {
         .replace("axax = 3.0, ayay = 3.0", &format!("axax = {ce:e}, ayay = {ce:e}"));
     let m = common::parse(&text);
     let sys = whirl::assembly::System::new(&m).unwrap();
-    let kt = 16.0 * E * PI * D.powi(4) / 64.0 / L;
+    let kt = tilt_stiffness();
     let wn = (kt / IT).sqrt();
     let (fm, _, _) = whirl::io::fit_file::load_fit(&fit).unwrap();
     let rpm = whirl::units::rad_to_rpm(1.5 * wn);

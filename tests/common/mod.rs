@@ -51,6 +51,11 @@ pub mod jeffcott {
     /// disk transverse inertia, kg·m²
     pub const ID: f64 = 0.05;
 
+    /// The disk's tilt stiffness at mid-span of the clamped span, kθ = 16EI/L.
+    pub fn tilt_stiffness() -> f64 {
+        16.0 * ei() / L
+    }
+
     /// The shaft's EI.
     pub fn ei() -> f64 {
         E * PI * D.powi(4) / 64.0
