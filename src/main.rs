@@ -205,24 +205,45 @@ enum Cmd {
     Simulate {
         model: PathBuf,
         #[arg(long)]
-        speed: f64,
+        speed: Option<f64>,
         /// simulated time, s
         #[arg(long)]
         duration: f64,
-        /// time step, s
+        /// the largest time step, s (the fixed step with --tolerance 0)
         #[arg(long, default_value_t = 1e-4)]
         dt: f64,
-        /// initial displacement STATION:DOF=VALUE (DOF x, y, ax, ay; m or rad), repeatable
+        /// relative local error per step for the step control; 0: fixed steps of --dt
+        #[arg(long, default_value_t = 1e-6)]
+        tolerance: f64,
+        /// run up (or coast down) linearly from A to B rpm over the duration, A:B (replaces --speed)
+        #[arg(long)]
+        run_up: Option<String>,
+        /// initial displacement STATION:DOF=VALUE (DOF x, y, ax, ay; model length unit or rad), repeatable
         #[arg(long)]
         initial: Vec<String>,
-        /// initial velocity STATION:DOF=VALUE (m/s or rad/s), repeatable
+        /// initial velocity STATION:DOF=VALUE (length unit/s or rad/s), repeatable
         #[arg(long)]
         initial_velocity: Vec<String>,
+        /// unbalance STATION:MAGNITUDE:PHASE (kg·m or oz·in as the model's units; degrees), repeatable
+        #[arg(long)]
+        unbalance: Vec<String>,
+        /// gravity in −y
+        #[arg(long)]
+        gravity: bool,
+        /// stations to record, S1,S2,… (default: the disks)
+        #[arg(long)]
+        probes: Option<String>,
         #[arg(long)]
         json: bool,
-        /// relative tilt versus time and its orbit, SVG
+        /// relative tilt versus time, its orbit and the probes' orbits, SVG
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// spectra of the steady part (last half) of the probes and interfaces, SVG
+        #[arg(long)]
+        spectrum_svg: Option<PathBuf>,
+        /// waterfall of the first probe's x over the run (for a run-up or coast-down), SVG
+        #[arg(long)]
+        waterfall_svg: Option<PathBuf>,
     },
     /// Station table and a geometry plot of the model
     Geometry {
@@ -312,6 +333,34 @@ fn initial_arg(s: &str, velocity: bool, m: &whirl::Model) -> Result<whirl::analy
     // translations in the model's length unit, rotations in rad
     let f = if dof < 2 { m.units.to_si(Quantity::Length) } else { 1.0 };
     Ok(whirl::analysis::simulate::Initial { station, dof, value: value * f, velocity })
+}
+
+/// `STATION:MAGNITUDE:PHASE`: an unbalance in the model's unit (kg·m or oz·in), phase in
+/// degrees from x in the direction of rotation.
+fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::simulate::Unbalance, Error> {
+    let unit = m.units.label(Quantity::Unbalance);
+    let bad = || arg_err("--unbalance", s, format!("must be STATION:MAGNITUDE:PHASE (magnitude in {unit}, phase in degrees), e.g. 3:1e-4:0"));
+    let parts: Vec<&str> = s.split(':').map(str::trim).collect();
+    let [st, mag, ph] = parts[..] else { return Err(bad()) };
+    let station: usize = st.parse().map_err(|_| bad())?;
+    let (mag, ph): (f64, f64) = (mag.parse().map_err(|_| bad())?, ph.parse().map_err(|_| bad())?);
+    if station == 0 || station > m.n_stations() {
+        return Err(arg_err("--unbalance", s, format!("names station {station}; the model has stations 1 to {}", m.n_stations())));
+    }
+    if !(mag.is_finite() && mag >= 0.0 && ph.is_finite()) {
+        return Err(bad());
+    }
+    Ok(whirl::analysis::simulate::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() })
+}
+
+/// `S1,S2,…`: stations of the model.
+fn station_list(name: &str, s: &str, m: &whirl::Model) -> Result<Vec<usize>, Error> {
+    s.split(',')
+        .map(|p| match p.trim().parse::<usize>() {
+            Ok(k) if (1..=m.n_stations()).contains(&k) => Ok(k),
+            _ => Err(arg_err(name, s, format!("must be a comma-separated list of stations 1 to {}", m.n_stations()))),
+        })
+        .collect()
 }
 
 /// A count given on the command line.
@@ -508,9 +557,41 @@ fn run(cli: Cli) -> Result<(), Error> {
             };
             emit(json, &model, m.units, &out, || report::limit_cycle_table(&lc))?;
         }
-        Cmd::Simulate { model, speed, duration, dt, initial, initial_velocity, json, svg } => {
-            let speed = speed_arg("--speed", speed)?;
+        Cmd::Simulate {
+            model,
+            speed,
+            duration,
+            dt,
+            tolerance,
+            run_up,
+            initial,
+            initial_velocity,
+            unbalance,
+            gravity,
+            probes,
+            json,
+            svg,
+            spectrum_svg,
+            waterfall_svg,
+        } => {
+            let (speed, end_rpm) = match &run_up {
+                Some(r) => {
+                    let bad = || arg_err("--run-up", r, "must be A:B in rpm, the speeds at the start and the end (B < A for a coast-down)");
+                    let (a, b) = r.split_once(':').ok_or_else(bad)?;
+                    let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+                    (speed_arg("--run-up", a)?, Some(speed_arg("--run-up", b)?))
+                }
+                None => (speed_arg("--speed", speed.ok_or_else(|| arg_err("--speed", "missing", "is needed unless --run-up A:B is given"))?)?, None),
+            };
+            if !(0.0..1.0).contains(&tolerance) {
+                return Err(arg_err("--tolerance", whirl::io::num(tolerance), "must be 0 (fixed steps) or a relative error per step below 1"));
+            }
             let m = load(&model)?;
+            let unbalance = unbalance.iter().map(|s| unbalance_arg(s, &m)).collect::<Result<Vec<_>, _>>()?;
+            let probes = match &probes {
+                Some(p) => station_list("--probes", p, &m)?,
+                None => Vec::new(),
+            };
             let mut ics = Vec::new();
             for (list, velocity) in [(&initial, false), (&initial_velocity, true)] {
                 for s in list {
@@ -518,10 +599,21 @@ fn run(cli: Cli) -> Result<(), Error> {
                 }
             }
             let sys = System::new(&m)?;
-            let set = whirl::analysis::simulate::SimulationSettings { rpm: speed, duration, dt, initial: ics };
+            let set = whirl::analysis::simulate::SimulationSettings {
+                end_rpm,
+                tolerance: (tolerance > 0.0).then_some(tolerance),
+                initial: ics,
+                unbalance,
+                gravity,
+                probes,
+                ..whirl::analysis::simulate::SimulationSettings::new(speed, duration, dt)
+            };
             let s = whirl::analysis::simulate::simulate(&sys, &set)?;
-            emit(json, &model, m.units, &s, || report::simulation_table(&s))?;
-            svg_out(&svg, || plot::simulation_svg(&s, if m.title.is_empty() { "simulation" } else { &m.title }))?;
+            emit(json, &model, m.units, &s, || report::simulation_table(&s, m.units))?;
+            let title = if m.title.is_empty() { "simulation" } else { &m.title };
+            svg_out(&svg, || plot::simulation_svg(&s, m.units, title))?;
+            svg_out(&spectrum_svg, || plot::spectrum_svg(&s, m.units, title))?;
+            svg_out(&waterfall_svg, || plot::waterfall_svg(&s, m.units, title))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

@@ -14,6 +14,8 @@ pub const INCH: f64 = 0.0254;
 pub const LBF: f64 = 4.448_221_615_260_5;
 /// Standard gravity, m/s² (exact by definition; 386.0886 in/s², the dissertation rounds to 386.088).
 pub const G0: f64 = 9.806_65;
+/// The avoirdupois ounce (mass), kg.
+pub const OUNCE: f64 = 0.028_349_523_125;
 
 /// rpm → rad/s.
 pub fn rpm_to_rad(rpm: f64) -> f64 {
@@ -65,6 +67,8 @@ pub enum Quantity {
     Inertia,
     /// a dimensionless ratio (a taper, a loss factor)
     Ratio,
+    /// unbalance, mass·eccentricity: kg·m or oz·in (the US balancing unit, not lbf·s²)
+    Unbalance,
 }
 
 impl UnitSystem {
@@ -103,6 +107,7 @@ impl UnitSystem {
                     Quantity::CouplingDamping => f,
                     Quantity::Inertia => m * l * l,
                     Quantity::Ratio => 1.0,
+                    Quantity::Unbalance => OUNCE * l,
                 }
             }
         }
@@ -127,8 +132,19 @@ impl UnitSystem {
             (UnitSystem::Us, Quantity::MomentStiffness) => "lbf·in/rad",
             (UnitSystem::Si, Quantity::MomentDamping) => "N·m·s/rad",
             (UnitSystem::Us, Quantity::MomentDamping) => "lbf·in·s/rad",
+            (UnitSystem::Si, Quantity::Unbalance) => "kg·m",
+            (UnitSystem::Us, Quantity::Unbalance) => "oz·in",
             (UnitSystem::Si, _) => "SI",
             (UnitSystem::Us, _) => "US",
+        }
+    }
+
+    /// The unit vibration amplitudes are shown in, and its size in metres: µm (SI) or mils
+    /// (US, thousandths of an inch).
+    pub fn vibration(self) -> (&'static str, f64) {
+        match self {
+            UnitSystem::Si => ("µm", 1e-6),
+            UnitSystem::Us => ("mils", 1e-3 * INCH),
         }
     }
 
@@ -150,6 +166,12 @@ mod tests {
         // weight density 0.283 lbf/in³ of steel is 7833 kg/m³ after division by g
         let rho = 0.283 * UnitSystem::Us.to_si(Quantity::WeightDensity) / G0;
         assert!((rho - 7833.4).abs() < 0.5, "{rho}");
+    }
+
+    #[test]
+    fn us_unbalance_is_ounce_inches() {
+        // 1 oz·in = 0.028349523125 kg × 0.0254 m
+        assert!((UnitSystem::Us.to_si(Quantity::Unbalance) - 7.200_778_873_75e-4).abs() < 1e-16);
     }
 
     #[test]

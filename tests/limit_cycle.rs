@@ -93,7 +93,8 @@ fn coulomb_interface_settles_at_the_same_whirl_in_time() {
             whirl::analysis::simulate::Initial { station: 2, dof: 2, value: start, velocity: false },
             whirl::analysis::simulate::Initial { station: 2, dof: 3, value: start * wn, velocity: true },
         ];
-        let set = whirl::analysis::simulate::SimulationSettings { rpm, duration: 1.5, dt: 2.0 * PI / wn / 80.0, initial };
+        let set =
+            whirl::analysis::simulate::SimulationSettings { initial, ..whirl::analysis::simulate::SimulationSettings::new(rpm, 1.5, 2.0 * PI / wn / 80.0) };
         let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
         let lc = s.limit_cycle.unwrap_or_else(|| panic!("from {start}: {:?}", s.notes));
         println!("from {:.2} a*: a = {:.6e} (a* = {want:.6e}), {:.4} Hz, {} steps", start / want, lc.interfaces[0].tilt_amplitude, lc.frequency_hz, s.steps);
@@ -145,7 +146,7 @@ fn a_linear_model_in_time_follows_its_eigenvalue() {
     let un = r.modes.iter().find(|m| !m.stable).expect("unstable above ω_n(1 + ce/ci)");
     let (sigma, wd) = (un.eigenvalue[0], un.eigenvalue[1]);
     let initial = vec![whirl::analysis::simulate::Initial { station: 2, dof: 2, value: 1e-4, velocity: false }];
-    let set = whirl::analysis::simulate::SimulationSettings { rpm, duration: 1.0, dt: 2.0 * PI / wd / 200.0, initial };
+    let set = whirl::analysis::simulate::SimulationSettings { initial, ..whirl::analysis::simulate::SimulationSettings::new(rpm, 1.0, 2.0 * PI / wd / 200.0) };
     let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
     let tr = &s.interface_tilt[0].1;
     let amp = |k: usize| tr[k][0].hypot(tr[k][1]);
@@ -183,4 +184,149 @@ fn the_slip_moment_follows_the_fit_at_speed() {
     // above the contact-loss speed the fit transmits no friction
     let set = whirl::analysis::limit_cycle::LimitCycleSettings { a_range: (1e-9, 10.0), ..whirl::analysis::limit_cycle::LimitCycleSettings::new(13_500.0) };
     assert!(whirl::analysis::limit_cycle::limit_cycle(&sys, &set).unwrap().limit_cycle.is_none());
+}
+
+/// The tilting disk with a stick–slip (Jenkins) interface instead: slipping at a relative tilt
+/// a > a_s = M_s/k_j it acts as the stiffness `k_j (a_s/a)²` and the rotating damping
+/// `M_s √(1 − (a_s/a)²)/(a (ω − Ω))`, so above the critical speed a circular whirl at
+/// `Ω(a) = √((k_θ + k_j (a_s/a)²)/I_t)` is steady where the friction's tangential moment
+/// balances the external damping, `M_s √(1 − (a_s/a)²) = c_e Ω(a) a` (energy per cycle). That has
+/// two roots when a_s is small enough: the lower is the threshold amplitude of a subcritical
+/// instability (a stuck joint is stable; a disturbance that slips it by more grows), the upper
+/// the stable limit cycle. Both solved here by bisection on the balance, independently of whirl.
+fn jenkins_model(ms: f64, kj: f64, ce: f64) -> whirl::Model {
+    jeffcott(
+        IT,
+        0.0,
+        &format!(
+            "[[interface]]\nname = \"fit\"\nstations = [2, 0]\nmodel = \"stick-slip\"\nfriction_moment = {ms:e}\nmoment_stiffness = {kj:e}\n[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}\n"
+        ),
+    )
+}
+
+fn jenkins_roots(ms: f64, kj: f64, ce: f64) -> (f64, f64) {
+    let kt = tilt_stiffness();
+    let a_s = ms / kj;
+    let balance = |a: f64| {
+        let r = a_s / a;
+        let w = ((kt + kj * r * r) / IT).sqrt();
+        ms * (1.0 - r * r).sqrt() - ce * w * a
+    };
+    // the balance is negative at a_s, positive in between, negative at large a; its maximum
+    // found on a fine log grid brackets both roots
+    let grid: Vec<f64> = (1..4000).map(|k| a_s * (1e3f64).powf(k as f64 / 4000.0)).collect();
+    let top = grid.iter().copied().max_by(|a, b| balance(*a).total_cmp(&balance(*b))).unwrap();
+    assert!(balance(top) > 0.0, "no subcritical window for these numbers");
+    let bisect = |mut lo: f64, mut hi: f64| {
+        // balance(lo) and balance(hi) of opposite signs
+        let s = balance(lo).signum();
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if balance(mid).signum() == s { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    };
+    (bisect(a_s * (1.0 + 1e-12), top), bisect(top, a_s * 1e3))
+}
+
+#[test]
+fn jenkins_interface_has_a_threshold_amplitude_and_a_limit_cycle() {
+    let (ms, kj, ce) = (2.0, 6.0e3, 3.0);
+    let (a_threshold, a_cycle) = jenkins_roots(ms, kj, ce);
+    println!("a_s = {:.4e}, threshold {a_threshold:.6e}, limit cycle {a_cycle:.6e}", ms / kj);
+    let m = jenkins_model(ms, kj, ce);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let wn = (tilt_stiffness() / IT).sqrt();
+    let set = whirl::analysis::limit_cycle::LimitCycleSettings {
+        points: 161,
+        ..whirl::analysis::limit_cycle::LimitCycleSettings::new(whirl::units::rad_to_rpm(3.0 * wn))
+    };
+    let lc = whirl::analysis::limit_cycle::limit_cycle(&sys, &set).unwrap();
+    let c = lc.limit_cycle.unwrap_or_else(|| panic!("{:?}", lc.notes));
+    common::assert_rel(c.interfaces[0].tilt_amplitude, a_cycle, 1e-6, "Jenkins limit cycle");
+    common::assert_rel(c.threshold_amplitude.expect("a subcritical threshold"), a_threshold, 1e-6, "Jenkins threshold amplitude");
+    // at the limit cycle the whirl runs at Ω(a), stiffened by the spring's in-phase part
+    let r = ms / kj / a_cycle;
+    common::assert_rel(c.frequency_hz * 2.0 * PI, ((tilt_stiffness() + kj * r * r) / IT).sqrt(), 1e-6, "whirl frequency at the limit cycle");
+}
+
+/// In time the Jenkins rotor is subcritical as predicted: a disturbance below the threshold
+/// amplitude decays, one above it (by 30 %: the slider starts at rest, so the first cycles are
+/// not yet the describing function's steady circle, and the threshold is an unstable whirl)
+/// grows to the limit cycle; and the friction's work per cycle
+/// measured in the simulation balances the describing function's `2π a M_s √(1 − (a_s/a)²)`.
+#[test]
+fn jenkins_interface_in_time_decays_below_and_grows_above_the_threshold() {
+    let (ms, kj, ce) = (2.0, 6.0e3, 3.0);
+    let (a_threshold, a_cycle) = jenkins_roots(ms, kj, ce);
+    let m = jenkins_model(ms, kj, ce);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let wn = (tilt_stiffness() / IT).sqrt();
+    let rpm = whirl::units::rad_to_rpm(3.0 * wn);
+    let run = |start: f64| {
+        let r = ms / kj / start;
+        let w = ((tilt_stiffness() + kj * r.min(1.0).powi(2)) / IT).sqrt();
+        let initial = vec![
+            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: start, velocity: false },
+            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: start * w, velocity: true },
+        ];
+        let set = whirl::analysis::simulate::SimulationSettings {
+            initial,
+            tolerance: Some(1e-7),
+            ..whirl::analysis::simulate::SimulationSettings::new(rpm, 2.0, 2.0 * PI / wn / 40.0)
+        };
+        whirl::analysis::simulate::simulate(&sys, &set).unwrap()
+    };
+    let below = run(0.97 * a_threshold);
+    assert!(below.limit_cycle.is_none(), "{:?}", below.limit_cycle);
+    let tr = &below.interface_tilt[0].1;
+    let last = tr[tr.len() - 1][0].hypot(tr[tr.len() - 1][1]);
+    assert!(last < 0.97 * a_threshold, "below the threshold the slip does not grow: {last:e}");
+    let above = run(1.3 * a_threshold);
+    let c = above.limit_cycle.unwrap_or_else(|| panic!("{:?}", above.notes));
+    let a = c.interfaces[0].tilt_amplitude;
+    common::assert_rel(a, a_cycle, 0.02, "Jenkins limit cycle in time");
+    let r = ms / kj / a;
+    let w_df = 2.0 * PI * a * ms * (1.0 - r * r).sqrt();
+    println!("work per cycle: simulated {:.6e} J, describing function {w_df:.6e} J", c.interfaces[0].work_per_cycle);
+    common::assert_rel(c.interfaces[0].work_per_cycle, w_df, 0.01, "friction work per cycle against the describing function");
+}
+
+/// Energy balance of the Coulomb whirl in time: the friction's work per cycle on the rotor
+/// equals the describing function's `2π a M_s` at the simulated amplitude, and what the external
+/// damping removes, `2π c_e Ω a²`; the step control converges (a tighter tolerance moves the
+/// amplitude by less than 0.2 %).
+#[test]
+fn coulomb_whirl_in_time_balances_its_energy_and_the_step_control_converges() {
+    let (ms, ce) = (2.0, 3.0);
+    let wn = (tilt_stiffness() / IT).sqrt();
+    let m = model(ms, ce);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let rpm = whirl::units::rad_to_rpm(2.0 * wn);
+    let a0 = ms / (ce * wn);
+    let run = |tol: f64| {
+        let initial = vec![
+            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: 0.5 * a0, velocity: false },
+            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: 0.5 * a0 * wn, velocity: true },
+        ];
+        let set = whirl::analysis::simulate::SimulationSettings {
+            initial,
+            tolerance: Some(tol),
+            ..whirl::analysis::simulate::SimulationSettings::new(rpm, 1.2, 2.0 * PI / wn / 20.0)
+        };
+        whirl::analysis::simulate::simulate(&sys, &set).unwrap()
+    };
+    let (coarse, fine) = (run(1e-5), run(1e-7));
+    let (cc, cf) = (coarse.limit_cycle.as_ref().unwrap(), fine.limit_cycle.as_ref().unwrap());
+    println!(
+        "tol 1e-5: {} steps, a = {:.6e}; tol 1e-7: {} steps, a = {:.6e}",
+        coarse.steps, cc.interfaces[0].tilt_amplitude, fine.steps, cf.interfaces[0].tilt_amplitude
+    );
+    common::assert_rel(cc.interfaces[0].tilt_amplitude, cf.interfaces[0].tilt_amplitude, 2e-3, "amplitude at two tolerances");
+    assert!(fine.steps > coarse.steps, "a tighter tolerance takes more steps");
+    let a = cf.interfaces[0].tilt_amplitude;
+    let w = cf.frequency_hz * 2.0 * PI;
+    let work = cf.interfaces[0].work_per_cycle;
+    common::assert_rel(work, 2.0 * PI * a * ms, 0.01, "friction work per cycle against 2π a M_s");
+    common::assert_rel(work, 2.0 * PI * ce * w * a * a, 0.01, "friction work per cycle against the external damping's");
 }

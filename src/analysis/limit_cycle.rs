@@ -10,6 +10,12 @@
 //! negative (decaying above it), the amplitude the whirl settles at. The scan runs over
 //! `a_range` logarithmically and the crossing is refined by the Illinois method in ln a.
 //!
+//! Below the limit cycle, g may cross zero once more, from negative to positive: the
+//! **threshold amplitude** of a subcritical (hard) instability — the stuck stick–slip joint is
+//! stable, and only a disturbance that slips the interface by more than this amplitude grows to
+//! the limit cycle (an unstable limit cycle). It is reported with the stable one; `None` means
+//! the whirl grows from any small disturbance.
+//!
 //! A root that whirls with the interface's spin (within 1e-4) is a stuck joint turning with the
 //! shaft, which friction neither feeds nor damps; it is left out of the margin.
 //!
@@ -58,6 +64,10 @@ pub struct Cycle {
     pub whirl: modes::Whirl,
     /// the interfaces' amplitudes
     pub interfaces: Vec<InterfaceAmplitude>,
+    /// the relative tilt (rad) above which a disturbance grows to this whirl, when the motion
+    /// decays at smaller amplitudes (a subcritical instability); `None` (null): it grows from
+    /// any small disturbance
+    pub threshold_amplitude: Option<f64>,
 }
 
 /// Result of a limit-cycle search.
@@ -119,8 +129,16 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     };
     // Illinois in ln a between the growing and the decaying amplitude
     let f = |la: f64| g(la.exp());
-    let ((neg, pos), _) = crate::root::illinois(f, (amps[k].ln(), margins[k]), (amps[k - 1].ln(), margins[k - 1]), |a, b| (a - b).abs() < 1e-10, 200)?;
-    let a_star = (0.5 * (neg + pos)).exp();
+    let refine = |lo: usize, hi: usize| -> crate::Result<f64> {
+        let ((x, y), _) = crate::root::illinois(f, (amps[lo].ln(), margins[lo]), (amps[hi].ln(), margins[hi]), |a, b| (a - b).abs() < 1e-10, 200)?;
+        Ok((0.5 * (x + y)).exp())
+    };
+    let a_star = refine(k, k - 1)?;
+    // the subcritical threshold: the largest crossing from decaying to growing below a*
+    let threshold_amplitude = match (1..k).rev().find(|&j| margins[j - 1] <= 0.0 && margins[j] > 0.0) {
+        Some(j) => Some(refine(j - 1, j)?),
+        None => None,
+    };
     let r = modes::analyze(sys, set.rpm, opt(a_star))?;
     let m = r
         .modes
@@ -132,6 +150,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
         frequency_hz: m.frequency_hz,
         whirl: m.whirl,
         interfaces: vec![InterfaceAmplitude { id: model.connections[ci].name.clone(), tilt_amplitude: a_star }],
+        threshold_amplitude,
     });
     Ok(out)
 }

@@ -10,5 +10,6 @@ pub mod free_free;
 pub mod limit_cycle;
 pub mod modes;
 pub mod simulate;
+pub mod spectrum;
 pub mod sweep;
 pub mod threshold;

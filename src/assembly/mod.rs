@@ -364,6 +364,28 @@ impl System {
         }
     }
 
+    /// The load of gravity `g` (m/s²) acting in −y (Y is vertical, theory manual §1) on every
+    /// mass of the model, reduced: `Tᵀ (−g M_full e_y)` with `e_y` the unit vertical translation
+    /// of every node (consistent element masses, disks, support masses).
+    pub fn gravity_load(&self, g: f64) -> Vec<f64> {
+        let model = &self.model;
+        let mut full = vec![0.0; self.reduction.map.len()];
+        for e in &model.elements {
+            let bm = beam_matrices(&e.section, e.length, model.shafts[e.shaft].theory);
+            let (_, yp) = planes(e.left, e.right);
+            for (a, &p) in yp.iter().enumerate() {
+                full[p] -= g * (bm.m[a][0] + bm.m[a][2]);
+            }
+        }
+        for d in &model.disks {
+            full[4 * model.node_of_station(d.station) + 1] -= g * d.mass;
+        }
+        for c in model.connections.iter().filter(|c| c.i != 0) {
+            full[4 * model.node_of_station(c.i) + 1] -= g * c.mass.1;
+        }
+        self.project(&full)
+    }
+
     /// Expand a reduced vector (real and imaginary parts) to the full node coordinates.
     pub fn expand(&self, re: &[f64], im: &[f64]) -> (Vec<f64>, Vec<f64>) {
         (self.reduction.expand(re), self.reduction.expand(im))

@@ -293,6 +293,14 @@ pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String
             for f in &c.interfaces {
                 let _ = writeln!(o, "interface '{}': relative tilt amplitude {:.4e} rad", f.id, f.tilt_amplitude);
             }
+            match c.threshold_amplitude {
+                Some(a) => {
+                    let _ = writeln!(o, "subcritical: a disturbance grows to it only above a relative tilt of {a:.4e} rad (smaller ones decay)");
+                }
+                None => {
+                    let _ = writeln!(o, "the whirl grows from any small disturbance");
+                }
+            }
         }
         None => {
             let _ = writeln!(o, "no limit cycle at {:.1} rpm", l.speed_rpm);
@@ -305,14 +313,33 @@ pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String
 }
 
 /// A simulation's steady state.
-pub fn simulation_table(s: &crate::analysis::simulate::Simulation) -> String {
+pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::units::UnitSystem) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "simulated {:.4} s at {:.1} rpm ({} steps of {:.3e} s)", s.steps as f64 * s.dt, s.speed_rpm, s.steps, s.dt);
+    let t = s.time.last().copied().unwrap_or(0.0);
+    let speed =
+        if s.end_speed_rpm == s.speed_rpm { format!("at {:.1} rpm", s.speed_rpm) } else { format!("from {:.1} to {:.1} rpm", s.speed_rpm, s.end_speed_rpm) };
+    let _ = writeln!(o, "simulated {t:.4} s {speed}: {} steps ({} redone), step {:.3e} to {:.3e} s", s.steps, s.rejected_steps, s.min_step, s.dt);
+    let (vu, vf) = u.vibration();
+    if !s.probes.is_empty() {
+        let from = 3 * s.time.len() / 4;
+        let _ = writeln!(o, "{:>8} {:>16} {:>16}   (last quarter of the run)", "station", format!("x pk-pk ({vu})"), format!("y pk-pk ({vu})"));
+        for p in &s.probes {
+            let pp = |v: &[f64]| {
+                let w = &v[from.min(v.len())..];
+                (w.iter().cloned().fold(f64::MIN, f64::max) - w.iter().cloned().fold(f64::MAX, f64::min)) / vf
+            };
+            let _ = writeln!(o, "{:>8} {:>16.4} {:>16.4}", p.station, pp(&p.x), pp(&p.y));
+        }
+    }
     match &s.limit_cycle {
         Some(c) => {
             let _ = writeln!(o, "steady whirl: {:.3} Hz ({:.1} cpm)", c.frequency_hz, c.frequency_hz * 60.0);
             for f in &c.interfaces {
-                let _ = writeln!(o, "interface '{}': relative tilt amplitude {:.4e} rad", f.id, f.tilt_amplitude);
+                let _ = writeln!(
+                    o,
+                    "interface '{}': relative tilt amplitude {:.4e} rad, friction work on the rotor {:.4e} J per cycle",
+                    f.id, f.tilt_amplitude, f.work_per_cycle
+                );
             }
         }
         None => {

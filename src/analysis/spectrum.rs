@@ -1,0 +1,174 @@
+//! Spectra of sampled signals: the amplitude spectrum of a time trace and the waterfall (a
+//! spectrum per speed) of a run-up or coast-down.
+//!
+//! The amplitude spectrum uses a Hann window and the radix-2 FFT over the largest power of two of
+//! samples at the end of the trace (the steady part); it is scaled so that a sine of amplitude A
+//! at a bin frequency reads A (the window's coherent gain, 1/2, divided out: `|X_k| · 4 / N`).
+//! Frequencies are `k / (N Δt)`, k = 0 … N/2.
+
+use serde::Serialize;
+
+/// An amplitude spectrum.
+#[derive(Clone, Debug, Serialize)]
+pub struct Spectrum {
+    /// bin frequencies, Hz
+    pub frequency_hz: Vec<f64>,
+    /// zero-to-peak amplitude at each bin, in the signal's unit
+    pub amplitude: Vec<f64>,
+}
+
+impl Spectrum {
+    /// The frequency of the largest amplitude above `min_hz`, refined by a parabola through the
+    /// peak bin and its neighbours (in ln amplitude, exact for the Hann window's Gaussian-like
+    /// main lobe to a fraction of a bin).
+    pub fn peak(&self, min_hz: f64) -> Option<(f64, f64)> {
+        let k = (1..self.amplitude.len().saturating_sub(1))
+            .filter(|&k| self.frequency_hz[k] >= min_hz)
+            .max_by(|&a, &b| self.amplitude[a].total_cmp(&self.amplitude[b]))?;
+        let (a, b, c) = (self.amplitude[k - 1].max(1e-300).ln(), self.amplitude[k].max(1e-300).ln(), self.amplitude[k + 1].max(1e-300).ln());
+        let den = a - 2.0 * b + c;
+        let shift = if den.abs() > 0.0 { (0.5 * (a - c) / den).clamp(-0.5, 0.5) } else { 0.0 };
+        let df = self.frequency_hz[1] - self.frequency_hz[0];
+        Some((self.frequency_hz[k] + shift * df, self.amplitude[k]))
+    }
+}
+
+/// In-place radix-2 decimation-in-time FFT of `(re, im)`; the length must be a power of two.
+pub fn fft(re: &mut [f64], im: &mut [f64]) {
+    let n = re.len();
+    assert!(n.is_power_of_two() && im.len() == n, "fft needs two slices of one power-of-two length");
+    let mut j = 0;
+    for i in 1..n {
+        let mut bit = n >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            re.swap(i, j);
+            im.swap(i, j);
+        }
+    }
+    let mut len = 2;
+    while len <= n {
+        let ang = -2.0 * std::f64::consts::PI / len as f64;
+        for start in (0..n).step_by(len) {
+            for k in 0..len / 2 {
+                let (s, c) = (ang * k as f64).sin_cos();
+                let (a, b) = (start + k, start + k + len / 2);
+                let (tr, ti) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
+                re[b] = re[a] - tr;
+                im[b] = im[a] - ti;
+                re[a] += tr;
+                im[a] += ti;
+            }
+        }
+        len <<= 1;
+    }
+}
+
+/// The amplitude spectrum (module docs) of the last `2^k ≤ len` samples of `signal`, sampled
+/// every `dt` s; `None` for fewer than 16 samples.
+pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Option<Spectrum> {
+    if signal.len() < 16 || !(dt > 0.0) {
+        return None;
+    }
+    let n = 1usize << (usize::BITS - 1 - signal.len().leading_zeros());
+    let tail = &signal[signal.len() - n..];
+    let mean = tail.iter().sum::<f64>() / n as f64;
+    let hann = |k: usize| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos();
+    let mut re: Vec<f64> = tail.iter().enumerate().map(|(k, x)| (x - mean) * hann(k)).collect();
+    let mut im = vec![0.0; n];
+    fft(&mut re, &mut im);
+    let scale = 4.0 / n as f64;
+    Some(Spectrum {
+        frequency_hz: (0..=n / 2).map(|k| k as f64 / (n as f64 * dt)).collect(),
+        amplitude: (0..=n / 2).map(|k| re[k].hypot(im[k]) * if k == 0 { 0.5 * scale } else { scale }).collect(),
+    })
+}
+
+/// One line of a waterfall: the spectrum of a segment of the run and its mean speed.
+#[derive(Clone, Debug, Serialize)]
+pub struct WaterfallLine {
+    /// mean speed over the segment, rpm
+    pub speed_rpm: f64,
+    /// the segment's spectrum
+    pub spectrum: Spectrum,
+}
+
+/// A waterfall: `lines` spectra of consecutive, half-overlapping segments of `signal`
+/// (`speed_rpm` at the same samples), each of a power-of-two length.
+pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Vec<WaterfallLine> {
+    if lines == 0 || signal.len() < 32 || speed_rpm.len() != signal.len() {
+        return Vec::new();
+    }
+    let seg = 1usize << (usize::BITS - 1 - (2 * signal.len() / (lines + 1)).max(16).leading_zeros());
+    let seg = seg.min(signal.len());
+    let hop = ((signal.len() - seg) / lines.saturating_sub(1).max(1)).max(1);
+    (0..lines)
+        .map(|k| k * hop)
+        .filter(|&s| s + seg <= signal.len())
+        .filter_map(|s| {
+            let spectrum = amplitude_spectrum(&signal[s..s + seg], dt)?;
+            let speed = speed_rpm[s..s + seg].iter().sum::<f64>() / seg as f64;
+            Some(WaterfallLine { speed_rpm: speed, spectrum })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_matches_the_direct_transform() {
+        let n = 64;
+        let x: Vec<f64> = (0..n).map(|k| ((k * 7 % 13) as f64 - 6.0) * 0.3 + (k as f64 * 0.4).sin()).collect();
+        let (mut re, mut im) = (x.clone(), vec![0.0; n]);
+        fft(&mut re, &mut im);
+        for f in 0..n {
+            let (mut a, mut b) = (0.0, 0.0);
+            for (k, v) in x.iter().enumerate() {
+                let p = -2.0 * std::f64::consts::PI * (f * k) as f64 / n as f64;
+                a += v * p.cos();
+                b += v * p.sin();
+            }
+            assert!((re[f] - a).abs() < 1e-10 && (im[f] - b).abs() < 1e-10, "bin {f}");
+        }
+    }
+
+    #[test]
+    fn a_sine_reads_its_amplitude_and_frequency() {
+        let (dt, f0, a0) = (1e-3, 37.3, 2.5);
+        let x: Vec<f64> = (0..5000).map(|k| a0 * (2.0 * std::f64::consts::PI * f0 * k as f64 * dt).sin()).collect();
+        let s = amplitude_spectrum(&x, dt).unwrap();
+        let (f, a) = s.peak(1.0).unwrap();
+        // 4096 samples: bins of 0.244 Hz; the parabola puts the peak within a tenth of a bin, and
+        // the Hann window's scalloping loss is at most 15 % between bins
+        assert!((f - f0).abs() < 0.03, "{f}");
+        assert!(a > 0.85 * a0 && a <= 1.001 * a0, "{a}");
+    }
+
+    #[test]
+    fn waterfall_follows_a_chirp() {
+        let dt = 1e-3;
+        let n = 20_000;
+        // frequency rising from 10 to 50 Hz; the speed column says rpm = 60 f
+        let f = |t: f64| 10.0 + 40.0 * t / (n as f64 * dt);
+        let mut phase = 0.0;
+        let (mut x, mut rpm) = (Vec::new(), Vec::new());
+        for k in 0..n {
+            let t = k as f64 * dt;
+            phase += 2.0 * std::f64::consts::PI * f(t) * dt;
+            x.push(phase.sin());
+            rpm.push(60.0 * f(t));
+        }
+        let w = waterfall(&x, &rpm, dt, 10);
+        assert!(w.len() >= 8);
+        for line in &w {
+            let (fp, _) = line.spectrum.peak(1.0).unwrap();
+            assert!((fp - line.speed_rpm / 60.0).abs() < 1.5, "{fp} Hz at {} rpm", line.speed_rpm);
+        }
+    }
+}

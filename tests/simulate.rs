@@ -1,0 +1,97 @@
+//! `simulate` against closed forms: the steady unbalance response and the static sag of a
+//! Jeffcott rotor (Friswell et al. 2010, §6.2 and §3.5), and a run-up on the command line.
+//!
+//! The rotor: a disk of mass M at mid-span of a massless clamped–clamped shaft, translational
+//! stiffness `k = 192 EI/L³`, external damping c in x and y. An unbalance `m e` at phase ψ
+//! gives the forward circular orbit `x + i y = m e Ω² e^{i(Ωt + ψ − φ)} / (k − MΩ² + i c Ω)`;
+//! gravity the sag `M g / k` downward.
+mod common;
+use std::f64::consts::PI;
+
+use common::jeffcott::{ID as IT, L, M, ei, jeffcott};
+
+const C: f64 = 500.0;
+
+fn rotor() -> whirl::Model {
+    jeffcott(IT, 0.0, &format!("[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ xx = {C:e}, yy = {C:e} }}\n"))
+}
+
+#[test]
+fn unbalance_response_in_time_matches_the_jeffcott_closed_form() {
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let sys = whirl::assembly::System::new(&rotor()).unwrap();
+    for ratio in [0.6, 1.0, 1.7] {
+        let w = ratio * wn;
+        let (me, psi) = (1e-4, 0.7);
+        let set = whirl::analysis::simulate::SimulationSettings {
+            unbalance: vec![whirl::analysis::simulate::Unbalance { station: 2, magnitude: me, phase: psi }],
+            tolerance: Some(1e-8),
+            ..whirl::analysis::simulate::SimulationSettings::new(whirl::units::rad_to_rpm(w), 1.0, 2.0 * PI / w / 40.0)
+        };
+        let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+        let p = &s.probes[0];
+        assert_eq!(p.station, 2);
+        // the closed form
+        let (re, im) = (k - M * w * w, C * w);
+        let amp = me * w * w / re.hypot(im);
+        let lag = im.atan2(re);
+        // over the last tenth (the transient has decayed by e^{-ζ ω_n t} ≈ e^{-14})
+        let from = 9 * s.time.len() / 10;
+        let peak = |v: &[f64]| v[from..].iter().fold(0.0f64, |a, &x| a.max(x.abs()));
+        common::assert_rel(peak(&p.x), amp, 2e-3, &format!("x amplitude at {ratio} ω_n"));
+        common::assert_rel(peak(&p.y), amp, 2e-3, &format!("y amplitude at {ratio} ω_n"));
+        // the phase at the last sample: x = A cos(Ωt + ψ − φ), y = A sin(…)
+        let t = *s.time.last().unwrap();
+        let n = p.x.len() - 1;
+        let (xw, yw) = (amp * (w * t + psi - lag).cos(), amp * (w * t + psi - lag).sin());
+        assert!((p.x[n] - xw).abs() < 5e-3 * amp && (p.y[n] - yw).abs() < 5e-3 * amp, "phase at {ratio} ω_n: ({}, {}) vs ({xw}, {yw})", p.x[n], p.y[n]);
+    }
+}
+
+#[test]
+fn gravity_sags_the_disk_by_mg_over_k() {
+    let k = 192.0 * ei() / L.powi(3);
+    let sys = whirl::assembly::System::new(&rotor()).unwrap();
+    let set = whirl::analysis::simulate::SimulationSettings {
+        gravity: true,
+        tolerance: Some(1e-8),
+        ..whirl::analysis::simulate::SimulationSettings::new(3000.0, 1.0, 1e-4)
+    };
+    let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+    let p = &s.probes[0];
+    let y = *p.y.last().unwrap();
+    common::assert_rel(y, -M * whirl::units::G0 / k, 1e-3, "static sag");
+    assert!(p.x.last().unwrap().abs() < 1e-6 * y.abs(), "no sideways deflection without rotating damping");
+}
+
+/// `whirl simulate --run-up` on the shipped friction example: the speed runs from A to B, the
+/// JSON has the speed per sample and the probes, and the waterfall is written.
+#[test]
+fn run_up_on_the_command_line() {
+    let dir = std::env::temp_dir().join(format!("whirl-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = common::root().join("examples/friction/coulomb_tilting_disk.toml");
+    let w = dir.join("waterfall.svg");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["simulate", f.to_str().unwrap(), "--run-up", "1000:9000", "--duration", "1", "--unbalance", "2:1e-4:0", "--gravity", "--json"])
+        .args(["--waterfall-svg", w.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let speed = v["speed"].as_array().unwrap();
+    common::assert_rel(speed[0].as_f64().unwrap(), 1000.0, 1e-12, "start speed");
+    common::assert_rel(speed[speed.len() - 1].as_f64().unwrap(), 9000.0, 1e-9, "end speed");
+    assert_eq!(v["probes"][0]["station"], 2);
+    assert_eq!(v["probes"][0]["x"].as_array().unwrap().len(), speed.len());
+    let svg = std::fs::read_to_string(&w).unwrap();
+    assert!(svg.contains("<polyline") && svg.contains("waterfall"));
+    // a bad unbalance is bad input naming the flag
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--unbalance", "9:1e-4:0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--unbalance"));
+}
