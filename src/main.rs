@@ -85,6 +85,10 @@ enum Cmd {
         /// (default: ten times the top speed's running frequency)
         #[arg(long)]
         max_frequency: Option<f64>,
+        /// threshold versus amplitude: friction interfaces linearized by their describing
+        /// function at each relative tilt amplitude A1,A2,… (rad)
+        #[arg(long)]
+        amplitude: Option<String>,
     },
     /// Undamped critical speeds versus bearing stiffness
     CriticalMap {
@@ -230,6 +234,9 @@ enum Cmd {
         /// gravity in −y
         #[arg(long)]
         gravity: bool,
+        /// the generalized-α method's spectral radius at infinite frequency (1: no numerical damping)
+        #[arg(long, default_value_t = 0.8)]
+        rho_inf: f64,
         /// stations to record, S1,S2,… (default: the disks)
         #[arg(long)]
         probes: Option<String>,
@@ -425,7 +432,23 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&svg, || plot::campbell_svg(&c, &title))?;
             svg_out(&stability_svg, || plot::stability_svg(&c, None, "stability map"))?;
         }
-        Cmd::Threshold { model, range, step, json, svg, mode_svg, max_frequency } => {
+        Cmd::Threshold { model, range, step, json, svg, mode_svg, max_frequency, amplitude: Some(list) } => {
+            let (lo, hi) = span(&range)?;
+            if svg.is_some() || mode_svg.is_some() {
+                return Err(arg_err("--svg", "with --amplitude", "is drawn for one linearization; leave out --amplitude to draw it"));
+            }
+            let amps =
+                list.split(',').map(|a| a.trim().parse::<f64>().ok().filter(|v| *v > 0.0 && v.is_finite())).collect::<Option<Vec<f64>>>().ok_or_else(|| {
+                    arg_err("--amplitude", &list, "must be a comma-separated list of positive relative tilt amplitudes in rad, e.g. 1e-5,1e-4")
+                })?;
+            let m = load(&model)?;
+            let sys = System::new(&m)?;
+            let t = threshold::versus_amplitude(&sys, &ThresholdSettings { step, max_frequency_hz: max_frequency, ..ThresholdSettings::new(lo, hi) }, &amps)?;
+            emit(json, &model, m.units, &serde_json::json!({ "range_rpm": [lo, hi], "threshold_vs_amplitude": t }), || {
+                report::amplitude_threshold_table(&t, lo, hi)
+            })?;
+        }
+        Cmd::Threshold { model, range, step, json, svg, mode_svg, max_frequency, amplitude: None } => {
             let (lo, hi) = span(&range)?;
             let m = load(&model)?;
             let sys = System::new(&m)?;
@@ -568,6 +591,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             initial_velocity,
             unbalance,
             gravity,
+            rho_inf,
             probes,
             json,
             svg,
@@ -606,6 +630,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 unbalance,
                 gravity,
                 probes,
+                rho_inf,
                 ..whirl::analysis::simulate::SimulationSettings::new(speed, duration, dt)
             };
             let s = whirl::analysis::simulate::simulate(&sys, &set)?;

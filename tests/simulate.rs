@@ -95,3 +95,45 @@ fn run_up_on_the_command_line() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--unbalance"));
 }
+
+/// The README's worked example: the rotor run up through its first critical with an unbalance.
+/// With the fit slipping (M_s = 0.2 N·m) a forward whirl at the first natural frequency stays
+/// after the critical, far above the unbalance response; with the joint held (M_s = 50 N·m)
+/// only the critical's transient rings down. Read from the spectrum of the last quarter.
+#[test]
+fn worked_example_whirls_through_its_fit_and_not_when_held() {
+    let path = common::root().join("examples/friction/runup_through_fit.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let run = |text: &str| {
+        let m = common::parse(text);
+        let sys = whirl::assembly::System::new(&m).unwrap();
+        let set = whirl::analysis::simulate::SimulationSettings {
+            end_rpm: Some(4000.0),
+            tolerance: Some(1e-6),
+            unbalance: vec![whirl::analysis::simulate::Unbalance { station: 2, magnitude: 2e-4, phase: 0.0 }],
+            ..whirl::analysis::simulate::SimulationSettings::new(500.0, 6.0, 1e-4)
+        };
+        let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+        let x = &s.probes[0].x;
+        let sp = whirl::analysis::spectrum::amplitude_spectrum(&x[3 * x.len() / 4..], s.sample_interval).unwrap();
+        // the largest sub-synchronous line (below 3000 cpm; the speed is 3600-4000 rpm here)
+        let sub = sp
+            .frequency_hz
+            .iter()
+            .zip(&sp.amplitude)
+            .filter(|(f, _)| **f > 5.0 && **f < 50.0)
+            .fold((0.0, 0.0f64), |a, (f, v)| if *v > a.1 { (*f, *v) } else { a });
+        let one_x = sp.frequency_hz.iter().zip(&sp.amplitude).filter(|(f, _)| **f > 58.0 && **f < 68.0).fold(0.0f64, |a, (_, v)| a.max(*v));
+        (sub, one_x)
+    };
+    let ((f, whirl_amp), one_x) = run(&text);
+    println!("slipping: whirl {:.0} cpm at {:.2} µm, 1X {:.2} µm", 60.0 * f, whirl_amp * 1e6, one_x * 1e6);
+    assert!((1100.0..1400.0).contains(&(60.0 * f)), "the whirl at the first natural frequency: {} cpm", 60.0 * f);
+    assert!(whirl_amp > 5.0 * one_x, "the sub-synchronous whirl dominates the 1X response");
+    let held = text.replace("friction_moment = 0.2 ", "friction_moment = 50 ");
+    assert_ne!(held, text);
+    let ((_, held_amp), held_1x) = run(&held);
+    println!("held: sub-synchronous {:.3} µm, 1X {:.2} µm", held_amp * 1e6, held_1x * 1e6);
+    // held, what is left below 1X is the critical's transient ringing down (ζ ≈ 0.002)
+    assert!(held_amp < 0.1 * whirl_amp, "held, no self-excited whirl");
+}

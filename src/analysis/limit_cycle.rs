@@ -105,13 +105,11 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
         });
     }
     let opt = |a: f64| ModalOptions { assembly: AssemblyOptions { amplitude: Some(a), ..Default::default() }, lowest: Some(6) };
-    // a root whirling with the interface's own spin does not slip: the joint is stuck and turns
-    // with the shaft, neither gaining nor losing energy through friction; it is no whirl of the
-    // friction's making and is left out of the margin
-    let spin = crate::units::rpm_to_rad(set.rpm) * model.shafts[model.shaft_of_station(model.connections[ci].i)].spin_ratio;
+    // a root whirling with the interface's own spin is a stuck joint ([`modes::stuck_spins`])
+    let stuck = modes::stuck_spins(sys, set.rpm, opt(1.0));
     let g = |a: f64| {
         modes::eigenvalues(sys, set.rpm, opt(a)).map(|mut s| {
-            s.roots.retain(|&(_, w)| (w - spin.abs()).abs() > 1e-4 * spin.abs());
+            s.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
             s.margin()
         })
     };
@@ -143,7 +141,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let m = r
         .modes
         .iter()
-        .filter(|m| (m.eigenvalue[1] - spin.abs()).abs() > 1e-4 * spin.abs())
+        .filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck))
         .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
         .ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })?;
     out.limit_cycle = Some(Cycle {

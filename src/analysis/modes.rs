@@ -211,6 +211,28 @@ impl Spectrum {
     }
 }
 
+/// The spins (rad/s) of the shafts that carry an amplitude-dependent (friction) interface, when
+/// the laws are linearized at an amplitude: a root whirling at one of them (within 1e-4) is a
+/// stuck joint turning with its shaft, which friction neither feeds nor damps (its describing
+/// function has no slip rate there) — no whirl of the friction's making, left out of the
+/// margins of [`crate::analysis::threshold`] and [`crate::analysis::limit_cycle`].
+pub fn stuck_spins(sys: &System, rpm: f64, opt: ModalOptions) -> Vec<f64> {
+    if opt.assembly.amplitude.is_none() {
+        return Vec::new();
+    }
+    let m = sys.model();
+    m.connections
+        .iter()
+        .filter(|c| c.law.amplitude_dependent())
+        .map(|c| (crate::units::rpm_to_rad(rpm) * m.shafts[m.shaft_of_station(c.i)].spin_ratio).abs())
+        .collect()
+}
+
+/// Whether a root whirling at `w` (rad/s) is one of the stuck joints of [`stuck_spins`].
+pub fn is_stuck(w: f64, spins: &[f64]) -> bool {
+    spins.iter().any(|&s| (w.abs() - s).abs() <= 1e-4 * s)
+}
+
 /// Eigenvalues at `rpm` only. Cheaper than [`analyze`]; a model with hysteretic terms goes
 /// through [`analyze`]'s per-mode iteration.
 pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Spectrum> {

@@ -17,12 +17,22 @@
 //! `−g M e_y` (Y vertical, g = 9.80665 m/s²; [`crate::assembly::System::gravity_load`]); the run
 //! starts from rest in the undeflected position, so gravity also starts a transient.
 //!
-//! **Integrator.** Newmark's average-acceleration rule (γ = 1/2, β = 1/4: implicit,
-//! unconditionally stable, no numerical damping), each step solved by Newton's method on the
-//! displacements to a relative change of 1e-10 (at most 50 iterations). The Jacobian is the
-//! constant `K + γ/(βh) C + 1/(βh²) M`, factored once per step size and speed, plus the
-//! friction tangents on the few coordinates of the nonlinear connections, added by the
-//! Sherman–Morrison–Woodbury identity. Massless coordinates are algebraic equations of the same
+//! **Integrator.** The generalized-α method (Chung & Hulbert 1993): implicit, unconditionally
+//! stable, second-order accurate, with the spectral radius ρ∞ at infinite frequency as its one
+//! parameter — `α_m = (2ρ∞ − 1)/(ρ∞ + 1)`, `α_f = ρ∞/(ρ∞ + 1)`, `γ = 1/2 − α_m + α_f`,
+//! `β = (1 − α_m + α_f)²/4` and the balance
+//! `(1 − α_m) M a_{n+1} + α_m M a_n + (1 − α_f)(C v + K q + g − f)_{n+1} + α_f (C v + K q + g − f)_n = 0`
+//! with Newmark's updates of v and q. ρ∞ = 1 is the average-acceleration rule (no numerical
+//! dissipation); the default 0.8 damps the step-to-step chatter that a sticking joint's stiff
+//! regularization excites in that rule, while the low-frequency whirl loses next to nothing
+//! (the tests hold the Coulomb whirl's amplitude to 2 % and its energy balance to 1 %). Each
+//! step is solved by Newton's method on the displacements to a relative change of 1e-10 (at
+//! most 50 iterations). The Jacobian is the constant
+//! `(1 − α_f)(K + γ/(βh) C) + (1 − α_m)/(βh²) M`, factored once per step size and speed, plus
+//! the friction tangents on the few coordinates of the nonlinear connections, added by the
+//! Sherman–Morrison–Woodbury identity; each Newton step is halved until the residual's norm
+//! falls (a backtracking line search: the regularized Coulomb law saturates a few ε from stick,
+//! where a full step overshoots). Massless coordinates are algebraic equations of the same
 //! system, solved with it.
 //!
 //! **Step control.** With a tolerance, the local error of each step is estimated as
@@ -97,12 +107,27 @@ pub struct SimulationSettings {
     pub gravity: bool,
     /// stations whose x and y are recorded (empty: the disks', else the interfaces')
     pub probes: Vec<usize>,
+    /// the generalized-α method's spectral radius at infinite frequency ρ∞ (1: no numerical
+    /// dissipation, the average-acceleration rule; smaller damps the chatter of a sticking
+    /// friction joint's stiff regularization)
+    pub rho_inf: f64,
 }
 
 impl SimulationSettings {
     /// Constant speed, fixed steps, no loads, default probes.
     pub fn new(rpm: f64, duration: f64, dt: f64) -> SimulationSettings {
-        SimulationSettings { rpm, end_rpm: None, duration, dt, tolerance: None, initial: Vec::new(), unbalance: Vec::new(), gravity: false, probes: Vec::new() }
+        SimulationSettings {
+            rpm,
+            end_rpm: None,
+            duration,
+            dt,
+            tolerance: None,
+            initial: Vec::new(),
+            unbalance: Vec::new(),
+            gravity: false,
+            probes: Vec::new(),
+            rho_inf: 0.8,
+        }
     }
 }
 
@@ -319,16 +344,19 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     let (mut kt, mut ct) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
     let mut acc = vec![0.0; n];
     let mut power0;
+    // the nonlinear and the external force at the start of the step
+    let (mut g0, mut f0) = (vec![0.0; n], vec![0.0; n]);
     {
-        let mut g = vec![0.0; n];
+        let g = &mut g0;
         let mut scratch = states.clone();
-        power0 = nonlinear(&q, &v, 0.0, &states, &mut scratch, &mut g, &mut kt, &mut ct);
+        power0 = nonlinear(&q, &v, 0.0, &states, &mut scratch, g, &mut kt, &mut ct);
         clear(&mut kt);
         clear(&mut ct);
         let (mut cv, mut kq, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         mul(&mats.c, &v, &mut cv);
         mul(&mats.k, &q, &mut kq);
         external(0.0, &mut f);
+        f0.copy_from_slice(&f);
         let rhs = Mat::<f64>::from_fn(massive.len(), 1, |i, _| f[massive[i]] - (cv[massive[i]] + kq[massive[i]] + g[massive[i]]));
         let mm = Mat::<f64>::from_fn(massive.len(), massive.len(), |i, j| mats.m[(massive[i], massive[j])]);
         let a = mm.partial_piv_lu().solve(&rhs);
@@ -336,7 +364,14 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             acc[m] = a[(i, 0)];
         }
     }
-    let (beta, gamma) = (0.25, 0.5);
+    if !(0.0..=1.0).contains(&set.rho_inf) {
+        return Err(bad("rho_inf", crate::io::num(set.rho_inf), "a spectral radius at infinite frequency from 0 to 1"));
+    }
+    // generalized-α (Chung & Hulbert 1993) from ρ∞
+    let rho = set.rho_inf;
+    let (am, af) = ((2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0));
+    let gamma = 0.5 - am + af;
+    let beta = 0.25 * (1.0 - am + af).powi(2);
     let adaptive = set.tolerance.is_some();
     let h_max = set.dt;
     let h_min = set.dt / f64::from(1u32 << 20);
@@ -392,7 +427,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     };
     let factor = |mats: &crate::assembly::Matrices, h: f64, rpm: f64| -> StepMatrix {
         let (c0, c1) = (1.0 / (beta * h * h), gamma / (beta * h));
-        let j0 = Mat::<f64>::from_fn(n, n, |i, j| mats.k[(i, j)] + c1 * mats.c[(i, j)] + c0 * mats.m[(i, j)]);
+        let j0 = Mat::<f64>::from_fn(n, n, |i, j| (1.0 - af) * (mats.k[(i, j)] + c1 * mats.c[(i, j)]) + (1.0 - am) * c0 * mats.m[(i, j)]);
         let lu = j0.partial_piv_lu();
         let u = Mat::<f64>::from_fn(n, nr, |i, j| if i == idx[j] { 1.0 } else { 0.0 });
         let s = lu.solve(&u);
@@ -422,6 +457,14 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
         let sm = step_matrix.as_ref().expect("factored above");
         let c1 = gamma / (beta * h_step);
         external(t1, &mut f);
+        // the start-of-step part of the balance: α_m M a_n + α_f (C v_n + K q_n + g_n − f_n)
+        let mut start = vec![0.0; n];
+        mul(&mats.m, &acc, &mut tmp1);
+        mul(&mats.c, &v, &mut tmp2);
+        mul(&mats.k, &q, &mut tmp3);
+        for i in 0..n {
+            start[i] = am * tmp1[i] + af * (tmp2[i] + tmp3[i] + g0[i] - f0[i]);
+        }
         let mut q1 = q.clone();
         let mut next = states.clone();
         let newmark = |q1: &[f64], a1: &mut [f64], v1: &mut [f64]| {
@@ -431,22 +474,28 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             }
         };
         let (mut a1, mut v1) = (vec![0.0; n], vec![0.0; n]);
-        let mut converged = false;
-        for _ in 0..50 {
-            newmark(&q1, &mut a1, &mut v1);
+        // the residual of the balance at q1 into r (and the friction tangents into kt, ct); its norm
+        let mut residual = |q1: &[f64], next: &mut [Vec<f64>], r: &mut [f64], kt: &mut Mat<f64>, ct: &mut Mat<f64>| -> f64 {
+            newmark(q1, &mut a1, &mut v1);
             r.iter_mut().for_each(|x| *x = 0.0);
-            nonlinear(&q1, &v1, t1, &states, &mut next, &mut r, &mut kt, &mut ct);
+            nonlinear(q1, &v1, t1, &states, next, r, kt, ct);
             mul(&mats.m, &a1, &mut tmp1);
             mul(&mats.c, &v1, &mut tmp2);
-            mul(&mats.k, &q1, &mut tmp3);
+            mul(&mats.k, q1, &mut tmp3);
             for i in 0..n {
-                r[i] = -(r[i] + tmp1[i] + tmp2[i] + tmp3[i] - f[i]);
+                r[i] = -((1.0 - am) * tmp1[i] + (1.0 - af) * (r[i] + tmp2[i] + tmp3[i] - f[i]) + start[i]);
             }
+            r.iter().map(|x| x * x).sum::<f64>().sqrt()
+        };
+        let mut converged = false;
+        let mut norm = residual(&q1, &mut next, &mut r, &mut kt, &mut ct);
+        let mut r_try = vec![0.0; n];
+        for _ in 0..50 {
             // (J0 + U B Uᵀ) dq = r:  y = J0⁻¹ r, dq = y − S (I + B Uᵀ S)⁻¹ B Uᵀ y
             let y = sm.lu.solve(&Mat::<f64>::from_fn(n, 1, |i, _| r[i]));
             let mut dq: Vec<f64> = (0..n).map(|i| y[(i, 0)]).collect();
             if nr > 0 {
-                let b = Mat::<f64>::from_fn(nr, nr, |a, c| kt[(idx[a], idx[c])] + c1 * ct[(idx[a], idx[c])]);
+                let b = Mat::<f64>::from_fn(nr, nr, |a, c| (1.0 - af) * (kt[(idx[a], idx[c])] + c1 * ct[(idx[a], idx[c])]));
                 let by = Mat::<f64>::from_fn(nr, 1, |a, _| (0..nr).map(|c| b[(a, c)] * y[(idx[c], 0)]).sum());
                 let small = Mat::<f64>::from_fn(nr, nr, |a, c| f64::from(u8::from(a == c)) + (0..nr).map(|e| b[(a, e)] * sm.s[(idx[e], c)]).sum::<f64>());
                 let z = small.partial_piv_lu().solve(&by);
@@ -456,20 +505,40 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             }
             clear(&mut kt);
             clear(&mut ct);
+            // backtracking on the residual's norm: a regularized friction law saturates a little
+            // away from stick, where a full Newton step overshoots
+            let mut lambda = 1.0;
+            let mut q_try = q1.clone();
+            loop {
+                for i in 0..n {
+                    q_try[i] = q1[i] + lambda * dq[i];
+                }
+                let n_try = residual(&q_try, &mut next, &mut r_try, &mut kt, &mut ct);
+                if nr == 0 || n_try <= (1.0 - 1e-4 * lambda) * norm || lambda < 1e-3 || !n_try.is_finite() {
+                    norm = n_try;
+                    break;
+                }
+                clear(&mut kt);
+                clear(&mut ct);
+                lambda *= 0.5;
+            }
+            std::mem::swap(&mut r, &mut r_try);
             let (mut change, mut size) = (0.0f64, 0.0f64);
             for i in 0..n {
-                q1[i] += dq[i];
-                change = change.max(dq[i].abs());
-                size = size.max(q1[i].abs());
+                change = change.max((q_try[i] - q1[i]).abs());
+                size = size.max(q_try[i].abs());
             }
-            if !change.is_finite() {
+            q1 = q_try;
+            if !change.is_finite() || !norm.is_finite() {
                 break;
             }
-            if change <= 1e-10 * size.max(1e-300) || change == 0.0 {
+            if change <= 1e-10 * size.max(1e-300) || change == 0.0 || norm == 0.0 {
                 converged = true;
                 break;
             }
         }
+        clear(&mut kt);
+        clear(&mut ct);
         if !converged {
             if h_step > h_min {
                 h = h_step / 2.0;
@@ -499,6 +568,8 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
         clear(&mut kt);
         clear(&mut ct);
         states = next;
+        g0.copy_from_slice(&r);
+        f0.copy_from_slice(&f);
         let w0 = work.clone();
         for k in 0..nl.len() {
             work[k] += 0.5 * h_step * (power0[k] + power1[k]);
@@ -521,12 +592,10 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
         t = t1;
         out.steps += 1;
         out.min_step = out.min_step.min(h_step);
-        if adaptive && ratio < 0.125 && h < h_max {
+        // grow after an easy step (with the step control) or back towards dt after a halving
+        // for Newton's sake (fixed steps); a last step shortened to land on the end changes nothing
+        if (!adaptive || ratio < 0.125) && h_step == h && h < h_max {
             h = (2.0 * h).min(h_max);
-        } else if h_step < h {
-            // the last step was shortened to land on the end of the run
-        } else {
-            h = h_step;
         }
     }
     let nt = traced.len();

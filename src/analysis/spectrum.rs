@@ -97,14 +97,16 @@ pub struct WaterfallLine {
     pub spectrum: Spectrum,
 }
 
-/// A waterfall: `lines` spectra of consecutive, half-overlapping segments of `signal`
-/// (`speed_rpm` at the same samples), each of a power-of-two length.
+/// A waterfall: `lines` spectra of consecutive, overlapping segments of `signal`
+/// (`speed_rpm` at the same samples), each of the power-of-two length at or above twice the
+/// spacing of their starts.
 pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Vec<WaterfallLine> {
     if lines == 0 || signal.len() < 32 || speed_rpm.len() != signal.len() {
         return Vec::new();
     }
-    let seg = 1usize << (usize::BITS - 1 - (2 * signal.len() / (lines + 1)).max(16).leading_zeros());
-    let seg = seg.min(signal.len());
+    // the power of two at or above twice the hop: segments overlap by half or more
+    let seg = (2 * signal.len() / (lines + 1)).max(16).next_power_of_two();
+    let seg = if seg > signal.len() { seg / 2 } else { seg };
     let hop = ((signal.len() - seg) / lines.saturating_sub(1).max(1)).max(1);
     (0..lines)
         .map(|k| k * hop)

@@ -151,8 +151,46 @@ pub fn interface_slip(model: &crate::Model, m: &Mode, rpm: f64) -> Vec<Interface
 
 /// `u(Ω)` of the module docs, and whether the model is neutral (conservative) there.
 pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(f64, bool)> {
-    let sp = modes::eigenvalues(sys, rpm, opt)?;
+    let mut sp = modes::eigenvalues(sys, rpm, opt)?;
+    let stuck = modes::stuck_spins(sys, rpm, opt);
+    sp.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
     Ok((sp.margin(), sp.neutral))
+}
+
+/// The threshold at one relative tilt amplitude of the friction interfaces.
+#[derive(Clone, Debug, Serialize)]
+pub struct AmplitudeThreshold {
+    /// the amplitude of the circular relative whirl the friction laws are linearized at, rad
+    pub tilt_amplitude: f64,
+    /// the threshold speed at that amplitude, `None` (null) when stable over the range
+    pub threshold_rpm: Option<f64>,
+    /// the unstable mode's frequency at the threshold, Hz
+    pub frequency_hz: Option<f64>,
+}
+
+/// Threshold speed versus amplitude: the threshold of [`threshold`] with each amplitude-dependent
+/// (friction) law replaced by its describing function at each relative tilt amplitude
+/// (theory manual §4.5). A friction joint that grows more destabilising as it slips more shows
+/// a threshold falling with the amplitude; the lowest speed of the curve at the amplitude a
+/// disturbance (an unbalance response, a shock) reaches is where the rotor can be kicked into
+/// whirl.
+pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64]) -> crate::Result<Vec<AmplitudeThreshold>> {
+    amplitudes
+        .iter()
+        .map(|&a| {
+            if !(a > 0.0 && a.is_finite()) {
+                return Err(crate::Error::InvalidArgument {
+                    name: "amplitude".into(),
+                    value: crate::io::num(a),
+                    expected: "a positive relative tilt amplitude, rad".into(),
+                });
+            }
+            let mut s = *set;
+            s.modal.assembly.amplitude = Some(a);
+            let t = threshold(sys, &s)?;
+            Ok(AmplitudeThreshold { tilt_amplitude: a, threshold_rpm: t.threshold_rpm, frequency_hz: t.unstable_mode.as_ref().map(|u| u.mode.frequency_hz) })
+        })
+        .collect()
 }
 
 /// Find the threshold (module docs).
@@ -226,7 +264,8 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     let above = modes::analyze(sys, up, opt)?;
     let below = modes::analyze(sys, down, opt)?;
     evaluations += 2;
-    if let Some(m) = above.modes.iter().min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
+    let stuck = modes::stuck_spins(sys, up, opt);
+    if let Some(m) = above.modes.iter().filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck)).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
         let mb = below.modes.iter().max_by(|a, b| mac(&a.vector, &m.vector).total_cmp(&mac(&b.vector, &m.vector)));
         out.unstable_mode = Some(UnstableMode {
             frequency_cpm: m.frequency_cpm,

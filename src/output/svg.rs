@@ -736,7 +736,7 @@ pub fn waterfall_svg(s: &crate::analysis::simulate::Simulation, u: crate::units:
     let spacing = span / lines.len().max(1) as f64;
     let scale = 4.0 * spacing / amax;
     let mut c = Chart::new(
-        &format!("{title}: waterfall of station {} x, {} (peak {:.3} {vu} 0-pk)", p.station, speed_text(s), amax),
+        &format!("waterfall of station {} x, {}", p.station, speed_text(s)),
         "frequency (cpm)",
         "speed (rpm); spectrum amplitude above each line",
         (0.0, fmax),
@@ -751,6 +751,7 @@ pub fn waterfall_svg(s: &crate::analysis::simulate::Simulation, u: crate::units:
             c.svg.text(c.px(k * r1) + 4.0, c.py(r1) - 4.0, rpm, 12.0, "start", "#555");
         }
     }
+    c.svg.text(c.px(0.0) + 8.0, c.py(r1 + 5.0 * spacing) + 18.0, &format!("{title}; largest peak {amax:.3} {vu} 0-pk"), 12.0, "start", "black");
     for l in &lines {
         let pts: Vec<(f64, f64)> =
             l.spectrum.frequency_hz.iter().zip(&l.spectrum.amplitude).map(|(f, a)| (60.0 * f, l.speed_rpm + scale * a)).filter(|(f, _)| *f <= fmax).collect();

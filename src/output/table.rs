@@ -312,6 +312,24 @@ pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String
     o
 }
 
+/// Threshold speed versus the friction interfaces' relative tilt amplitude.
+pub fn amplitude_threshold_table(t: &[crate::analysis::threshold::AmplitudeThreshold], lo: f64, hi: f64) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "{:>16} {:>16} {:>14}", "tilt amp (rad)", "threshold (rpm)", "whirl (cpm)");
+    for r in t {
+        match (r.threshold_rpm, r.frequency_hz) {
+            (Some(n), Some(f)) => {
+                let _ = writeln!(o, "{:>16.4e} {:>16.1} {:>14.1}", r.tilt_amplitude, n, 60.0 * f);
+            }
+            _ => {
+                let _ = writeln!(o, "{:>16.4e} {:>16} {:>14}", r.tilt_amplitude, format!("> {hi:.0}"), "-");
+            }
+        }
+    }
+    let _ = writeln!(o, "(range searched {lo:.0} to {hi:.0} rpm)");
+    o
+}
+
 /// A simulation's steady state.
 pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::units::UnitSystem) -> String {
     let mut o = String::new();

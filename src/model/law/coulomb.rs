@@ -12,7 +12,10 @@
 //!
 //! **Time domain.** The sign function is regularized over a slip-rate scale
 //! `ε = 1e-6 rad/s`: `M = −M_s s/√(|s|² + ε²)` with s the rotating-frame slip rate, so that the
-//! tangent is finite; the scale is far below any slip rate of a whirling rotor.
+//! tangent is finite; the scale is far below the slip rate of a whirling rotor (a relative tilt
+//! of 1e-4 rad slipping at |Ω − ω| ≈ 100 rad/s is 1e-2 rad/s). The law saturates a few ε from
+//! stick, where a full Newton step overshoots; the integrator's line search
+//! ([`crate::analysis::simulate`]) is what keeps a sticking joint's steps at full size.
 //!
 //! A pure Coulomb joint sticks at small amplitude (a rigid joint), so it has no small-amplitude
 //! linearization; the linear analyses need an amplitude, or the stick–slip law of
