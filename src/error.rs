@@ -41,6 +41,9 @@ pub enum SingularPart {
     MasslessDamping,
     /// the mass matrix is not positive definite
     Mass,
+    /// the dynamic stiffness `K − w²M + iwC` of a forced response (an undamped resonance hit
+    /// exactly, or a floating part)
+    DynamicStiffness,
 }
 
 /// Errors of building a model or running an analysis.
@@ -186,6 +189,11 @@ impl fmt::Display for Error {
                 ),
                 SingularPart::MasslessDamping => write!(f, "the damping among massless, damped coordinates is singular (C_dd){}", at(speed_rpm)),
                 SingularPart::Mass => write!(f, "the mass matrix is not positive definite{}", at(speed_rpm)),
+                SingularPart::DynamicStiffness => write!(
+                    f,
+                    "the dynamic stiffness K − w²M + iwC is singular{}: an undamped resonance hit exactly, or a part with nothing to hold it; add damping or move the speed",
+                    at(speed_rpm)
+                ),
             },
             Error::NoFreeDegree => write!(f, "the model has no free degree of freedom: every station is tied to ground"),
             Error::EigenSolver { speed_rpm, detail } => write!(f, "the eigen-solver failed{}: {detail}", at(speed_rpm)),

@@ -252,6 +252,36 @@ enum Cmd {
         #[arg(long)]
         waterfall_svg: Option<PathBuf>,
     },
+    /// Steady unbalance response: Bode, polar, deflected shape, amplification factors
+    Response {
+        model: PathBuf,
+        /// unbalance STATION:MAGNITUDE:PHASE (kg·m or oz·in as the model's units; degrees), repeatable
+        #[arg(long, required = true)]
+        unbalance: Vec<String>,
+        /// START:STOP:STEP in rpm
+        #[arg(long, default_value = "0:10000:50")]
+        speeds: String,
+        /// stations to report, S1,S2,… (default: every station)
+        #[arg(long)]
+        probes: Option<String>,
+        /// operating speed range A:B in rpm, for API 684 separation margins
+        #[arg(long)]
+        operating: Option<String>,
+        #[arg(long)]
+        json: bool,
+        /// Bode plot (amplitude and phase versus speed) of the probes, SVG
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// polar plot of the probes' x response, SVG
+        #[arg(long)]
+        polar_svg: Option<PathBuf>,
+        /// the rotor's deflected shape (orbit semi-major axis along the rotor) at --shape-speed, SVG
+        #[arg(long)]
+        shape_svg: Option<PathBuf>,
+        /// speed of the deflected shape, rpm (default: the largest peak's)
+        #[arg(long)]
+        shape_speed: Option<f64>,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -344,7 +374,7 @@ fn initial_arg(s: &str, velocity: bool, m: &whirl::Model) -> Result<whirl::analy
 
 /// `STATION:MAGNITUDE:PHASE`: an unbalance in the model's unit (kg·m or oz·in), phase in
 /// degrees from x in the direction of rotation.
-fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::simulate::Unbalance, Error> {
+fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::response::Unbalance, Error> {
     let unit = m.units.label(Quantity::Unbalance);
     let bad = || arg_err("--unbalance", s, format!("must be STATION:MAGNITUDE:PHASE (magnitude in {unit}, phase in degrees), e.g. 3:1e-4:0"));
     let parts: Vec<&str> = s.split(':').map(str::trim).collect();
@@ -357,7 +387,7 @@ fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::simulate:
     if !(mag.is_finite() && mag >= 0.0 && ph.is_finite()) {
         return Err(bad());
     }
-    Ok(whirl::analysis::simulate::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() })
+    Ok(whirl::analysis::response::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() })
 }
 
 /// `S1,S2,…`: stations of the model.
@@ -639,6 +669,33 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&svg, || plot::simulation_svg(&s, m.units, title))?;
             svg_out(&spectrum_svg, || plot::spectrum_svg(&s, m.units, title))?;
             svg_out(&waterfall_svg, || plot::waterfall_svg(&s, m.units, title))?;
+        }
+        Cmd::Response { model, unbalance, speeds, probes, operating, json, svg, polar_svg, shape_svg, shape_speed } => {
+            let sp = grid(&speeds)?;
+            let operating = operating.as_deref().map(span).transpose()?;
+            let m = load(&model)?;
+            let unbalance = unbalance.iter().map(|s| unbalance_arg(s, &m)).collect::<Result<Vec<_>, _>>()?;
+            let probes = match &probes {
+                Some(p) => station_list("--probes", p, &m)?,
+                None => Vec::new(),
+            };
+            let sys = System::new(&m)?;
+            let r = whirl::analysis::response::response(&sys, &unbalance, &sp, &probes, operating)?;
+            for w in &r.warnings {
+                eprintln!("warning: {w}");
+            }
+            emit(json, &model, m.units, &r, || report::response_table(&r, m.units))?;
+            let title = if m.title.is_empty() { "unbalance response" } else { &m.title };
+            svg_out(&svg, || plot::bode_svg(&r, m.units, title))?;
+            svg_out(&polar_svg, || plot::polar_svg(&r, m.units, title))?;
+            if shape_svg.is_some() {
+                let at = match shape_speed {
+                    Some(v) => speed_arg("--shape-speed", v)?,
+                    None => r.peaks.iter().max_by(|a, b| a.major_axis.total_cmp(&b.major_axis)).map_or(sp[sp.len() / 2], |p| p.speed_rpm),
+                };
+                let k = (0..sp.len()).min_by(|&a, &b| (sp[a] - at).abs().total_cmp(&(sp[b] - at).abs())).unwrap_or(0);
+                svg_out(&shape_svg, || plot::deflected_shape_svg(&m, &r, k, title))?;
+            }
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

@@ -9,6 +9,7 @@ pub mod critical_map;
 pub mod free_free;
 pub mod limit_cycle;
 pub mod modes;
+pub mod response;
 pub mod simulate;
 pub mod spectrum;
 pub mod sweep;

@@ -75,16 +75,7 @@ pub struct Initial {
     pub velocity: bool,
 }
 
-/// An unbalance on a station.
-#[derive(Clone, Copy, Debug)]
-pub struct Unbalance {
-    /// the station
-    pub station: usize,
-    /// mass times eccentricity, kg·m
-    pub magnitude: f64,
-    /// angle from the x axis at φ = 0, in the direction of rotation, rad
-    pub phase: f64,
-}
+pub use crate::analysis::response::Unbalance;
 
 /// What to simulate.
 #[derive(Clone, Debug)]

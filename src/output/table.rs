@@ -330,6 +330,47 @@ pub fn amplitude_threshold_table(t: &[crate::analysis::threshold::AmplitudeThres
     o
 }
 
+/// An unbalance response: per probe, peak-to-peak x, y and major axis (µm or mils) with the
+/// phases at each speed, then the resonance peaks with API 684 amplification factors.
+pub fn response_table(r: &crate::analysis::response::Response, u: crate::units::UnitSystem) -> String {
+    let mut o = String::new();
+    let (vu, vf) = u.vibration();
+    for p in &r.probes {
+        let _ = writeln!(o, "station {} (peak-to-peak {vu}; phase in degrees, leading the unbalance)", p.station);
+        let _ = writeln!(o, "{:>9} {:>12} {:>8} {:>12} {:>8} {:>12}", "rpm", "x", "x phase", "y", "y phase", "major");
+        for (k, rpm) in r.speeds_rpm.iter().enumerate() {
+            let _ = writeln!(
+                o,
+                "{:>9.1} {:>12.4} {:>8.1} {:>12.4} {:>8.1} {:>12.4}",
+                rpm,
+                2.0 * p.x_amplitude[k] / vf,
+                p.x_phase_deg[k],
+                2.0 * p.y_amplitude[k] / vf,
+                p.y_phase_deg[k],
+                2.0 * p.major_axis[k] / vf
+            );
+        }
+    }
+    if !r.peaks.is_empty() {
+        let _ = writeln!(o, "resonance peaks (API 684 half-power amplification factor; separation margin from the operating range)");
+        let _ = writeln!(o, "{:>8} {:>10} {:>14} {:>8} {:>10} {:>10}", "station", "rpm", format!("major pk-pk ({vu})"), "AF", "SM %", "needed %");
+        for pk in &r.peaks {
+            let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
+            let _ = writeln!(
+                o,
+                "{:>8} {:>10.1} {:>14.4} {:>8} {:>10} {:>10}",
+                pk.station,
+                pk.speed_rpm,
+                2.0 * pk.major_axis / vf,
+                f(pk.amplification_factor),
+                f(pk.separation_margin_pct),
+                f(pk.required_margin_pct)
+            );
+        }
+    }
+    o
+}
+
 /// A simulation's steady state.
 pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::units::UnitSystem) -> String {
     let mut o = String::new();

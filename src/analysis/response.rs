@@ -1,0 +1,296 @@
+//! Steady synchronous response to unbalance (Friswell et al. 2010, §6.2; API 684 §2.6).
+//!
+//! An unbalance `m e` at phase ψ on a shaft of spin ratio r turns at `w = r Ω`; its force is
+//! in complex amplitudes `F_x = m e w² e^{iψ}`, `F_y = −i m e w² e^{iψ}` (so that
+//! `f_x = Re(F_x e^{iwt}) = m e w² cos(wt + ψ)`, `f_y = m e w² sin(wt + ψ)`). The steady response
+//! `q = Re(Q e^{iwt})` solves the dynamic stiffness
+//!
+//! `(K(Ω) − w² M + i w C(Ω)) Q = F`
+//!
+//! with the speed- and whirl-dependent coefficients at w (a hysteretic interface at its
+//! rotating-frame slip rate |w − ω|, which is zero for the synchronous forward part: such laws
+//! are evaluated by their own floor, theory manual §5.3). A station's x is then
+//! `A_x cos(wt + φ_x)` with `A_x = |Q_x|` and `φ_x = arg Q_x` (degrees, positive leading the
+//! unbalance's reference), likewise y; the orbit is an ellipse of semi-major axis
+//! `r_f + r_b` with `r_f = |Q_x + i Q_y|/2` (forward part) and `r_b = |Q_x − i Q_y|/2`.
+//!
+//! **Amplification factors** (API 684 §2.6.2, the half-power method): for each peak of a probe's
+//! major axis over the speed grid, `AF = N_c / (N_2 − N_1)` with N_1 < N_c < N_2 the speeds
+//! where the amplitude is the peak's `1/√2` (linear interpolation between grid speeds); a peak
+//! whose half-power points are not both on the grid has no factor. With an operating speed
+//! range, the **separation margin** of each peak is its distance from the nearest edge of the
+//! range, in percent of that edge (API 684 §2.6.2), and the margin API 684 asks for a peak of
+//! that AF: none below AF 2.5, else `17 (1 − 1/(AF − 1.5))` % below the minimum operating
+//! speed and `10 + 17 (1 − 1/(AF − 1.5))` % above the maximum continuous speed.
+
+use faer::Mat;
+use faer::c64;
+use faer::linalg::solvers::Solve;
+use serde::Serialize;
+
+use crate::analysis::modes::Orbit;
+use crate::assembly::System;
+use crate::units::rpm_to_rad;
+
+/// An unbalance on a station.
+#[derive(Clone, Copy, Debug)]
+pub struct Unbalance {
+    /// the station
+    pub station: usize,
+    /// mass times eccentricity, kg·m
+    pub magnitude: f64,
+    /// angle from the x axis at φ = 0, in the direction of rotation, rad
+    pub phase: f64,
+}
+
+/// One probe's response over the speeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbeResponse {
+    /// the station
+    pub station: usize,
+    /// zero-to-peak x amplitude at each speed, m
+    pub x_amplitude: Vec<f64>,
+    /// phase of x at each speed, degrees (leading the unbalance reference)
+    pub x_phase_deg: Vec<f64>,
+    /// zero-to-peak y amplitude, m
+    pub y_amplitude: Vec<f64>,
+    /// phase of y, degrees
+    pub y_phase_deg: Vec<f64>,
+    /// semi-major axis of the orbit, m (zero-to-peak)
+    pub major_axis: Vec<f64>,
+    /// semi-minor axis, m
+    pub minor_axis: Vec<f64>,
+    /// whirl ratio of the orbit (+1 circular forward, −1 backward)
+    pub whirl_ratio: Vec<f64>,
+}
+
+/// A resonance peak of one probe's major axis.
+#[derive(Clone, Debug, Serialize)]
+pub struct Peak {
+    /// the probe station
+    pub station: usize,
+    /// speed of the peak, rpm
+    pub speed_rpm: f64,
+    /// its semi-major axis, m
+    pub major_axis: f64,
+    /// half-power amplification factor, when both half-power speeds are on the grid
+    pub amplification_factor: Option<f64>,
+    /// the half-power speeds N_1, N_2, rpm
+    pub half_power_rpm: Option<[f64; 2]>,
+    /// distance from the operating range, % of its nearest edge (with an operating range)
+    pub separation_margin_pct: Option<f64>,
+    /// the margin API 684 asks of a peak of this AF, % (with an operating range and an AF)
+    pub required_margin_pct: Option<f64>,
+}
+
+/// The response over a speed grid.
+#[derive(Clone, Debug, Serialize)]
+pub struct Response {
+    /// the speeds, rpm
+    pub speeds_rpm: Vec<f64>,
+    /// amplitudes are zero-to-peak, in metres
+    pub amplitude: &'static str,
+    /// each probe
+    pub probes: Vec<ProbeResponse>,
+    /// resonance peaks with their amplification factors and margins
+    pub peaks: Vec<Peak>,
+    /// held speed tables and similar notes
+    pub warnings: Vec<String>,
+    /// the complex response of every station at each speed, for drawing the deflected shape:
+    /// `[x_re, x_im, y_re, y_im]` per station (m)
+    #[serde(skip)]
+    pub shapes: Vec<Vec<[f64; 4]>>,
+}
+
+/// The unbalance response at `speeds` (rpm) for `probes` (empty: every station); `operating`
+/// is the operating speed range for separation margins.
+pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &[usize], operating: Option<(f64, f64)>) -> crate::Result<Response> {
+    let model = sys.model();
+    let n_st = model.n_stations();
+    if unbalance.is_empty() {
+        return Err(crate::Error::InvalidArgument {
+            name: "unbalance".into(),
+            value: "none".into(),
+            expected: "at least one unbalance STATION:MAGNITUDE:PHASE".into(),
+        });
+    }
+    for u in unbalance {
+        if u.station == 0 || u.station > n_st || !(u.magnitude.is_finite() && u.magnitude >= 0.0) || !u.phase.is_finite() {
+            return Err(crate::Error::InvalidArgument {
+                name: "unbalance".into(),
+                value: format!("{}:{}", u.station, crate::io::num(u.magnitude)),
+                expected: format!("a station 1..{n_st}, a finite magnitude ≥ 0 and phase"),
+            });
+        }
+    }
+    let ratio = model.shafts[model.shaft_of_station(unbalance[0].station)].spin_ratio;
+    if unbalance.iter().any(|u| model.shafts[model.shaft_of_station(u.station)].spin_ratio != ratio) {
+        return Err(crate::Error::InvalidArgument {
+            name: "unbalance".into(),
+            value: "shafts of different spin ratios".into(),
+            expected: "unbalances on shafts turning at one speed (each spin ratio is a response of its own frequency)".into(),
+        });
+    }
+    if ratio == 0.0 {
+        return Err(crate::Error::InvalidArgument {
+            name: "unbalance".into(),
+            value: format!("station {}", unbalance[0].station),
+            expected: "a station of a rotating shaft (this shaft has spin ratio 0)".into(),
+        });
+    }
+    if let Some(c) = model.connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
+        return Err(crate::Error::WrongConnection {
+            connection: c.name.clone(),
+            problem: format!(
+                "its {} law has no small-amplitude linearization (the joint sticks); the response of a friction joint is `whirl simulate --unbalance`",
+                c.law.name()
+            ),
+        });
+    }
+    let probes: Vec<usize> = if probes.is_empty() { (1..=n_st).collect() } else { probes.to_vec() };
+    for &p in &probes {
+        if p == 0 || p > n_st {
+            return Err(crate::Error::InvalidArgument { name: "probe".into(), value: p.to_string(), expected: format!("a station 1..{n_st}") });
+        }
+    }
+    let (lo, hi) = speeds.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &s| (a.0.min(s), a.1.max(s)));
+    let warnings = model.check_range(lo.max(0.0), hi.max(0.0))?;
+    let n = sys.n;
+    let one = |rpm: f64| -> crate::Result<Vec<[f64; 4]>> {
+        let w = ratio * rpm_to_rad(rpm);
+        let mats = sys.at_whirl(rpm, Default::default(), w);
+        let a = Mat::<c64>::from_fn(n, n, |i, j| c64::new(mats.k[(i, j)] - w * w * mats.m[(i, j)], w * mats.c[(i, j)]));
+        // the load: Pᵀ f per unbalance, built from its real and imaginary parts
+        let (mut fr, mut fi) = (vec![0.0; n], vec![0.0; n]);
+        for u in unbalance {
+            let me = u.magnitude * w * w;
+            let (s, c) = u.phase.sin_cos();
+            // F_x = me (cos ψ + i sin ψ), F_y = −i F_x = me (sin ψ − i cos ψ)
+            sys.add_connection_force(&mut fr, u.station, 0, &[me * c, me * s, 0.0, 0.0]);
+            sys.add_connection_force(&mut fi, u.station, 0, &[me * s, -me * c, 0.0, 0.0]);
+        }
+        let lu = a.partial_piv_lu();
+        let q = lu.solve(&Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fr[i], fi[i])));
+        if (0..n).any(|i| !(q[(i, 0)].re.is_finite() && q[(i, 0)].im.is_finite())) {
+            return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: Some(rpm) });
+        }
+        let (re, im): (Vec<f64>, Vec<f64>) = (0..n).map(|i| (q[(i, 0)].re, q[(i, 0)].im)).unzip();
+        Ok((1..=n_st)
+            .map(|s| {
+                let (a, b) = (sys.relative(&re, s, 0), sys.relative(&im, s, 0));
+                [a[0], b[0], a[1], b[1]]
+            })
+            .collect())
+    };
+    let shapes: Vec<Vec<[f64; 4]>> = crate::analysis::sweep::par_map(speeds, |&rpm| one(rpm)).into_iter().collect::<crate::Result<_>>()?;
+    let deg = |re: f64, im: f64| im.atan2(re).to_degrees();
+    let probes_out: Vec<ProbeResponse> = probes
+        .iter()
+        .map(|&s| {
+            let z: Vec<[f64; 4]> = shapes.iter().map(|sh| sh[s - 1]).collect();
+            let orbit: Vec<Orbit> = z.iter().map(|q| Orbit::of([q[0], q[1]], [q[2], q[3]])).collect();
+            ProbeResponse {
+                station: s,
+                x_amplitude: z.iter().map(|q| q[0].hypot(q[1])).collect(),
+                x_phase_deg: z.iter().map(|q| deg(q[0], q[1])).collect(),
+                y_amplitude: z.iter().map(|q| q[2].hypot(q[3])).collect(),
+                y_phase_deg: z.iter().map(|q| deg(q[2], q[3])).collect(),
+                major_axis: orbit.iter().map(|o| o.forward + o.backward).collect(),
+                minor_axis: orbit.iter().map(|o| (o.forward - o.backward).abs()).collect(),
+                whirl_ratio: orbit.iter().map(|o| o.ratio).collect(),
+            }
+        })
+        .collect();
+    let peaks = probes_out.iter().flat_map(|p| peaks_of(p.station, speeds, &p.major_axis, operating)).collect();
+    Ok(Response { speeds_rpm: speeds.to_vec(), amplitude: "zero-to-peak, m", probes: probes_out, peaks, warnings, shapes })
+}
+
+/// The local maxima of `amp` over `speeds` with their half-power amplification factors and
+/// margins (module docs).
+pub fn peaks_of(station: usize, speeds: &[f64], amp: &[f64], operating: Option<(f64, f64)>) -> Vec<Peak> {
+    let n = amp.len();
+    let mut out = Vec::new();
+    for k in 1..n.saturating_sub(1) {
+        if !(amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]) {
+            continue;
+        }
+        let half = amp[k] / std::f64::consts::SQRT_2;
+        let cross = |range: &mut dyn Iterator<Item = usize>| -> Option<f64> {
+            for j in range {
+                let (a, b) = (amp[j], amp[j + 1]);
+                if (a - half) * (b - half) <= 0.0 && a != b {
+                    return Some(speeds[j] + (speeds[j + 1] - speeds[j]) * (half - a) / (b - a));
+                }
+            }
+            None
+        };
+        // the nearest half-power crossing below the peak, then above it
+        let n1 = cross(&mut (0..k).rev());
+        let n2 = cross(&mut (k..n - 1));
+        let (af, hp) = match (n1, n2) {
+            (Some(a), Some(b)) if b > a => (Some(speeds[k] / (b - a)), Some([a, b])),
+            _ => (None, None),
+        };
+        let (sm, req) = match operating {
+            Some((lo, hi)) => {
+                let nc = speeds[k];
+                let sm = if nc < lo {
+                    Some(100.0 * (lo - nc) / lo)
+                } else if nc > hi {
+                    Some(100.0 * (nc - hi) / hi)
+                } else {
+                    Some(0.0)
+                };
+                let req = af.map(|af| {
+                    if af < 2.5 {
+                        0.0
+                    } else {
+                        let base = 17.0 * (1.0 - 1.0 / (af - 1.5));
+                        if nc > hi { 10.0 + base } else { base }
+                    }
+                });
+                (sm, req)
+            }
+            None => (None, None),
+        };
+        out.push(Peak {
+            station,
+            speed_rpm: speeds[k],
+            major_axis: amp[k],
+            amplification_factor: af,
+            half_power_rpm: hp,
+            separation_margin_pct: sm,
+            required_margin_pct: req,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A single-degree-of-freedom resonance sampled finely: the half-power AF equals Q = 1/(2ζ)
+    /// to the usual O(ζ) (the half-power width of |H| is 2ζω_n for small ζ).
+    #[test]
+    fn half_power_factor_of_a_resonance_is_one_over_two_zeta() {
+        let zeta = 0.02;
+        let speeds: Vec<f64> = (0..=4000).map(|k| 500.0 + k as f64 * 0.25).collect();
+        let amp: Vec<f64> = speeds
+            .iter()
+            .map(|&s| {
+                let r = s / 1000.0;
+                r * r / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt()
+            })
+            .collect();
+        let p = peaks_of(1, &speeds, &amp, Some((1200.0, 1400.0)));
+        assert_eq!(p.len(), 1);
+        let af = p[0].amplification_factor.unwrap();
+        assert!((af - 1.0 / (2.0 * zeta)).abs() < 0.03 / (2.0 * zeta), "{af}");
+        // 1000 rpm below a 1200 rpm minimum operating speed: 16.7 %; API asks 17(1 − 1/(25 − 1.5)) = 16.3 %
+        let sm = p[0].separation_margin_pct.unwrap();
+        assert!((sm - 100.0 * 200.0 / 1200.0).abs() < 0.5, "{sm}");
+        let req = p[0].required_margin_pct.unwrap();
+        assert!((req - 17.0 * (1.0 - 1.0 / (af - 1.5))).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,107 @@
+//! `whirl response` (steady unbalance response) against the Jeffcott rotor's closed form
+//! (Friswell et al. 2010, §6.2) and against `simulate` on a rotor with gyroscopics and
+//! anisotropic bearings (frequency domain against time domain).
+mod common;
+
+use common::jeffcott::{ID as IT, L, M, ei, jeffcott};
+
+#[test]
+fn jeffcott_unbalance_response_matches_the_closed_form() {
+    let c = 500.0;
+    let m = jeffcott(IT, 0.0, &format!("[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ xx = {c:e}, yy = {c:e} }}\n"));
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let speeds: Vec<f64> = [0.3, 0.9, 1.0, 1.1, 2.5].iter().map(|r| whirl::units::rad_to_rpm(r * wn)).collect();
+    let (me, psi) = (2e-4, 30f64.to_radians());
+    let r = whirl::analysis::response::response(&sys, &[whirl::analysis::response::Unbalance { station: 2, magnitude: me, phase: psi }], &speeds, &[2], None)
+        .unwrap();
+    let p = &r.probes[0];
+    for (i, rpm) in speeds.iter().enumerate() {
+        let w = whirl::units::rpm_to_rad(*rpm);
+        let (re, im) = (k - M * w * w, c * w);
+        let amp = me * w * w / re.hypot(im);
+        let lag = im.atan2(re).to_degrees();
+        common::assert_rel(p.x_amplitude[i], amp, 1e-9, "x amplitude");
+        common::assert_rel(p.y_amplitude[i], amp, 1e-9, "y amplitude");
+        common::assert_rel(p.major_axis[i], amp, 1e-9, "major axis of a circle");
+        let wrap = |d: f64| (d + 540.0) % 360.0 - 180.0;
+        assert!(wrap(p.x_phase_deg[i] - (30.0 - lag)).abs() < 1e-7, "x phase {} vs {}", p.x_phase_deg[i], 30.0 - lag);
+        assert!(wrap(p.y_phase_deg[i] - (30.0 - lag - 90.0)).abs() < 1e-7, "y lags x by 90° in a forward circle");
+        common::assert_rel(p.whirl_ratio[i], 1.0, 1e-9, "forward circular");
+    }
+    // the peak near ω_n with AF = 1/(2ζ) on a fine grid, lightly damped (the half-power rule is
+    // exact to O(ζ))
+    let c = 50.0;
+    let m = jeffcott(IT, 0.0, &format!("[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ xx = {c:e}, yy = {c:e} }}\n"));
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let fine: Vec<f64> = (0..=4000).map(|j| whirl::units::rad_to_rpm(wn * (0.8 + 0.4 * j as f64 / 4000.0))).collect();
+    let r = whirl::analysis::response::response(&sys, &[whirl::analysis::response::Unbalance { station: 2, magnitude: me, phase: 0.0 }], &fine, &[2], None)
+        .unwrap();
+    let zeta = c / (2.0 * (k * M).sqrt());
+    let pk = &r.peaks[0];
+    common::assert_rel(pk.amplification_factor.unwrap(), 1.0 / (2.0 * zeta), 0.03, "half-power AF against 1/(2ζ)");
+}
+
+/// The worked example's rotor without its fit (gyroscopics, anisotropic bearings, an
+/// elliptical orbit): the response at 1600 rpm against the synchronous
+/// Fourier component of a time simulation's last 3 s (80 whole cycles; what is left of the
+/// start-up transient of the lightly damped modes leaks in at a few parts in a thousand).
+#[test]
+fn response_agrees_with_a_simulation_in_time() {
+    let text = std::fs::read_to_string(common::root().join("examples/friction/runup_through_fit.toml")).unwrap();
+    let text = &text[..text.find("[[interface]]").unwrap()];
+    let m = common::parse(text);
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let rpm = 1600.0;
+    let u = whirl::analysis::response::Unbalance { station: 2, magnitude: 2e-4, phase: 0.4 };
+    let r = whirl::analysis::response::response(&sys, &[u], &[rpm], &[2], None).unwrap();
+    let set = whirl::analysis::simulate::SimulationSettings {
+        unbalance: vec![u],
+        tolerance: Some(1e-8),
+        ..whirl::analysis::simulate::SimulationSettings::new(rpm, 12.0, 1e-4)
+    };
+    let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+    let p = &s.probes[0];
+    let w = whirl::units::rpm_to_rad(rpm);
+    let n0 = s.time.partition_point(|&t| t < 9.0);
+    let fourier = |v: &[f64]| {
+        let (mut a, mut b) = (0.0, 0.0);
+        for (x, t) in v[n0..s.time.len() - 1].iter().zip(&s.time[n0..]) {
+            a += x * (w * t).cos();
+            b -= x * (w * t).sin();
+        }
+        let nn = (s.time.len() - 1 - n0) as f64;
+        (2.0 * a / nn, 2.0 * b / nn)
+    };
+    let q = &r.probes[0];
+    for (what, v, amp, phase) in [("x", &p.x, q.x_amplitude[0], q.x_phase_deg[0]), ("y", &p.y, q.y_amplitude[0], q.y_phase_deg[0])] {
+        let (a, b) = fourier(v);
+        println!("{what}: time {:.6e} at {:.3}°, frequency domain {amp:.6e} at {phase:.3}°", a.hypot(b), b.atan2(a).to_degrees());
+        common::assert_rel(a.hypot(b), amp, 1e-2, &format!("{what} amplitude in time and frequency"));
+        let d = (b.atan2(a).to_degrees() - phase + 540.0) % 360.0 - 180.0;
+        assert!(d.abs() < 1.0, "{what} phase: {d}°");
+    }
+    assert!((q.x_amplitude[0] / q.y_amplitude[0] - 1.0).abs() > 0.03, "anisotropic bearings: not a circle");
+}
+
+#[test]
+fn response_command_reports_probes_and_peaks() {
+    let f = common::root().join("examples/friswell_5_9_5.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["response", f.to_str().unwrap(), "--unbalance", "3:1e-4:0", "--speeds", "0:8000:50", "--probes", "3", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p = &v["probes"][0];
+    assert_eq!(p["station"], 3);
+    for key in ["x_amplitude", "x_phase_deg", "y_amplitude", "y_phase_deg", "major_axis"] {
+        assert_eq!(p[key].as_array().unwrap().len(), 161, "{key}");
+    }
+    assert!(v["amplitude"].as_str().unwrap().contains("zero-to-peak"));
+    assert!(!v["peaks"].as_array().unwrap().is_empty());
+    // no unbalance, or one on a missing station, is bad input
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["response", f.to_str().unwrap(), "--unbalance", "99:1:0"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
