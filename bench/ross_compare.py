@@ -6,7 +6,12 @@ elements) in ROSS, runs `run_campbell` on 101 speeds from 0 to 4000 rpm, runs
 `whirl campbell` on the shipped examples/friswell_5_9_*.toml with the same speeds, checks that
 the damped frequencies agree to 1e-3 (relative) on the modes both report, and prints the time
 ratio ROSS/whirl per model. whirl is timed as a whole process (start-up, parsing, JSON output
-included); ROSS as the `run_campbell` call alone, in this same session, best of 3 each.
+included); ROSS as the `run_campbell` call alone. ROSS memoizes `run_modal` per rotor, so a
+second call on the same rotor and speeds solves nothing: every ROSS call here is on a freshly
+built rotor with the cache cleared (`run_modal.cache_clear()`), and the two tools alternate,
+one call each per round, so that both see the same machine load; the median of the rounds is
+reported (never the best of memoized calls, which an earlier version of this script took and
+which made ROSS look 10-100 times faster than it is).
 
 Set-up (Python >= 3.12):  pip install ross-rotordynamics==3.1.0
 Run from the repository root:  python bench/ross_compare.py [--whirl target/release/whirl]
@@ -44,13 +49,18 @@ def friswell_rotor(rs, n_sub, kyy):
     return rs.Rotor(shaft, disks, bearings)
 
 
-def best_of(n, f):
-    best, out = float("inf"), None
-    for _ in range(n):
-        t0 = time.perf_counter()
-        out = f()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+def timed(f):
+    t0 = time.perf_counter()
+    out = f()
+    return time.perf_counter() - t0, out
+
+
+def fresh_campbell(rs, n_sub, kyy, speeds_rad, n_freq):
+    """run_campbell on a rotor built for this call, with ROSS's run_modal cache cleared."""
+    rotor = friswell_rotor(rs, n_sub, kyy)
+    if hasattr(rotor.run_modal, "cache_clear"):
+        rotor.run_modal.cache_clear()
+    return rotor.run_campbell(speeds_rad, frequencies=n_freq)
 
 
 def main():
@@ -72,18 +82,22 @@ def main():
     ok = True
     print(f"{'model':<30} {'max rel diff':>12} {'ROSS (s)':>10} {'whirl (s)':>10} {'ROSS/whirl':>11}")
     for name, path, n_sub, kyy in cases:
-        rotor = friswell_rotor(rs, n_sub, kyy)
         # ROSS's elements carry 6 coordinates per node (lateral, axial, torsional): ask for a
         # few more frequencies and keep the lateral ones (ROSS gives the others a NaN whirl)
-        t_ross, camp = best_of(args.repeat, lambda: rotor.run_campbell(speeds_rad, frequencies=n_freq + 4))
+        cmd = [args.whirl, "campbell", os.path.join(ROOT, path), "--speeds", f"0:{rpm_max}:{step}",
+               "--modes", str(n_freq), "--json"]
+        t_r, t_w = [], []
+        for _ in range(args.repeat):
+            dt, camp = timed(lambda: fresh_campbell(rs, n_sub, kyy, speeds_rad, n_freq + 4))
+            t_r.append(dt)
+            dt, proc = timed(lambda: subprocess.run(cmd, capture_output=True, check=True))
+            t_w.append(dt)
+        t_ross, t_whirl = float(np.median(t_r)), float(np.median(t_w))
         wd_all = np.asarray(camp.wd)
         lateral = ~np.isnan(np.asarray(camp.whirl_values))
         rows = [np.sort(wd_all[i][lateral[i]])[:n_freq] for i in range(n_speeds)]
         n_lat = min(len(r) for r in rows)
         wd_ross = np.array([r[:n_lat] for r in rows])  # rad/s, (speeds, lateral modes)
-        cmd = [args.whirl, "campbell", os.path.join(ROOT, path), "--speeds", f"0:{rpm_max}:{step}",
-               "--modes", str(n_freq), "--json"]
-        t_whirl, proc = best_of(args.repeat, lambda: subprocess.run(cmd, capture_output=True, check=True))
         res = json.loads(proc.stdout)
         wd_whirl = np.array([m["frequency_hz"] for m in res["modes"]]).T * 2 * np.pi
         wd_whirl = np.sort(wd_whirl, axis=1)
