@@ -90,11 +90,14 @@ struct Evaluator<'a> {
     s: Settings,
     history: Vec<(f64, Option<f64>)>,
     evals: usize,
+    /// progress, counted in threshold evaluations (a typical calibration takes 20 to 40)
+    task: crate::progress::Task,
 }
 
 impl Evaluator<'_> {
     /// Threshold (rpm) and unstable-mode frequency for C, K in SI.
     fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<Outcome> {
+        self.task.set(self.evals);
         let m = set_interface(self.model, &self.idx, c, k);
         let sys = System::new(&m)?;
         let t = threshold(&sys, &ThresholdSettings { step: self.s.step, ..ThresholdSettings::new(self.s.range.0, self.s.range.1) })?;
@@ -229,7 +232,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let c0 = if v0.moment_damping > 0.0 { v0.moment_damping } else { s.c_min.max(1.0).min(s.c_max) };
     let k0 = v0.moment_stiffness;
     let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
-    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0 };
+    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0, task: crate::progress::Task::start("calibrate", 40) };
     let notes = Vec::new();
     let (c, k, t, f, w) = match target_cpm {
         None => {

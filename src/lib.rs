@@ -41,6 +41,7 @@ pub mod fit;
 pub mod io;
 pub mod model;
 pub mod output;
+pub mod progress;
 pub mod root;
 pub mod solver;
 pub mod study;

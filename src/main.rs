@@ -24,8 +24,41 @@ use whirl::units::Quantity;
 #[derive(Parser)]
 #[command(name = "whirl", version, about = "Rotordynamic stability of built-up rotors with slipping shrink fits")]
 struct Cli {
+    /// no progress bar on stderr (there is none either when stderr is not a terminal)
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     cmd: Cmd,
+}
+
+/// The progress bar of long analyses on a terminal's stderr: task, bar, percent, and the time
+/// left extrapolated from the time so far; drawn at most every 0.2 s and only once a task has
+/// run for half a second, erased when it ends.
+struct Bar {
+    last: std::sync::Mutex<f64>,
+}
+
+impl whirl::progress::Reporter for Bar {
+    fn report(&self, task: &str, done: usize, total: usize, elapsed: f64) {
+        let Ok(mut last) = self.last.lock() else { return };
+        if elapsed < 0.5 || elapsed - *last < 0.2 {
+            return;
+        }
+        *last = elapsed;
+        let frac = done as f64 / total as f64;
+        let width = 30;
+        let fill = (frac * width as f64).round() as usize;
+        let left = if frac > 0.0 { format!("about {:.0} s left", elapsed * (1.0 - frac) / frac) } else { "…".into() };
+        eprint!("\r\x1b[K{task} [{}{}] {:>3.0}%  {elapsed:.0} s, {left}", "#".repeat(fill), ".".repeat(width - fill.min(width)), 100.0 * frac);
+    }
+    fn finish(&self, _task: &str) {
+        if let Ok(mut last) = self.last.lock() {
+            if *last > 0.0 {
+                eprint!("\r\x1b[K");
+            }
+            *last = 0.0;
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -432,6 +465,10 @@ impl<'a> ModesOut<'a> {
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
+    use std::io::IsTerminal;
+    if !cli.quiet && std::io::stderr().is_terminal() {
+        whirl::progress::set_reporter(Some(std::sync::Arc::new(Bar { last: std::sync::Mutex::new(0.0) })));
+    }
     let span = |s: &str| parse_span(s).map_err(|e| arg_err("range", s, e));
     let grid = |s: &str| parse_range(s).map_err(|e| arg_err("speeds", s, e));
     match cli.cmd {

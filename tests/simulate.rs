@@ -79,6 +79,8 @@ fn run_up_on_the_command_line() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // stderr is a pipe here, not a terminal: no progress bar
+    assert!(!String::from_utf8_lossy(&out.stderr).contains('\r'), "no progress bar off a terminal");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let speed = v["speed"].as_array().unwrap();
     common::assert_rel(speed[0].as_f64().unwrap(), 1000.0, 1e-12, "start speed");

@@ -431,7 +431,9 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     let mut qscale = q.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let (mut r, mut tmp1, mut tmp2, mut tmp3, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut next_sample = 1usize;
+    let task = crate::progress::Task::start("simulate", 1000);
     while set.duration - t > 1e-12 * set.duration {
+        task.set((1000.0 * t / set.duration) as usize);
         if out.steps + out.rejected_steps >= 10_000_000 {
             return Err(crate::Error::NoResult { analysis: "simulate", why: format!("more than 1e7 steps before t = {t:.6} s; loosen the tolerance") });
         }

@@ -17,6 +17,12 @@ pub fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec
 /// `f` over `items` with at most `workers` threads, in order. Items are handed out one at a time
 /// from a shared counter, so items of unequal cost (study cases) balance as well as equal ones.
 pub fn par_map_with<T: Sync, R: Send>(items: &[T], workers: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let task = crate::progress::Task::start("sweep", items.len());
+    let f = |x: &T| {
+        let r = f(x);
+        task.tick();
+        r
+    };
     let threads = workers.max(1).min(items.len());
     if threads <= 1 {
         return items.iter().map(f).collect();
