@@ -315,6 +315,37 @@ enum Cmd {
         #[arg(long)]
         shape_speed: Option<f64>,
     },
+    /// Static deflection under gravity versus speed, turned sideways by rotating damping
+    Deflection {
+        model: PathBuf,
+        /// START:STOP:STEP in rpm
+        #[arg(long, default_value = "0:10000:1000")]
+        speeds: String,
+        /// stations to report, S1,S2,… (default: every station)
+        #[arg(long)]
+        stations: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// API Level I stability screen: anticipated cross-coupling Q_A, log dec versus applied Q, Q_0
+    Level1 {
+        model: PathBuf,
+        /// maximum continuous speed, rpm
+        #[arg(long)]
+        speed: f64,
+        /// a stage STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO] (power in kW or hp, lengths in
+        /// the model's unit; density ratio discharge/suction, default 1), repeatable
+        #[arg(long, required = true)]
+        stage: Vec<String>,
+        /// the stages are axial (B = 1.5) rather than centrifugal (B = 3)
+        #[arg(long)]
+        axial: bool,
+        #[arg(long)]
+        json: bool,
+        /// log decrement versus applied cross-coupling, SVG
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
     /// Station table and a geometry plot of the model
     Geometry {
         model: PathBuf,
@@ -421,6 +452,39 @@ fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::response:
         return Err(bad());
     }
     Ok(whirl::analysis::response::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() })
+}
+
+/// `STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO]`: a stage in the model's units (kW or hp;
+/// m or in).
+fn stage_arg(s: &str, axial: bool, m: &whirl::Model) -> Result<whirl::analysis::level1::Stage, Error> {
+    let (pw, len) = match m.units {
+        whirl::units::UnitSystem::Si => ("kW", "m"),
+        whirl::units::UnitSystem::Us => ("hp", "in"),
+    };
+    let bad =
+        || arg_err("--stage", s, format!("must be STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO] (power in {pw}, lengths in {len}), e.g. 3:1500:0.3:0.02:1.4"));
+    let parts: Vec<&str> = s.split(':').map(str::trim).collect();
+    if !(4..=5).contains(&parts.len()) {
+        return Err(bad());
+    }
+    let station: usize = parts[0].parse().map_err(|_| bad())?;
+    let v: Vec<f64> = parts[1..].iter().map(|p| p.parse::<f64>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+    if station == 0 || station > m.n_stations() {
+        return Err(arg_err("--stage", s, format!("names station {station}; the model has stations 1 to {}", m.n_stations())));
+    }
+    let watt = match m.units {
+        whirl::units::UnitSystem::Si => 1e3,
+        whirl::units::UnitSystem::Us => 745.699_871_582_270_2,
+    };
+    let lf = m.units.to_si(Quantity::Length);
+    Ok(whirl::analysis::level1::Stage {
+        station,
+        power: v[0] * watt,
+        diameter: v[1] * lf,
+        height: v[2] * lf,
+        density_ratio: v.get(3).copied().unwrap_or(1.0),
+        kind: if axial { whirl::analysis::level1::StageKind::Axial } else { whirl::analysis::level1::StageKind::Centrifugal },
+    })
 }
 
 /// `S1,S2,…`: stations of the model.
@@ -733,6 +797,28 @@ fn run(cli: Cli) -> Result<(), Error> {
                 let k = (0..sp.len()).min_by(|&a, &b| (sp[a] - at).abs().total_cmp(&(sp[b] - at).abs())).unwrap_or(0);
                 svg_out(&shape_svg, || plot::deflected_shape_svg(&m, &r, k, title))?;
             }
+        }
+        Cmd::Deflection { model, speeds, stations, json } => {
+            let sp = grid(&speeds)?;
+            let m = load(&model)?;
+            let st = match &stations {
+                Some(p) => station_list("--stations", p, &m)?,
+                None => Vec::new(),
+            };
+            let sys = System::new(&m)?;
+            let d = whirl::analysis::deflection::deflection(&sys, &sp, &st)?;
+            for w in &d.warnings {
+                eprintln!("warning: {w}");
+            }
+            emit(json, &model, m.units, &d, || report::deflection_table(&d, m.units))?;
+        }
+        Cmd::Level1 { model, speed, stage, axial, json, svg } => {
+            let speed = speed_arg("--speed", speed)?;
+            let m = load(&model)?;
+            let stages = stage.iter().map(|s| stage_arg(s, axial, &m)).collect::<Result<Vec<_>, _>>()?;
+            let r = whirl::analysis::level1::level1(&m, speed, &stages)?;
+            emit(json, &model, m.units, &r, || report::level1_table(&r, m.units))?;
+            svg_out(&svg, || plot::level1_svg(&r, m.units, if m.title.is_empty() { "Level I" } else { &m.title }))?;
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

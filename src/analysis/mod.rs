@@ -6,7 +6,9 @@
 
 pub mod campbell;
 pub mod critical_map;
+pub mod deflection;
 pub mod free_free;
+pub mod level1;
 pub mod limit_cycle;
 pub mod modes;
 pub mod response;

@@ -856,6 +856,39 @@ pub fn deflected_shape_svg(model: &Model, r: &crate::analysis::response::Respons
     c.finish()
 }
 
+/// Level I: the first forward mode's log decrement versus applied cross-coupling (model units),
+/// with Q_A, Q_0 and the δ = 0.1 criterion marked.
+pub fn level1_svg(r: &crate::analysis::level1::Level1, u: crate::units::UnitSystem, title: &str) -> String {
+    let f = u.to_si(Quantity::Stiffness);
+    let qmax = r.curve.iter().map(|p| p[0]).fold(0.0, f64::max).max(2.5 * r.q_a) / f;
+    let (dlo, dhi) = r.curve.iter().fold((0.0f64, 0.2f64), |a, p| (a.0.min(p[1]), a.1.max(p[1])));
+    let pad = 0.08 * (dhi - dlo);
+    let mut c = Chart::new(
+        &format!("{title}: API Level I at {:.0} rpm — {}", r.speed_rpm, if r.passes { "passes" } else { "Level II required" }),
+        &format!("applied cross-coupled stiffness Q ({})", u.label(Quantity::Stiffness)),
+        "log decrement of the first forward mode",
+        (0.0, qmax),
+        (dlo - pad, dhi + pad),
+        false,
+    );
+    let pts: Vec<(f64, f64)> = r.curve.iter().map(|p| (p[0] / f, p[1])).collect();
+    c.svg.polyline(&c.clip(&pts), FWD, 2.0, None);
+    let (y1, y0) = (c.py(dhi + pad), c.py(dlo - pad));
+    for (k, (q, label)) in [(Some(r.q_a), "Q_A"), (r.q_0, "Q_0"), (Some(2.0 * r.q_a), "2 Q_A")].into_iter().enumerate() {
+        if let Some(q) = q
+            && q / f <= qmax
+        {
+            let x = c.px(q / f);
+            c.svg.line(x, y1, x, y0, "#555", 1.0, Some("6,4"));
+            c.svg.text(x + 4.0, y1 + 14.0 + 15.0 * k as f64, label, 12.0, "start", "#555");
+        }
+    }
+    let yl = c.py(0.1);
+    c.svg.line(c.px(0.0), yl, c.px(qmax), yl, BWD, 1.0, Some("4,3"));
+    c.svg.text(c.px(qmax) - 6.0, yl - 5.0, "log dec 0.1", 12.0, "end", BWD);
+    c.finish()
+}
+
 /// Radial and tangential stress across the rings at one speed.
 pub fn fit_stress_svg(r: &crate::fit::FitReport, u: crate::units::UnitSystem, title: &str) -> String {
     let r = &in_units(r, u);

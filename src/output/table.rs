@@ -371,6 +371,59 @@ pub fn response_table(r: &crate::analysis::response::Response, u: crate::units::
     o
 }
 
+/// Static deflection under gravity: per station, the sag (µm or mils) and its angle from
+/// straight down towards the direction of rotation, at each speed.
+pub fn deflection_table(d: &crate::analysis::deflection::Deflection, u: crate::units::UnitSystem) -> String {
+    let mut o = String::new();
+    let (vu, vf) = u.vibration();
+    let _ = writeln!(o, "static deflection under gravity ({vu}; angle from straight down, positive towards the direction of rotation)");
+    let _ = write!(o, "{:>9}", "rpm");
+    for s in &d.stations {
+        let _ = write!(o, " {:>12} {:>8}", format!("st {} ({vu})", s.station), "angle");
+    }
+    let _ = writeln!(o);
+    for (k, rpm) in d.speeds_rpm.iter().enumerate() {
+        let _ = write!(o, "{rpm:>9.1}");
+        for s in &d.stations {
+            let _ = write!(o, " {:>12.4} {:>8.3}", s.magnitude[k] / vf, s.angle_deg[k]);
+        }
+        let _ = writeln!(o);
+    }
+    o
+}
+
+/// The Level I screen: Q_A, δ at 0 and at Q_A, Q_0 and the two criteria.
+pub fn level1_table(r: &crate::analysis::level1::Level1, u: crate::units::UnitSystem) -> String {
+    use crate::units::Quantity;
+    let mut o = String::new();
+    let (f, unit) = (u.to_si(Quantity::Stiffness), u.label(Quantity::Stiffness));
+    let _ = writeln!(o, "API Level I stability screen at {:.0} rpm (maximum continuous speed)", r.speed_rpm);
+    let _ = writeln!(
+        o,
+        "anticipated cross-coupling Q_A = {:.4e} {unit} (stages: {})",
+        r.q_a / f,
+        r.stage_q_a.iter().map(|q| format!("{:.4e}", q / f)).collect::<Vec<_>>().join(", ")
+    );
+    let _ = writeln!(o, "first forward mode: {:.1} cpm, log dec {:.4} without cross-coupling, {:.4} at Q_A", r.frequency_cpm, r.log_dec_0, r.log_dec_a);
+    match (r.q_0, r.ratio) {
+        (Some(q0), Some(ratio)) => {
+            let _ = writeln!(o, "Q_0 (log dec = 0) = {:.4e} {unit}, Q_0/Q_A = {ratio:.3}", q0 / f);
+        }
+        _ => {
+            let _ = writeln!(o, "the log decrement stays positive over the applied range (Q_0 beyond {:.3e} {unit})", r.curve.last().map_or(0.0, |p| p[0]) / f);
+        }
+    }
+    let yes = |b: bool| if b { "pass" } else { "FAIL" };
+    let _ = writeln!(
+        o,
+        "log dec at Q_A ≥ 0.1: {}; Q_0/Q_A ≥ 2: {}; Level I: {}",
+        yes(r.log_dec_passes),
+        yes(r.ratio_passes),
+        if r.passes { "passes" } else { "a Level II analysis is required" }
+    );
+    o
+}
+
 /// A simulation's steady state.
 pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::units::UnitSystem) -> String {
     let mut o = String::new();

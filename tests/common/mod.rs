@@ -64,7 +64,12 @@ pub mod jeffcott {
     /// The massless clamped–clamped shaft with the disk at station 2 (mass M, transverse inertia
     /// `id`, Ip = 0), shaft rotating damping β, and the connections in `extra`.
     pub fn jeffcott(id: f64, beta: f64, extra: &str) -> whirl::Model {
-        super::parse(&format!(
+        super::parse(&jeffcott_text(id, beta, extra))
+    }
+
+    /// The model file of [`jeffcott`].
+    pub fn jeffcott_text(id: f64, beta: f64, extra: &str) -> String {
+        format!(
             r#"
     units = "si"
     [[material]]
@@ -91,6 +96,6 @@ pub mod jeffcott {
     {extra}
     "#,
             h = L / 2.0
-        ))
+        )
     }
 }
