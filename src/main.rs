@@ -314,6 +314,12 @@ enum Cmd {
         /// speed of the deflected shape, rpm (default: the largest peak's)
         #[arg(long)]
         shape_speed: Option<f64>,
+        /// the probes' orbits at --orbit-speeds, SVG
+        #[arg(long)]
+        orbit_svg: Option<PathBuf>,
+        /// speeds of the orbits, rpm, R1,R2,… (the nearest grid speeds; default: each peak's)
+        #[arg(long)]
+        orbit_speeds: Option<String>,
     },
     /// Static deflection under gravity versus speed, turned sideways by rotating damping
     Deflection {
@@ -345,6 +351,23 @@ enum Cmd {
         /// log decrement versus applied cross-coupling, SVG
         #[arg(long)]
         svg: Option<PathBuf>,
+    },
+    /// One self-contained HTML report: model, Campbell, stability and threshold, mode shape,
+    /// critical speed map, unbalance response, fit versus speed, warnings
+    Report {
+        model: PathBuf,
+        /// folder to write report.html into (it must exist)
+        #[arg(long)]
+        out: PathBuf,
+        /// START:STOP:STEP in rpm
+        #[arg(long, default_value = "0:10000:100")]
+        speeds: String,
+        /// unbalance of the response section STATION:MAGNITUDE:PHASE (default 1e-4 kg·m at the heaviest disk), repeatable
+        #[arg(long)]
+        unbalance: Vec<String>,
+        /// a fit file for the fit-versus-speed section
+        #[arg(long)]
+        fit: Option<PathBuf>,
     },
     /// Station table and a geometry plot of the model
     Geometry {
@@ -771,7 +794,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             svg_out(&spectrum_svg, || plot::spectrum_svg(&s, m.units, title))?;
             svg_out(&waterfall_svg, || plot::waterfall_svg(&s, m.units, title))?;
         }
-        Cmd::Response { model, unbalance, speeds, probes, operating, json, svg, polar_svg, shape_svg, shape_speed } => {
+        Cmd::Response { model, unbalance, speeds, probes, operating, json, svg, polar_svg, shape_svg, shape_speed, orbit_svg, orbit_speeds } => {
             let sp = grid(&speeds)?;
             let operating = operating.as_deref().map(span).transpose()?;
             let m = load(&model)?;
@@ -797,6 +820,20 @@ fn run(cli: Cli) -> Result<(), Error> {
                 let k = (0..sp.len()).min_by(|&a, &b| (sp[a] - at).abs().total_cmp(&(sp[b] - at).abs())).unwrap_or(0);
                 svg_out(&shape_svg, || plot::deflected_shape_svg(&m, &r, k, title))?;
             }
+            if orbit_svg.is_some() {
+                let nearest = |at: f64| (0..sp.len()).min_by(|&a, &b| (sp[a] - at).abs().total_cmp(&(sp[b] - at).abs())).unwrap_or(0);
+                let mut ks: Vec<usize> = match &orbit_speeds {
+                    Some(list) => list
+                        .split(',')
+                        .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite() && *x >= 0.0).map(nearest))
+                        .collect::<Option<Vec<_>>>()
+                        .ok_or_else(|| arg_err("--orbit-speeds", list, "must be a comma-separated list of speeds in rpm"))?,
+                    None => r.peaks.iter().map(|p| nearest(p.speed_rpm)).collect(),
+                };
+                ks.sort_unstable();
+                ks.dedup();
+                svg_out(&orbit_svg, || plot::response_orbits_svg(&r, m.units, &ks, title))?;
+            }
         }
         Cmd::Deflection { model, speeds, stations, json } => {
             let sp = grid(&speeds)?;
@@ -819,6 +856,23 @@ fn run(cli: Cli) -> Result<(), Error> {
             let r = whirl::analysis::level1::level1(&m, speed, &stages)?;
             emit(json, &model, m.units, &r, || report::level1_table(&r, m.units))?;
             svg_out(&svg, || plot::level1_svg(&r, m.units, if m.title.is_empty() { "Level I" } else { &m.title }))?;
+        }
+        Cmd::Report { model, out, speeds, unbalance, fit } => {
+            let sp = grid(&speeds)?;
+            let m = load(&model)?;
+            let unbalance = unbalance.iter().map(|s| unbalance_arg(s, &m)).collect::<Result<Vec<_>, _>>()?;
+            let fit = match &fit {
+                Some(f) => {
+                    let (fm, fu, _) = fit_file::load_fit(f)?;
+                    Some((fm, fu))
+                }
+                None => None,
+            };
+            let set = whirl::output::report::ReportSettings { speeds: sp, unbalance, fit, source: model.display().to_string() };
+            let page = whirl::output::report::html(&m, &set)?;
+            let path = out.join("report.html");
+            write_atomic(&path, &page)?;
+            eprintln!("wrote {}", path.display());
         }
         Cmd::Geometry { model, svg, json } => {
             let m = load(&model)?;

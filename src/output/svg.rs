@@ -825,6 +825,31 @@ pub fn polar_svg(r: &crate::analysis::response::Response, u: crate::units::UnitS
     c.finish()
 }
 
+/// The probes' orbits at chosen speeds of a response (indices `ks` into its speeds), in µm or
+/// mils, each speed one colour, the probe's station labelled; a dot marks where the orbit is at
+/// the unbalance's reference angle (t = 0).
+pub fn response_orbits_svg(r: &crate::analysis::response::Response, u: crate::units::UnitSystem, ks: &[usize], title: &str) -> String {
+    let (vu, vf) = u.vibration();
+    let mut traces = Vec::new();
+    let mut starts = Vec::new();
+    for &k in ks {
+        for p in &r.probes {
+            let q = r.shapes[k][p.station - 1];
+            let pts: Vec<(f64, f64)> = (0..=96)
+                .map(|j| std::f64::consts::TAU * j as f64 / 96.0)
+                .map(|t| ((q[0] * t.cos() - q[1] * t.sin()) / vf, (q[2] * t.cos() - q[3] * t.sin()) / vf))
+                .collect();
+            starts.push(pts[0]);
+            traces.push((format!("station {} at {:.0} rpm", p.station, r.speeds_rpm[k]), pts));
+        }
+    }
+    let mut c = orbit_chart(&format!("{title}: orbits"), &format!("x ({vu})"), &format!("y ({vu})"), &traces);
+    for (i, (x, y)) in starts.iter().enumerate() {
+        c.svg.circle(c.px(*x), c.py(*y), 3.0, PALETTE[i % PALETTE.len()], "black");
+    }
+    c.finish()
+}
+
 /// The rotor's deflected shape at one speed of a response: the orbit's semi-major axis at every
 /// station of each shaft along the rotor (µm or mils, 0-peak).
 pub fn deflected_shape_svg(model: &Model, r: &crate::analysis::response::Response, k: usize, title: &str) -> String {
