@@ -474,7 +474,12 @@ fn unbalance_arg(s: &str, m: &whirl::Model) -> Result<whirl::analysis::response:
     if !(mag.is_finite() && mag >= 0.0 && ph.is_finite()) {
         return Err(bad());
     }
-    Ok(whirl::analysis::response::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() })
+    let u = whirl::analysis::response::Unbalance { station, magnitude: mag * m.units.to_si(Quantity::Unbalance), phase: ph.to_radians() };
+    u.check(m.n_stations()).map_err(|_| {
+        let top = m.units.from_si(Quantity::Unbalance, whirl::analysis::response::MAX_UNBALANCE);
+        arg_err("--unbalance", s, format!("magnitude must be from 0 to {} {unit}", whirl::io::num(top)))
+    })?;
+    Ok(u)
 }
 
 /// `STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO]`: a stage in the model's units (kW or hp;

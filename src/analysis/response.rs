@@ -43,6 +43,24 @@ pub struct Unbalance {
     pub phase: f64,
 }
 
+/// The largest unbalance accepted, kg·m (a tonne at a metre: far beyond any rotor).
+pub const MAX_UNBALANCE: f64 = 1e3;
+
+impl Unbalance {
+    /// An unbalance a model of `n_stations` stations accepts: a station 1..n, a magnitude from 0 to
+    /// [`MAX_UNBALANCE`] kg·m, a finite phase.
+    pub fn check(&self, n_stations: usize) -> crate::Result<()> {
+        if self.station == 0 || self.station > n_stations || !(0.0..=MAX_UNBALANCE).contains(&self.magnitude) || !self.phase.is_finite() {
+            return Err(crate::Error::InvalidArgument {
+                name: "unbalance".into(),
+                value: format!("{}:{}", self.station, crate::io::num(self.magnitude)),
+                expected: format!("a station 1..{n_stations}, a magnitude from 0 to {} kg·m and a finite phase", crate::io::num(MAX_UNBALANCE)),
+            });
+        }
+        Ok(())
+    }
+}
+
 /// One probe's response over the speeds.
 #[derive(Clone, Debug, Serialize)]
 pub struct ProbeResponse {
@@ -115,13 +133,7 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
         });
     }
     for u in unbalance {
-        if u.station == 0 || u.station > n_st || !(u.magnitude.is_finite() && u.magnitude >= 0.0) || !u.phase.is_finite() {
-            return Err(crate::Error::InvalidArgument {
-                name: "unbalance".into(),
-                value: format!("{}:{}", u.station, crate::io::num(u.magnitude)),
-                expected: format!("a station 1..{n_st}, a finite magnitude ≥ 0 and phase"),
-            });
-        }
+        u.check(n_st)?;
     }
     let ratio = model.shafts[model.shaft_of_station(unbalance[0].station)].spin_ratio;
     if unbalance.iter().any(|u| model.shafts[model.shaft_of_station(u.station)].spin_ratio != ratio) {

@@ -239,9 +239,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     let model = sys_full.model();
     let n_st = model.n_stations();
     for u in &set.unbalance {
-        if u.station == 0 || u.station > n_st || !u.magnitude.is_finite() || !u.phase.is_finite() {
-            return Err(bad("unbalance", format!("{}:{}", u.station, crate::io::num(u.magnitude)), &format!("a station 1..{n_st} and a finite magnitude")));
-        }
+        u.check(n_st)?;
     }
     for &p in &set.probes {
         if p == 0 || p > n_st {

@@ -175,6 +175,13 @@ pub struct AmplitudeThreshold {
 /// disturbance (an unbalance response, a shock) reaches is where the rotor can be kicked into
 /// whirl.
 pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64]) -> crate::Result<Vec<AmplitudeThreshold>> {
+    if !sys.model().connections.iter().any(|c| c.law.amplitude_dependent()) {
+        return Err(crate::Error::InvalidArgument {
+            name: "amplitude".into(),
+            value: format!("{} amplitudes", amplitudes.len()),
+            expected: "a model with a friction interface (model = \"coulomb\" or \"stick-slip\"); this one's threshold does not depend on an amplitude".into(),
+        });
+    }
     amplitudes
         .iter()
         .map(|&a| {
