@@ -143,6 +143,11 @@ pub enum Error {
 }
 
 impl Error {
+    /// A bad argument: its name, the value given and what would be valid.
+    pub fn invalid(name: &str, value: impl std::fmt::Display, expected: impl Into<String>) -> Error {
+        Error::InvalidArgument { name: name.into(), value: value.to_string(), expected: expected.into() }
+    }
+
     /// The same error with the speed at which it happened, where it has a place for one.
     pub fn at_speed(self, rpm: f64) -> Error {
         match self {

@@ -80,15 +80,7 @@ pub struct Campbell {
 /// assert!((lo - 85.39).abs() < 0.01 && (hi - 87.80).abs() < 0.01);
 /// ```
 pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions) -> crate::Result<Campbell> {
-    if speeds.is_empty() || speeds.windows(2).any(|w| !(w[1] > w[0])) || !speeds.iter().all(|s| s.is_finite() && *s >= 0.0) {
-        return Err(crate::Error::InvalidArgument {
-            name: "speeds".into(),
-            value: format!("{} speeds", speeds.len()),
-            expected: "a non-empty list of finite, strictly increasing speeds ≥ 0 rpm".into(),
-        });
-    }
-    let lo = speeds[0];
-    let hi = speeds[speeds.len() - 1];
+    let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
     let warnings = sys.model().check_range(lo, hi)?;
     // tracking needs the lowest 2n + 4 modes as candidates, no more
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(2 * n_modes + 4).max(2 * n_modes + 4)), ..opt };

@@ -55,21 +55,11 @@ pub struct Deflection {
 pub fn deflection(sys: &System, speeds: &[f64], stations: &[usize]) -> crate::Result<Deflection> {
     let model = sys.model();
     let n_st = model.n_stations();
+    model.check_stations("station", stations)?;
     let stations: Vec<usize> = if stations.is_empty() { (1..=n_st).collect() } else { stations.to_vec() };
-    if let Some(&s) = stations.iter().find(|&&s| s == 0 || s > n_st) {
-        return Err(crate::Error::InvalidArgument { name: "station".into(), value: s.to_string(), expected: format!("a station 1..{n_st}") });
-    }
-    if let Some(c) = model.connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
-        return Err(crate::Error::WrongConnection {
-            connection: c.name.clone(),
-            problem: format!(
-                "its {} law has no small-amplitude linearization (the joint sticks); its static deflection is `whirl simulate --gravity`",
-                c.law.name()
-            ),
-        });
-    }
-    let (lo, hi) = speeds.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &s| (a.0.min(s), a.1.max(s)));
-    let warnings = model.check_range(lo.max(0.0), hi.max(0.0))?;
+    crate::analysis::modes::linearizable(model, "its static deflection is `whirl simulate --gravity`")?;
+    let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
+    let warnings = model.check_range(lo, hi)?;
     let g = crate::units::G0;
     let load = sys.gravity_load(g);
     let n = sys.n;

@@ -118,17 +118,15 @@ fn first_forward(model: &crate::Model, stages: &[Stage], shares: &[f64], rpm: f6
 
 /// Run the Level I screen at `rpm` (the maximum continuous speed) for `stages`.
 pub fn level1(model: &crate::Model, rpm: f64, stages: &[Stage]) -> crate::Result<Level1> {
-    let bad = |name: &str, v: String, e: &str| crate::Error::InvalidArgument { name: name.into(), value: v, expected: e.into() };
+    let bad = crate::Error::invalid;
     if !(rpm > 0.0 && rpm <= crate::io::speeds::MAX_RPM) {
         return Err(bad("speed", crate::io::num(rpm), "the maximum continuous speed, > 0 rpm"));
     }
     if stages.is_empty() {
         return Err(bad("stage", "none".into(), "at least one stage STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO]"));
     }
+    model.check_stations("stage", &stages.iter().map(|s| s.station).collect::<Vec<_>>())?;
     for s in stages {
-        if s.station == 0 || s.station > model.n_stations() {
-            return Err(bad("stage", s.station.to_string(), &format!("a station 1..{}", model.n_stations())));
-        }
         for (name, v) in [("power", s.power), ("diameter", s.diameter), ("height", s.height), ("density ratio", s.density_ratio)] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(bad(&format!("stage {name}"), crate::io::num(v), "a positive number"));

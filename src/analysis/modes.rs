@@ -254,17 +254,30 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
 /// linearization (a pure Coulomb slider sticks: a rigid joint) needs an amplitude.
 fn check_linearizable(sys: &System, opt: ModalOptions) -> crate::Result<()> {
     if opt.assembly.amplitude.is_none() {
-        if let Some(c) = sys.model().connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
-            return Err(crate::Error::WrongConnection {
-                connection: c.name.clone(),
-                problem: format!(
-                    "its {} law has no small-amplitude linearization (the joint sticks); use `whirl limit-cycle` (amplitude-dependent), or model = \"stick-slip\" with a moment_stiffness for the stuck joint",
-                    c.law.name()
-                ),
-            });
-        }
+        linearizable(sys.model(), "use `whirl limit-cycle` (amplitude-dependent), or model = \"stick-slip\" with a moment_stiffness for the stuck joint")?;
     }
     Ok(())
+}
+
+/// Every connection of `model` has a small-amplitude linearization; otherwise an error naming
+/// the first that has none (a pure Coulomb joint sticks) and pointing to `alternative`.
+pub fn linearizable(model: &crate::Model, alternative: &str) -> crate::Result<()> {
+    match model.connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
+        Some(c) => Err(crate::Error::WrongConnection {
+            connection: c.name.clone(),
+            problem: format!("its {} law has no small-amplitude linearization (the joint sticks); {alternative}", c.law.name()),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A speed grid the sweeps accept — non-empty, finite, ≥ 0 and strictly increasing rpm — and its
+/// two ends.
+pub fn check_speed_grid(speeds: &[f64]) -> crate::Result<(f64, f64)> {
+    if speeds.is_empty() || speeds.windows(2).any(|w| !(w[1] > w[0])) || !speeds.iter().all(|s| s.is_finite() && *s >= 0.0) {
+        return Err(crate::Error::invalid("speeds", format!("{} speeds", speeds.len()), "a non-empty list of finite, strictly increasing speeds ≥ 0 rpm"));
+    }
+    Ok((speeds[0], speeds[speeds.len() - 1]))
 }
 
 /// A speed the analyses accept: finite and ≥ 0 rpm.

@@ -51,11 +51,11 @@ impl Unbalance {
     /// [`MAX_UNBALANCE`] kg·m, a finite phase.
     pub fn check(&self, n_stations: usize) -> crate::Result<()> {
         if self.station == 0 || self.station > n_stations || !(0.0..=MAX_UNBALANCE).contains(&self.magnitude) || !self.phase.is_finite() {
-            return Err(crate::Error::InvalidArgument {
-                name: "unbalance".into(),
-                value: format!("{}:{}", self.station, crate::io::num(self.magnitude)),
-                expected: format!("a station 1..{n_stations}, a magnitude from 0 to {} kg·m and a finite phase", crate::io::num(MAX_UNBALANCE)),
-            });
+            return Err(crate::Error::invalid(
+                "unbalance",
+                format!("{}:{}", self.station, crate::io::num(self.magnitude)),
+                format!("a station 1..{n_stations}, a magnitude from 0 to {} kg·m and a finite phase", crate::io::num(MAX_UNBALANCE)),
+            ));
         }
         Ok(())
     }
@@ -126,47 +126,31 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
     let model = sys.model();
     let n_st = model.n_stations();
     if unbalance.is_empty() {
-        return Err(crate::Error::InvalidArgument {
-            name: "unbalance".into(),
-            value: "none".into(),
-            expected: "at least one unbalance STATION:MAGNITUDE:PHASE".into(),
-        });
+        return Err(crate::Error::invalid("unbalance", "none", "at least one unbalance STATION:MAGNITUDE:PHASE"));
     }
     for u in unbalance {
         u.check(n_st)?;
     }
     let ratio = model.shafts[model.shaft_of_station(unbalance[0].station)].spin_ratio;
     if unbalance.iter().any(|u| model.shafts[model.shaft_of_station(u.station)].spin_ratio != ratio) {
-        return Err(crate::Error::InvalidArgument {
-            name: "unbalance".into(),
-            value: "shafts of different spin ratios".into(),
-            expected: "unbalances on shafts turning at one speed (each spin ratio is a response of its own frequency)".into(),
-        });
+        return Err(crate::Error::invalid(
+            "unbalance",
+            "shafts of different spin ratios",
+            "unbalances on shafts turning at one speed (each spin ratio is a response of its own frequency)",
+        ));
     }
     if ratio == 0.0 {
-        return Err(crate::Error::InvalidArgument {
-            name: "unbalance".into(),
-            value: format!("station {}", unbalance[0].station),
-            expected: "a station of a rotating shaft (this shaft has spin ratio 0)".into(),
-        });
+        return Err(crate::Error::invalid(
+            "unbalance",
+            format!("station {}", unbalance[0].station),
+            "a station of a rotating shaft (this shaft has spin ratio 0)",
+        ));
     }
-    if let Some(c) = model.connections.iter().find(|c| !c.law.linear_at_small_amplitude()) {
-        return Err(crate::Error::WrongConnection {
-            connection: c.name.clone(),
-            problem: format!(
-                "its {} law has no small-amplitude linearization (the joint sticks); the response of a friction joint is `whirl simulate --unbalance`",
-                c.law.name()
-            ),
-        });
-    }
+    crate::analysis::modes::linearizable(model, "the response of a friction joint is `whirl simulate --unbalance`")?;
+    model.check_stations("probe", probes)?;
     let probes: Vec<usize> = if probes.is_empty() { (1..=n_st).collect() } else { probes.to_vec() };
-    for &p in &probes {
-        if p == 0 || p > n_st {
-            return Err(crate::Error::InvalidArgument { name: "probe".into(), value: p.to_string(), expected: format!("a station 1..{n_st}") });
-        }
-    }
-    let (lo, hi) = speeds.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &s| (a.0.min(s), a.1.max(s)));
-    let warnings = model.check_range(lo.max(0.0), hi.max(0.0))?;
+    let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
+    let warnings = model.check_range(lo, hi)?;
     let n = sys.n;
     let one = |rpm: f64| -> crate::Result<Vec<[f64; 4]>> {
         let w = ratio * rpm_to_rad(rpm);

@@ -220,7 +220,7 @@ struct StepMatrix {
 
 /// Run the simulation (module docs).
 pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Simulation> {
-    let bad = |name: &str, v: String, e: &str| crate::Error::InvalidArgument { name: name.into(), value: v, expected: e.into() };
+    let bad = crate::Error::invalid;
     if !(set.dt > 0.0 && set.duration > 0.0 && set.duration.is_finite()) || set.duration / set.dt > 1e7 {
         return Err(bad("duration / dt", crate::io::num(set.duration / set.dt), "need dt > 0, duration > 0 and at most 1e7 steps"));
     }
@@ -241,11 +241,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     for u in &set.unbalance {
         u.check(n_st)?;
     }
-    for &p in &set.probes {
-        if p == 0 || p > n_st {
-            return Err(bad("probe", p.to_string(), &format!("a station 1..{n_st}")));
-        }
-    }
+    model.check_stations("probe", &set.probes)?;
     let nl: Vec<usize> = (0..model.connections.len()).filter(|&i| model.connections[i].law.amplitude_dependent()).collect();
     let mut linear_model = model.clone();
     linear_model.connections.retain(|c| !c.law.amplitude_dependent());
@@ -396,7 +392,9 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
         }
         out
     };
-    let mut rows: Vec<Vec<f64>> = vec![record(&q)];
+    // the recorded quantities and their rates at the start of the step (the end of the last one)
+    let (mut x0, mut d0) = (record(&q), record(&v));
+    let mut rows: Vec<Vec<f64>> = vec![x0.clone()];
     let mut work_rows: Vec<Vec<f64>> = vec![vec![0.0; nl.len()]];
     let mut out = Simulation {
         speed_rpm: set.rpm,
@@ -566,8 +564,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             work[k] += 0.5 * h_step * (power0[k] + power1[k]);
         }
         // samples in (t, t1] by cubic Hermite interpolation
-        let (x0, x1) = (record(&q), record(&q1));
-        let (d0, d1) = (record(&v), record(&v1));
+        let (x1, d1) = (record(&q1), record(&v1));
         while next_sample <= samples && next_sample as f64 * ds <= t1 + 1e-9 * ds {
             let ts = next_sample as f64 * ds;
             let s = ((ts - t) / h_step).clamp(0.0, 1.0);
@@ -579,7 +576,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
             next_sample += 1;
         }
         qscale = q1.iter().fold(qscale, |a, x| a.max(x.abs()));
-        (q, v, acc, power0) = (q1, v1, a1, power1);
+        (q, v, acc, power0, x0, d0) = (q1, v1, a1, power1, x1, d1);
         t = t1;
         out.steps += 1;
         out.min_step = out.min_step.min(h_step);

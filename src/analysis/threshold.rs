@@ -176,21 +176,17 @@ pub struct AmplitudeThreshold {
 /// whirl.
 pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64]) -> crate::Result<Vec<AmplitudeThreshold>> {
     if !sys.model().connections.iter().any(|c| c.law.amplitude_dependent()) {
-        return Err(crate::Error::InvalidArgument {
-            name: "amplitude".into(),
-            value: format!("{} amplitudes", amplitudes.len()),
-            expected: "a model with a friction interface (model = \"coulomb\" or \"stick-slip\"); this one's threshold does not depend on an amplitude".into(),
-        });
+        return Err(crate::Error::invalid(
+            "amplitude",
+            format!("{} amplitudes", amplitudes.len()),
+            "a model with a friction interface (model = \"coulomb\" or \"stick-slip\"); this one's threshold does not depend on an amplitude",
+        ));
     }
     amplitudes
         .iter()
         .map(|&a| {
             if !(a > 0.0 && a.is_finite()) {
-                return Err(crate::Error::InvalidArgument {
-                    name: "amplitude".into(),
-                    value: crate::io::num(a),
-                    expected: "a positive relative tilt amplitude, rad".into(),
-                });
+                return Err(crate::Error::invalid("amplitude", crate::io::num(a), "a positive relative tilt amplitude, rad"));
             }
             let mut s = *set;
             s.modal.assembly.amplitude = Some(a);

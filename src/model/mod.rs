@@ -200,6 +200,14 @@ impl Model {
         Ok(w)
     }
 
+    /// Stations named by an argument (`what`: "probe", "station") that this model has.
+    pub fn check_stations(&self, what: &str, stations: &[usize]) -> crate::Result<()> {
+        match stations.iter().find(|&&s| s == 0 || s > self.n_stations()) {
+            Some(s) => Err(crate::Error::invalid(what, s, format!("a station 1..{}", self.n_stations()))),
+            None => Ok(()),
+        }
+    }
+
     /// The model with every connection to ground, every non-rotating shaft and everything
     /// attached to one removed: the rotor as hung for a free-free rap test (Jafri 2007, App. B).
     /// Stations keep their numbers; the nodes of removed shafts keep their place but nothing is
