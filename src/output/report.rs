@@ -118,8 +118,7 @@ pub fn html(model: &Model, set: &ReportSettings) -> crate::Result<String> {
                     )
                 })
                 .collect();
-            let peaks = table::response_table(&r, model.units);
-            let peaks = peaks.split_once("resonance peaks").map(|(_, p)| format!("resonance peaks{p}")).unwrap_or_default();
+            let peaks = table::response_peaks_table(&r, model.units);
             format!("<p>Unbalance: {}.</p><figure>{}</figure><pre>{}</pre>", esc(&what.join("; ")), svg::bode_svg(&r, model.units, &title), esc(&peaks))
         }
         Err(e) => unavailable(&e),

@@ -351,6 +351,15 @@ pub fn response_table(r: &crate::analysis::response::Response, u: crate::units::
             );
         }
     }
+    o.push_str(&response_peaks_table(r, u));
+    o
+}
+
+/// The resonance peaks of a response with their API 684 amplification factors and margins
+/// (empty when there is none).
+pub fn response_peaks_table(r: &crate::analysis::response::Response, u: crate::units::UnitSystem) -> String {
+    let mut o = String::new();
+    let (vu, vf) = u.vibration();
     if !r.peaks.is_empty() {
         let _ = writeln!(o, "resonance peaks (API 684 half-power amplification factor; separation margin from the operating range)");
         let _ = writeln!(o, "{:>8} {:>10} {:>14} {:>8} {:>10} {:>10}", "station", "rpm", format!("major pk-pk ({vu})"), "AF", "SM %", "needed %");
