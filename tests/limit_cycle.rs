@@ -13,6 +13,14 @@ use std::f64::consts::PI;
 
 use common::jeffcott::{ID as IT, jeffcott, tilt_stiffness};
 
+/// A forward circular whirl of the disk's tilt, radius `a` (rad) at `w` (rad/s): θx = a, θ̇y = a w.
+fn circular_whirl(a: f64, w: f64) -> Vec<whirl::analysis::simulate::Initial> {
+    vec![
+        whirl::analysis::simulate::Initial { station: 2, dof: 2, value: a, velocity: false },
+        whirl::analysis::simulate::Initial { station: 2, dof: 3, value: a * w, velocity: true },
+    ]
+}
+
 fn model(ms: f64, ce: f64) -> whirl::Model {
     jeffcott(
         IT,
@@ -88,11 +96,7 @@ fn coulomb_interface_settles_at_the_same_whirl_in_time() {
     let sys = whirl::assembly::System::new(&m).unwrap();
     let rpm = whirl::units::rad_to_rpm(2.0 * wn);
     for start in [0.3 * want, 3.0 * want] {
-        // a forward circular tilt whirl of radius `start` at ω_n
-        let initial = vec![
-            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: start, velocity: false },
-            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: start * wn, velocity: true },
-        ];
+        let initial = circular_whirl(start, wn);
         let set =
             whirl::analysis::simulate::SimulationSettings { initial, ..whirl::analysis::simulate::SimulationSettings::new(rpm, 1.5, 2.0 * PI / wn / 80.0) };
         let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
@@ -266,10 +270,7 @@ fn jenkins_interface_in_time_decays_below_and_grows_above_the_threshold() {
     let run = |start: f64| {
         let r = ms / kj / start;
         let w = ((tilt_stiffness() + kj * r.min(1.0).powi(2)) / IT).sqrt();
-        let initial = vec![
-            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: start, velocity: false },
-            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: start * w, velocity: true },
-        ];
+        let initial = circular_whirl(start, w);
         let set = whirl::analysis::simulate::SimulationSettings {
             initial,
             tolerance: Some(1e-7),
@@ -305,10 +306,7 @@ fn coulomb_whirl_in_time_balances_its_energy_and_the_step_control_converges() {
     let rpm = whirl::units::rad_to_rpm(2.0 * wn);
     let a0 = ms / (ce * wn);
     let run = |tol: f64| {
-        let initial = vec![
-            whirl::analysis::simulate::Initial { station: 2, dof: 2, value: 0.5 * a0, velocity: false },
-            whirl::analysis::simulate::Initial { station: 2, dof: 3, value: 0.5 * a0 * wn, velocity: true },
-        ];
+        let initial = circular_whirl(0.5 * a0, wn);
         let set = whirl::analysis::simulate::SimulationSettings {
             initial,
             tolerance: Some(tol),
