@@ -57,7 +57,7 @@ fn solve_full(b: divan::Bencher, path: &str) {
 #[divan::bench(args = MODELS, sample_count = 10)]
 fn solve_lowest_20(b: divan::Bencher, path: &str) {
     let sys = system(path);
-    let mats = sys.at(3000.0, AssemblyOptions::default());
+    let mats = sys.sparse_at(3000.0, AssemblyOptions::default());
     b.bench(|| whirl::solver::solve_lowest(&mats, 20).unwrap());
 }
 

@@ -95,12 +95,18 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// Threshold (rpm) and unstable-mode frequency for C, K in SI.
-    fn eval(&mut self, c: f64, k: Option<f64>) -> crate::Result<Outcome> {
+    /// Threshold (rpm) and unstable-mode frequency for C, K in SI, searched up to the first scan
+    /// speed past `target` (rpm) when one is given: whether the threshold is above or below the
+    /// target is all the bisection asks, the scan grid is the full range's (same start and
+    /// step, so a threshold at or below the target is found exactly as the full search finds
+    /// it), and a threshold beyond is reported as none, i.e. above.
+    fn eval_upto(&mut self, c: f64, k: Option<f64>, target: Option<f64>) -> crate::Result<Outcome> {
         self.task.set(self.evals);
         let m = set_interface(self.model, &self.idx, c, k);
         let sys = System::new(&m)?;
-        let t = threshold(&sys, &ThresholdSettings { step: self.s.step, ..ThresholdSettings::new(self.s.range.0, self.s.range.1) })?;
+        let (lo, step) = (self.s.range.0, self.s.step);
+        let hi = target.map_or(self.s.range.1, |t| (lo + step * (((t - lo) / step).floor() + 1.0)).min(self.s.range.1));
+        let t = threshold(&sys, &ThresholdSettings { step, ..ThresholdSettings::new(lo, hi) })?;
         self.evals += 1;
         self.history.push((c, t.threshold_rpm));
         let um = t.unstable_mode.as_ref();
@@ -112,13 +118,16 @@ impl Evaluator<'_> {
         let (c_min, c_max) = (self.s.c_min, self.s.c_max);
         let above = |t: Option<f64>| t.is_none_or(|t| t > target);
         let mut c = c_start.clamp(c_min, c_max);
-        let mut r = self.eval(c, k)?;
+        let upto = Some(target);
+        let mut r = self.eval_upto(c, k, upto)?;
         let (mut lo, mut hi);
         if above(r.0) {
             // too little friction: grow C
             lo = c;
             loop {
                 if c >= c_max {
+                    // the searches stopped at the target: the full range tells the lowest threshold
+                    self.eval_upto(c, k, None)?;
                     let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
                     return Err(crate::Error::Calibration {
                         message: if best.is_finite() {
@@ -139,7 +148,7 @@ impl Evaluator<'_> {
                     });
                 }
                 c = (c * 4.0).min(c_max);
-                r = self.eval(c, k)?;
+                r = self.eval_upto(c, k, upto)?;
                 if !above(r.0) {
                     hi = c;
                     break;
@@ -160,7 +169,7 @@ impl Evaluator<'_> {
                     });
                 }
                 c = (c / 4.0).max(c_min);
-                r = self.eval(c, k)?;
+                r = self.eval_upto(c, k, upto)?;
                 if above(r.0) {
                     lo = c;
                     break;
@@ -169,13 +178,13 @@ impl Evaluator<'_> {
             }
         }
         // bisection in log C: lo is above the target (or stable), hi below
-        let mut best = (hi, self.eval(hi, k)?);
+        let mut best = (hi, self.eval_upto(hi, k, upto)?);
         for _ in 0..60 {
             if best.1.0.is_some_and(|t| (t - target).abs() <= self.s.tol_rpm) {
                 break;
             }
             let mid = (lo * hi).sqrt();
-            let rm = self.eval(mid, k)?;
+            let rm = self.eval_upto(mid, k, upto)?;
             if above(rm.0) {
                 lo = mid;
             } else {
@@ -283,8 +292,15 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     };
     // sensitivity by central differences (±2 % in C)
     let kk = if target_cpm.is_some() { Some(k) } else { None };
-    let tp = ev.eval(c * 1.02, kk)?.0;
-    let tm = ev.eval(c / 1.02, kk)?.0;
+    // each searched to 25 % past the target first, over the whole range if it lies beyond
+    let mut near = |c: f64| -> crate::Result<Option<f64>> {
+        match ev.eval_upto(c, kk, Some(target_rpm * 1.25))?.0 {
+            Some(t) => Ok(Some(t)),
+            None => Ok(ev.eval_upto(c, kk, None)?.0),
+        }
+    };
+    let tp = near(c * 1.02)?;
+    let tm = near(c / 1.02)?;
     let (sens, elas) = match (tp, tm, t) {
         (Some(a), Some(b), Some(t0)) => {
             let d = (a - b) / (c * 1.02 - c / 1.02);

@@ -372,14 +372,15 @@ fn random_rotors_have_symmetric_matrices_and_answers_independent_of_units_and_nu
         let base = common::parse(&rotor_text(&r, false, false));
         let sys = whirl::assembly::System::new(&base).unwrap();
         let n = sys.n;
+        let (m, k0, g) = (sys.m.to_dense(), sys.k0.to_dense(), sys.g.to_dense());
         for i in 0..n {
-            assert!(sys.m[(i, i)] >= 0.0, "case {case}: negative mass on the diagonal");
+            assert!(m[(i, i)] >= 0.0, "case {case}: negative mass on the diagonal");
             for j in 0..n {
-                let tol = 1e-12 * (sys.m[(i, i)].abs() + sys.m[(j, j)].abs()).max(1e-300);
-                assert!((sys.m[(i, j)] - sys.m[(j, i)]).abs() <= tol, "case {case}: M not symmetric");
-                let tk = 1e-12 * (sys.k0[(i, i)].abs() + sys.k0[(j, j)].abs());
-                assert!((sys.k0[(i, j)] - sys.k0[(j, i)]).abs() <= tk, "case {case}: K not symmetric");
-                assert!((sys.g[(i, j)] + sys.g[(j, i)]).abs() <= 1e-12 * sys.g[(i, j)].abs().max(1.0), "case {case}: G not skew");
+                let tol = 1e-12 * (m[(i, i)].abs() + m[(j, j)].abs()).max(1e-300);
+                assert!((m[(i, j)] - m[(j, i)]).abs() <= tol, "case {case}: M not symmetric");
+                let tk = 1e-12 * (k0[(i, i)].abs() + k0[(j, j)].abs());
+                assert!((k0[(i, j)] - k0[(j, i)]).abs() <= tk, "case {case}: K not symmetric");
+                assert!((g[(i, j)] + g[(j, i)]).abs() <= 1e-12 * g[(i, j)].abs().max(1.0), "case {case}: G not skew");
             }
         }
         let total: f64 = base.elements.iter().map(|e| e.section.rho_a * e.length).sum::<f64>() + base.disks.iter().map(|d| d.mass).sum::<f64>();

@@ -118,10 +118,16 @@ fn extreme_model_values_are_refused_with_their_line() {
         let line = bad.lines().position(|l| l.contains(to.lines().last().unwrap())).unwrap() + 1;
         assert!(e.starts_with(&format!("m.toml:{line}:")), "{to}: {e}");
     }
-    // a model too large for the dense solver is refused, not allocated
-    let huge = text.replacen("repeat = 6", "repeat = 10000", 1);
+    // a model too large for whirl is refused, not allocated
+    let huge = text.replacen("repeat = 6", "repeat = 10000\nsubelements = 10", 1);
     let e = whirl::io::model_file::parse(Path::new("m.toml"), &huge).unwrap_err().to_string();
     assert!(e.contains("degrees of freedom") && e.contains("at most"), "{e}");
+    // one too large for the dense solver loads, and an analysis that needs every eigenvalue
+    // refuses it by name instead of allocating gigabytes
+    let big = whirl::io::model_file::parse(Path::new("m.toml"), &text.replacen("repeat = 6", "repeat = 2000", 1)).unwrap();
+    let sys = whirl::assembly::System::new(&big).unwrap();
+    let e = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 1000.0)).unwrap_err().to_string();
+    assert!(e.contains("8004 degrees of freedom") && e.contains("sparse solver"), "{e}");
 }
 
 /// A FIFO or a device is not read (a FIFO blocked, /dev/zero was read until memory ran out).

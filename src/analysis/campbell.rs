@@ -3,7 +3,8 @@
 //! speeds where a tracked mode's frequency crosses the 1X line.
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. At each next speed
-//! every candidate mode (the lowest `2 n_modes + 4`) is compared with each tracked mode's shape
+//! every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6, n_modes/2)` on a model
+//! of more than 80 coordinates, solved by the sparse solver) is compared with each tracked mode's shape
 //! at the previous speed; pairs are assigned greedily by decreasing MAC, ties broken by
 //! closeness in frequency. Critical speeds are the 1X crossings, located by linear
 //! interpolation of `f(Ω) − Ω` between the two bracketing speeds.
@@ -82,10 +83,27 @@ pub struct Campbell {
 pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions) -> crate::Result<Campbell> {
     let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
     let warnings = sys.model().check_range(lo, hi)?;
-    // tracking needs the lowest 2n + 4 modes as candidates, no more
-    let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(2 * n_modes + 4).max(2 * n_modes + 4)), ..opt };
-    let results = sweep(sys, speeds, opt)?;
-    Ok(track(speeds, &results, n_modes, warnings))
+    // tracking needs the lowest 2n + 4 modes as candidates, no more; on a model that takes the
+    // sparse solver (more than 80 coordinates), whose cost grows with the square of the modes
+    // asked for, the lowest n + max(6, n/2)
+    let candidates = if sys.n > 80 { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
+    let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
+    // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
+    // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
+    // take 400 MB)
+    let task = crate::progress::Task::start("campbell", speeds.len());
+    let block = 4 * std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut tracker: Option<Tracker> = None;
+    for chunk in speeds.chunks(block) {
+        for r in sweep(sys, chunk, opt)? {
+            task.tick();
+            match tracker.as_mut() {
+                None => tracker = Some(Tracker::new(r, n_modes)),
+                Some(t) => t.push(r),
+            }
+        }
+    }
+    Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
 }
 
 /// Match each previous shape to one candidate: pairs assigned greedily by decreasing MAC, ties
@@ -118,72 +136,100 @@ pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], w
 
 /// Track modes through precomputed modal results (see module docs).
 pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: Vec<String>) -> Campbell {
-    let n = n_modes.min(results[0].modes.len());
-    let mut tracked: Vec<TrackedMode> = (0..n)
-        .map(|k| TrackedMode {
-            index: k + 1,
-            frequency_cpm: Vec::new(),
-            frequency_hz: Vec::new(),
-            damping_ratio: Vec::new(),
-            log_dec: Vec::new(),
-            stable: Vec::new(),
-            whirl: Vec::new(),
-            mac: Vec::new(),
-        })
-        .collect();
-    let mut prev: Vec<&Mode> = results[0].modes.iter().take(n).collect();
-    let push = |t: &mut TrackedMode, m: &Mode, mac: f64| {
-        t.frequency_cpm.push(m.frequency_cpm);
-        t.frequency_hz.push(m.frequency_hz);
-        t.damping_ratio.push(m.damping_ratio);
-        t.log_dec.push(m.log_dec);
-        t.stable.push(m.stable);
-        t.whirl.push(m.whirl);
-        t.mac.push(mac);
-    };
-    for (t, m) in tracked.iter_mut().zip(&prev) {
-        push(t, m, 1.0);
-    }
+    let mut t = Tracker::new(results[0].clone(), n_modes);
     for r in &results[1..] {
-        let cands: Vec<&Mode> = r.modes.iter().take(2 * n + 4).collect();
+        t.push(r.clone());
+    }
+    t.finish(speeds, warnings)
+}
+
+/// The tracking of the module docs, one speed at a time: it keeps only the tracked modes'
+/// shapes at the last speed.
+struct Tracker {
+    tracked: Vec<TrackedMode>,
+    prev: Vec<Mode>,
+    n: usize,
+}
+
+fn push(t: &mut TrackedMode, m: &Mode, mac: f64) {
+    t.frequency_cpm.push(m.frequency_cpm);
+    t.frequency_hz.push(m.frequency_hz);
+    t.damping_ratio.push(m.damping_ratio);
+    t.log_dec.push(m.log_dec);
+    t.stable.push(m.stable);
+    t.whirl.push(m.whirl);
+    t.mac.push(mac);
+}
+
+impl Tracker {
+    /// Start with the `n_modes` lowest modes of the first speed.
+    fn new(first: ModalResult, n_modes: usize) -> Tracker {
+        let n = n_modes.min(first.modes.len());
+        let mut tracked: Vec<TrackedMode> = (0..n)
+            .map(|k| TrackedMode {
+                index: k + 1,
+                frequency_cpm: Vec::new(),
+                frequency_hz: Vec::new(),
+                damping_ratio: Vec::new(),
+                log_dec: Vec::new(),
+                stable: Vec::new(),
+                whirl: Vec::new(),
+                mac: Vec::new(),
+            })
+            .collect();
+        let prev: Vec<Mode> = first.modes.into_iter().take(n).collect();
+        for (t, m) in tracked.iter_mut().zip(&prev) {
+            push(t, m, 1.0);
+        }
+        Tracker { tracked, prev, n }
+    }
+
+    /// Follow the tracked modes to the next speed's result.
+    fn push(&mut self, r: ModalResult) {
+        let n = self.n;
+        let cands: Vec<Mode> = r.modes.into_iter().take(2 * n + 4).collect();
         let got = match_by_mac(
-            &prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
+            &self.prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             &cands.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             None,
         );
         for (a, g) in got.iter().enumerate() {
             // fewer candidates than tracked modes cannot happen while `2n + 4 ≥ n`, unless the
             // model loses modes (then the mode keeps its last shape and frequency)
-            let (b, s) = g.unwrap_or((usize::MAX, 0.0));
-            if b == usize::MAX {
-                let p = prev[a];
-                push(&mut tracked[a], p, 0.0);
-            } else {
-                push(&mut tracked[a], cands[b], s);
-                prev[a] = cands[b];
+            match *g {
+                None => push(&mut self.tracked[a], &self.prev[a], 0.0),
+                Some((b, s)) => {
+                    push(&mut self.tracked[a], &cands[b], s);
+                    self.prev[a] = cands[b].clone();
+                }
             }
         }
     }
-    let mut critical = Vec::new();
-    for t in &tracked {
-        for k in 1..speeds.len() {
-            let ga = t.frequency_cpm[k - 1] - speeds[k - 1];
-            let gb = t.frequency_cpm[k] - speeds[k];
-            if ga == 0.0 || (ga > 0.0) != (gb > 0.0) && gb != 0.0 {
-                let f = if ga == gb { 0.0 } else { ga / (ga - gb) };
-                let at = speeds[k - 1] + f * (speeds[k] - speeds[k - 1]);
-                let near = if f < 0.5 { k - 1 } else { k };
-                critical.push(CriticalSpeed {
-                    speed_rpm: at,
-                    mode: t.index,
-                    whirl: t.whirl[near],
-                    damping_ratio: t.damping_ratio[k - 1] + f * (t.damping_ratio[k] - t.damping_ratio[k - 1]),
-                });
+
+    /// The Campbell diagram over `speeds` with its critical speeds.
+    fn finish(self, speeds: &[f64], warnings: Vec<String>) -> Campbell {
+        let tracked = self.tracked;
+        let mut critical = Vec::new();
+        for t in &tracked {
+            for k in 1..speeds.len() {
+                let ga = t.frequency_cpm[k - 1] - speeds[k - 1];
+                let gb = t.frequency_cpm[k] - speeds[k];
+                if ga == 0.0 || (ga > 0.0) != (gb > 0.0) && gb != 0.0 {
+                    let f = if ga == gb { 0.0 } else { ga / (ga - gb) };
+                    let at = speeds[k - 1] + f * (speeds[k] - speeds[k - 1]);
+                    let near = if f < 0.5 { k - 1 } else { k };
+                    critical.push(CriticalSpeed {
+                        speed_rpm: at,
+                        mode: t.index,
+                        whirl: t.whirl[near],
+                        damping_ratio: t.damping_ratio[k - 1] + f * (t.damping_ratio[k] - t.damping_ratio[k - 1]),
+                    });
+                }
             }
         }
+        critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+        let critical_speeds_rpm = critical.iter().filter(|c| c.whirl == Whirl::Forward).map(|c| c.speed_rpm).collect();
+        let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| !t.stable[k])).map(|k| speeds[k]);
+        Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
     }
-    critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
-    let critical_speeds_rpm = critical.iter().filter(|c| c.whirl == Whirl::Forward).map(|c| c.speed_rpm).collect();
-    let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| !t.stable[k])).map(|k| speeds[k]);
-    Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
 }

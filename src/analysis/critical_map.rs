@@ -75,7 +75,7 @@ pub fn synchronous_criticals(sys: &System, n_max: usize) -> crate::Result<(Vec<f
 fn synchronous(sys: &System) -> crate::Result<Vec<Critical>> {
     let mats = sys.at(0.0, AssemblyOptions { undamped: true, amplitude: None });
     let n = sys.n;
-    let g = &sys.g;
+    let g = &sys.g.to_dense();
     let massive: Vec<usize> = (0..n).filter(|&i| (0..n).any(|k| mats.m[(i, k)] != 0.0 || g[(i, k)] != 0.0)).collect();
     let stat: Vec<usize> = (0..n).filter(|i| !massive.contains(i)).collect();
     let k = if stat.is_empty() { pick(&mats.k, &massive, &massive) } else { crate::solver::condense(&mats.k, &massive, &stat)?.0 };

@@ -244,8 +244,20 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
     }
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
+    solver::check_dense(sys.n)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
+    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
+    Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
+}
+
+/// The eigenvalues of the `k` modes of smallest |λ| at `rpm` (the sparse solver,
+/// [`solver::solve_lowest`]), as a [`Spectrum`] whose scale is that solve's. For a model
+/// without hysteretic terms; the threshold search follows these between full checks.
+pub fn lowest_spectrum(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> crate::Result<Spectrum> {
+    check_speed_value(rpm)?;
+    check_linearizable(sys, opt)?;
+    let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
     let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
 }
@@ -366,10 +378,12 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
-    let mats = sys.at(rpm, opt.assembly);
     let sol = match opt.lowest {
-        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&mats, k).map_err(|e| e.at_speed(rpm))?,
-        _ => solver::solve(&mats, true).map_err(|e| e.at_speed(rpm))?,
+        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?,
+        _ => {
+            solver::check_dense(sys.n)?;
+            solver::solve(&sys.at(rpm, opt.assembly), true).map_err(|e| e.at_speed(rpm))?
+        }
     };
     let (mut modes, mut roots, rigid) = modes_of(sys, &sol, rpm)?;
     if sys.has_hysteresis() && !opt.assembly.undamped {

@@ -325,7 +325,10 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
     let mut mats = sys.at(set.rpm, Default::default());
     let mut mats_rpm = set.rpm;
     // the massive coordinates: initial acceleration M a = f − (C v + K q + g), and the error norm
-    let massive: Vec<usize> = (0..n).filter(|&i| (0..n).any(|j| sys.m[(i, j)] != 0.0)).collect();
+    let massive: Vec<usize> = {
+        let lines = sys.m.nonzero_lines();
+        (0..n).filter(|&i| lines[i]).collect()
+    };
     let (mut kt, mut ct) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
     let mut acc = vec![0.0; n];
     let mut power0;

@@ -9,6 +9,17 @@
 //! frequency, whirl, shape, the slip of each interface — is then reported just above the
 //! threshold. Taking the max over all modes at each speed gives the same first crossing as
 //! following the least-stable mode by tracking, without the risk of a tracking swap.
+//!
+//! **Fast path.** On a model of more than 80 coordinates without hysteretic terms, the scan and
+//! the root finding follow only the [`TRACKED`] modes of smallest |λ| (the sparse solver), and
+//! the full spectrum (the dense solver) is checked where a mode outside that set could change
+//! the answer: at both ends of the range, every [`FULL_CHECK_EVERY`]-th scan speed, both ends of
+//! the bracket and just below the root found. If any full check disagrees in sign with the
+//! tracked margin (an untracked mode is unstable there, or the tracked set missed the
+//! least-stable root), the search is redone on the full spectrum at every scan speed, so the
+//! answer is the full-spectrum one wherever the checks can see. The root is refined with the
+//! round-off allowance of the full solve at the bracket, so both paths cross zero at the same
+//! speed (to the 10⁻³ rpm of the root finder).
 
 use serde::Serialize;
 
@@ -151,10 +162,32 @@ pub fn interface_slip(model: &crate::Model, m: &Mode, rpm: f64) -> Vec<Interface
 
 /// `u(Ω)` of the module docs, and whether the model is neutral (conservative) there.
 pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(f64, bool)> {
-    let mut sp = modes::eigenvalues(sys, rpm, opt)?;
+    Ok(margin_of(sys, rpm, opt, modes::eigenvalues(sys, rpm, opt)?, None))
+}
+
+/// How many of the lowest modes the fast path follows (module docs).
+pub const TRACKED: usize = 8;
+
+/// The fast path's full-spectrum check interval, in scan speeds (module docs).
+pub const FULL_CHECK_EVERY: usize = 20;
+
+/// `u(Ω)` over the [`TRACKED`] lowest modes, with the round-off allowance of `scale` when given.
+fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<f64>) -> crate::Result<(f64, bool)> {
+    Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, scale))
+}
+
+fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum, scale: Option<f64>) -> (f64, bool) {
     let stuck = modes::stuck_spins(sys, rpm, opt);
     sp.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
-    Ok((sp.margin(), sp.neutral))
+    if let Some(s) = scale {
+        sp.scale = s;
+    }
+    (sp.margin(), sp.neutral)
+}
+
+/// Whether the threshold search may take the fast path of the module docs.
+fn fast_path(sys: &System) -> bool {
+    sys.n > 80 && !sys.has_hysteresis()
 }
 
 /// The threshold at one relative tilt amplitude of the friction interfaces.
@@ -196,8 +229,18 @@ pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64
         .collect()
 }
 
+/// The search on the full spectrum at every speed: the reference the fast path is tested
+/// against, and its fallback.
+pub fn threshold_full_spectrum(sys: &System, set: &ThresholdSettings) -> crate::Result<Threshold> {
+    search(sys, set, false)
+}
+
 /// Find the threshold (module docs).
 pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Threshold> {
+    search(sys, set, fast_path(sys))
+}
+
+fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Threshold> {
     let (lo, hi, step, opt) = (set.lo, set.hi, set.step, set.modal);
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
         return Err(crate::Error::InvalidArgument {
@@ -216,7 +259,36 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     let warnings = sys.model().check_range(lo, hi)?;
     let n = ((hi - lo) / step).ceil() as usize;
     let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
-    let scan: Vec<(f64, bool)> = par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect::<crate::Result<_>>()?;
+    let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
+    let mut fast = fast;
+    let mut evaluations = speeds.len();
+    let mut scan: Vec<(f64, bool)> =
+        if fast { par_map(&speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect::<crate::Result<_>>()? } else { full_scan()? };
+    // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
+    // the bracket; the first disagreement in sign sends the search to the full spectrum
+    let mut bracket_scale = None;
+    if fast {
+        let kb = scan.iter().position(|x| x.0 > 0.0);
+        let last = kb.unwrap_or(speeds.len() - 1);
+        let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain([last, last.saturating_sub(1)]).collect();
+        at.sort_unstable();
+        at.dedup();
+        let full: Vec<(f64, f64)> = par_map(&at, |&i| {
+            let sp = modes::eigenvalues(sys, speeds[i], opt)?;
+            let scale = sp.scale;
+            Ok((margin_of(sys, speeds[i], opt, sp, None).0, scale))
+        })
+        .into_iter()
+        .collect::<crate::Result<_>>()?;
+        evaluations += at.len();
+        if at.iter().zip(&full).any(|(&i, f)| (f.0 > 0.0) != (scan[i].0 > 0.0)) {
+            fast = false;
+            scan = full_scan()?;
+            evaluations += speeds.len();
+        } else {
+            bracket_scale = full.last().map(|f| f.1);
+        }
+    }
     let u: Vec<f64> = scan.iter().map(|x| x.0).collect();
     let fmax = set.max_frequency_hz.unwrap_or(10.0 * hi / 60.0);
     if !(fmax > 0.0 && fmax.is_finite()) {
@@ -226,7 +298,6 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
             expected: "a positive frequency in Hz".into(),
         });
     }
-    let mut evaluations = speeds.len();
     let mut out = Threshold {
         threshold_rpm: None,
         unstable_mode: None,
@@ -256,11 +327,24 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
         if fa >= 0.0 {
             a
         } else {
-            let ((a, b), n) = crate::root::illinois(|x| instability(sys, x, opt).map(|r| r.0), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+            let f = |x: f64| if fast { tracked_instability(sys, x, opt, bracket_scale) } else { instability(sys, x, opt) }.map(|r| r.0);
+            // on the fast path the bracket's ends are re-evaluated with the full solve's allowance
+            let (fa, fb) = if fast { (f(a)?, f(b)?) } else { (fa, fb) };
+            if fast && !(fa < 0.0 && fb > 0.0) {
+                return threshold_full_spectrum(sys, set);
+            }
+            let ((a, b), n) = crate::root::illinois(f, (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
             evaluations += n;
             0.5 * (a + b)
         }
     };
+    // on the fast path, no mode of the full spectrum may be unstable just below the root
+    if fast && root > lo {
+        evaluations += 1;
+        if instability(sys, (root - (1e-4 * step).max(1e-3)).max(lo), opt)?.0 > 0.0 {
+            return threshold_full_spectrum(sys, set);
+        }
+    }
     // the unstable mode just above the threshold, and the same mode just below, by MAC
     let h = (1e-4 * step).max(1e-3);
     let (up, down) = ((root + h).min(hi), (root - h).max(lo));

@@ -4,16 +4,21 @@
 //! Internally each node carries `(x, y, sx, sy)` with slopes `sx = dx/dz`, `sy = dy/dz`
 //! ([`crate::model::beam`]); connections speak `(x, y, θx, θy)` and are converted here with
 //! [`phys_to_int`]. The reduced matrices are `Tᵀ M T` etc., built by scattering every element
-//! and connection block through `T` directly. What is constant (beams, disks, support masses)
-//! is assembled once in [`System::new`]; connections are evaluated through their law at each
-//! speed in [`System::at`] and [`System::at_whirl`].
+//! and connection block through `T` directly, into sparse matrices over one pattern
+//! ([`sparse`]). What is constant (beams, disks, support masses) is assembled once in
+//! [`System::new`]; connections are evaluated through their law at each speed in
+//! [`System::sparse_at`] (and, dense, [`System::at`] and [`System::at_whirl`]).
 
 pub mod constraint;
+pub mod sparse;
 pub mod ties;
+
+use std::sync::Arc;
 
 use faer::Mat;
 
 pub use constraint::{RigidMode, unconstrained_mode};
+pub use sparse::{Accumulate, Pattern, SparseMatrix};
 pub use ties::Reduction;
 
 use crate::model::Model;
@@ -21,9 +26,15 @@ use crate::model::beam::beam_matrices;
 use crate::model::law::{Block, LinearContext, slip_rate};
 use crate::units::rpm_to_rad;
 
-/// The most reduced coordinates a model may have: the dense state matrix of 2n states and the
-/// solver's work arrays take about 50 n² bytes (1.8 GB at this size).
+/// The most reduced coordinates of a model whose every eigenvalue is asked for (the dense
+/// solver: its state matrix of 2n states and work arrays take about 50 n² bytes, 1.8 GB at this
+/// size). The lowest modes of a larger model come from the sparse solver
+/// ([`crate::solver::sparse`]), which has no such limit.
 pub const MAX_COORDINATES: usize = 6000;
+
+/// The most reduced coordinates a model may have at all: its sparse matrices and the sparse
+/// solver's work take about 10 kB a coordinate (2 GB at this size).
+pub const MAX_MODEL_COORDINATES: usize = 200_000;
 
 /// `phys = P · int` at a node: `(x, y, θx, θy) = (x, y, −sy, sx)` (theory manual §1).
 pub const PHYS_FROM_INT: Block = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, 0.0]];
@@ -51,8 +62,8 @@ pub fn phys_to_int(a: &Block) -> Block {
 #[derive(Clone)]
 struct LossFactor {
     spin_ratio: f64,
-    damping: Mat<f64>,
-    circulatory: Mat<f64>,
+    damping: SparseMatrix,
+    circulatory: SparseMatrix,
 }
 
 /// The assembled, tie-reduced system of a model.
@@ -62,23 +73,25 @@ pub struct System {
     pub reduction: Reduction,
     /// number of reduced coordinates
     pub n: usize,
+    /// the sparsity pattern every matrix of the system shares
+    pub pattern: Arc<Pattern>,
     /// mass matrix (constant)
-    pub m: Mat<f64>,
+    pub m: SparseMatrix,
     /// constant stiffness (beams)
-    pub k0: Mat<f64>,
+    pub k0: SparseMatrix,
     /// constant damping (rotating material damping of shafts, β K_e)
-    pub c0: Mat<f64>,
+    pub c0: SparseMatrix,
     /// gyroscopic matrix per unit reference speed (rad/s), spin ratios included
-    pub g: Mat<f64>,
+    pub g: SparseMatrix,
     /// circulatory stiffness per unit reference speed from rotating material damping
-    pub kcirc: Mat<f64>,
+    pub kcirc: SparseMatrix,
     loss_factors: Vec<LossFactor>,
     model: Model,
     /// [`constraint::rigid_body_count`], computed when first asked for
     rigid: std::sync::OnceLock<usize>,
 }
 
-/// The matrices at one speed.
+/// The matrices at one speed, dense (the dense eigen-solver, the response and time analyses).
 pub struct Matrices {
     /// mass
     pub m: Mat<f64>,
@@ -86,6 +99,44 @@ pub struct Matrices {
     pub c: Mat<f64>,
     /// stiffness, circulatory terms included
     pub k: Mat<f64>,
+}
+
+/// The matrices at one speed over the system's sparse pattern (the sparse eigen-solver).
+#[derive(Clone, Debug)]
+pub struct SparseMatrices {
+    /// mass
+    pub m: SparseMatrix,
+    /// damping, gyroscopic terms included
+    pub c: SparseMatrix,
+    /// stiffness, circulatory terms included
+    pub k: SparseMatrix,
+}
+
+impl SparseMatrices {
+    /// Sparse copies of dense matrices, over the pattern of their nonzero entries.
+    pub fn from_dense(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>) -> SparseMatrices {
+        let n = m.nrows();
+        let nonzero = |i: usize, j: usize| m[(i, j)] != 0.0 || c[(i, j)] != 0.0 || k[(i, j)] != 0.0;
+        let entries = (0..n).flat_map(|j| (0..n).map(move |i| (i, j))).filter(|&(i, j)| nonzero(i, j)).collect();
+        let pattern = Arc::new(Pattern::new(n, entries));
+        let copy = |a: &Mat<f64>| {
+            let mut s = SparseMatrix::zeros(&pattern);
+            for j in 0..n {
+                for i in 0..n {
+                    if a[(i, j)] != 0.0 {
+                        s.accumulate(i, j, a[(i, j)]);
+                    }
+                }
+            }
+            s
+        };
+        SparseMatrices { m: copy(m), c: copy(c), k: copy(k) }
+    }
+
+    /// The same matrices, dense.
+    pub fn to_dense(&self) -> Matrices {
+        Matrices { m: self.m.to_dense(), c: self.c.to_dense(), k: self.k.to_dense() }
+    }
 }
 
 /// Options that change what is assembled.
@@ -115,17 +166,14 @@ impl System {
         if n == 0 {
             return Err(crate::Error::NoFreeDegree);
         }
-        let z = || Mat::zeros(n, n);
-        if n > MAX_COORDINATES {
+        if n > MAX_MODEL_COORDINATES {
             return Err(crate::Error::InvalidModel {
                 item: "model".into(),
-                problem: format!(
-                    "it has {n} degrees of freedom after ties; whirl's dense eigen-solver handles at most {MAX_COORDINATES} \
-                     (its state matrix alone would need {:.1} GB); use fewer elements or subelements",
-                    (2.0 * n as f64).powi(2) * 8.0 * 6.0 / 1e9
-                ),
+                problem: format!("it has {n} degrees of freedom after ties; whirl handles at most {MAX_MODEL_COORDINATES}; use fewer elements or subelements"),
             });
         }
+        let pattern = Arc::new(Pattern::new(n, pattern_entries(model, &reduction)));
+        let z = || SparseMatrix::zeros(&pattern);
         let mut sys = System {
             reduction,
             n,
@@ -134,6 +182,7 @@ impl System {
             c0: z(),
             g: z(),
             kcirc: z(),
+            pattern: pattern.clone(),
             loss_factors: Vec::new(),
             model: model.clone(),
             rigid: std::sync::OnceLock::new(),
@@ -170,12 +219,12 @@ impl System {
 
     /// The loss-factor blocks of each shaft with η > 0 (see [`LossFactor`]).
     fn add_loss_factors(&mut self) {
-        let (n, model) = (self.n, &self.model);
+        let model = &self.model;
         for (k, sh) in model.shafts.iter().enumerate() {
             if sh.loss_factor <= 0.0 {
                 continue;
             }
-            let (mut damping, mut circulatory) = (Mat::zeros(n, n), Mat::zeros(n, n));
+            let (mut damping, mut circulatory) = (SparseMatrix::zeros(&self.pattern), SparseMatrix::zeros(&self.pattern));
             for e in model.elements.iter().filter(|e| e.shaft == k) {
                 let bm = beam_matrices(&e.section, e.length, sh.theory);
                 let (xp, yp) = planes(e.left, e.right);
@@ -238,8 +287,7 @@ impl System {
     /// (theory manual §5.2).
     pub fn conservative_at(&self, rpm: f64, opt: AssemblyOptions) -> bool {
         if !opt.undamped {
-            let zero = |m: &Mat<f64>| (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)] == 0.0));
-            if !self.loss_factors.is_empty() || !zero(&self.c0) || !zero(&self.kcirc) {
+            if !self.loss_factors.is_empty() || !self.c0.is_zero() || !self.kcirc.is_zero() {
                 return false;
             }
             let w = rpm_to_rad(rpm);
@@ -253,10 +301,13 @@ impl System {
                 }
             }
         }
-        let k = self.at(rpm, opt).k;
-        let symmetric =
-            (0..self.n).all(|j| (0..j).all(|i| k[(i, j)] == k[(j, i)] || (k[(i, j)] - k[(j, i)]).abs() <= 1e-14 * (k[(i, i)].abs() + k[(j, j)].abs())));
-        symmetric && k.llt(faer::Side::Lower).is_ok()
+        let k = self.sparse_at(rpm, opt).k;
+        let symmetric = k.entries().all(|(i, j, v)| {
+            let t = k.get(j, i);
+            v == t || (v - t).abs() <= 1e-14 * (k.get(i, i).abs() + k.get(j, j).abs())
+        });
+        // positive definite: the sparse Cholesky factorization exists (only the lower half read)
+        symmetric && faer::sparse::SparseColMatRef::sp_cholesky(&k.as_faer(), faer::Side::Lower).is_ok()
     }
 
     /// Spin of station `s`'s shaft at reference speed `w` (rad/s).
@@ -267,6 +318,11 @@ impl System {
     /// Matrices at `rpm` (the reference shaft's speed, spin ratio 1) for the base pencil:
     /// whirl-dependent (hysteretic) terms are left out.
     pub fn at(&self, rpm: f64, opt: AssemblyOptions) -> Matrices {
+        self.assemble(rpm, opt, None).to_dense()
+    }
+
+    /// [`System::at`] over the sparse pattern.
+    pub fn sparse_at(&self, rpm: f64, opt: AssemblyOptions) -> SparseMatrices {
         self.assemble(rpm, opt, None)
     }
 
@@ -275,22 +331,27 @@ impl System {
     /// the shaft concerned (theory manual §2.3 and §4.2; Jafri 2007, eq. 52), floored as in
     /// [`slip_rate`].
     pub fn at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> Matrices {
+        self.assemble(rpm, opt, Some(whirl_rad)).to_dense()
+    }
+
+    /// [`System::at_whirl`] over the sparse pattern.
+    pub fn sparse_at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> SparseMatrices {
         self.assemble(rpm, opt, Some(whirl_rad))
     }
 
-    fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> Matrices {
+    fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> SparseMatrices {
         let w = rpm_to_rad(rpm);
-        let n = self.n;
         let mut k = self.k0.clone();
-        let mut c = Mat::from_fn(n, n, |i, j| w * self.g[(i, j)]);
+        let mut c = SparseMatrix::zeros(&self.pattern);
+        c.axpy(w, &self.g);
         if !opt.undamped {
-            c += &self.c0;
-            k += &self.kcirc * faer::Scale(w);
+            c.axpy(1.0, &self.c0);
+            k.axpy(w, &self.kcirc);
             if let Some(om) = whirl {
                 for lf in &self.loss_factors {
                     let nu = slip_rate(om, lf.spin_ratio * w);
-                    c += &lf.damping * faer::Scale(1.0 / nu);
-                    k += &lf.circulatory * faer::Scale(lf.spin_ratio * w / nu);
+                    c.axpy(1.0 / nu, &lf.damping);
+                    k.axpy(lf.spin_ratio * w / nu, &lf.circulatory);
                 }
             }
         }
@@ -302,12 +363,12 @@ impl System {
                 self.add_connection(&mut c, con.i, con.j, &phys_to_int(&co.c));
             }
         }
-        Matrices { m: self.m.clone(), c, k }
+        SparseMatrices { m: self.m.clone(), c, k }
     }
 
     /// Add a connection block `A` (internal coordinates) between stations i and j (j = 0:
     /// ground): `+A` on (i,i) and (j,j), `−A` on (i,j) and (j,i).
-    fn add_connection(&self, mat: &mut Mat<f64>, i: usize, j: usize, a: &Block) {
+    fn add_connection(&self, mat: &mut impl Accumulate, i: usize, j: usize, a: &Block) {
         let node4 = |s: usize| {
             let nd = self.model.node_of_station(s);
             [4 * nd, 4 * nd + 1, 4 * nd + 2, 4 * nd + 3]
@@ -397,8 +458,34 @@ impl System {
     }
 }
 
+/// Every position of the reduced matrices that an element, disk, support mass or connection can
+/// fill (see [`sparse`]): the full blocks of the nodes each one joins, through the reduction.
+fn pattern_entries(model: &Model, reduction: &Reduction) -> Vec<(usize, usize)> {
+    let ones = [[1.0; 4]; 4];
+    let mut out = Vec::new();
+    let node4 = |nd: usize| [4 * nd, 4 * nd + 1, 4 * nd + 2, 4 * nd + 3];
+    let join = |out: &mut Vec<(usize, usize)>, a: usize, b: usize| {
+        for (p, q) in [(a, a), (a, b), (b, a), (b, b)] {
+            scatter(&reduction.map, out, &node4(p), &node4(q), &ones);
+        }
+    };
+    for e in &model.elements {
+        join(&mut out, e.left, e.right);
+    }
+    for d in &model.disks {
+        let nd = model.node_of_station(d.station);
+        join(&mut out, nd, nd);
+    }
+    for c in &model.connections {
+        let ni = model.node_of_station(c.i);
+        let nj = if c.j == 0 { ni } else { model.node_of_station(c.j) };
+        join(&mut out, ni, nj);
+    }
+    out
+}
+
 /// `mat[T rows] += Tᵀ block T` for the full coordinates `rows` × `cols`.
-fn scatter(map: &[Vec<(usize, f64)>], mat: &mut Mat<f64>, rows: &[usize; 4], cols: &[usize; 4], block: &Block) {
+fn scatter(map: &[Vec<(usize, f64)>], mat: &mut impl Accumulate, rows: &[usize; 4], cols: &[usize; 4], block: &Block) {
     for (a, &p) in rows.iter().enumerate() {
         for (b, &q) in cols.iter().enumerate() {
             let v = block[a][b];
@@ -407,7 +494,7 @@ fn scatter(map: &[Vec<(usize, f64)>], mat: &mut Mat<f64>, rows: &[usize; 4], col
             }
             for &(ra, ta) in &map[p] {
                 for &(rb, tb) in &map[q] {
-                    mat[(ra, rb)] += ta * v * tb;
+                    mat.accumulate(ra, rb, ta * v * tb);
                 }
             }
         }

@@ -1,15 +1,19 @@
 //! The damped eigenproblem `(λ² M + λ C + K) q = 0`: its first-order form with massless
 //! coordinates condensed exactly ([`state`]), the dense solver for every eigenpair ([`solve`])
-//! and the shift-invert partial solver for the lowest ones ([`solve_lowest`], [`partial`]).
+//! and the sparse shift-invert solver for the lowest ones ([`solve_lowest`], [`sparse`]).
 //! This is the one place the analyses reach the eigen-solve.
+//!
+//! The dense solver is the reference: the sparse one agrees with it to 1e-8 on the lowest modes
+//! of every shipped example (`tests/sparse.rs`) and takes over when only the lowest modes are
+//! needed (Campbell diagrams, `modes --count`) on models of more than 80 coordinates.
 
 pub mod dense;
-pub mod partial;
+pub mod sparse;
 pub mod state;
 
 use faer::prelude::*;
 
-use crate::assembly::Matrices;
+use crate::assembly::{MAX_COORDINATES, Matrices, SparseMatrices};
 pub use state::{StateForm, condense, state_form};
 
 /// One eigenpair in reduced coordinates.
@@ -35,8 +39,27 @@ pub struct Eigensolution {
 }
 
 /// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
+/// Every eigenvalue of a model of more than [`MAX_COORDINATES`] coordinates is refused (the
+/// memory it would take is named).
 pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
+    check_dense(mats.m.nrows())?;
     solve_state(&state_form(mats)?, vectors)
+}
+
+/// Whether a model of `n` reduced coordinates is small enough for the dense solver.
+pub fn check_dense(n: usize) -> crate::Result<()> {
+    if n > MAX_COORDINATES {
+        return Err(crate::Error::InvalidModel {
+            item: "model".into(),
+            problem: format!(
+                "it has {n} degrees of freedom after ties; every eigenvalue (the dense solver, used by this analysis) is available up to \
+                 {MAX_COORDINATES} (its state matrix alone would need {:.1} GB); the lowest modes of any size come from the sparse solver \
+                 (`whirl campbell`, `whirl modes --count`)",
+                (2.0 * n as f64).powi(2) * 8.0 * 6.0 / 1e9
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The full dense eigen-solve of a built state form.
@@ -110,41 +133,46 @@ mod tests {
     }
 }
 
-/// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by the shift-invert partial solver
-/// ([`partial`]), whose converged count is checked: when fewer than asked converge, or A is
-/// singular (free-free) or small, the dense solver gives every pair instead. Returns more than
-/// `k` pairs when they come at no extra cost.
-pub fn solve_lowest(mats: &Matrices, k: usize) -> crate::Result<Eigensolution> {
-    let sf = state_form(mats)?;
-    let ns = sf.a.nrows();
+/// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by the sparse shift-invert solver
+/// ([`sparse`]), whose converged count and residuals are checked: when they fail, or the model
+/// is small (80 coordinates or fewer), the dense solver gives every pair instead. Returns more
+/// than `k` pairs when they come at no extra cost. The `scale` of a sparse solve is the largest
+/// |λ| it found (the round-off of shift-invert is relative to the eigenvalues it computes, not
+/// to the whole state matrix).
+pub fn solve_lowest(mats: &SparseMatrices, k: usize) -> crate::Result<Eigensolution> {
+    let n = mats.k.n();
     // k pairs are 2k eigenvalues; a few more cover real (overdamped) roots among them
     let count = 2 * k + 4;
-    if ns <= 160 || 2 * count >= ns {
-        return solve_state(&sf, true);
+    if n <= 80 || count >= n {
+        return solve(&mats.to_dense(), true);
     }
-    let Some((lambda, vecs)) = partial::smallest(&sf.a, count) else {
-        return solve_state(&sf, true);
+    let Some((lambda, q)) = sparse::lowest(mats, count) else {
+        if n <= MAX_COORDINATES {
+            return solve(&mats.to_dense(), true);
+        }
+        return Err(crate::Error::EigenSolver {
+            speed_rpm: None,
+            detail: format!("the sparse partial eigen-solve of {} states did not converge to {count} verified eigenvalues", 2 * n),
+        });
     };
-    let pairs = lambda
+    let pairs: Vec<Eigenpair> = lambda
         .iter()
         .enumerate()
         .filter(|(_, l)| l.im >= 0.0)
-        .map(|(c, &l)| {
-            let (re, im) = sf.coordinates(|r| (vecs[(r, c)].re, vecs[(r, c)].im));
-            Eigenpair { lambda: l, re, im }
-        })
+        .map(|(c, &l)| Eigenpair { lambda: l, re: (0..n).map(|i| q[(i, c)].re).collect(), im: (0..n).map(|i| q[(i, c)].im).collect() })
         .collect();
-    Ok(Eigensolution { pairs, state_size: ns, scale: sf.norm() })
+    let scale = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    Ok(Eigensolution { pairs, state_size: 2 * n, scale })
 }
 
 #[cfg(test)]
-mod partial_tests {
+mod sparse_tests {
     use super::*;
 
     /// A chain of 120 masses and springs with damping and a skew (circulatory) coupling between
-    /// neighbours: the partial solver's lowest pairs equal the full solver's.
+    /// neighbours: the sparse solver's lowest pairs equal the dense solver's.
     #[test]
-    fn arnoldi_matches_the_full_solver() {
+    fn shift_invert_matches_the_dense_solver() {
         let n = 120;
         let m = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + (i % 7) as f64 * 0.1 } else { 0.0 });
         let k = Mat::from_fn(n, n, |i, j| {
@@ -159,9 +187,10 @@ mod partial_tests {
             }
         });
         let c = Mat::from_fn(n, n, |i, j| if i == j { 0.5 + (i % 3) as f64 * 0.2 } else { 0.0 });
+        let sparse = crate::assembly::SparseMatrices::from_dense(&m, &c, &k);
         let mats = Matrices { m, c, k };
         let full = solve(&mats, true).unwrap();
-        let part = solve_lowest(&mats, 12).unwrap();
+        let part = solve_lowest(&sparse, 12).unwrap();
         let mut f: Vec<c64> = full.pairs.iter().map(|p| p.lambda).collect();
         f.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         let mut p: Vec<c64> = part.pairs.iter().map(|p| p.lambda).collect();

@@ -1,0 +1,300 @@
+//! The lowest eigenpairs of `(λ² M + λ C + K) q = 0` straight from the sparse matrices, by
+//! shift-invert: faer's restarted Krylov–Schur `partial_eigen` on the operator
+//! `S = (A − σB)⁻¹ B` of the first-order pencil, whose eigenvalues `θ = 1/(λ − σ)` of largest
+//! |θ| are the λ nearest the shift σ — the partial solve ROSS gets from ARPACK, without ever
+//! forming a dense matrix.
+//!
+//! With the state `z = (q, p)`, `p = q̇ / w0` (w0 a typical frequency, so that both halves have
+//! the same scale), the pencil is `A z = λ B z` with `A = [0, w0 I; −K, −w0 C]` and
+//! `B = diag(I, w0 M)`. Solving `(A − σB) y = B x` for y:
+//! ```text
+//! (K + σC + σ²M) y₁ = −w0 M x₂ − (C + σM) x₁,     y₂ = (x₁ + σ y₁) / w0,
+//! ```
+//! one sparse LU of `K + σC + σ²M` (symbolic analysis once per model, numeric once per speed)
+//! and two sparse products per step. A singular M (massless coordinates) is no obstacle: B is
+//! then singular and its infinite eigenvalues map to θ = 0, the last to converge, so no
+//! condensation is needed. σ = 0 (only K is factored) unless K is singular (a free-free
+//! rotor), when a small negative real shift keeps the arithmetic real.
+//!
+//! Every pair returned is checked against the quadratic pencil itself: the relative residual
+//! `‖(λ²M + λC + K) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖)` must be below 1e-9, and the number of
+//! converged pairs must be what was asked; otherwise the caller falls back to the dense solver.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::solvers::SolveCore;
+use faer::matrix_free::LinOp;
+use faer::matrix_free::eigen::{PartialEigenParams, partial_eigen, partial_eigen_scratch};
+use faer::prelude::*;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::{Conj, Mat, MatMut, MatRef, Par};
+
+use crate::assembly::{SparseMatrices, SparseMatrix};
+
+/// `x ↦ (A − σB)⁻¹ B x` of the module docs.
+#[derive(Debug)]
+struct ShiftInvert<'a> {
+    lu: Lu<usize, f64>,
+    m: &'a SparseMatrix,
+    /// `C + σM`
+    c_shift: SparseMatrix,
+    sigma: f64,
+    w0: f64,
+    n: usize,
+}
+
+impl ShiftInvert<'_> {
+    fn apply_one(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.n;
+        let (x1, x2) = x.split_at(n);
+        let mut r = vec![0.0; n];
+        self.m.mul_add(-self.w0, x2, &mut r);
+        self.c_shift.mul_add(-1.0, x1, &mut r);
+        let mut col = Mat::<f64>::from_fn(n, 1, |i, _| r[i]);
+        self.lu.solve_in_place_with_conj(Conj::No, col.as_mut());
+        for i in 0..n {
+            y[i] = col[(i, 0)];
+            y[n + i] = (x1[i] + self.sigma * col[(i, 0)]) / self.w0;
+        }
+    }
+}
+
+impl LinOp<f64> for ShiftInvert<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        2 * self.n
+    }
+    fn ncols(&self) -> usize {
+        2 * self.n
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let ns = 2 * self.n;
+        let mut x = vec![0.0; ns];
+        let mut y = vec![0.0; ns];
+        for j in 0..rhs.ncols() {
+            for i in 0..ns {
+                x[i] = rhs[(i, j)];
+            }
+            self.apply_one(&x, &mut y);
+            for i in 0..ns {
+                out[(i, j)] = y[i];
+            }
+        }
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack)
+    }
+}
+
+/// The largest absolute row sum of a sparse matrix.
+fn norm_inf(a: &SparseMatrix) -> f64 {
+    let mut rows = vec![0.0f64; a.n()];
+    for (i, _, v) in a.entries() {
+        rows[i] += v.abs();
+    }
+    rows.into_iter().fold(0.0, f64::max)
+}
+
+/// The factorization of `K + σC + σ²M` if it is numerically regular: a solve of a fixed
+/// right-hand side must be finite with a small residual.
+fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Option<(Lu<usize, f64>, SparseMatrix)> {
+    let ks = SparseMatrix::combination(&[(1.0, &mats.k), (sigma, &mats.c), (sigma * sigma, &mats.m)]);
+    let lu = Lu::try_new_with_symbolic(symbolic.clone(), ks.as_faer()).ok()?;
+    let n = ks.n();
+    let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64 * 0.1).collect();
+    let mut x = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+    lu.solve_in_place_with_conj(Conj::No, x.as_mut());
+    let xs: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+    if !xs.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let mut r = b.clone();
+    ks.mul_add(-1.0, &xs, &mut r);
+    let (rn, xn, bn) =
+        (r.iter().fold(0.0f64, |a, v| a.max(v.abs())), xs.iter().fold(0.0f64, |a, v| a.max(v.abs())), b.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+    // a near-singular K amplifies the right-hand side by 1/σ_min: ‖x‖ ‖K‖ / ‖b‖ estimates the
+    // condition number from below
+    let knorm = norm_inf(&ks);
+    (rn <= 1e-8 * (knorm * xn + bn) && xn * knorm <= 1e13 * bn).then_some((lu, ks))
+}
+
+/// The `count` eigenvalues nearest zero and their eigenvectors over the coordinates q
+/// (columns), or `None` when the solve did not converge to `count` verified pairs.
+pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
+    let n = mats.k.n();
+    let symbolic = SymbolicLu::try_new(mats.k.pattern().symbolic()).ok()?;
+    // w0² = mean of K_ii / M_ii over the coordinates with mass
+    let ratios: Vec<f64> = (0..n).filter(|&i| mats.m.get(i, i) > 0.0).map(|i| (mats.k.get(i, i) / mats.m.get(i, i)).abs()).collect();
+    let w0 = {
+        let s = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
+        if s > 0.0 && s.is_finite() { s.sqrt() } else { 1.0 }
+    };
+    let (sigma, lu, _) = [0.0, -1e-3 * w0].into_iter().find_map(|s| factor(mats, &symbolic, s).map(|(lu, ks)| (s, lu, ks)))?;
+    let mut c_shift = mats.c.clone();
+    c_shift.axpy(sigma, &mats.m);
+    let op = ShiftInvert { lu, m: &mats.m, c_shift, sigma, w0, n };
+    let ns = 2 * n;
+    let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
+    let tol = |l: c64| 1e-7 * (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2);
+    for widen in [1, 2] {
+        let Some((mut theta, mut vecs)) = krylov(&op, count, widen, 0) else { continue };
+
+        // a repeated eigenvalue (an isotropic rotor at rest: every x mode has its y twin) has a
+        // two-dimensional eigenspace, of which a Krylov space from one start vector holds one
+        // direction: a second start vector's space holds another, and Rayleigh–Ritz on the
+        // union has both
+        if near_repeated(&theta) {
+            // the second run asks for a few more, so that a repeated eigenvalue at the end of
+            // the wanted set has its other direction in the union
+            let extra = (count + 4).min(ns / 2);
+            let Some((_, second)) = krylov(&op, extra, widen, 1) else { continue };
+            let union = Mat::<c64>::from_fn(ns, count + extra, |i, j| if j < count { vecs[(i, j)] } else { second[(i, j - count)] });
+            let Some((t, v)) = rayleigh_ritz(&op, &union, count) else { continue };
+            (theta, vecs) = (t, v);
+        }
+        let pairs = |theta: &[c64], vecs: &Mat<c64>| {
+            let lambda: Vec<c64> = theta.iter().map(|t| c64::new(sigma, 0.0) + c64::new(1.0, 0.0) / t).collect();
+            let q = Mat::<c64>::from_fn(n, count, |i, j| vecs[(i, j)]);
+            // a conjugate pair has one residual: the member with Im λ ≥ 0 is checked (and kept)
+            let bad: Vec<usize> = (0..count).filter(|&j| lambda[j].im >= 0.0 && !(residual(mats, lambda[j], q.col(j)) <= tol(lambda[j]))).collect();
+            (lambda, q, bad)
+        };
+        let (mut lambda, mut q, mut bad) = pairs(&theta, &vecs);
+        if !bad.is_empty() {
+            refine(&op, &mut theta, &mut vecs, &bad);
+            (lambda, q, bad) = pairs(&theta, &vecs);
+        }
+        if bad.is_empty() {
+            return Some((lambda, q));
+        }
+    }
+    None
+}
+
+/// Whether two of the eigenvalues (not a conjugate pair) lie within 1e-5 of each other.
+fn near_repeated(theta: &[c64]) -> bool {
+    theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
+}
+
+/// One restarted Krylov–Schur run for the `count` eigenvalues of S of largest |θ|, from the
+/// `which`-th deterministic start vector; `None` when fewer converged.
+fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Option<(Vec<c64>, Mat<c64>)> {
+    let ns = 2 * op.n;
+    let mut seed = 0x2545_f491_4f6c_dd1du64 ^ (which.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    let mut v0 = Col::<f64>::from_fn(ns, |_| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % 10_000) as f64 / 10_000.0 - 0.5
+    });
+    v0 /= v0.norm_l2();
+    let params = PartialEigenParams {
+        // the smallest subspace that converged on the models measured (uniform shafts of 100 to
+        // 5000 elements, the shipped examples); a second try doubles it
+        min_dim: (count * widen + 10).min(ns),
+        max_dim: (3 * count * widen / 2 + 20).min(ns),
+        max_restarts: 1000,
+        ..Default::default()
+    };
+    let par = Par::Seq;
+    let mut mem = MemBuffer::new(partial_eigen_scratch(op, count, par, params));
+    let mut vecs = Mat::<c64>::zeros(ns, count);
+    let mut theta = vec![c64::new(0.0, 0.0); count];
+    let info = partial_eigen(vecs.as_mut(), &mut theta, op, v0.as_ref(), f64::EPSILON * 128.0, par, MemStack::new(&mut mem), params);
+    (info.n_converged_eigen >= count).then_some((theta, vecs))
+}
+
+/// The `count` Ritz pairs of S of largest |θ| over the span of `vectors` improved by two steps
+/// of subspace iteration (Rayleigh–Ritz with an orthonormal basis of the span), among those that are eigenpairs of S (residual
+/// `‖S v − θ v‖ ≤ 1e-8 max|θ|`): the span of two runs' vectors holds each simple eigenvector
+/// twice, and the directions left over give Ritz values that are not eigenvalues.
+fn rayleigh_ritz(op: &ShiftInvert<'_>, vectors: &Mat<c64>, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
+    let mut basis = vectors.qr().compute_thin_Q();
+    // two steps of subspace iteration first: the directions a run left least converged (the
+    // second copies of repeated eigenvalues) gain a factor |θ_wanted / θ_unwanted| each
+    for _ in 0..2 {
+        basis = apply_complex(op, &basis).qr().compute_thin_Q();
+    }
+    let sb = apply_complex(op, &basis);
+    let h = basis.adjoint() * &sb;
+    let (mu, w) = super::dense::eigen_complex(&h).ok()?;
+    let top = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
+    let mut order: Vec<usize> = (0..mu.len())
+        .filter(|&k| {
+            let wk = w.col(k);
+            let r = &sb * wk - (&basis * wk) * faer::Scale(mu[k]);
+            r.norm_l2() <= 1e-8 * top * wk.norm_l2()
+        })
+        .collect();
+    if order.len() < count {
+        return None;
+    }
+    order.sort_by(|&a, &b| mu[b].norm().total_cmp(&mu[a].norm()));
+    order.truncate(count);
+    let theta = order.iter().map(|&k| mu[k]).collect();
+    let v = Mat::<c64>::from_fn(basis.ncols(), count, |i, j| w[(i, order[j])]);
+    Some((theta, &basis * v))
+}
+
+/// `S X` for a complex X (S is real: its real and imaginary parts separately).
+fn apply_complex(op: &ShiftInvert<'_>, x: &Mat<c64>) -> Mat<c64> {
+    let (ns, p) = (x.nrows(), x.ncols());
+    let mut out = Mat::<c64>::zeros(ns, p);
+    let (mut xr, mut yr, mut yi) = (vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]);
+    for j in 0..p {
+        for i in 0..ns {
+            xr[i] = x[(i, j)].re;
+        }
+        op.apply_one(&xr, &mut yr);
+        for i in 0..ns {
+            xr[i] = x[(i, j)].im;
+        }
+        op.apply_one(&xr, &mut yi);
+        for i in 0..ns {
+            out[(i, j)] = c64::new(yr[i], yi[i]);
+        }
+    }
+    out
+}
+
+/// Rayleigh–Ritz on the operator S over the span of the Krylov eigenvectors: with V an
+/// orthonormal basis of that span, `H = Vᴴ S V` (a dense problem of the size of the span) has
+/// every eigenpair of S whose vector lies in the span exactly. This recovers the vectors of
+/// nearly repeated eigenvalues (an x and a y mode a hair apart), which the Krylov–Schur
+/// back-substitution can mix. Only the pairs in `bad` are replaced, each by the Ritz pair whose
+/// θ is nearest to its own (within 1e-6 relative).
+fn refine(op: &ShiftInvert<'_>, theta: &mut [c64], vecs: &mut Mat<c64>, bad: &[usize]) {
+    let (ns, p) = (vecs.nrows(), vecs.ncols());
+    let basis = vecs.qr().compute_thin_Q();
+    let sv = apply_complex(op, &basis);
+    let h = basis.adjoint() * &sv;
+    let Ok((mu, w)) = super::dense::eigen_complex(&h) else { return };
+    for &j in bad {
+        let t = theta[j];
+        let Some(k) = (0..p).min_by(|&a, &b| (mu[a] - t).norm().total_cmp(&(mu[b] - t).norm())) else { continue };
+        if (mu[k] - t).norm() > 1e-6 * t.norm() {
+            continue;
+        }
+        let v = &basis * w.col(k);
+        theta[j] = mu[k];
+        for i in 0..ns {
+            vecs[(i, j)] = v[i];
+        }
+    }
+}
+
+/// `‖(λ²M + λC + K) q‖∞ / ‖q‖∞` for a complex q: one pass over the pattern the three
+/// matrices share.
+fn residual(mats: &SparseMatrices, l: c64, q: faer::ColRef<'_, c64>) -> f64 {
+    let n = q.nrows();
+    let l2 = l * l;
+    let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());
+    let mut r = vec![c64::new(0.0, 0.0); n];
+    for (idx, (i, j, _)) in mats.k.entries().enumerate() {
+        r[i] += (l2 * m[idx] + l * c[idx] + c64::new(k[idx], 0.0)) * q[j];
+    }
+    let rn = r.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max);
+    let qn = (0..n).map(|i| q[i].norm_sqr()).fold(0.0, f64::max);
+    (rn / qn).sqrt()
+}

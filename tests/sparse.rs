@@ -1,0 +1,197 @@
+//! The sparse (fast) paths against the dense reference, on every shipped example model and on
+//! uniform shafts larger than the examples: the sparse shift-invert solver's lowest eigenvalues
+//! equal the dense solver's to 1e-8 (relative), its mode shapes agree (MAC), the Campbell
+//! diagram on a model large enough to take the sparse path tracks the same modes as the dense
+//! solve, and the threshold search's fast path finds the full-spectrum search's threshold.
+mod common;
+
+use whirl::analysis::modes::{self, ModalOptions};
+use whirl::analysis::threshold::{self, ThresholdSettings};
+use whirl::assembly::{AssemblyOptions, System};
+use whirl::solver;
+
+/// Every shipped model file (the fit and study files are other formats), with the amplitude its
+/// friction laws are linearized at (a Coulomb joint has no small-amplitude linearization).
+const EXAMPLES: [(&str, Option<f64>); 11] = [
+    ("examples/friswell_5_9_1.toml", None),
+    ("examples/friswell_5_9_2.toml", None),
+    ("examples/friswell_5_9_5.toml", None),
+    ("examples/friswell_5_9_9.toml", None),
+    ("examples/jafri/single_disk_loose.toml", None),
+    ("examples/jafri/single_disk_tight.toml", None),
+    ("examples/jafri/two_disk_config3.toml", None),
+    ("examples/jafri/two_disk_same_fit.toml", None),
+    ("examples/jafri/vance_ying.toml", None),
+    ("examples/friction/coulomb_tilting_disk.toml", Some(1e-4)),
+    ("examples/friction/runup_through_fit.toml", Some(1e-4)),
+];
+
+/// The list above is every model file under examples/ (so a new example is not left out).
+#[test]
+fn the_list_is_every_shipped_model() {
+    let mut found = Vec::new();
+    for dir in ["examples", "examples/jafri", "examples/friction"] {
+        for e in std::fs::read_dir(common::root().join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                found.push(format!("{dir}/{}", p.file_name().unwrap().to_string_lossy()));
+            }
+        }
+    }
+    found.sort();
+    let mut listed: Vec<String> = EXAMPLES.iter().map(|e| e.0.to_string()).collect();
+    listed.sort();
+    assert_eq!(found, listed);
+}
+
+/// The `k` eigenvalues (Im ≥ 0) of smallest |λ|, sorted by |λ| then Im.
+fn lowest(mut l: Vec<faer::c64>, k: usize) -> Vec<faer::c64> {
+    l.retain(|x| x.im >= 0.0);
+    l.sort_by(|a, b| a.norm().total_cmp(&b.norm()).then(a.im.total_cmp(&b.im)));
+    l.truncate(k);
+    l
+}
+
+/// Whether an eigenvalue is a vibration mode (ζ below `modes::OVERDAMPED`), not a real root.
+fn vibrates(l: faer::c64) -> bool {
+    modes::damping_ratio(l.re, l.im) < modes::OVERDAMPED && l.im > 1e-3 * l.norm()
+}
+
+#[test]
+fn sparse_lowest_eigenvalues_equal_the_dense_ones_on_every_example() {
+    for (path, amplitude) in EXAMPLES {
+        let sys = System::new(&common::load(path)).unwrap();
+        for rpm in [0.0, 3000.0, 9000.0] {
+            let opt = AssemblyOptions { undamped: false, amplitude };
+            let dense = solver::solve(&sys.at(rpm, opt), false).unwrap();
+            let want = lowest(dense.pairs.iter().map(|p| p.lambda).collect(), 8);
+            // straight to the sparse solver, whatever the model's size (but a Krylov space of
+            // the 20 wanted and as many more needs 40 states)
+            if sys.n < 24 {
+                continue;
+            }
+            let (l, _) = solver::sparse::lowest(&sys.sparse_at(rpm, opt), 2 * 8 + 4).unwrap_or_else(|| panic!("{path} at {rpm} rpm: no convergence"));
+            // each of the dense solver's lowest eigenvalues has its sparse counterpart: to 1e-8
+            // for a vibration mode of a model that takes the sparse path (more than 80
+            // coordinates); to 1e-6 for a real (overdamped) root, where a double real root of a
+            // damper comes out of the Krylov solve split by about 1e-7 into a complex pair, and
+            // for the small models, which the analyses solve densely: on the Vance–Ying rotor
+            // (72 coordinates, its fits 8.5e8 lbf/in and 1000 lbf·s/in stiff and damped) the
+            // sparse solver alone is 4e-7 off on the 11 600 rad/s pair
+            for w in &want {
+                let r = l.iter().map(|g| (g - w).norm()).fold(f64::INFINITY, f64::min) / w.norm();
+                let tol = if vibrates(*w) && sys.n > 80 { 1e-8 } else { 1e-6 };
+                assert!(r < tol, "{path} at {rpm} rpm: dense {w}, nearest sparse at relative {r:.1e}");
+            }
+            assert!(lowest(l, 8).len() == 8);
+            // and what the analyses use (`solve_lowest`: dense up to 80 coordinates) to 1e-8
+            let used = solver::solve_lowest(&sys.sparse_at(rpm, opt), 8).unwrap();
+            for w in want.iter().filter(|w| vibrates(**w)) {
+                let r = used.pairs.iter().map(|g| (g.lambda - w).norm()).fold(f64::INFINITY, f64::min) / w.norm();
+                assert!(r < 1e-8, "{path} at {rpm} rpm (solve_lowest): dense {w}, nearest at relative {r:.1e}");
+            }
+        }
+    }
+}
+
+/// A uniform steel shaft of `n` elements with two disks on damped, anisotropic bearings (the
+/// family of the README's scale table).
+fn uniform(n: usize) -> whirl::Model {
+    common::parse(&format!(
+        r#"
+units = "si"
+[[material]]
+name = "steel"
+density = 7810.0
+e = 211e9
+g = 81.2e9
+[[shaft]]
+  [[shaft.element]]
+  length = {l}
+  od = 0.05
+  material = "steel"
+  repeat = {n}
+[[disk]]
+station = {d1}
+od = 0.28
+bore = 0.05
+width = 0.07
+material = "steel"
+[[disk]]
+station = {d2}
+od = 0.35
+bore = 0.05
+width = 0.07
+material = "steel"
+[[bearing]]
+stations = [1, 0]
+kxx = 1e6
+kyy = 0.8e6
+cxx = 100.0
+cyy = 100.0
+[[bearing]]
+stations = [{last}, 0]
+kxx = 1e6
+kyy = 0.8e6
+cxx = 100.0
+cyy = 100.0
+"#,
+        l = 1.5 / n as f64,
+        d1 = n / 3 + 1,
+        d2 = 2 * n / 3 + 1,
+        last = n + 1
+    ))
+}
+
+/// On a 40-element shaft (164 coordinates: the sparse path), the lowest ten modes of
+/// `analyze` with a mode count (sparse) and without (dense) agree in eigenvalue to 1e-8 and in
+/// shape (MAC > 0.999 999), and the Campbell diagrams built each way agree to 1e-8.
+#[test]
+fn sparse_modes_and_campbell_match_the_dense_solve() {
+    let sys = System::new(&uniform(40)).unwrap();
+    assert!(sys.n > 80);
+    for rpm in [0.0, 4000.0] {
+        let fast = modes::analyze(&sys, rpm, ModalOptions { lowest: Some(10), ..Default::default() }).unwrap();
+        let full = modes::analyze(&sys, rpm, ModalOptions::default()).unwrap();
+        for (a, b) in fast.modes.iter().zip(&full.modes).take(10) {
+            let (la, lb) = (a.eigenvalue[0].hypot(a.eigenvalue[1]), b.eigenvalue[0].hypot(b.eigenvalue[1]));
+            assert!((a.eigenvalue[1] - b.eigenvalue[1]).abs() < 1e-8 * lb && (a.eigenvalue[0] - b.eigenvalue[0]).abs() < 1e-8 * lb, "{rpm} rpm: {la} vs {lb}");
+            assert!(modes::mac(&a.vector, &b.vector) > 0.999_999, "{rpm} rpm: MAC {}", modes::mac(&a.vector, &b.vector));
+        }
+    }
+    let speeds: Vec<f64> = (0..=10).map(|k| k as f64 * 400.0).collect();
+    let camp = whirl::analysis::campbell::campbell(&sys, &speeds, 6, ModalOptions::default()).unwrap();
+    let results: Vec<_> = speeds.iter().map(|&r| modes::analyze(&sys, r, ModalOptions::default()).unwrap()).collect();
+    let dense = whirl::analysis::campbell::track(&speeds, &results, 6, Vec::new());
+    for (a, b) in camp.modes.iter().zip(&dense.modes) {
+        for (fa, fb) in a.frequency_hz.iter().zip(&b.frequency_hz) {
+            assert!((fa - fb).abs() < 1e-8 * fb, "mode {}: {fa} vs {fb} Hz", a.index);
+        }
+    }
+}
+
+/// The threshold search's fast path (tracked modes, full checks) finds the full-spectrum
+/// search's threshold on every example and on a rotor made unstable by cross-coupling, to the
+/// root finder's 1e-3 rpm.
+#[test]
+fn fast_threshold_equals_the_full_spectrum_search() {
+    let mut models: Vec<(String, whirl::Model)> = EXAMPLES.iter().filter(|e| e.1.is_none()).map(|e| (e.0.to_string(), common::load(e.0))).collect();
+    // rotating (internal) damping on damped bearings: the first forward mode goes unstable
+    // above the first critical speed
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml"))
+        .unwrap()
+        .replace("name = \"rotor\"", "name = \"rotor\"\nrotating_damping = 2e-4")
+        .replace("kyy = 0.8e6", "kyy = 0.8e6\ncxx = 200\ncyy = 200");
+    models.push(("5.9.2 with rotating damping".into(), common::parse(&text)));
+    for (name, m) in models {
+        let sys = System::new(&m).unwrap();
+        let set = ThresholdSettings::new(0.0, 15000.0);
+        let fast = threshold::threshold(&sys, &set).unwrap();
+        let full = threshold::threshold_full_spectrum(&sys, &set).unwrap();
+        match (fast.threshold_rpm, full.threshold_rpm) {
+            (Some(a), Some(b)) => assert!((a - b).abs() < 2e-3, "{name}: {a} vs {b} rpm"),
+            (a, b) => assert_eq!(a, b, "{name}"),
+        }
+        assert_eq!(fast.scan_speeds_rpm, full.scan_speeds_rpm);
+    }
+}
