@@ -1,5 +1,6 @@
 //! Benchmarks of the analyses on the Friswell 5.9.1 model (6 and 48 elements) and the dissertation's
-//! single-disk rotor: `cargo bench`. Figures in the README are ratios against ROSS measured by
+//! single-disk rotor, and the scale table's Campbell diagrams of uniform shafts of 100 to 20 000
+//! coordinates: `cargo bench`. Figures in the README are ratios against ROSS measured by
 //! `bench/ross_compare.py` in the same session.
 use std::path::Path;
 
@@ -65,4 +66,14 @@ fn solve_lowest_20(b: divan::Bencher, path: &str) {
 fn modes_at_one_speed(b: divan::Bencher, path: &str) {
     let sys = system(path);
     b.bench(|| whirl::analysis::modes::analyze(&sys, 3000.0, ModalOptions { lowest: Some(20), ..Default::default() }).unwrap());
+}
+
+/// The README's scale table: the lowest 10 modes over 101 speeds (0–4000 rpm) of the uniform
+/// shaft of `whirl::model::reference::uniform_shaft` with 24, 249, 1249 and 4999 elements
+/// (100, 1000, 5000 and 20 000 coordinates).
+#[divan::bench(args = [24, 249, 1249, 4999], sample_count = 1, sample_size = 1)]
+fn campbell_scale(b: divan::Bencher, n_elements: usize) {
+    let sys = System::new(&whirl::model::reference::uniform_shaft(n_elements).unwrap()).unwrap();
+    let speeds: Vec<f64> = (0..=100).map(|k| k as f64 * 40.0).collect();
+    b.bench(|| whirl::analysis::campbell::campbell(&sys, &speeds, 10, ModalOptions::default()).unwrap());
 }

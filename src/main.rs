@@ -569,7 +569,10 @@ fn run(cli: Cli) -> Result<(), Error> {
             let n = count_arg("--modes", n, 1, 10_000)?;
             let m = load(&model)?;
             let sys = System::new(&m)?;
-            let r = modes::analyze(&sys, speed, ModalOptions::default())?;
+            // a large model's lowest modes come from the sparse solver (the verdict then covers
+            // them, and the result says so); a small one's from the dense solver, all of them
+            let lowest = (sys.n > 80 && !sys.has_hysteresis()).then_some(n);
+            let r = modes::analyze(&sys, speed, ModalOptions { lowest, ..Default::default() })?;
             let out = ModesOut::of(&r, n);
             emit(json, &model, m.units, &out, || report::modes_table(&r, n, m.units))?;
             if svg.is_some() {

@@ -94,53 +94,8 @@ fn sparse_lowest_eigenvalues_equal_the_dense_ones_on_every_example() {
     }
 }
 
-/// A uniform steel shaft of `n` elements with two disks on damped, anisotropic bearings (the
-/// family of the README's scale table).
 fn uniform(n: usize) -> whirl::Model {
-    common::parse(&format!(
-        r#"
-units = "si"
-[[material]]
-name = "steel"
-density = 7810.0
-e = 211e9
-g = 81.2e9
-[[shaft]]
-  [[shaft.element]]
-  length = {l}
-  od = 0.05
-  material = "steel"
-  repeat = {n}
-[[disk]]
-station = {d1}
-od = 0.28
-bore = 0.05
-width = 0.07
-material = "steel"
-[[disk]]
-station = {d2}
-od = 0.35
-bore = 0.05
-width = 0.07
-material = "steel"
-[[bearing]]
-stations = [1, 0]
-kxx = 1e6
-kyy = 0.8e6
-cxx = 100.0
-cyy = 100.0
-[[bearing]]
-stations = [{last}, 0]
-kxx = 1e6
-kyy = 0.8e6
-cxx = 100.0
-cyy = 100.0
-"#,
-        l = 1.5 / n as f64,
-        d1 = n / 3 + 1,
-        d2 = 2 * n / 3 + 1,
-        last = n + 1
-    ))
+    whirl::model::reference::uniform_shaft(n).unwrap()
 }
 
 /// On a 40-element shaft (164 coordinates: the sparse path), the lowest ten modes of

@@ -124,7 +124,12 @@ fn extreme_model_values_are_refused_with_their_line() {
     assert!(e.contains("degrees of freedom") && e.contains("at most"), "{e}");
     // one too large for the dense solver loads, and an analysis that needs every eigenvalue
     // refuses it by name instead of allocating gigabytes
-    let big = whirl::io::model_file::parse(Path::new("m.toml"), &text.replacen("repeat = 6", "repeat = 2000", 1)).unwrap();
+    let big_text = text.replacen("repeat = 6", "repeat = 2000", 1).replacen("length = 0.25", "length = 0.00075", 1).replacen(
+        "stations = [7, 0]",
+        "stations = [2001, 0]",
+        1,
+    );
+    let big = whirl::io::model_file::parse(Path::new("m.toml"), &big_text).unwrap();
     let sys = whirl::assembly::System::new(&big).unwrap();
     let e = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 1000.0)).unwrap_err().to_string();
     assert!(e.contains("8004 degrees of freedom") && e.contains("sparse solver"), "{e}");

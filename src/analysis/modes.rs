@@ -379,7 +379,16 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
     let sol = match opt.lowest {
-        Some(k) if !sys.has_hysteresis() => solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?,
+        Some(k) if !sys.has_hysteresis() => {
+            let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
+            if sol.pairs.len() < sol.state_size / 2 {
+                warnings.push(format!(
+                    "only the {} roots of smallest |λ| were computed (the sparse solver): the stability verdict covers them; `whirl threshold` checks every mode",
+                    sol.pairs.len()
+                ));
+            }
+            sol
+        }
         _ => {
             solver::check_dense(sys.n)?;
             solver::solve(&sys.at(rpm, opt.assembly), true).map_err(|e| e.at_speed(rpm))?

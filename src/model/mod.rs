@@ -10,6 +10,7 @@ pub mod beam;
 pub mod builder;
 pub mod connection;
 pub mod law;
+pub mod reference;
 pub mod table;
 
 pub use beam::{BeamTheory, Material, Section};
