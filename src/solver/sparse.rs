@@ -16,9 +16,13 @@
 //! condensation is needed. σ = 0 (only K is factored) unless K is singular (a free-free
 //! rotor), when a small negative real shift keeps the arithmetic real.
 //!
-//! Every pair returned is checked against the quadratic pencil itself: the relative residual
-//! `‖(λ²M + λC + K) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖)` must be below 1e-9, and the number of
-//! converged pairs must be what was asked; otherwise the caller falls back to the dense solver.
+//! Repeated eigenvalues (a second Krylov run and Rayleigh–Ritz on the union) and close pairs
+//! (Rayleigh–Ritz on the run's span) are corrected as the theory manual's §5.6 describes. Every
+//! pair returned is checked against the quadratic pencil itself: the relative residual
+//! `‖(λ²M + λC + K) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖)` must be below 1e-7 (a guard against
+//! non-convergence; the accuracy against the dense solver is what `tests/sparse.rs` measures), and
+//! the number of converged pairs must be what was asked; otherwise a wider subspace is tried
+//! once, and then the caller falls back to the dense solver.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::SolveCore;
