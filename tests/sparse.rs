@@ -150,3 +150,24 @@ fn fast_threshold_equals_the_full_spectrum_search() {
         assert_eq!(fast.scan_speeds_rpm, full.scan_speeds_rpm);
     }
 }
+
+/// Above `FULL_CHECK_LIMIT` coordinates the threshold follows the tracked modes alone, and says
+/// so: on the uniform shaft with rotating (internal) damping, 160 elements (644 coordinates,
+/// unchecked) give the threshold that 140 elements (564, with the full-spectrum checks) give, to
+/// 1e-3 (the two meshes' own difference).
+#[test]
+fn unchecked_threshold_of_a_large_model_matches_a_checked_one() {
+    let with_damping = |n: usize| {
+        let mut m = uniform(n);
+        m.shafts[0].rotating_damping = 2e-4;
+        System::new(&m).unwrap()
+    };
+    let (big, small) = (with_damping(160), with_damping(140));
+    assert!(big.n > threshold::FULL_CHECK_LIMIT && small.n <= threshold::FULL_CHECK_LIMIT);
+    let set = ThresholdSettings::new(0.0, 6000.0);
+    let (tb, ts) = (threshold::threshold(&big, &set).unwrap(), threshold::threshold(&small, &set).unwrap());
+    let (a, b) = (tb.threshold_rpm.unwrap(), ts.threshold_rpm.unwrap());
+    assert!((a - b).abs() < 1e-3 * b, "{a} vs {b} rpm");
+    assert!(tb.warnings.iter().any(|w| w.contains("without the full-spectrum checks")));
+    assert!(!ts.warnings.iter().any(|w| w.contains("without the full-spectrum checks")));
+}

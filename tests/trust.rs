@@ -131,8 +131,12 @@ fn extreme_model_values_are_refused_with_their_line() {
     );
     let big = whirl::io::model_file::parse(Path::new("m.toml"), &big_text).unwrap();
     let sys = whirl::assembly::System::new(&big).unwrap();
-    let e = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 1000.0)).unwrap_err().to_string();
+    let set = whirl::analysis::threshold::ThresholdSettings::new(0.0, 1000.0);
+    let e = whirl::analysis::threshold::threshold_full_spectrum(&sys, &set).unwrap_err().to_string();
     assert!(e.contains("8004 degrees of freedom") && e.contains("sparse solver"), "{e}");
+    // while the threshold search's fast path answers, on the tracked modes, and says so
+    let t = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
+    assert!(t.warnings.iter().any(|w| w.contains("8004 coordinates")), "{:?}", t.warnings);
 }
 
 /// A FIFO or a device is not read (a FIFO blocked, /dev/zero was read until memory ran out).

@@ -19,7 +19,9 @@
 //! least-stable root), the search is redone on the full spectrum at every scan speed, so the
 //! answer is the full-spectrum one wherever the checks can see. The root is refined with the
 //! round-off allowance of the full solve at the bracket, so both paths cross zero at the same
-//! speed (to the 10⁻³ rpm of the root finder).
+//! speed (to the 10⁻³ rpm of the root finder). Above [`FULL_CHECK_LIMIT`] coordinates the full
+//! checks (dense solves) are not made: the threshold is the tracked modes', and its warnings say
+//! so.
 
 use serde::Serialize;
 
@@ -171,6 +173,11 @@ pub const TRACKED: usize = 8;
 /// The fast path's full-spectrum check interval, in scan speeds (module docs).
 pub const FULL_CHECK_EVERY: usize = 20;
 
+/// Above this many coordinates the fast path makes no full-spectrum checks (each would be a
+/// dense solve of over 1200 states, seconds to minutes): the threshold is that of the
+/// [`TRACKED`] lowest modes, and the result says so in its warnings.
+pub const FULL_CHECK_LIMIT: usize = 600;
+
 /// `u(Ω)` over the [`TRACKED`] lowest modes, with the round-off allowance of `scale` when given.
 fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<f64>) -> crate::Result<(f64, bool)> {
     Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, scale))
@@ -256,7 +263,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             expected: format!("need a positive scan step with at most 100000 steps over {lo}..{hi} rpm"),
         });
     }
-    let warnings = sys.model().check_range(lo, hi)?;
+    let mut warnings = sys.model().check_range(lo, hi)?;
     let n = ((hi - lo) / step).ceil() as usize;
     let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
     let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
@@ -267,7 +274,17 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
     // the bracket; the first disagreement in sign sends the search to the full spectrum
     let mut bracket_scale = None;
-    if fast {
+    let checked = !fast || sys.n <= FULL_CHECK_LIMIT;
+    if !checked {
+        warnings.push(format!(
+            "the model has {} coordinates: the threshold is that of the {TRACKED} lowest modes (the sparse solver), without the full-spectrum \
+             checks made up to {FULL_CHECK_LIMIT} coordinates",
+            sys.n
+        ));
+    }
+    // the modal solves that report the unstable or least-stable mode
+    let report_opt = if checked { opt } else { ModalOptions { lowest: Some(TRACKED), ..opt } };
+    if fast && checked {
         let kb = scan.iter().position(|x| x.0 > 0.0);
         let last = kb.unwrap_or(speeds.len() - 1);
         let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain([last, last.saturating_sub(1)]).collect();
@@ -313,7 +330,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         warnings,
     };
     let Some(kb) = u.iter().position(|&x| x > 0.0) else {
-        let r = modes::analyze(sys, hi, opt)?;
+        let r = modes::analyze(sys, hi, report_opt)?;
         out.least_stable_at_end = r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
         out.evaluations = evaluations + 1;
         return Ok(out);
@@ -339,7 +356,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         }
     };
     // on the fast path, no mode of the full spectrum may be unstable just below the root
-    if fast && root > lo {
+    if fast && checked && root > lo {
         evaluations += 1;
         if instability(sys, (root - (1e-4 * step).max(1e-3)).max(lo), opt)?.0 > 0.0 {
             return threshold_full_spectrum(sys, set);
@@ -348,8 +365,8 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     // the unstable mode just above the threshold, and the same mode just below, by MAC
     let h = (1e-4 * step).max(1e-3);
     let (up, down) = ((root + h).min(hi), (root - h).max(lo));
-    let above = modes::analyze(sys, up, opt)?;
-    let below = modes::analyze(sys, down, opt)?;
+    let above = modes::analyze(sys, up, report_opt)?;
+    let below = modes::analyze(sys, down, report_opt)?;
     evaluations += 2;
     let stuck = modes::stuck_spins(sys, up, opt);
     if let Some(m) = above.modes.iter().filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck)).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
