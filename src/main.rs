@@ -571,7 +571,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let sys = System::new(&m)?;
             // a large model's lowest modes come from the sparse solver (the verdict then covers
             // them, and the result says so); a small one's from the dense solver, all of them
-            let lowest = (sys.n > 80 && !sys.has_hysteresis()).then_some(n);
+            let lowest = modes::sparse_path(&sys).then_some(n);
             let r = modes::analyze(&sys, speed, ModalOptions { lowest, ..Default::default() })?;
             let out = ModesOut::of(&r, n);
             emit(json, &model, m.units, &out, || report::modes_table(&r, n, m.units))?;

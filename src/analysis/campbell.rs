@@ -86,7 +86,7 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // tracking needs the lowest 2n + 4 modes as candidates, no more; on a model that takes the
     // sparse solver (more than 80 coordinates), whose cost grows with the square of the modes
     // asked for, the lowest n + max(6, n/2)
-    let candidates = if sys.n > 80 { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
+    let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
     // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
@@ -98,8 +98,8 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
         for r in sweep(sys, chunk, opt)? {
             task.tick();
             match tracker.as_mut() {
-                None => tracker = Some(Tracker::new(r, n_modes)),
-                Some(t) => t.push(r),
+                None => tracker = Some(Tracker::new(&r, n_modes)),
+                Some(t) => t.push(&r),
             }
         }
     }
@@ -136,9 +136,9 @@ pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], w
 
 /// Track modes through precomputed modal results (see module docs).
 pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: Vec<String>) -> Campbell {
-    let mut t = Tracker::new(results[0].clone(), n_modes);
+    let mut t = Tracker::new(&results[0], n_modes);
     for r in &results[1..] {
-        t.push(r.clone());
+        t.push(r);
     }
     t.finish(speeds, warnings)
 }
@@ -163,7 +163,7 @@ fn push(t: &mut TrackedMode, m: &Mode, mac: f64) {
 
 impl Tracker {
     /// Start with the `n_modes` lowest modes of the first speed.
-    fn new(first: ModalResult, n_modes: usize) -> Tracker {
+    fn new(first: &ModalResult, n_modes: usize) -> Tracker {
         let n = n_modes.min(first.modes.len());
         let mut tracked: Vec<TrackedMode> = (0..n)
             .map(|k| TrackedMode {
@@ -177,7 +177,7 @@ impl Tracker {
                 mac: Vec::new(),
             })
             .collect();
-        let prev: Vec<Mode> = first.modes.into_iter().take(n).collect();
+        let prev: Vec<Mode> = first.modes.iter().take(n).cloned().collect();
         for (t, m) in tracked.iter_mut().zip(&prev) {
             push(t, m, 1.0);
         }
@@ -185,9 +185,9 @@ impl Tracker {
     }
 
     /// Follow the tracked modes to the next speed's result.
-    fn push(&mut self, r: ModalResult) {
+    fn push(&mut self, r: &ModalResult) {
         let n = self.n;
-        let cands: Vec<Mode> = r.modes.into_iter().take(2 * n + 4).collect();
+        let cands = &r.modes[..r.modes.len().min(2 * n + 4)];
         let got = match_by_mac(
             &self.prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             &cands.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),

@@ -251,6 +251,13 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
 }
 
+/// Whether the lowest modes of `sys` come from the sparse solver when only they are asked for:
+/// more than [`solver::DENSE_UP_TO`] coordinates and no hysteretic terms (whose per-mode
+/// iteration solves the whole pencil).
+pub fn sparse_path(sys: &System) -> bool {
+    sys.n > solver::DENSE_UP_TO && !sys.has_hysteresis()
+}
+
 /// The eigenvalues of the `k` modes of smallest |λ| at `rpm` (the sparse solver,
 /// [`solver::solve_lowest`]), as a [`Spectrum`] whose scale is that solve's. For a model
 /// without hysteretic terms; the threshold search follows these between full checks.

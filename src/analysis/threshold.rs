@@ -192,11 +192,6 @@ fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum,
     (sp.margin(), sp.neutral)
 }
 
-/// Whether the threshold search may take the fast path of the module docs.
-fn fast_path(sys: &System) -> bool {
-    sys.n > 80 && !sys.has_hysteresis()
-}
-
 /// The threshold at one relative tilt amplitude of the friction interfaces.
 #[derive(Clone, Debug, Serialize)]
 pub struct AmplitudeThreshold {
@@ -244,7 +239,7 @@ pub fn threshold_full_spectrum(sys: &System, set: &ThresholdSettings) -> crate::
 
 /// Find the threshold (module docs).
 pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Threshold> {
-    search(sys, set, fast_path(sys))
+    search(sys, set, modes::sparse_path(sys))
 }
 
 fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Threshold> {
@@ -345,10 +340,15 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             a
         } else {
             let f = |x: f64| if fast { tracked_instability(sys, x, opt, bracket_scale) } else { instability(sys, x, opt) }.map(|r| r.0);
-            // on the fast path the bracket's ends are re-evaluated with the full solve's allowance
-            let (fa, fb) = if fast { (f(a)?, f(b)?) } else { (fa, fb) };
-            if fast && !(fa < 0.0 && fb > 0.0) {
-                return threshold_full_spectrum(sys, set);
+            // on the checked fast path the bracket's ends are re-evaluated with the full solve's
+            // allowance (unchecked, the scan's values already are the tracked margins)
+            let rescaled = fast && bracket_scale.is_some();
+            let (fa, fb) = if rescaled { (f(a)?, f(b)?) } else { (fa, fb) };
+            if rescaled {
+                evaluations += 2;
+                if !(fa < 0.0 && fb > 0.0) {
+                    return threshold_full_spectrum(sys, set);
+                }
             }
             let ((a, b), n) = crate::root::illinois(f, (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
             evaluations += n;

@@ -5,7 +5,7 @@ use faer::Mat;
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::Lu;
 
-use super::{AssemblyOptions, SparseMatrix, System};
+use super::{Accumulate, AssemblyOptions, SparseMatrix, System};
 
 /// A rigid-body (zero-stiffness) mode found by [`unconstrained_mode`].
 #[derive(Clone, Debug)]
@@ -35,7 +35,7 @@ fn nullity(sys: &System) -> (usize, Option<usize>) {
     let mut ks = SparseMatrix::zeros(k.pattern());
     for (i, j, v) in k.entries() {
         if v != 0.0 {
-            super::Accumulate::accumulate(&mut ks, i, j, d[i] * v * d[j]);
+            ks.accumulate(i, j, d[i] * v * d[j]);
         }
     }
     let (count, v) = if n <= DENSE_LIMIT { dense_nullity(&ks) } else { sparse_nullity(&ks) };
@@ -77,15 +77,9 @@ fn sparse_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
     }
     let mut shifted = ks.clone();
     for i in 0..n {
-        super::Accumulate::accumulate(&mut shifted, i, i, 1e-14 * smax);
+        shifted.accumulate(i, i, 1e-14 * smax);
     }
-    let Ok(lu) = Lu::try_new_with_symbolic(
-        match faer::sparse::linalg::solvers::SymbolicLu::try_new(shifted.pattern().symbolic()) {
-            Ok(s) => s,
-            Err(_) => return (0, None),
-        },
-        shifted.as_faer(),
-    ) else {
+    let Some(Ok(lu)) = shifted.pattern().symbolic_lu().map(|s| Lu::try_new_with_symbolic(s, shifted.as_faer())) else {
         return (0, None);
     };
     let p = n.min(12);

@@ -73,9 +73,7 @@ pub struct System {
     pub reduction: Reduction,
     /// number of reduced coordinates
     pub n: usize,
-    /// the sparsity pattern every matrix of the system shares
-    pub pattern: Arc<Pattern>,
-    /// mass matrix (constant)
+    /// mass matrix (constant); its pattern is the one every matrix of the system shares
     pub m: SparseMatrix,
     /// constant stiffness (beams)
     pub k0: SparseMatrix,
@@ -182,7 +180,6 @@ impl System {
             c0: z(),
             g: z(),
             kcirc: z(),
-            pattern: pattern.clone(),
             loss_factors: Vec::new(),
             model: model.clone(),
             rigid: std::sync::OnceLock::new(),
@@ -224,7 +221,7 @@ impl System {
             if sh.loss_factor <= 0.0 {
                 continue;
             }
-            let (mut damping, mut circulatory) = (SparseMatrix::zeros(&self.pattern), SparseMatrix::zeros(&self.pattern));
+            let (mut damping, mut circulatory) = (SparseMatrix::zeros(self.m.pattern()), SparseMatrix::zeros(self.m.pattern()));
             for e in model.elements.iter().filter(|e| e.shaft == k) {
                 let bm = beam_matrices(&e.section, e.length, sh.theory);
                 let (xp, yp) = planes(e.left, e.right);
@@ -342,7 +339,7 @@ impl System {
     fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> SparseMatrices {
         let w = rpm_to_rad(rpm);
         let mut k = self.k0.clone();
-        let mut c = SparseMatrix::zeros(&self.pattern);
+        let mut c = SparseMatrix::zeros(self.m.pattern());
         c.axpy(w, &self.g);
         if !opt.undamped {
             c.axpy(1.0, &self.c0);

@@ -9,9 +9,10 @@
 //! keeps its place) and the whole diagonal. A rotor's matrices have about 24 entries a row, so
 //! a 5000-coordinate model's M, C and K take about 3 MB together instead of 600 MB dense.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use faer::Mat;
+use faer::sparse::linalg::solvers::SymbolicLu;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 
 /// A square compressed-column sparsity pattern with sorted row indices.
@@ -20,6 +21,9 @@ pub struct Pattern {
     n: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
+    /// the symbolic LU analysis (fill-reducing ordering) of the pattern, made when first asked
+    /// for and shared by every matrix over it, at every speed
+    symbolic_lu: OnceLock<Option<SymbolicLu<usize>>>,
 }
 
 impl Pattern {
@@ -35,7 +39,7 @@ impl Pattern {
         for j in 0..n {
             col_ptr[j + 1] += col_ptr[j];
         }
-        Pattern { n, col_ptr, row_idx: entries.into_iter().map(|(i, _)| i).collect() }
+        Pattern { n, col_ptr, row_idx: entries.into_iter().map(|(i, _)| i).collect(), symbolic_lu: OnceLock::new() }
     }
 
     /// Order of the matrix.
@@ -57,6 +61,11 @@ impl Pattern {
     /// The pattern as faer's symbolic matrix.
     pub fn symbolic(&self) -> SymbolicSparseColMatRef<'_, usize> {
         SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx)
+    }
+
+    /// The symbolic LU analysis of the pattern (computed once), `None` if faer refuses it.
+    pub fn symbolic_lu(&self) -> Option<SymbolicLu<usize>> {
+        self.symbolic_lu.get_or_init(|| SymbolicLu::try_new(self.symbolic()).ok()).clone()
     }
 
     /// (row, column) of every stored position, in value order.

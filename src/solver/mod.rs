@@ -133,6 +133,10 @@ mod tests {
     }
 }
 
+/// Models of at most this many coordinates take the dense solver even when only their lowest
+/// modes are asked for (it costs about a millisecond there, and is the reference).
+pub const DENSE_UP_TO: usize = 80;
+
 /// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by the sparse shift-invert solver
 /// ([`sparse`]), whose converged count and residuals are checked: when they fail, or the model
 /// is small (80 coordinates or fewer), the dense solver gives every pair instead. Returns more
@@ -143,7 +147,7 @@ pub fn solve_lowest(mats: &SparseMatrices, k: usize) -> crate::Result<Eigensolut
     let n = mats.k.n();
     // k pairs are 2k eigenvalues; a few more cover real (overdamped) roots among them
     let count = 2 * k + 4;
-    if n <= 80 || count >= n {
+    if n <= DENSE_UP_TO || count >= n {
         return solve(&mats.to_dense(), true);
     }
     let Some((lambda, q)) = sparse::lowest(mats, count) else {

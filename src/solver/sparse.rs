@@ -102,7 +102,7 @@ fn norm_inf(a: &SparseMatrix) -> f64 {
 
 /// The factorization of `K + σC + σ²M` if it is numerically regular: a solve of a fixed
 /// right-hand side must be finite with a small residual.
-fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Option<(Lu<usize, f64>, SparseMatrix)> {
+fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Option<Lu<usize, f64>> {
     let ks = SparseMatrix::combination(&[(1.0, &mats.k), (sigma, &mats.c), (sigma * sigma, &mats.m)]);
     let lu = Lu::try_new_with_symbolic(symbolic.clone(), ks.as_faer()).ok()?;
     let n = ks.n();
@@ -120,21 +120,21 @@ fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Op
     // a near-singular K amplifies the right-hand side by 1/σ_min: ‖x‖ ‖K‖ / ‖b‖ estimates the
     // condition number from below
     let knorm = norm_inf(&ks);
-    (rn <= 1e-8 * (knorm * xn + bn) && xn * knorm <= 1e13 * bn).then_some((lu, ks))
+    (rn <= 1e-8 * (knorm * xn + bn) && xn * knorm <= 1e13 * bn).then_some(lu)
 }
 
 /// The `count` eigenvalues nearest zero and their eigenvectors over the coordinates q
 /// (columns), or `None` when the solve did not converge to `count` verified pairs.
 pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
     let n = mats.k.n();
-    let symbolic = SymbolicLu::try_new(mats.k.pattern().symbolic()).ok()?;
+    let symbolic = mats.k.pattern().symbolic_lu()?;
     // w0² = mean of K_ii / M_ii over the coordinates with mass
     let ratios: Vec<f64> = (0..n).filter(|&i| mats.m.get(i, i) > 0.0).map(|i| (mats.k.get(i, i) / mats.m.get(i, i)).abs()).collect();
     let w0 = {
         let s = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
         if s > 0.0 && s.is_finite() { s.sqrt() } else { 1.0 }
     };
-    let (sigma, lu, _) = [0.0, -1e-3 * w0].into_iter().find_map(|s| factor(mats, &symbolic, s).map(|(lu, ks)| (s, lu, ks)))?;
+    let (sigma, lu) = [0.0, -1e-3 * w0].into_iter().find_map(|s| factor(mats, &symbolic, s).map(|lu| (s, lu)))?;
     let mut c_shift = mats.c.clone();
     c_shift.axpy(sigma, &mats.m);
     let op = ShiftInvert { lu, m: &mats.m, c_shift, sigma, w0, n };
@@ -210,9 +210,10 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
 }
 
 /// The `count` Ritz pairs of S of largest |θ| over the span of `vectors` improved by two steps
-/// of subspace iteration (Rayleigh–Ritz with an orthonormal basis of the span), among those that are eigenpairs of S (residual
-/// `‖S v − θ v‖ ≤ 1e-8 max|θ|`): the span of two runs' vectors holds each simple eigenvector
-/// twice, and the directions left over give Ritz values that are not eigenvalues.
+/// of subspace iteration (Rayleigh–Ritz with an orthonormal basis of the span), among those
+/// that are eigenpairs of S (residual `‖S v − θ v‖ ≤ 1e-8 max|θ|`): the span of two runs'
+/// vectors holds each simple eigenvector twice, and the directions left over give Ritz values
+/// that are not eigenvalues.
 fn rayleigh_ritz(op: &ShiftInvert<'_>, vectors: &Mat<c64>, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
     let mut basis = vectors.qr().compute_thin_Q();
     // two steps of subspace iteration first: the directions a run left least converged (the
@@ -220,9 +221,7 @@ fn rayleigh_ritz(op: &ShiftInvert<'_>, vectors: &Mat<c64>, count: usize) -> Opti
     for _ in 0..2 {
         basis = apply_complex(op, &basis).qr().compute_thin_Q();
     }
-    let sb = apply_complex(op, &basis);
-    let h = basis.adjoint() * &sb;
-    let (mu, w) = super::dense::eigen_complex(&h).ok()?;
+    let (sb, mu, w) = ritz(op, &basis)?;
     let top = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
     let mut order: Vec<usize> = (0..mu.len())
         .filter(|&k| {
@@ -239,6 +238,14 @@ fn rayleigh_ritz(op: &ShiftInvert<'_>, vectors: &Mat<c64>, count: usize) -> Opti
     let theta = order.iter().map(|&k| mu[k]).collect();
     let v = Mat::<c64>::from_fn(basis.ncols(), count, |i, j| w[(i, order[j])]);
     Some((theta, &basis * v))
+}
+
+/// The Ritz pairs of S over an orthonormal `basis`: `S V`, and the eigenvalues and (basis
+/// coordinates of the) eigenvectors of `H = Vᴴ S V`.
+fn ritz(op: &ShiftInvert<'_>, basis: &Mat<c64>) -> Option<(Mat<c64>, Vec<c64>, Mat<c64>)> {
+    let sb = apply_complex(op, basis);
+    let (mu, w) = super::dense::eigen_complex(&(basis.adjoint() * &sb)).ok()?;
+    Some((sb, mu, w))
 }
 
 /// `S X` for a complex X (S is real: its real and imaginary parts separately).
@@ -271,9 +278,7 @@ fn apply_complex(op: &ShiftInvert<'_>, x: &Mat<c64>) -> Mat<c64> {
 fn refine(op: &ShiftInvert<'_>, theta: &mut [c64], vecs: &mut Mat<c64>, bad: &[usize]) {
     let (ns, p) = (vecs.nrows(), vecs.ncols());
     let basis = vecs.qr().compute_thin_Q();
-    let sv = apply_complex(op, &basis);
-    let h = basis.adjoint() * &sv;
-    let Ok((mu, w)) = super::dense::eigen_complex(&h) else { return };
+    let Some((_, mu, w)) = ritz(op, &basis) else { return };
     for &j in bad {
         let t = theta[j];
         let Some(k) = (0..p).min_by(|&a, &b| (mu[a] - t).norm().total_cmp(&(mu[b] - t).norm())) else { continue };
