@@ -77,3 +77,68 @@ fn campbell_scale(b: divan::Bencher, n_elements: usize) {
     let speeds: Vec<f64> = (0..=100).map(|k| k as f64 * 40.0).collect();
     b.bench(|| whirl::analysis::campbell::campbell(&sys, &speeds, 10, ModalOptions::default()).unwrap());
 }
+
+/// The small dense kernel of the sparse solver: every eigenvalue of an upper Hessenberg matrix
+/// of 30 to 120 rows (the Ritz problem of an Arnoldi space), by whirl's double-shift QR
+/// (`solver::hqr`) and by faer's general solver (`solver::dense::eigen`, which first reduces
+/// the already Hessenberg matrix), on the same matrices.
+#[divan::bench(args = [30, 60, 120], sample_count = 20)]
+fn hessenberg_qr_whirl(b: divan::Bencher, n: usize) {
+    let h = hessenberg_test_matrix(n);
+    b.bench(|| {
+        let mut rows: Vec<f64> = (0..n * n).map(|k| h[(k / n, k % n)]).collect();
+        whirl::solver::hqr::eigenvalues(&mut rows, n).unwrap()
+    });
+}
+
+/// faer's side of [`hessenberg_qr_whirl`].
+#[divan::bench(args = [30, 60, 120], sample_count = 20)]
+fn hessenberg_qr_faer(b: divan::Bencher, n: usize) {
+    let h = hessenberg_test_matrix(n);
+    b.bench(|| {
+        let (mut re, mut im) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
+        let par = faer::Par::Seq;
+        let params = <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto().into();
+        let no = faer::linalg::evd::ComputeEigenvectors::No;
+        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(n, no, no, par, params));
+        faer::linalg::evd::evd_real(h.as_ref(), re.as_mut(), im.as_mut(), None, None, par, faer::dyn_stack::MemStack::new(&mut mem), params).unwrap();
+    });
+}
+
+/// The Hessenberg matrix of `n` Arnoldi steps on a shift-invert operator like the sparse
+/// solver's: a real block-diagonal S of 200 2×2 blocks whose eigenvalues are θ = 1/λ for the
+/// lightly damped λ_k = k² (−0.01 + i), from a fixed start vector (Gram–Schmidt twice).
+fn hessenberg_test_matrix(n: usize) -> faer::Mat<f64> {
+    let ns = 400;
+    let apply = |x: &[f64]| -> Vec<f64> {
+        let mut y = vec![0.0; ns];
+        for k in 0..ns / 2 {
+            let w = ((k + 1) * (k + 1)) as f64;
+            let theta = faer::c64::new(1.0, 0.0) / faer::c64::new(-0.01 * w, w);
+            let (a, b) = (theta.re, theta.im);
+            y[2 * k] = a * x[2 * k] + b * x[2 * k + 1];
+            y[2 * k + 1] = -b * x[2 * k] + a * x[2 * k + 1];
+        }
+        y
+    };
+    let mut v: Vec<Vec<f64>> = vec![(0..ns).map(|i| 1.0 + (i % 7) as f64 * 0.1).collect()];
+    let nrm = v[0].iter().map(|x| x * x).sum::<f64>().sqrt();
+    v[0].iter_mut().for_each(|x| *x /= nrm);
+    let mut h = faer::Mat::<f64>::zeros(n, n);
+    for j in 0..n {
+        let mut w = apply(&v[j]);
+        for _ in 0..2 {
+            for (i, vi) in v.iter().enumerate() {
+                let d: f64 = vi.iter().zip(&w).map(|(a, b)| a * b).sum();
+                h[(i, j)] += d;
+                w.iter_mut().zip(vi).for_each(|(x, y)| *x -= d * y);
+            }
+        }
+        let beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if j + 1 < n {
+            h[(j + 1, j)] = beta;
+            v.push(w.into_iter().map(|x| x / beta).collect());
+        }
+    }
+    h
+}

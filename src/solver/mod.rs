@@ -8,6 +8,7 @@
 //! needed (Campbell diagrams, `modes --count`) on models of more than 80 coordinates.
 
 pub mod dense;
+pub mod hqr;
 pub mod sparse;
 pub mod state;
 

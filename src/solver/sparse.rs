@@ -1,8 +1,8 @@
 //! The lowest eigenpairs of `(λ² M + λ C + K) q = 0` straight from the sparse matrices, by
-//! shift-invert: faer's restarted Krylov–Schur `partial_eigen` on the operator
-//! `S = (A − σB)⁻¹ B` of the first-order pencil, whose eigenvalues `θ = 1/(λ − σ)` of largest
-//! |θ| are the λ nearest the shift σ — the partial solve ROSS gets from ARPACK, without ever
-//! forming a dense matrix.
+//! shift-invert: an Arnoldi run ([`arnoldi`]; faer's restarted Krylov–Schur `partial_eigen` if
+//! it does not converge) on the operator `S = (A − σB)⁻¹ B` of the first-order pencil, whose
+//! eigenvalues `θ = 1/(λ − σ)` of largest |θ| are the λ nearest the shift σ — the partial solve
+//! ROSS gets from ARPACK, without ever forming a dense matrix.
 //!
 //! With the state `z = (q, p)`, `p = q̇ / w0` (w0 a typical frequency, so that both halves have
 //! the same scale), the pencil is `A z = λ B z` with `A = [0, w0 I; −K, −w0 C]` and
@@ -181,8 +181,9 @@ fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
 }
 
-/// One restarted Krylov–Schur run for the `count` eigenvalues of S of largest |θ|, from the
-/// `which`-th deterministic start vector; `None` when fewer converged.
+/// The `count` eigenvalues of S of largest |θ| and their vectors, from the `which`-th
+/// deterministic start vector: [`arnoldi`] first, faer's restarted Krylov–Schur when that does
+/// not converge within its largest space; `None` when neither does.
 fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Option<(Vec<c64>, Mat<c64>)> {
     let ns = 2 * op.n;
     let mut seed = 0x2545_f491_4f6c_dd1du64 ^ (which.wrapping_mul(0x9e37_79b9_7f4a_7c15));
@@ -193,6 +194,9 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
         (seed % 10_000) as f64 / 10_000.0 - 0.5
     });
     v0 /= v0.norm_l2();
+    if let Some(found) = arnoldi(op, count, widen, v0.as_ref()) {
+        return Some(found);
+    }
     let params = PartialEigenParams {
         // the smallest subspace that converged on the models measured (uniform shafts of 100 to
         // 5000 elements, the shipped examples); a second try doubles it
@@ -207,6 +211,90 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
     let mut theta = vec![c64::new(0.0, 0.0); count];
     let info = partial_eigen(vecs.as_mut(), &mut theta, op, v0.as_ref(), f64::EPSILON * 128.0, par, MemStack::new(&mut mem), params);
     (info.n_converged_eigen >= count).then_some((theta, vecs))
+}
+
+/// Arnoldi without restarts: the Krylov space `span{v0, S v0, …, S^(m−1) v0}` grows, with an
+/// orthonormal basis V (classical Gram–Schmidt, twice) and the Hessenberg matrix
+/// `H = Vᵀ S V` of the Arnoldi relation `S V_m = V_m H_m + β v_(m+1) e_mᵀ`, until the `count`
+/// Ritz values of largest |θ| have converged: a Ritz pair `(θ, V y)` has the residual
+/// `‖S V y − θ V y‖ = β |e_mᵀ y|` (Saad, *Numerical Methods for Large Eigenvalue Problems*,
+/// §6.2), which must be below `1e-12 |θ|` (or `1e-14 max|θ|`, the round-off floor). The space is
+/// checked at `2 count + 10` vectors and then every `count / 2 + 2` more, up to
+/// `widen · (4 count + 40)`;
+/// `None` when it has not converged by then. For the few dozen eigenvalues of shift-invert,
+/// which converge fast, this costs one small dense eigen-solve per check instead of the
+/// restarted method's one per restart.
+fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_, f64>) -> Option<(Vec<c64>, Mat<c64>)> {
+    let ns = 2 * op.n;
+    let mmax = (widen * (4 * count + 40)).min(ns);
+    let mut check = (2 * count + 10).min(mmax);
+    let mut v = Mat::<f64>::zeros(ns, mmax + 1);
+    let mut h = Mat::<f64>::zeros(mmax + 1, mmax);
+    v.col_mut(0).copy_from(v0);
+    let mut w = vec![0.0; ns];
+    for j in 0..mmax {
+        op.apply_one(v.col(j).try_as_col_major().expect("contiguous column").as_slice(), &mut w);
+        let mut wc = Col::<f64>::from_fn(ns, |i| w[i]);
+        for _ in 0..2 {
+            let basis = v.get(.., 0..j + 1);
+            let proj = basis.transpose() * &wc;
+            wc -= basis * &proj;
+            for i in 0..=j {
+                h[(i, j)] += proj[i];
+            }
+        }
+        let beta = wc.norm_l2();
+        h[(j + 1, j)] = beta;
+        let m = j + 1;
+        // an invariant subspace (β = 0 to round-off) holds its Ritz pairs exactly
+        let invariant = !(beta > 1e-14 * h.get(0..m, 0..m).norm_max());
+        if m == check || m == mmax || invariant {
+            if let Some(found) = converged(&v, &h, m, count, if invariant { 0.0 } else { beta }) {
+                if std::env::var("PDBG").is_ok() {
+                    eprintln!("arnoldi m={m} count={count}");
+                }
+                return Some(found);
+            }
+            if invariant {
+                return None;
+            }
+            check = (check + count / 2 + 2).min(mmax);
+        }
+        v.col_mut(j + 1).copy_from(&wc * faer::Scale(1.0 / beta));
+    }
+    None
+}
+
+/// The `count` Ritz pairs of largest |θ| of an Arnoldi space of `m` vectors with residual factor
+/// β (see [`arnoldi`]), if all have converged. The Ritz values are the eigenvalues of `H_m`
+/// (eigenvalues only, [`super::hqr`]); each wanted one's vector `y` comes from inverse iteration on the
+/// Hessenberg `H_m − θI` ([`super::hqr::null_vector`]), a solve of O(m²).
+fn converged(v: &Mat<f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> Option<(Vec<c64>, Mat<c64>)> {
+    if m < count {
+        return None;
+    }
+    let hm = h.get(0..m, 0..m);
+    let mut hv: Vec<f64> = (0..m * m).map(|k| hm[(k / m, k % m)]).collect();
+    let mu = super::hqr::eigenvalues(&mut hv, m)?;
+    let size: Vec<f64> = mu.iter().map(|x| x.norm()).collect();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| size[b].total_cmp(&size[a]));
+    order.truncate(count);
+    let top = size[order[0]];
+    let mut ys = Mat::<c64>::zeros(m, count);
+    // the smallest |θ| converge last: they are checked first
+    for (j, &k) in order.iter().enumerate().rev() {
+        let y = super::hqr::null_vector(hm, mu[k]);
+        if !(beta * y[m - 1].norm() <= (1e-12 * size[k]).max(1e-14 * top)) {
+            return None;
+        }
+        ys.col_mut(j).copy_from(&y);
+    }
+    let basis = v.get(.., 0..m);
+    let (yr, yi) = (Mat::<f64>::from_fn(m, count, |i, j| ys[(i, j)].re), Mat::<f64>::from_fn(m, count, |i, j| ys[(i, j)].im));
+    let (xr, xi) = (basis * &yr, basis * &yi);
+    let x = Mat::<c64>::from_fn(v.nrows(), count, |i, j| c64::new(xr[(i, j)], xi[(i, j)]));
+    Some((order.iter().map(|&k| mu[k]).collect(), x))
 }
 
 /// The `count` Ritz pairs of S of largest |θ| over the span of `vectors` improved by two steps
@@ -272,8 +360,8 @@ fn apply_complex(op: &ShiftInvert<'_>, x: &Mat<c64>) -> Mat<c64> {
 /// Rayleigh–Ritz on the operator S over the span of the Krylov eigenvectors: with V an
 /// orthonormal basis of that span, `H = Vᴴ S V` (a dense problem of the size of the span) has
 /// every eigenpair of S whose vector lies in the span exactly. This recovers the vectors of
-/// nearly repeated eigenvalues (an x and a y mode a hair apart), which the Krylov–Schur
-/// back-substitution can mix. Only the pairs in `bad` are replaced, each by the Ritz pair whose
+/// nearly repeated eigenvalues (an x and a y mode a hair apart), which a Krylov run
+/// can mix. Only the pairs in `bad` are replaced, each by the Ritz pair whose
 /// θ is nearest to its own (within 1e-6 relative).
 fn refine(op: &ShiftInvert<'_>, theta: &mut [c64], vecs: &mut Mat<c64>, bad: &[usize]) {
     let (ns, p) = (vecs.nrows(), vecs.ncols());
@@ -299,9 +387,13 @@ fn residual(mats: &SparseMatrices, l: c64, q: faer::ColRef<'_, c64>) -> f64 {
     let n = q.nrows();
     let l2 = l * l;
     let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());
+    let (col_ptr, row_idx) = mats.k.pattern().columns();
     let mut r = vec![c64::new(0.0, 0.0); n];
-    for (idx, (i, j, _)) in mats.k.entries().enumerate() {
-        r[i] += (l2 * m[idx] + l * c[idx] + c64::new(k[idx], 0.0)) * q[j];
+    for j in 0..n {
+        let qj = q[j];
+        for idx in col_ptr[j]..col_ptr[j + 1] {
+            r[row_idx[idx]] += (l2 * m[idx] + l * c[idx] + c64::new(k[idx], 0.0)) * qj;
+        }
     }
     let rn = r.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max);
     let qn = (0..n).map(|i| q[i].norm_sqr()).fold(0.0, f64::max);
