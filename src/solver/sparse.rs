@@ -181,9 +181,19 @@ fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
 }
 
+/// Models of up to this many coordinates try [`arnoldi`] first. Measured (lowest modes, 101
+/// speeds, on a noisy 2-core machine): the single Arnoldi run is faster than the restarted
+/// Krylov–Schur on models of a few hundred coordinates (the single-disk rotor's 108: 2.2 →
+/// 1.1 ms a speed; a 404-coordinate shaft 0.38 → 0.33 s); on thousands the evidence is mixed
+/// (the 5000-coordinate reference shaft 4.1 → 9.3 s, where the Gram–Schmidt against every
+/// vector of an unrestarted space dominates, but a 4004-coordinate shaft 4.2 → 3.3 s), so the
+/// restarted method, measured for the scale table, is kept there.
+pub const ARNOLDI_UP_TO: usize = 600;
+
 /// The `count` eigenvalues of S of largest |θ| and their vectors, from the `which`-th
-/// deterministic start vector: [`arnoldi`] first, faer's restarted Krylov–Schur when that does
-/// not converge within its largest space; `None` when neither does.
+/// deterministic start vector: on a model of at most [`ARNOLDI_UP_TO`] coordinates [`arnoldi`]
+/// first, and faer's restarted Krylov–Schur above or when that does not converge within its
+/// largest space; `None` when neither does.
 fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Option<(Vec<c64>, Mat<c64>)> {
     let ns = 2 * op.n;
     let mut seed = 0x2545_f491_4f6c_dd1du64 ^ (which.wrapping_mul(0x9e37_79b9_7f4a_7c15));
@@ -194,8 +204,10 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
         (seed % 10_000) as f64 / 10_000.0 - 0.5
     });
     v0 /= v0.norm_l2();
-    if let Some(found) = arnoldi(op, count, widen, v0.as_ref()) {
-        return Some(found);
+    if op.n <= ARNOLDI_UP_TO {
+        if let Some(found) = arnoldi(op, count, widen, v0.as_ref()) {
+            return Some(found);
+        }
     }
     let params = PartialEigenParams {
         // the smallest subspace that converged on the models measured (uniform shafts of 100 to
