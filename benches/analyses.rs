@@ -85,10 +85,7 @@ fn campbell_scale(b: divan::Bencher, n_elements: usize) {
 #[divan::bench(args = [30, 60, 120], sample_count = 20)]
 fn hessenberg_qr_whirl(b: divan::Bencher, n: usize) {
     let h = hessenberg_test_matrix(n);
-    b.bench(|| {
-        let mut rows: Vec<f64> = (0..n * n).map(|k| h[(k / n, k % n)]).collect();
-        whirl::solver::hqr::eigenvalues(&mut rows, n).unwrap()
-    });
+    b.bench(|| whirl::solver::hqr::eigenvalues(h.as_ref()).unwrap());
 }
 
 /// faer's side of [`hessenberg_qr_whirl`].

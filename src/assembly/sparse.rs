@@ -68,13 +68,13 @@ impl Pattern {
         self.symbolic_lu.get_or_init(|| SymbolicLu::try_new(self.symbolic()).ok()).clone()
     }
 
-    /// (row, column) of every stored position, in value order.
     /// The compressed columns: column j's entries are `col_ptr[j]..col_ptr[j + 1]` of the
     /// values, in the rows `row_idx` of those positions.
     pub fn columns(&self) -> (&[usize], &[usize]) {
         (&self.col_ptr, &self.row_idx)
     }
 
+    /// (row, column) of every stored position, in value order.
     fn positions(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.n).flat_map(move |j| (self.col_ptr[j]..self.col_ptr[j + 1]).map(move |k| (self.row_idx[k], j)))
     }

@@ -19,11 +19,14 @@
 
 use faer::{Col, MatRef, c64};
 
-/// The eigenvalues of the upper Hessenberg `h` (`n × n`, row-major, entries below the
-/// subdiagonal ignored; overwritten), or `None` when an eigenvalue needed more than 60
-/// iterations (the callers then use faer's solver).
-pub fn eigenvalues(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
-    assert_eq!(h.len(), n * n);
+/// The eigenvalues of the square upper Hessenberg `h` (entries below the subdiagonal ignored),
+/// or `None` when an eigenvalue needed more than 60 iterations (the callers then use faer's
+/// solver).
+pub fn eigenvalues(h: MatRef<'_, f64>) -> Option<Vec<c64>> {
+    let n = h.nrows();
+    assert_eq!(h.ncols(), n);
+    // row-major, so that the reflectors' row updates run along rows
+    let mut h: Vec<f64> = (0..n * n).map(|k| if k / n > k % n + 1 { 0.0 } else { h[(k / n, k % n)] }).collect();
     let mut out = vec![c64::new(0.0, 0.0); n];
     if n == 0 {
         return Some(out);
@@ -304,8 +307,7 @@ mod tests {
         cases.push(Mat::from_fn(9, 9, |i, j| if i > j + 1 || (i == 5 && j == 4) { 0.0 } else { (i + 2 * j) as f64 * 0.3 - 2.0 }));
         for a in cases {
             let n = a.nrows();
-            let mut h: Vec<f64> = (0..n * n).map(|k| a[(k / n, k % n)]).collect();
-            let mine = eigenvalues(&mut h, n).expect("converges");
+            let mine = eigenvalues(a.as_ref()).expect("converges");
             let (theirs, _) = crate::solver::dense::eigen(&a, false).unwrap();
             let d = distance(&mine, &theirs);
             assert!(d <= 1e-10 * a.norm_max() * n as f64, "n = {n}: {d}");
@@ -319,8 +321,7 @@ mod tests {
         let n = 30;
         let a =
             Mat::<f64>::from_fn(n, n, |i, j| if i > j + 1 { 0.0 } else { ((i * 31 + j * 17) % 11) as f64 / 5.0 - 1.0 + if i == j + 1 { 2.0 } else { 0.0 } });
-        let mut h: Vec<f64> = (0..n * n).map(|k| a[(k / n, k % n)]).collect();
-        let theta = eigenvalues(&mut h, n).unwrap();
+        let theta = eigenvalues(a.as_ref()).unwrap();
         assert!(theta.iter().any(|t| t.im != 0.0));
         let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
         for t in theta {

@@ -232,8 +232,7 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
 /// `‖S V y − θ V y‖ = β |e_mᵀ y|` (Saad, *Numerical Methods for Large Eigenvalue Problems*,
 /// §6.2), which must be below `1e-12 |θ|` (or `1e-14 max|θ|`, the round-off floor). The space is
 /// checked at `2 count + 10` vectors and then every `count / 2 + 2` more, up to
-/// `widen · (4 count + 40)`;
-/// `None` when it has not converged by then. For the few dozen eigenvalues of shift-invert,
+/// `widen · (4 count + 40)`; `None` when it has not converged by then. For the few dozen eigenvalues of shift-invert,
 /// which converge fast, this costs one small dense eigen-solve per check instead of the
 /// restarted method's one per restart.
 fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_, f64>) -> Option<(Vec<c64>, Mat<c64>)> {
@@ -262,9 +261,6 @@ fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_
         let invariant = !(beta > 1e-14 * h.get(0..m, 0..m).norm_max());
         if m == check || m == mmax || invariant {
             if let Some(found) = converged(&v, &h, m, count, if invariant { 0.0 } else { beta }) {
-                if std::env::var("PDBG").is_ok() {
-                    eprintln!("arnoldi m={m} count={count}");
-                }
                 return Some(found);
             }
             if invariant {
@@ -286,24 +282,25 @@ fn converged(v: &Mat<f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> O
         return None;
     }
     let hm = h.get(0..m, 0..m);
-    let mut hv: Vec<f64> = (0..m * m).map(|k| hm[(k / m, k % m)]).collect();
-    let mu = super::hqr::eigenvalues(&mut hv, m)?;
+    let mu = super::hqr::eigenvalues(hm)?;
     let size: Vec<f64> = mu.iter().map(|x| x.norm()).collect();
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| size[b].total_cmp(&size[a]));
     order.truncate(count);
     let top = size[order[0]];
-    let mut ys = Mat::<c64>::zeros(m, count);
+    // the real and imaginary parts of the wanted y, for the products with the real basis
+    let (mut yr, mut yi) = (Mat::<f64>::zeros(m, count), Mat::<f64>::zeros(m, count));
     // the smallest |θ| converge last: they are checked first
     for (j, &k) in order.iter().enumerate().rev() {
         let y = super::hqr::null_vector(hm, mu[k]);
         if !(beta * y[m - 1].norm() <= (1e-12 * size[k]).max(1e-14 * top)) {
             return None;
         }
-        ys.col_mut(j).copy_from(&y);
+        for i in 0..m {
+            (yr[(i, j)], yi[(i, j)]) = (y[i].re, y[i].im);
+        }
     }
     let basis = v.get(.., 0..m);
-    let (yr, yi) = (Mat::<f64>::from_fn(m, count, |i, j| ys[(i, j)].re), Mat::<f64>::from_fn(m, count, |i, j| ys[(i, j)].im));
     let (xr, xi) = (basis * &yr, basis * &yi);
     let x = Mat::<c64>::from_fn(v.nrows(), count, |i, j| c64::new(xr[(i, j)], xi[(i, j)]));
     Some((order.iter().map(|&k| mu[k]).collect(), x))
@@ -372,9 +369,9 @@ fn apply_complex(op: &ShiftInvert<'_>, x: &Mat<c64>) -> Mat<c64> {
 /// Rayleigh–Ritz on the operator S over the span of the Krylov eigenvectors: with V an
 /// orthonormal basis of that span, `H = Vᴴ S V` (a dense problem of the size of the span) has
 /// every eigenpair of S whose vector lies in the span exactly. This recovers the vectors of
-/// nearly repeated eigenvalues (an x and a y mode a hair apart), which a Krylov run
-/// can mix. Only the pairs in `bad` are replaced, each by the Ritz pair whose
-/// θ is nearest to its own (within 1e-6 relative).
+/// nearly repeated eigenvalues (an x and a y mode a hair apart), which a Krylov run can mix.
+/// Only the pairs in `bad` are replaced, each by the Ritz pair whose θ is nearest to its own
+/// (within 1e-6 relative).
 fn refine(op: &ShiftInvert<'_>, theta: &mut [c64], vecs: &mut Mat<c64>, bad: &[usize]) {
     let (ns, p) = (vecs.nrows(), vecs.ncols());
     let basis = vecs.qr().compute_thin_Q();
