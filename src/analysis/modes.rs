@@ -465,16 +465,18 @@ fn make_mode(model: &crate::Model, s: f64, w: f64, tol: f64, fr: &[f64], fi: &[f
     let z1 = model.nodes.iter().map(|n| n.z).fold(f64::NEG_INFINITY, f64::max);
     let span = (z1 - z0).max(1e-9);
     fn largest(v: &[[f64; 2]], comps: [usize; 2], nodes: &mut dyn Iterator<Item = usize>) -> (usize, f64) {
+        // compared by squared amplitude (no hypot per component: this runs on every mode)
         let mut best = (0usize, 0.0f64);
         for n in nodes {
             for c in comps {
-                let a = v[4 * n + c][0].hypot(v[4 * n + c][1]);
-                if a > best.1 {
-                    best = (4 * n + c, a);
+                let [re, im] = v[4 * n + c];
+                let a2 = re * re + im * im;
+                if a2 > best.1 {
+                    best = (4 * n + c, a2);
                 }
             }
         }
-        best
+        (best.0, best.1.sqrt())
     }
     let t = largest(&v, [0, 1], &mut (0..nn));
     let r = largest(&v, [2, 3], &mut (0..nn));

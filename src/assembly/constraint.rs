@@ -18,8 +18,9 @@ pub struct RigidMode {
     pub direction: &'static str,
 }
 
-/// Above this many coordinates the rule is applied through a sparse factorization (below, a
-/// dense SVD).
+/// Up to this many coordinates a rigid-body mode the sparse rule finds (or a stiffness it cannot
+/// factor) is counted again by a dense SVD, the reference; a model without one, the common
+/// case, never forms a dense matrix (the SVD of a 108-coordinate rotor took 3 ms of a 4 ms load).
 const DENSE_LIMIT: usize = 400;
 
 /// How many rigid-body modes the Jacobi-scaled stiffness has, and the coordinate that moves most
@@ -38,7 +39,13 @@ fn nullity(sys: &System) -> (usize, Option<usize>) {
             ks.accumulate(i, j, d[i] * v * d[j]);
         }
     }
-    let (count, v) = if n <= DENSE_LIMIT { dense_nullity(&ks) } else { sparse_nullity(&ks) };
+    // the sparse rule first (no dense matrix); a model it finds a rigid-body mode in, or cannot
+    // factor, of at most DENSE_LIMIT coordinates gets the exact count and vector of the SVD
+    let (count, v) = match sparse_nullity(&ks) {
+        Some((0, v)) => (0, v),
+        _ if n <= DENSE_LIMIT => dense_nullity(&ks),
+        found => found.unwrap_or((0, None)),
+    };
     let moves = v.and_then(|v| (0..n).max_by(|&a, &b| (v[a] * d[a]).abs().total_cmp(&(v[b] * d[b]).abs())));
     (count, moves)
 }
@@ -57,8 +64,11 @@ fn dense_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
 /// The rule of [`dense_nullity`] without a dense matrix: σ_max by power iteration on `KᵀK`, the
 /// smallest singular values by block inverse iteration on `(KᵀK + δ)⁻¹` (one sparse LU of
 /// `K + δI`, δ = 1e-14 σ_max, far below the 1e-12 threshold) with twelve vectors and a
-/// Rayleigh–Ritz step: `K V` of the converged block has the smallest singular values of K.
-fn sparse_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
+/// Rayleigh–Ritz step: `K V` of the converged block has the smallest singular values of K
+/// (bounds from above: a count of 0 means every singular value of K is above the threshold,
+/// up to the power iteration's estimate of σ_max). `None` when the shifted matrix cannot be
+/// factored.
+fn sparse_nullity(ks: &SparseMatrix) -> Option<(usize, Option<Vec<f64>>)> {
     let n = ks.n();
     let mut x: Vec<f64> = (0..n).map(|i| 1.0 + ((i * 7919) % 13) as f64 * 0.05).collect();
     let mut smax = 0.0;
@@ -80,7 +90,7 @@ fn sparse_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
         shifted.accumulate(i, i, 1e-14 * smax);
     }
     let Some(Ok(lu)) = shifted.pattern().symbolic_lu().map(|s| Lu::try_new_with_symbolic(s, shifted.as_faer())) else {
-        return (0, None);
+        return None;
     };
     let p = n.min(12);
     let mut v = Mat::<f64>::from_fn(n, p, |i, j| (((i + 1) * (j + 3) * 2654435761usize) % 1000) as f64 / 1000.0 - 0.5);
@@ -89,7 +99,7 @@ fn sparse_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
         lu.solve_in_place_with_conj(Conj::No, v.as_mut());
         v = v.qr().compute_thin_Q();
         if !(0..n).all(|i| (0..p).all(|j| v[(i, j)].is_finite())) {
-            return (0, None);
+            return None;
         }
     }
     // Rayleigh–Ritz: the singular values of K V (n × p)
@@ -102,13 +112,13 @@ fn sparse_nullity(ks: &SparseMatrix) -> (usize, Option<Vec<f64>>) {
             kv[(i, j)] = y[i];
         }
     }
-    let Ok(svd) = kv.thin_svd() else { return (0, None) };
+    let Ok(svd) = kv.thin_svd() else { return None };
     let s = svd.S();
     let count = (0..p).filter(|&i| !(s[i] > 1e-12 * smax)).count();
     // the right singular vector of the smallest, back in the coordinates: V w
     let w = svd.V().col(p - 1).to_owned();
     let vec = (count > 0).then(|| (0..n).map(|i| (0..p).map(|j| v[(i, j)] * w[j]).sum()).collect());
-    (count, vec)
+    Some((count, vec))
 }
 
 /// The one rigid-body rule, for the load-time check and the analyses alike: the stiffness at
@@ -148,7 +158,7 @@ mod tests {
     /// none, the same chain free has one (and a free pair of chains two).
     #[test]
     fn sparse_nullity_matches_the_dense_svd() {
-        for (n, grounds) in [(500usize, vec![0usize]), (500, vec![]), (501, vec![250])] {
+        for (n, grounds) in [(500usize, vec![0usize]), (500, vec![]), (501, vec![250]), (9, vec![4]), (9, vec![]), (28, vec![3]), (28, vec![]), (29, vec![0])] {
             let mut k = Mat::<f64>::zeros(n, n);
             for i in 0..n - 1 {
                 // two chains when n is odd: no spring across the middle
@@ -167,7 +177,7 @@ mod tests {
             let z = Mat::<f64>::zeros(n, n);
             let ks = crate::assembly::SparseMatrices::from_dense(&z, &z, &k).k;
             let (dc, _) = dense_nullity(&ks);
-            let (sc, v) = sparse_nullity(&ks);
+            let (sc, v) = sparse_nullity(&ks).unwrap();
             assert_eq!(dc, sc, "n = {n}, grounds {grounds:?}");
             assert_eq!(v.is_some(), sc > 0);
         }

@@ -25,12 +25,13 @@
 //! once, and then the caller falls back to the dense solver.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::SolveCore;
 use faer::matrix_free::LinOp;
 use faer::matrix_free::eigen::{PartialEigenParams, partial_eigen, partial_eigen_scratch};
 use faer::prelude::*;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::{Conj, Mat, MatMut, MatRef, Par};
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 
 use crate::assembly::{SparseMatrices, SparseMatrix};
 
@@ -47,17 +48,28 @@ struct ShiftInvert<'a> {
 }
 
 impl ShiftInvert<'_> {
+    /// `y = S x` (module docs): the right-hand side `−w0 M x₂ − (C + σM) x₁` in one pass over
+    /// the pattern M and C + σM share, solved in place in y₁.
     fn apply_one(&self, x: &[f64], y: &mut [f64]) {
         let n = self.n;
         let (x1, x2) = x.split_at(n);
-        let mut r = vec![0.0; n];
-        self.m.mul_add(-self.w0, x2, &mut r);
-        self.c_shift.mul_add(-1.0, x1, &mut r);
-        let mut col = Mat::<f64>::from_fn(n, 1, |i, _| r[i]);
-        self.lu.solve_in_place_with_conj(Conj::No, col.as_mut());
-        for i in 0..n {
-            y[i] = col[(i, 0)];
-            y[n + i] = (x1[i] + self.sigma * col[(i, 0)]) / self.w0;
+        let (y1, y2) = y.split_at_mut(n);
+        y1.fill(0.0);
+        let (col_ptr, row_idx) = self.m.pattern().columns();
+        let (m, c) = (self.m.values(), self.c_shift.values());
+        for j in 0..n {
+            let (a, b) = (self.w0 * x2[j], x1[j]);
+            if a == 0.0 && b == 0.0 {
+                continue;
+            }
+            let r = col_ptr[j]..col_ptr[j + 1];
+            for ((&i, &mv), &cv) in row_idx[r.clone()].iter().zip(&m[r.clone()]).zip(&c[r]) {
+                y1[i] -= mv * a + cv * b;
+            }
+        }
+        self.lu.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(y1, n, 1));
+        for ((y2, &x1), &y1) in y2.iter_mut().zip(x1).zip(y1.iter()) {
+            *y2 = (x1 + self.sigma * y1) / self.w0;
         }
     }
 }
@@ -239,36 +251,43 @@ fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_
     let ns = 2 * op.n;
     let mmax = (widen * (4 * count + 40)).min(ns);
     let mut check = (2 * count + 10).min(mmax);
-    let mut v = Mat::<f64>::zeros(ns, mmax + 1);
-    let mut h = Mat::<f64>::zeros(mmax + 1, mmax);
-    v.col_mut(0).copy_from(v0);
+    // the basis, column-major, and H, grown a column at a time (most runs end at the first
+    // check: no zeroed storage for the largest space)
+    let mut v: Vec<f64> = Vec::with_capacity(ns * (check + 1));
+    v.extend(v0.iter());
+    let mut h = Mat::<f64>::zeros(check + 1, check);
     let mut w = vec![0.0; ns];
+    let mut proj = vec![0.0; mmax];
     for j in 0..mmax {
-        op.apply_one(v.col(j).try_as_col_major().expect("contiguous column").as_slice(), &mut w);
-        let mut wc = Col::<f64>::from_fn(ns, |i| w[i]);
+        op.apply_one(&v[j * ns..(j + 1) * ns], &mut w);
+        // classical Gram–Schmidt, twice: p = Vᵀw, w ← w − V p (sequential products into
+        // buffers held across the steps)
         for _ in 0..2 {
-            let basis = v.get(.., 0..j + 1);
-            let proj = basis.transpose() * &wc;
-            wc -= basis * &proj;
-            for i in 0..=j {
+            let basis = MatRef::from_column_major_slice(&v, ns, j + 1);
+            let mut p = MatMut::from_column_major_slice_mut(&mut proj[..basis.ncols()], basis.ncols(), 1);
+            matmul(p.rb_mut(), Accum::Replace, basis.transpose(), MatRef::from_column_major_slice(&w, ns, 1), 1.0, Par::Seq);
+            matmul(MatMut::from_column_major_slice_mut(&mut w, ns, 1), Accum::Add, basis, p.rb(), -1.0, Par::Seq);
+            for i in 0..basis.ncols() {
                 h[(i, j)] += proj[i];
             }
         }
-        let beta = wc.norm_l2();
+        let beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
         h[(j + 1, j)] = beta;
         let m = j + 1;
         // an invariant subspace (β = 0 to round-off) holds its Ritz pairs exactly
         let invariant = !(beta > 1e-14 * h.get(0..m, 0..m).norm_max());
         if m == check || m == mmax || invariant {
-            if let Some(found) = converged(&v, &h, m, count, if invariant { 0.0 } else { beta }) {
+            let basis = MatRef::from_column_major_slice(&v, ns, m);
+            if let Some(found) = converged(basis, &h, m, count, if invariant { 0.0 } else { beta }) {
                 return Some(found);
             }
             if invariant {
                 return None;
             }
             check = (check + count / 2 + 2).min(mmax);
+            h.resize_with(check + 1, check, |_, _| 0.0);
         }
-        v.col_mut(j + 1).copy_from(&wc * faer::Scale(1.0 / beta));
+        v.extend(w.iter().map(|x| x / beta));
     }
     None
 }
@@ -277,7 +296,7 @@ fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_
 /// β (see [`arnoldi`]), if all have converged. The Ritz values are the eigenvalues of `H_m`
 /// (eigenvalues only, [`super::hqr`]); each wanted one's vector `y` comes from inverse iteration on the
 /// Hessenberg `H_m − θI` ([`super::hqr::null_vector`]), a solve of O(m²).
-fn converged(v: &Mat<f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> Option<(Vec<c64>, Mat<c64>)> {
+fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> Option<(Vec<c64>, Mat<c64>)> {
     if m < count {
         return None;
     }
@@ -290,8 +309,13 @@ fn converged(v: &Mat<f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> O
     let top = size[order[0]];
     // the real and imaginary parts of the wanted y, for the products with the real basis
     let (mut yr, mut yi) = (Mat::<f64>::zeros(m, count), Mat::<f64>::zeros(m, count));
+    let mut done = vec![false; count];
     // the smallest |θ| converge last: they are checked first
-    for (j, &k) in order.iter().enumerate().rev() {
+    for j in (0..count).rev() {
+        if done[j] {
+            continue;
+        }
+        let k = order[j];
         let y = super::hqr::null_vector(hm, mu[k]);
         if !(beta * y[m - 1].norm() <= (1e-12 * size[k]).max(1e-14 * top)) {
             return None;
@@ -299,9 +323,19 @@ fn converged(v: &Mat<f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> O
         for i in 0..m {
             (yr[(i, j)], yi[(i, j)]) = (y[i].re, y[i].im);
         }
+        done[j] = true;
+        // H is real: the conjugate Ritz value (the QR iteration gives the pair exactly
+        // conjugate) has the conjugate vector and the same residual
+        if mu[k].im != 0.0 {
+            if let Some(jc) = (0..count).find(|&jc| !done[jc] && mu[order[jc]] == mu[k].conj()) {
+                for i in 0..m {
+                    (yr[(i, jc)], yi[(i, jc)]) = (y[i].re, -y[i].im);
+                }
+                done[jc] = true;
+            }
+        }
     }
-    let basis = v.get(.., 0..m);
-    let (xr, xi) = (basis * &yr, basis * &yi);
+    let (xr, xi) = (v * &yr, v * &yi);
     let x = Mat::<c64>::from_fn(v.nrows(), count, |i, j| c64::new(xr[(i, j)], xi[(i, j)]));
     Some((order.iter().map(|&k| mu[k]).collect(), x))
 }
@@ -400,8 +434,11 @@ fn residual(mats: &SparseMatrices, l: c64, q: faer::ColRef<'_, c64>) -> f64 {
     let mut r = vec![c64::new(0.0, 0.0); n];
     for j in 0..n {
         let qj = q[j];
-        for idx in col_ptr[j]..col_ptr[j + 1] {
-            r[row_idx[idx]] += (l2 * m[idx] + l * c[idx] + c64::new(k[idx], 0.0)) * qj;
+        // (λ²m + λc + k) q_j = m (λ² q_j) + c (λ q_j) + k q_j: three real-by-complex products
+        let (a, b) = (l2 * qj, l * qj);
+        let rg = col_ptr[j]..col_ptr[j + 1];
+        for (((&i, &mv), &cv), &kv) in row_idx[rg.clone()].iter().zip(&m[rg.clone()]).zip(&c[rg.clone()]).zip(&k[rg]) {
+            r[i] += c64::new(mv * a.re + cv * b.re + kv * qj.re, mv * a.im + cv * b.im + kv * qj.im);
         }
     }
     let rn = r.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max);
