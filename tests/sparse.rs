@@ -148,6 +148,21 @@ fn fast_threshold_equals_the_full_spectrum_search() {
             (a, b) => assert_eq!(a, b, "{name}"),
         }
         assert_eq!(fast.scan_speeds_rpm, full.scan_speeds_rpm);
+        // the reported mode: the fast path's comes from the tracked modes' solve (unstable mode)
+        // or from inverse iteration at a full check's eigenvalue (least stable at the end); the
+        // same mode as the full search's, its eigenvalue to 1e-8 (1e-6 just above a threshold,
+        // whose speed differs by up to the root finder's 1e-3 rpm) and its shape to a MAC of
+        // 1 − 1e-8
+        let pick = |t: &threshold::Threshold| t.unstable_mode.as_ref().map(|u| (u.mode.clone(), 1e-6)).or(t.least_stable_at_end.clone().map(|m| (m, 1e-8)));
+        match (pick(&fast), pick(&full)) {
+            (Some((a, tol)), Some((b, _))) => {
+                let d = (a.eigenvalue[0] - b.eigenvalue[0]).hypot(a.eigenvalue[1] - b.eigenvalue[1]);
+                assert!(d <= tol * b.eigenvalue[0].hypot(b.eigenvalue[1]), "{name}: {:?} vs {:?}", a.eigenvalue, b.eigenvalue);
+                assert!(whirl::analysis::modes::mac(&a.vector, &b.vector) > 1.0 - 1e-8, "{name}: shapes differ");
+                assert_eq!(a.whirl, b.whirl, "{name}");
+            }
+            (a, b) => assert_eq!(a.is_some(), b.is_some(), "{name}"),
+        }
     }
 }
 

@@ -269,6 +269,21 @@ pub fn lowest_spectrum(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> c
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
 }
 
+/// The mode of an eigenvalue λ at `rpm` already found by a dense solve with state-matrix norm
+/// `scale` ([`Spectrum`]), its shape by inverse iteration on the sparse matrices
+/// ([`solver::solve_pair`]) instead of a second dense solve with every vector. `None` for a
+/// model with hysteretic terms (whose modes are iterated), for a root that is not a vibration
+/// mode, or when the inverse iteration fails its residual check: the caller then solves in full.
+pub fn mode_of_eigenvalue(sys: &System, rpm: f64, opt: ModalOptions, lambda: (f64, f64), scale: f64) -> crate::Result<Option<Mode>> {
+    if sys.has_hysteresis() {
+        return Ok(None);
+    }
+    check_speed_value(rpm)?;
+    check_linearizable(sys, opt)?;
+    let Some(sol) = solver::solve_pair(&sys.sparse_at(rpm, opt.assembly), faer::c64::new(lambda.0, lambda.1), scale) else { return Ok(None) };
+    Ok(modes_of(sys, &sol, rpm)?.0.into_iter().next())
+}
+
 /// A model the linear analyses can solve as asked: a law without a small-amplitude
 /// linearization (a pure Coulomb slider sticks: a rigid joint) needs an amplitude.
 fn check_linearizable(sys: &System, opt: ModalOptions) -> crate::Result<()> {

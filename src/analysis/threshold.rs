@@ -19,7 +19,11 @@
 //! least-stable root), the search is redone on the full spectrum at every scan speed, so the
 //! answer is the full-spectrum one wherever the checks can see. The root is refined with the
 //! round-off allowance of the full solve at the bracket, so both paths cross zero at the same
-//! speed (to the 10⁻³ rpm of the root finder). Above [`FULL_CHECK_LIMIT`] coordinates the full
+//! speed (to the 10⁻³ rpm of the root finder). The reported mode comes from the tracked modes'
+//! solve just above the root (the root is a zero of their margin); when the range is stable, the
+//! least-stable mode at its end is the full check's least-stable eigenvalue there, its shape by
+//! inverse iteration on the sparse matrices (a dense solve with every vector only if that fails
+//! its residual check). Above [`FULL_CHECK_LIMIT`] coordinates the full
 //! checks (dense solves) are not made: the threshold is the tracked modes', and its warnings say
 //! so.
 
@@ -279,6 +283,8 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     }
     // the modal solves that report the unstable or least-stable mode
     let report_opt = if checked { opt } else { ModalOptions { lowest: Some(TRACKED), ..opt } };
+    // the full spectrum at the end of the range, when a full check was made there
+    let end_spectrum: std::sync::Mutex<Option<modes::Spectrum>> = std::sync::Mutex::new(None);
     if fast && checked {
         let kb = scan.iter().position(|x| x.0 > 0.0);
         let last = kb.unwrap_or(speeds.len() - 1);
@@ -288,6 +294,10 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         let full: Vec<(f64, f64)> = par_map(&at, |&i| {
             let sp = modes::eigenvalues(sys, speeds[i], opt)?;
             let scale = sp.scale;
+            // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
+            if i == speeds.len() - 1 && !sp.neutral {
+                *end_spectrum.lock().unwrap_or_else(|e| e.into_inner()) = Some(sp.clone());
+            }
             Ok((margin_of(sys, speeds[i], opt, sp, None).0, scale))
         })
         .into_iter()
@@ -325,8 +335,25 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         warnings,
     };
     let Some(kb) = u.iter().position(|&x| x > 0.0) else {
-        let r = modes::analyze(sys, hi, report_opt)?;
-        out.least_stable_at_end = r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+        let least =
+            |r: &modes::ModalResult| r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
+        // on the checked fast path the full check at the end has every eigenvalue: the
+        // least-stable vibration mode below fmax among them gets its shape by inverse iteration
+        // (a dense solve with every vector otherwise)
+        let end_spectrum = if fast { end_spectrum.into_inner().unwrap_or_else(|e| e.into_inner()) } else { None };
+        let vibrates =
+            |&&(s, w): &&(f64, f64)| w / (2.0 * std::f64::consts::PI) <= fmax && w > 1e-3 * s.hypot(w) && modes::damping_ratio(s, w) <= modes::OVERDAMPED;
+        let from_full = match end_spectrum {
+            Some(sp) => match sp.roots.iter().filter(vibrates).min_by(|a, b| modes::damping_ratio(a.0, a.1).total_cmp(&modes::damping_ratio(b.0, b.1))) {
+                Some(&root) => modes::mode_of_eigenvalue(sys, hi, opt, root, sp.scale)?,
+                None => None,
+            },
+            None => None,
+        };
+        out.least_stable_at_end = match from_full {
+            Some(m) => Some(m),
+            None => least(&modes::analyze(sys, hi, report_opt)?),
+        };
         out.evaluations = evaluations + 1;
         return Ok(out);
     };
@@ -365,6 +392,9 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     // the unstable mode just above the threshold, and the same mode just below, by MAC
     let h = (1e-4 * step).max(1e-3);
     let (up, down) = ((root + h).min(hi), (root - h).max(lo));
+    // on the fast path the root is a zero of the tracked modes' margin (and the full check just
+    // below it saw no other mode unstable): the unstable mode is one of them, from their solve
+    let report_opt = if fast { ModalOptions { lowest: Some(TRACKED), ..opt } } else { report_opt };
     let above = modes::analyze(sys, up, report_opt)?;
     let below = modes::analyze(sys, down, report_opt)?;
     evaluations += 2;

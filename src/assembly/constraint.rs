@@ -97,7 +97,7 @@ fn sparse_nullity(ks: &SparseMatrix) -> Option<(usize, Option<Vec<f64>>)> {
     for _ in 0..5 {
         lu.solve_transpose_in_place_with_conj(Conj::No, v.as_mut());
         lu.solve_in_place_with_conj(Conj::No, v.as_mut());
-        v = v.qr().compute_thin_Q();
+        orthonormalize(&mut v);
         if !(0..n).all(|i| (0..p).all(|j| v[(i, j)].is_finite())) {
             return None;
         }
@@ -112,13 +112,44 @@ fn sparse_nullity(ks: &SparseMatrix) -> Option<(usize, Option<Vec<f64>>)> {
             kv[(i, j)] = y[i];
         }
     }
-    let Ok(svd) = kv.thin_svd() else { return None };
+    // K V = Q R with Q orthonormal: K V and the small R have the same singular values and right
+    // singular vectors
+    let r = orthonormalize(&mut kv);
+    let Ok(svd) = r.svd() else { return None };
     let s = svd.S();
     let count = (0..p).filter(|&i| !(s[i] > 1e-12 * smax)).count();
     // the right singular vector of the smallest, back in the coordinates: V w
     let w = svd.V().col(p - 1).to_owned();
     let vec = (count > 0).then(|| (0..n).map(|i| (0..p).map(|j| v[(i, j)] * w[j]).sum()).collect());
     Some((count, vec))
+}
+
+/// Modified Gram–Schmidt, twice, on the columns of `a` in place (a zero column stays zero):
+/// `a = Q R` with the returned R. For the few columns of [`sparse_nullity`] (faer's blocked QR
+/// would start its large-matrix kernel, whose first call reads the CPU's cache sizes: a
+/// millisecond of every load).
+fn orthonormalize(a: &mut Mat<f64>) -> Mat<f64> {
+    let (n, p) = (a.nrows(), a.ncols());
+    let mut r = Mat::<f64>::zeros(p, p);
+    for j in 0..p {
+        for _ in 0..2 {
+            for i in 0..j {
+                let d: f64 = (0..n).map(|k| a[(k, i)] * a[(k, j)]).sum();
+                r[(i, j)] += d;
+                for k in 0..n {
+                    a[(k, j)] -= d * a[(k, i)];
+                }
+            }
+        }
+        let nrm = (0..n).map(|k| a[(k, j)] * a[(k, j)]).sum::<f64>().sqrt();
+        r[(j, j)] = nrm;
+        if nrm > 0.0 {
+            for k in 0..n {
+                a[(k, j)] /= nrm;
+            }
+        }
+    }
+    r
 }
 
 /// The one rigid-body rule, for the load-time check and the analyses alike: the stiffness at

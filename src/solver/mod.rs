@@ -170,6 +170,15 @@ pub fn solve_lowest(mats: &SparseMatrices, k: usize) -> crate::Result<Eigensolut
     Ok(Eigensolution { pairs, state_size: 2 * n, scale })
 }
 
+/// The one eigenpair of a known eigenvalue λ (Im λ ≥ 0, from a dense solve of the same
+/// pencil whose `scale` it keeps): its vector by inverse iteration on the sparse matrices
+/// ([`sparse::eigenvector`]), `None` when that fails its residual check.
+pub fn solve_pair(mats: &SparseMatrices, lambda: c64, scale: f64) -> Option<Eigensolution> {
+    let q = sparse::eigenvector(mats, lambda)?;
+    let pair = Eigenpair { lambda, re: q.iter().map(|z| z.re).collect(), im: q.iter().map(|z| z.im).collect() };
+    Some(Eigensolution { pairs: vec![pair], state_size: 2 * mats.k.n(), scale })
+}
+
 #[cfg(test)]
 mod sparse_tests {
     use super::*;

@@ -188,6 +188,34 @@ pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>
     None
 }
 
+/// The eigenvector q of `(λ²M + λC + K) q = 0` for an eigenvalue λ already known to round-off
+/// (from the dense solver): two steps of inverse iteration with the complex
+/// `T(σ) = σ²M + σC + K` at σ = λ(1 + 1e-10), one sparse LU over the model's pattern (its
+/// symbolic analysis shared with [`lowest`]). The component along λ's eigenvector grows by
+/// about 1e10 a step over any other. `None` when the factorization fails or the pair's
+/// relative residual is above the guard of [`lowest`] (1e-7).
+pub fn eigenvector(mats: &SparseMatrices, lambda: c64) -> Option<Vec<c64>> {
+    let n = mats.k.n();
+    let symbolic = mats.k.pattern().symbolic_lu()?;
+    let s = lambda * (1.0 + 1e-10);
+    let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());
+    let values: Vec<c64> = (0..m.len()).map(|i| s * s * m[i] + s * c[i] + c64::new(k[i], 0.0)).collect();
+    let t = faer::sparse::SparseColMatRef::<usize, c64>::new(mats.k.pattern().symbolic(), &values);
+    let lu = Lu::<usize, c64>::try_new_with_symbolic(symbolic, t).ok()?;
+    let mut q = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(1.0 + (i % 7) as f64 * 0.1, 0.0));
+    for _ in 0..2 {
+        lu.solve_in_place_with_conj(Conj::No, q.as_mut());
+        let big = (0..n).map(|i| q[(i, 0)].norm_sqr()).fold(0.0, f64::max).sqrt();
+        if !(big.is_finite() && big > 0.0) {
+            return None;
+        }
+        q.col_mut(0).iter_mut().for_each(|z| *z /= big);
+    }
+    let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
+    let tol = 1e-7 * (lambda.norm_sqr() * norms.0 + lambda.norm() * norms.1 + norms.2);
+    (residual(mats, lambda, q.col(0)) <= tol).then(|| (0..n).map(|i| q[(i, 0)]).collect())
+}
+
 /// Whether two of the eigenvalues (not a conjugate pair) lie within 1e-5 of each other.
 fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
