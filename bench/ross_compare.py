@@ -17,7 +17,9 @@ difference of the damped frequencies of the N lowest lateral modes at every spee
 as a whole process (start-up, parsing, JSON output included); ROSS as the `run_campbell` call
 alone. ROSS memoizes `run_modal` per rotor, so every ROSS call is on a freshly built rotor with
 the cache cleared (`run_modal.cache_clear()`), and the two tools alternate, one call each per
-round, so that both see the same machine load; the median of the rounds is reported.
+round, so that both see the same machine load; the median of the rounds is reported. whirl
+runs one second after ROSS's call returns: ROSS's BLAS threads busy-wait for a while after a
+call and would take one of the machine's two cores from whirl's sweep.
 
 ROSS's cost is one independent modal solve per speed (a dense factorization of its full state
 matrix), so on the 500- and 1000-element shafts, where 101 speeds would take it hours, ROSS is
@@ -219,6 +221,9 @@ def main():
         for _ in range(rounds):
             dt, camp = timed(lambda: fresh_campbell(build, sp, n_modes + 4))
             t_r.append(dt * (1.0 if subset is None else N_SPEEDS / len(subset)))
+            # ROSS's BLAS threads keep spinning for a while after its call and would take a core
+            # from whirl's two (measured: 5.9.1 0.075 s right after, 0.045 s a second later)
+            time.sleep(1.0)
             dt, proc = timed(lambda: subprocess.run(cmd, capture_output=True, check=True))
             t_w.append(dt)
         t_ross, t_whirl = float(np.median(t_r)), float(np.median(t_w))

@@ -335,12 +335,13 @@ fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64
     order.sort_by(|&a, &b| size[b].total_cmp(&size[a]));
     order.truncate(count);
     let top = size[order[0]];
-    // the real and imaginary parts of the wanted y, for the products with the real basis
-    let (mut yr, mut yi) = (Mat::<f64>::zeros(m, count), Mat::<f64>::zeros(m, count));
-    let mut done = vec![false; count];
+    // the wanted y, each as (column of the products with the real basis, conjugated): a
+    // conjugate pair's second member is the first's conjugate, not computed again
+    let mut ys: Vec<Col<c64>> = Vec::with_capacity(count);
+    let mut of: Vec<Option<(usize, bool)>> = vec![None; count];
     // the smallest |θ| converge last: they are checked first
     for j in (0..count).rev() {
-        if done[j] {
+        if of[j].is_some() {
             continue;
         }
         let k = order[j];
@@ -348,23 +349,25 @@ fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64
         if !(beta * y[m - 1].norm() <= (1e-12 * size[k]).max(1e-14 * top)) {
             return None;
         }
-        for i in 0..m {
-            (yr[(i, j)], yi[(i, j)]) = (y[i].re, y[i].im);
-        }
-        done[j] = true;
+        of[j] = Some((ys.len(), false));
         // H is real: the conjugate Ritz value (the QR iteration gives the pair exactly
         // conjugate) has the conjugate vector and the same residual
         if mu[k].im != 0.0 {
-            if let Some(jc) = (0..count).find(|&jc| !done[jc] && mu[order[jc]] == mu[k].conj()) {
-                for i in 0..m {
-                    (yr[(i, jc)], yi[(i, jc)]) = (y[i].re, -y[i].im);
-                }
-                done[jc] = true;
+            if let Some(jc) = (0..count).find(|&jc| of[jc].is_none() && mu[order[jc]] == mu[k].conj()) {
+                of[jc] = Some((ys.len(), true));
             }
         }
+        ys.push(y);
     }
+    let p = ys.len();
+    let (yr, yi) = (Mat::<f64>::from_fn(m, p, |i, c| ys[c][i].re), Mat::<f64>::from_fn(m, p, |i, c| ys[c][i].im));
     let (xr, xi) = (v * &yr, v * &yi);
-    let x = Mat::<c64>::from_fn(v.nrows(), count, |i, j| c64::new(xr[(i, j)], xi[(i, j)]));
+    // (every wanted value has its vector by the loop above)
+    let of: Vec<(usize, bool)> = of.into_iter().collect::<Option<_>>()?;
+    let x = Mat::<c64>::from_fn(v.nrows(), count, |i, j| {
+        let (c, conj) = of[j];
+        c64::new(xr[(i, c)], if conj { -xi[(i, c)] } else { xi[(i, c)] })
+    });
     Some((order.iter().map(|&k| mu[k]).collect(), x))
 }
 
