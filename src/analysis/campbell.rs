@@ -90,12 +90,14 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
     // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
-    // take 400 MB): as many speeds as take about 64 MB of shapes (each mode holds its vector
-    // and its station shape, complex, four components per node), and at least four per core
+    // take 400 MB): as many speeds as hold about 16 MB (a mode keeps about 200 bytes a node:
+    // its complex vector and eigenvector, four components each, and its station shape;
+    // measured: 249 elements 28 MB peak with blocks of 8 speeds, 111 MB with all 101), and at
+    // least four per core
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let per_speed = candidates.max(1) * sys.model().nodes.len().max(1) * 4 * 16 * 2;
-    let block = (64 << 20) / per_speed;
+    let per_speed = candidates.max(1) * sys.model().nodes.len().max(1) * 200;
+    let block = (16 << 20) / per_speed;
     let block = block.max(4 * cores);
     let mut tracker: Option<Tracker> = None;
     for chunk in speeds.chunks(block) {
