@@ -151,7 +151,7 @@ pub fn solve_lowest(mats: &SparseMatrices, k: usize) -> crate::Result<Eigensolut
     if n <= DENSE_UP_TO || count >= n {
         return solve(&mats.to_dense(), true);
     }
-    let Some((lambda, q)) = sparse::lowest(mats, count) else {
+    let Some((lambda, q)) = sparse::lowest(mats, k) else {
         if n <= MAX_COORDINATES {
             return solve(&mats.to_dense(), true);
         }

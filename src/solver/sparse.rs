@@ -135,9 +135,11 @@ fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Op
     (rn <= 1e-8 * (knorm * xn + bn) && xn * knorm <= 1e13 * bn).then_some(lu)
 }
 
-/// The `count` eigenvalues nearest zero and their eigenvectors over the coordinates q
-/// (columns), or `None` when the solve did not converge to `count` verified pairs.
-pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>)> {
+/// The eigenvalues nearest zero and their eigenvectors over the coordinates q (columns): at
+/// least the `pairs` lowest complex pairs (with both members), at most `2 pairs + 4` eigenvalues
+/// (the spare ones cover real roots among them), cut where |λ| jumps most (see [`converged`]);
+/// `None` when the solve did not converge to verified pairs.
+pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>)> {
     let n = mats.k.n();
     let symbolic = mats.k.pattern().symbolic_lu()?;
     // w0² = mean of K_ii / M_ii over the coordinates with mass
@@ -153,8 +155,10 @@ pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>
     let ns = 2 * n;
     let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
     let tol = |l: c64| 1e-7 * (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2);
+    let most = (2 * pairs + 4).min(ns);
     for widen in [1, 2] {
-        let Some((mut theta, mut vecs)) = krylov(&op, count, widen, 0) else { continue };
+        let Some((mut theta, mut vecs)) = krylov(&op, pairs, most, widen, 0) else { continue };
+        let count = theta.len();
 
         // a repeated eigenvalue (an isotropic rotor at rest: every x mode has its y twin) has a
         // two-dimensional eigenspace, of which a Krylov space from one start vector holds one
@@ -164,7 +168,8 @@ pub fn lowest(mats: &SparseMatrices, count: usize) -> Option<(Vec<c64>, Mat<c64>
             // the second run asks for a few more, so that a repeated eigenvalue at the end of
             // the wanted set has its other direction in the union
             let extra = (count + 4).min(ns / 2);
-            let Some((_, second)) = krylov(&op, extra, widen, 1) else { continue };
+            let Some((_, second)) = krylov(&op, extra.div_ceil(2), extra, widen, 1) else { continue };
+            let extra = second.ncols();
             let union = Mat::<c64>::from_fn(ns, count + extra, |i, j| if j < count { vecs[(i, j)] } else { second[(i, j - count)] });
             let Some((t, v)) = rayleigh_ritz(&op, &union, count) else { continue };
             (theta, vecs) = (t, v);
@@ -230,11 +235,12 @@ fn near_repeated(theta: &[c64]) -> bool {
 /// restarted method, measured for the scale table, is kept there.
 pub const ARNOLDI_UP_TO: usize = 600;
 
-/// The `count` eigenvalues of S of largest |θ| and their vectors, from the `which`-th
-/// deterministic start vector: on a model of at most [`ARNOLDI_UP_TO`] coordinates [`arnoldi`]
-/// first, and faer's restarted Krylov–Schur above or when that does not converge within its
+/// The eigenvalues of S of largest |θ| and their vectors, from the `which`-th deterministic
+/// start vector: on a model of at most [`ARNOLDI_UP_TO`] coordinates [`arnoldi`] first (at
+/// least `pairs` complex pairs, at most `count` values, cut at a gap: [`converged`]), and faer's
+/// restarted Krylov–Schur (`count` values) above or when that does not converge within its
 /// largest space; `None` when neither does.
-fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Option<(Vec<c64>, Mat<c64>)> {
+fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which: u64) -> Option<(Vec<c64>, Mat<c64>)> {
     let ns = 2 * op.n;
     let mut seed = 0x2545_f491_4f6c_dd1du64 ^ (which.wrapping_mul(0x9e37_79b9_7f4a_7c15));
     let mut v0 = Col::<f64>::from_fn(ns, |_| {
@@ -245,7 +251,7 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
     });
     v0 /= v0.norm_l2();
     if op.n <= ARNOLDI_UP_TO {
-        if let Some(found) = arnoldi(op, count, widen, v0.as_ref()) {
+        if let Some(found) = arnoldi(op, pairs, count, widen, v0.as_ref()) {
             return Some(found);
         }
     }
@@ -267,18 +273,20 @@ fn krylov(op: &ShiftInvert<'_>, count: usize, widen: usize, which: u64) -> Optio
 
 /// Arnoldi without restarts: the Krylov space `span{v0, S v0, …, S^(m−1) v0}` grows, with an
 /// orthonormal basis V (classical Gram–Schmidt, twice) and the Hessenberg matrix
-/// `H = Vᵀ S V` of the Arnoldi relation `S V_m = V_m H_m + β v_(m+1) e_mᵀ`, until the `count`
-/// Ritz values of largest |θ| have converged: a Ritz pair `(θ, V y)` has the residual
+/// `H = Vᵀ S V` of the Arnoldi relation `S V_m = V_m H_m + β v_(m+1) e_mᵀ`, until the Ritz
+/// values of largest |θ| that [`converged`] wants (from `2 pairs` to `count` of them) have
+/// converged: a Ritz pair `(θ, V y)` has the residual
 /// `‖S V y − θ V y‖ = β |e_mᵀ y|` (Saad, *Numerical Methods for Large Eigenvalue Problems*,
 /// §6.2), which must be below `1e-12 |θ|` (or `1e-14 max|θ|`, the round-off floor). The space is
-/// checked at `2 count + 10` vectors and then every `count / 2 + 2` more, up to
+/// checked at `4 pairs + 10` vectors and then every `count / 4 + 2` more, up to
 /// `widen · (4 count + 40)`; `None` when it has not converged by then. For the few dozen eigenvalues of shift-invert,
 /// which converge fast, this costs one small dense eigen-solve per check instead of the
 /// restarted method's one per restart.
-fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_, f64>) -> Option<(Vec<c64>, Mat<c64>)> {
+fn arnoldi(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, v0: faer::ColRef<'_, f64>) -> Option<(Vec<c64>, Mat<c64>)> {
     let ns = 2 * op.n;
     let mmax = (widen * (4 * count + 40)).min(ns);
-    let mut check = (2 * count + 10).min(mmax);
+    // the first check when the fewest values wanted (2 pairs) could have converged
+    let mut check = (2 * (2 * pairs).min(count) + 10).min(mmax);
     // the basis, column-major, and H, grown a column at a time (most runs end at the first
     // check: no zeroed storage for the largest space)
     let mut v: Vec<f64> = Vec::with_capacity(ns * (check + 1));
@@ -306,13 +314,13 @@ fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_
         let invariant = !(beta > 1e-14 * h.get(0..m, 0..m).norm_max());
         if m == check || m == mmax || invariant {
             let basis = MatRef::from_column_major_slice(&v, ns, m);
-            if let Some(found) = converged(basis, &h, m, count, if invariant { 0.0 } else { beta }) {
+            if let Some(found) = converged(basis, &h, m, pairs, count, if invariant { 0.0 } else { beta }) {
                 return Some(found);
             }
             if invariant {
                 return None;
             }
-            check = (check + count / 2 + 2).min(mmax);
+            check = (check + count / 4 + 2).min(mmax);
             h.resize_with(check + 1, check, |_, _| 0.0);
         }
         v.extend(w.iter().map(|x| x / beta));
@@ -320,12 +328,13 @@ fn arnoldi(op: &ShiftInvert<'_>, count: usize, widen: usize, v0: faer::ColRef<'_
     None
 }
 
-/// The `count` Ritz pairs of largest |θ| of an Arnoldi space of `m` vectors with residual factor
-/// β (see [`arnoldi`]), if all have converged. The Ritz values are the eigenvalues of `H_m`
+/// The Ritz pairs of largest |θ| of an Arnoldi space of `m` vectors with residual factor β
+/// (see [`arnoldi`]), if all have converged: at least `2 pairs` of them (more while they hold
+/// fewer than `pairs` complex pairs), at most `most`, cut at the largest drop in |θ|. The Ritz values are the eigenvalues of `H_m`
 /// (eigenvalues only, [`super::hqr`]); each wanted one's vector `y` comes from inverse iteration on the
 /// Hessenberg `H_m − θI` ([`super::hqr::null_vector`]), a solve of O(m²).
-fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64) -> Option<(Vec<c64>, Mat<c64>)> {
-    if m < count {
+fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, pairs: usize, most: usize, beta: f64) -> Option<(Vec<c64>, Mat<c64>)> {
+    if m < most {
         return None;
     }
     let hm = h.get(0..m, 0..m);
@@ -333,6 +342,21 @@ fn converged(v: MatRef<'_, f64>, h: &Mat<f64>, m: usize, count: usize, beta: f64
     let size: Vec<f64> = mu.iter().map(|x| x.norm()).collect();
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&a, &b| size[b].total_cmp(&size[a]));
+    // how many: the fewest (from 2 pairs) that hold `pairs` values with Im θ > 0, and then, up
+    // to `most`, the cut before the largest drop |θ_c| / |θ_(c+1)| of the Ritz values. A Ritz
+    // value converges at the rate of its distance to the first one left out, so a cut at a gap
+    // converges in the fewest steps (a rotor's modes come in close x/y or forward/backward
+    // pairs; a cut between the two of a pair can take many more)
+    let most = most.min(m - 1);
+    let mut least = (2 * pairs).min(most);
+    while least < most && order[..least].iter().filter(|&&k| mu[k].im > 0.0).count() < pairs {
+        least += 1;
+    }
+    let gap = |c: usize| size[order[c - 1]] / size[order[c]].max(f64::MIN_POSITIVE);
+    let count = (least..=most).fold(least, |best, c| if gap(c) > gap(best) { c } else { best });
+    if count == 0 {
+        return None;
+    }
     order.truncate(count);
     let top = size[order[0]];
     // the wanted y, each as (column of the products with the real basis, conjugated): a
