@@ -213,5 +213,23 @@ mod sparse_tests {
         for i in 0..12 {
             assert!((f[i] - p[i]).norm() < 1e-9 * f[i].norm(), "{i}: {:?} vs {:?}", f[i], p[i]);
         }
+        // the vector of a known eigenvalue by inverse iteration (solve_pair) is the dense
+        // solver's, to a MAC of 1 − 1e-10, for a low, a middle and the highest pair
+        let mut by_size: Vec<&Eigenpair> = full.pairs.iter().collect();
+        by_size.sort_by(|a, b| a.lambda.norm().total_cmp(&b.lambda.norm()));
+        for pick in [0, by_size.len() / 2, by_size.len() - 1] {
+            let d = by_size[pick];
+            let s = solve_pair(&sparse, d.lambda, full.scale).unwrap();
+            let q = &s.pairs[0];
+            let (mut re, mut im, mut na, mut nb) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..n {
+                let (a, b) = (c64::new(d.re[i], d.im[i]), c64::new(q.re[i], q.im[i]));
+                let z = a.conj() * b;
+                (re, im) = (re + z.re, im + z.im);
+                (na, nb) = (na + a.norm_sqr(), nb + b.norm_sqr());
+            }
+            let mac = (re * re + im * im) / (na * nb);
+            assert!(mac > 1.0 - 1e-10, "pair {pick} (λ = {}): MAC {mac}", d.lambda);
+        }
     }
 }
