@@ -174,17 +174,17 @@ pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>
             let Some((t, v)) = rayleigh_ritz(&op, &union, count) else { continue };
             (theta, vecs) = (t, v);
         }
-        let pairs = |theta: &[c64], vecs: &Mat<c64>| {
+        let verified = |theta: &[c64], vecs: &Mat<c64>| {
             let lambda: Vec<c64> = theta.iter().map(|t| c64::new(sigma, 0.0) + c64::new(1.0, 0.0) / t).collect();
             let q = Mat::<c64>::from_fn(n, count, |i, j| vecs[(i, j)]);
             // a conjugate pair has one residual: the member with Im λ ≥ 0 is checked (and kept)
             let bad: Vec<usize> = (0..count).filter(|&j| lambda[j].im >= 0.0 && !(residual(mats, lambda[j], q.col(j)) <= tol(lambda[j]))).collect();
             (lambda, q, bad)
         };
-        let (mut lambda, mut q, mut bad) = pairs(&theta, &vecs);
+        let (mut lambda, mut q, mut bad) = verified(&theta, &vecs);
         if !bad.is_empty() {
             refine(&op, &mut theta, &mut vecs, &bad);
-            (lambda, q, bad) = pairs(&theta, &vecs);
+            (lambda, q, bad) = verified(&theta, &vecs);
         }
         if bad.is_empty() {
             return Some((lambda, q));
