@@ -183,6 +183,13 @@ pub fn zeta_tolerance(abs_lambda: f64, scale: f64) -> f64 {
 /// ζ above which a root does not vibrate: its amplitude falls by more than e^140 in a cycle.
 pub const OVERDAMPED: f64 = 0.999;
 
+/// Whether the root σ + iω_d is a vibration mode: ζ ≤ [`OVERDAMPED`] and ω_d above 1e-3 |λ|
+/// (a real double root that round-off split into a complex pair is not a vibration mode either:
+/// ω_d below 1e-3 |λ| means ζ > 0.9999995).
+pub fn is_vibration(sigma: f64, wd: f64) -> bool {
+    damping_ratio(sigma, wd) <= OVERDAMPED && wd > 1e-3 * sigma.hypot(wd)
+}
+
 /// The eigenvalues at one speed, for the threshold search (see [`eigenvalues`]).
 #[derive(Clone, Debug)]
 pub struct Spectrum {
@@ -359,9 +366,7 @@ fn modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crate::Resul
     for p in keep {
         let (s, w) = (p.lambda.re, p.lambda.im);
         let tol = zeta_tolerance(p.lambda.norm(), sol.scale);
-        // a real double root that round-off split into a complex pair is not a vibration mode
-        // either: ω_d below 1e-3 |λ| means ζ > 0.9999995
-        if damping_ratio(s, w) > OVERDAMPED || w <= 1e-3 * p.lambda.norm() {
+        if !is_vibration(s, w) {
             roots.push([s, w]);
             continue;
         }

@@ -283,22 +283,17 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     }
     // the modal solves that report the unstable or least-stable mode
     let report_opt = if checked { opt } else { ModalOptions { lowest: Some(TRACKED), ..opt } };
-    // the full spectrum at the end of the range, when a full check was made there
-    let end_spectrum: std::sync::Mutex<Option<modes::Spectrum>> = std::sync::Mutex::new(None);
+    // the full spectrum at the end of the range, when the checks made there agreed
+    let mut end_spectrum = None;
     if fast && checked {
         let kb = scan.iter().position(|x| x.0 > 0.0);
         let last = kb.unwrap_or(speeds.len() - 1);
         let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain([last, last.saturating_sub(1)]).collect();
         at.sort_unstable();
         at.dedup();
-        let full: Vec<(f64, f64)> = par_map(&at, |&i| {
+        let full: Vec<(f64, modes::Spectrum)> = par_map(&at, |&i| {
             let sp = modes::eigenvalues(sys, speeds[i], opt)?;
-            let scale = sp.scale;
-            // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
-            if i == speeds.len() - 1 && !sp.neutral {
-                *end_spectrum.lock().unwrap_or_else(|e| e.into_inner()) = Some(sp.clone());
-            }
-            Ok((margin_of(sys, speeds[i], opt, sp, None).0, scale))
+            Ok((margin_of(sys, speeds[i], opt, sp.clone(), None).0, sp))
         })
         .into_iter()
         .collect::<crate::Result<_>>()?;
@@ -308,7 +303,11 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             scan = full_scan()?;
             evaluations += speeds.len();
         } else {
-            bracket_scale = full.last().map(|f| f.1);
+            bracket_scale = full.last().map(|f| f.1.scale);
+            // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
+            if at.last() == Some(&(speeds.len() - 1)) {
+                end_spectrum = full.into_iter().last().map(|f| f.1).filter(|sp| !sp.neutral);
+            }
         }
     }
     let u: Vec<f64> = scan.iter().map(|x| x.0).collect();
@@ -340,9 +339,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         // on the checked fast path the full check at the end has every eigenvalue: the
         // least-stable vibration mode below fmax among them gets its shape by inverse iteration
         // (a dense solve with every vector otherwise)
-        let end_spectrum = if fast { end_spectrum.into_inner().unwrap_or_else(|e| e.into_inner()) } else { None };
-        let vibrates =
-            |&&(s, w): &&(f64, f64)| w / (2.0 * std::f64::consts::PI) <= fmax && w > 1e-3 * s.hypot(w) && modes::damping_ratio(s, w) <= modes::OVERDAMPED;
+        let vibrates = |&&(s, w): &&(f64, f64)| w / (2.0 * std::f64::consts::PI) <= fmax && modes::is_vibration(s, w);
         let from_full = match end_spectrum {
             Some(sp) => match sp.roots.iter().filter(vibrates).min_by(|a, b| modes::damping_ratio(a.0, a.1).total_cmp(&modes::damping_ratio(b.0, b.1))) {
                 Some(&root) => modes::mode_of_eigenvalue(sys, hi, opt, root, sp.scale)?,

@@ -221,14 +221,8 @@ mod sparse_tests {
             let d = by_size[pick];
             let s = solve_pair(&sparse, d.lambda, full.scale).unwrap();
             let q = &s.pairs[0];
-            let (mut re, mut im, mut na, mut nb) = (0.0, 0.0, 0.0, 0.0);
-            for i in 0..n {
-                let (a, b) = (c64::new(d.re[i], d.im[i]), c64::new(q.re[i], q.im[i]));
-                let z = a.conj() * b;
-                (re, im) = (re + z.re, im + z.im);
-                (na, nb) = (na + a.norm_sqr(), nb + b.norm_sqr());
-            }
-            let mac = (re * re + im * im) / (na * nb);
+            let shape = |p: &Eigenpair| p.re.iter().zip(&p.im).map(|(&r, &i)| [r, i]).collect::<Vec<_>>();
+            let mac = crate::analysis::modes::mac(&shape(d), &shape(q));
             assert!(mac > 1.0 - 1e-10, "pair {pick} (λ = {}): MAC {mac}", d.lambda);
         }
     }

@@ -153,8 +153,7 @@ pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>
     c_shift.axpy(sigma, &mats.m);
     let op = ShiftInvert { lu, m: &mats.m, c_shift, sigma, w0, n };
     let ns = 2 * n;
-    let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
-    let tol = |l: c64| 1e-7 * (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2);
+    let tol = residual_tolerance(mats);
     let most = (2 * pairs + 4).min(ns);
     for widen in [1, 2] {
         let Some((mut theta, mut vecs)) = krylov(&op, pairs, most, widen, 0) else { continue };
@@ -216,9 +215,14 @@ pub fn eigenvector(mats: &SparseMatrices, lambda: c64) -> Option<Vec<c64>> {
         }
         q.col_mut(0).iter_mut().for_each(|z| *z /= big);
     }
+    (residual(mats, lambda, q.col(0)) <= residual_tolerance(mats)(lambda)).then(|| (0..n).map(|i| q[(i, 0)]).collect())
+}
+
+/// The guard on a returned pair (module docs): `‖(λ²M + λC + K) q‖ / ‖q‖` may be at most
+/// `1e-7 (|λ|²‖M‖ + |λ|‖C‖ + ‖K‖)`; this is the bound as a function of λ.
+fn residual_tolerance(mats: &SparseMatrices) -> impl Fn(c64) -> f64 {
     let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
-    let tol = 1e-7 * (lambda.norm_sqr() * norms.0 + lambda.norm() * norms.1 + norms.2);
-    (residual(mats, lambda, q.col(0)) <= tol).then(|| (0..n).map(|i| q[(i, 0)]).collect())
+    move |l: c64| 1e-7 * (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2)
 }
 
 /// Whether two of the eigenvalues (not a conjugate pair) lie within 1e-5 of each other.
