@@ -20,9 +20,20 @@ fn params() -> Spec<EvdParams, f64> {
     EvdParams { schur, ..auto }.into()
 }
 
+/// State matrices of up to this many rows take [`eigenvalues_by_hqr`] when only eigenvalues
+/// are asked for. Measured on the state matrices of shipped rotors at 8000 rpm (faer's unblocked
+/// evd → Hessenberg reduction and [`super::hqr`]): 124 states 2.40 → 1.72 ms, 380 states
+/// 46.9 → 39.3 ms, 392 states 46.2 → 46.5 ms (no gain).
+pub const HQR_UP_TO: usize = 300;
+
 /// Every eigenvalue of `a` and, with `vectors`, the right eigenvectors (columns), complex.
 pub fn eigen(a: &Mat<f64>, vectors: bool) -> crate::Result<(Vec<c64>, Option<Mat<c64>>)> {
     let n = a.nrows();
+    if !vectors && n <= HQR_UP_TO {
+        if let Some(lambda) = eigenvalues_by_hqr(a) {
+            return Ok((lambda, None));
+        }
+    }
     let par = Par::Seq;
     let (mut s_re, mut s_im) = (Diag::<f64>::zeros(n), Diag::<f64>::zeros(n));
     let mut u = vectors.then(|| Mat::<f64>::zeros(n, n));
@@ -57,6 +68,25 @@ pub fn eigen(a: &Mat<f64>, vectors: bool) -> crate::Result<(Vec<c64>, Option<Mat
     Ok((lambda, vecs))
 }
 
+/// Every eigenvalue of `a` by faer's Householder reduction to Hessenberg form and whirl's
+/// eigenvalues-only Francis QR ([`super::hqr`]); `None` when a non-finite entry or the QR
+/// iteration's limit stops it (the caller then takes faer's full solver).
+fn eigenvalues_by_hqr(a: &Mat<f64>) -> Option<Vec<c64>> {
+    use faer::linalg::evd::hessenberg::{HessenbergParams, hessenberg_in_place, hessenberg_in_place_scratch};
+    let n = a.nrows();
+    if n < 2 || !a.col_iter().all(|c| c.iter().all(|v| v.is_finite())) {
+        return None;
+    }
+    let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
+    let mut h = a.clone();
+    let mut householder = Mat::<f64>::zeros(bs, n - 1);
+    let params: Spec<HessenbergParams, f64> = <HessenbergParams as Auto<f64>>::auto().into();
+    let mut mem = MemBuffer::new(hessenberg_in_place_scratch::<f64>(n, bs, Par::Seq, params));
+    hessenberg_in_place(h.as_mut(), householder.as_mut(), Par::Seq, MemStack::new(&mut mem), params);
+    // (hqr ignores what the reduction left below the subdiagonal: the reflectors)
+    super::hqr::eigenvalues(h.as_ref())
+}
+
 /// Every eigenvalue and right eigenvector (columns) of a complex matrix, with the same choices
 /// as [`eigen`].
 pub fn eigen_complex(a: &Mat<c64>) -> crate::Result<(Vec<c64>, Mat<c64>)> {
@@ -89,6 +119,14 @@ mod tests {
             _ => 0.0,
         });
         for m in [a, blocks] {
+            // the eigenvalues-only path finds the same eigenvalues (to round-off of ‖A‖)
+            let (mut l0, _) = eigen(&m, false).unwrap();
+            let (mut l1, _) = eigen(&m, true).unwrap();
+            let key = |z: &c64| (z.im, z.re);
+            l0.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+            l1.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+            let size = m.norm_max() * m.nrows() as f64;
+            assert!(l0.iter().zip(&l1).all(|(x, y)| (x - y).norm() <= 1e-12 * size), "{l0:?} vs {l1:?}");
             let (l, v) = eigen(&m, true).unwrap();
             let v = v.unwrap();
             let mc = Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
