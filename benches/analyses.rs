@@ -55,6 +55,36 @@ fn solve_full(b: divan::Bencher, path: &str) {
     b.bench(|| whirl::solver::solve(&mats, true).unwrap());
 }
 
+/// Every eigenvalue, no vectors, of the state matrix at 8000 rpm: whirl's path (faer's Hessenberg
+/// reduction and `solver::hqr`, up to `solver::dense::HQR_UP_TO` states) …
+#[divan::bench(args = MODELS, sample_count = 20)]
+fn eigenvalues_whirl(b: divan::Bencher, path: &str) {
+    let a = state_matrix(path);
+    b.bench(|| whirl::solver::dense::eigen(&a, false).unwrap());
+}
+
+/// … and faer's whole unblocked solver on the same matrix.
+#[divan::bench(args = MODELS, sample_count = 20)]
+fn eigenvalues_faer(b: divan::Bencher, path: &str) {
+    let a = state_matrix(path);
+    let n = a.nrows();
+    b.bench(|| {
+        let (mut re, mut im) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
+        let par = faer::Par::Seq;
+        let auto = <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto();
+        let schur = faer::linalg::evd::SchurParams { blocking_threshold: usize::MAX, ..<faer::linalg::evd::SchurParams as faer::Auto<f64>>::auto() };
+        let params = faer::linalg::evd::EvdParams { schur, ..auto }.into();
+        let no = faer::linalg::evd::ComputeEigenvectors::No;
+        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(n, no, no, par, params));
+        faer::linalg::evd::evd_real(a.as_ref(), re.as_mut(), im.as_mut(), None, None, par, faer::dyn_stack::MemStack::new(&mut mem), params).unwrap();
+    });
+}
+
+fn state_matrix(path: &str) -> faer::Mat<f64> {
+    let sys = system(path);
+    whirl::solver::state_form(&sys.at(8000.0, AssemblyOptions::default())).unwrap().a
+}
+
 #[divan::bench(args = MODELS, sample_count = 10)]
 fn solve_lowest_20(b: divan::Bencher, path: &str) {
     let sys = system(path);

@@ -22,8 +22,9 @@ fn params() -> Spec<EvdParams, f64> {
 
 /// State matrices of up to this many rows take [`eigenvalues_by_hqr`] when only eigenvalues
 /// are asked for. Measured on the state matrices of shipped rotors at 8000 rpm (faer's unblocked
-/// evd → Hessenberg reduction and [`super::hqr`]): 124 states 2.40 → 1.72 ms, 380 states
-/// 46.9 → 39.3 ms, 392 states 46.2 → 46.5 ms (no gain).
+/// evd → Hessenberg reduction and [`super::hqr`], medians of `cargo bench --bench analyses --
+/// eigenvalues`): 56 states 342 → 299 µs, 124 states 2.46 → 1.78 ms; by a probe, 380 states
+/// 46.9 → 39.3 ms and 392 states 46.2 → 46.5 ms (no gain).
 pub const HQR_UP_TO: usize = 300;
 
 /// Every eigenvalue of `a` and, with `vectors`, the right eigenvectors (columns), complex.
