@@ -67,17 +67,20 @@ fn eigenvalues_whirl(b: divan::Bencher, path: &str) {
 #[divan::bench(args = MODELS, sample_count = 20)]
 fn eigenvalues_faer(b: divan::Bencher, path: &str) {
     let a = state_matrix(path);
+    let auto = <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto();
+    let schur = faer::linalg::evd::SchurParams { blocking_threshold: usize::MAX, ..<faer::linalg::evd::SchurParams as faer::Auto<f64>>::auto() };
+    b.bench(|| faer_eigenvalues(&a, faer::linalg::evd::EvdParams { schur, ..auto }));
+}
+
+/// Every eigenvalue of `a` by faer's `evd_real` with `params`, no vectors.
+fn faer_eigenvalues(a: &faer::Mat<f64>, params: faer::linalg::evd::EvdParams) {
     let n = a.nrows();
-    b.bench(|| {
-        let (mut re, mut im) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
-        let par = faer::Par::Seq;
-        let auto = <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto();
-        let schur = faer::linalg::evd::SchurParams { blocking_threshold: usize::MAX, ..<faer::linalg::evd::SchurParams as faer::Auto<f64>>::auto() };
-        let params = faer::linalg::evd::EvdParams { schur, ..auto }.into();
-        let no = faer::linalg::evd::ComputeEigenvectors::No;
-        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(n, no, no, par, params));
-        faer::linalg::evd::evd_real(a.as_ref(), re.as_mut(), im.as_mut(), None, None, par, faer::dyn_stack::MemStack::new(&mut mem), params).unwrap();
-    });
+    let (mut re, mut im) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
+    let par = faer::Par::Seq;
+    let params = params.into();
+    let no = faer::linalg::evd::ComputeEigenvectors::No;
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(n, no, no, par, params));
+    faer::linalg::evd::evd_real(a.as_ref(), re.as_mut(), im.as_mut(), None, None, par, faer::dyn_stack::MemStack::new(&mut mem), params).unwrap();
 }
 
 fn state_matrix(path: &str) -> faer::Mat<f64> {
@@ -110,8 +113,8 @@ fn campbell_scale(b: divan::Bencher, n_elements: usize) {
 
 /// The small dense kernel of the sparse solver: every eigenvalue of an upper Hessenberg matrix
 /// of 30 to 120 rows (the Ritz problem of an Arnoldi space), by whirl's double-shift QR
-/// (`solver::hqr`) and by faer's general solver (`solver::dense::eigen`, which first reduces
-/// the already Hessenberg matrix), on the same matrices.
+/// (`solver::hqr`) and by faer's general solver (`evd_real` with its default parameters, which
+/// first reduces the already Hessenberg matrix), on the same matrices.
 #[divan::bench(args = [30, 60, 120], sample_count = 20)]
 fn hessenberg_qr_whirl(b: divan::Bencher, n: usize) {
     let h = hessenberg_test_matrix(n);
@@ -122,14 +125,7 @@ fn hessenberg_qr_whirl(b: divan::Bencher, n: usize) {
 #[divan::bench(args = [30, 60, 120], sample_count = 20)]
 fn hessenberg_qr_faer(b: divan::Bencher, n: usize) {
     let h = hessenberg_test_matrix(n);
-    b.bench(|| {
-        let (mut re, mut im) = (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
-        let par = faer::Par::Seq;
-        let params = <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto().into();
-        let no = faer::linalg::evd::ComputeEigenvectors::No;
-        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(n, no, no, par, params));
-        faer::linalg::evd::evd_real(h.as_ref(), re.as_mut(), im.as_mut(), None, None, par, faer::dyn_stack::MemStack::new(&mut mem), params).unwrap();
-    });
+    b.bench(|| faer_eigenvalues(&h, <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto()));
 }
 
 /// The Hessenberg matrix of `n` Arnoldi steps on a shift-invert operator like the sparse

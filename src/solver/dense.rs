@@ -1,6 +1,7 @@
 //! The dense eigen-solve of a real state matrix, through faer's `evd_real` with the library's own
 //! choices: sequential (a sweep already runs one solve per core) and the unblocked Francis
-//! double-shift QR iteration for the Schur form.
+//! double-shift QR iteration for the Schur form; eigenvalues alone of a matrix of up to
+//! [`HQR_UP_TO`] rows by faer's Hessenberg reduction and whirl's own QR ([`super::hqr`]).
 //!
 //! Why unblocked: faer's blocked multishift QR with aggressive early deflation never returns on
 //! some matrices with exactly repeated eigenvalues (an isotropic rotor at exactly 0 rpm loops in
@@ -121,14 +122,14 @@ mod tests {
         });
         for m in [a, blocks] {
             // the eigenvalues-only path finds the same eigenvalues (to round-off of ‖A‖)
+            let (l, v) = eigen(&m, true).unwrap();
             let (mut l0, _) = eigen(&m, false).unwrap();
-            let (mut l1, _) = eigen(&m, true).unwrap();
+            let mut l1 = l.clone();
             let key = |z: &c64| (z.im, z.re);
             l0.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
             l1.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
             let size = m.norm_max() * m.nrows() as f64;
             assert!(l0.iter().zip(&l1).all(|(x, y)| (x - y).norm() <= 1e-12 * size), "{l0:?} vs {l1:?}");
-            let (l, v) = eigen(&m, true).unwrap();
             let v = v.unwrap();
             let mc = Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
             for (k, &lk) in l.iter().enumerate() {

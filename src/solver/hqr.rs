@@ -14,8 +14,9 @@
 //! leaves out. On the Hessenberg matrices of shift-invert Arnoldi runs it is 2.3× (30 rows),
 //! 1.9× (60) and 1.4× (120) faster than faer's general solver (`cargo bench --bench analyses --
 //! hessenberg_qr`); faer's stays the dense reference solver, and this one is used only where it
-//! was measured to pay, the sparse solver's Ritz values (a rotor's Ritz matrix of 60 rows:
-//! 0.46 → 0.23 ms).
+//! was measured to pay: the sparse solver's Ritz values (a rotor's Ritz matrix of 60 rows:
+//! 0.46 → 0.23 ms) and the dense eigenvalues-only solve of up to
+//! [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg reduction.
 
 use faer::{Col, MatRef, c64};
 
@@ -284,7 +285,7 @@ mod tests {
 
     /// The eigenvalues of Hessenberg matrices (random entries; a block-diagonal matrix of
     /// rotations with exactly repeated complex pairs; a matrix with a zero subdiagonal) equal
-    /// faer's general solver's to 1e-10 of the matrix norm.
+    /// faer's general solver's (its Schur form, with vectors) to 1e-10 of the matrix norm.
     #[test]
     fn matches_the_general_solver() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -308,7 +309,8 @@ mod tests {
         for a in cases {
             let n = a.nrows();
             let mine = eigenvalues(a.as_ref()).expect("converges");
-            let (theirs, _) = crate::solver::dense::eigen(&a, false).unwrap();
+            // faer's Schur form (the eigenvalues-only dense path is this routine itself)
+            let (theirs, _) = crate::solver::dense::eigen(&a, true).unwrap();
             let d = distance(&mine, &theirs);
             assert!(d <= 1e-10 * a.norm_max() * n as f64, "n = {n}: {d}");
         }
