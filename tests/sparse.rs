@@ -125,6 +125,57 @@ fn sparse_modes_and_campbell_match_the_dense_solve() {
     }
 }
 
+/// The Campbell sweep's mode following (each tracked mode carried from one speed to the next
+/// by inverse iteration) against fresh solves of the lowest 12 modes at every speed tracked by
+/// MAC (the sweep without following: dense up to 80 coordinates, the sparse Arnoldi run above),
+/// on every shipped example that follows (no hysteretic terms, a narrow band) and on an unstable
+/// one: every tracked frequency to 1e-8 relative, every damping ratio to 1e-8, the same whirl
+/// directions — on a 200 rpm grid, coarser than the CLI's usual, so that each step really has
+/// to be followed. (The reference is not the dense solve of every eigenvalue: on 5.9.2's 392
+/// states at 800 rpm that one is 2e-8 off the first mode, whose followed and Arnoldi values
+/// agree to 1e-11.)
+#[test]
+fn followed_campbell_equals_fresh_dense_solves() {
+    let mut models: Vec<(String, whirl::Model, Option<f64>)> = EXAMPLES.iter().map(|e| (e.0.to_string(), common::load(e.0), e.1)).collect();
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml"))
+        .unwrap()
+        .replace("name = \"rotor\"", "name = \"rotor\"\nrotating_damping = 2e-4")
+        .replace("kyy = 0.8e6", "kyy = 0.8e6\ncxx = 200\ncyy = 200");
+    models.push(("5.9.2 with rotating damping".into(), common::parse(&text), None));
+    let speeds: Vec<f64> = (0..=30).map(|k| k as f64 * 200.0).collect();
+    let mut followed = 0;
+    for (name, m, amplitude) in models {
+        let sys = System::new(&m).unwrap();
+        if sys.has_hysteresis() {
+            continue;
+        }
+        let opt = ModalOptions { assembly: AssemblyOptions { undamped: false, amplitude }, ..Default::default() };
+        let camp = whirl::analysis::campbell::campbell(&sys, &speeds, 6, opt).unwrap();
+        followed += camp.followed_speeds;
+        let fresh = ModalOptions { lowest: Some(12), ..opt };
+        let results: Vec<_> = speeds.iter().map(|&r| modes::analyze(&sys, r, fresh).unwrap()).collect();
+        let dense = whirl::analysis::campbell::track(&speeds, &results, 6, Vec::new());
+        assert_eq!(camp.modes.len(), dense.modes.len(), "{name}");
+        for (a, b) in camp.modes.iter().zip(&dense.modes) {
+            for (k, rpm) in speeds.iter().enumerate() {
+                let (fa, fb) = (a.frequency_hz[k], b.frequency_hz[k]);
+                assert!((fa - fb).abs() < 1e-8 * fb, "{name}, mode {} at {} rpm: {fa} vs {fb} Hz", a.index, rpm);
+                assert!(
+                    (a.damping_ratio[k] - b.damping_ratio[k]).abs() < 1e-8,
+                    "{name}, mode {} at {} rpm: ζ {} vs {}",
+                    a.index,
+                    rpm,
+                    a.damping_ratio[k],
+                    b.damping_ratio[k]
+                );
+                assert_eq!(a.whirl[k], b.whirl[k], "{name}, mode {} at {} rpm", a.index, rpm);
+            }
+        }
+    }
+    // most speeds of most models were followed (the comparison is not of two fresh solves)
+    assert!(followed > 200, "{followed} speeds followed");
+}
+
 /// The threshold search's fast path (tracked modes, full checks) finds the full-spectrum
 /// search's threshold on every example and on a rotor made unstable by cross-coupling, to the
 /// root finder's 1e-3 rpm.

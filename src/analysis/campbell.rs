@@ -2,18 +2,28 @@
 //! criterion between consecutive speeds), not re-sorted by frequency, and the damped critical
 //! speeds where a tracked mode's frequency crosses the 1X line.
 //!
-//! Tracking: the `n_modes` lowest modes at the first speed are followed. At each next speed
-//! every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6, n_modes/2)` on a model
-//! of more than 80 coordinates, solved by the sparse solver) is compared with each tracked mode's shape
-//! at the previous speed; pairs are assigned greedily by decreasing MAC, ties broken by
-//! closeness in frequency. Critical speeds are the 1X crossings, located by linear
-//! interpolation of `f(Ω) − Ω` between the two bracketing speeds.
+//! Tracking: the `n_modes` lowest modes at the first speed are followed. On a model without
+//! hysteretic terms whose matrices have a narrow band ([`FOLLOW_BAND_COST`]) each tracked mode
+//! is carried from one speed to the next by inverse iteration ([`crate::solver::follow`]) from
+//! its eigenvalue extrapolated from the last two speeds and its last eigenvector: the mode at
+//! the next speed *is* the eigenpair that continues it, to a backward error of 1e-14 in the
+//! pencil. Wherever that cannot be done with certainty (the iteration does not converge, lands
+//! on a neighbouring mode, or a mode stops vibrating), and on every other model, the speed is
+//! solved afresh and every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6,
+//! n_modes/2)` on a model of more than 80 coordinates, solved by the sparse solver) is compared
+//! with each tracked mode's shape at the previous speed; pairs are assigned greedily by
+//! decreasing MAC, ties broken by closeness in frequency. Critical speeds are the 1X crossings,
+//! located by linear interpolation of `f(Ω) − Ω` between the two bracketing speeds.
 
 use serde::Serialize;
 
-use crate::analysis::modes::{ModalOptions, ModalResult, Mode, Whirl, mac};
+use faer::c64;
+
+use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::sweep;
 use crate::assembly::System;
+use crate::solver::band::Band;
+use crate::solver::follow::{Branch, follow};
 
 /// One mode followed across the speeds.
 #[derive(Clone, Debug, Serialize)]
@@ -65,6 +75,9 @@ pub struct Campbell {
     pub first_unstable_rpm: Option<f64>,
     /// held speed tables and similar notes
     pub warnings: Vec<String>,
+    /// how many speeds were reached by mode following (module docs); the others were solved
+    /// afresh
+    pub followed_speeds: usize,
 }
 
 /// Build the Campbell diagram over `speeds` (rpm, increasing) following `n_modes` modes.
@@ -88,6 +101,13 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // asked for, the lowest n + max(6, n/2)
     let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
+    if !sys.has_hysteresis() {
+        let band = Band::new(sys.m.pattern());
+        let (kl, ku) = band.bandwidths();
+        if kl * (kl + ku) <= FOLLOW_BAND_COST {
+            return followed(sys, speeds, n_modes, opt, &band, warnings);
+        }
+    }
     // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
     // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
     // take 400 MB): as many speeds as hold about 16 MB (a mode keeps about 200 bytes a node:
@@ -105,9 +125,96 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
             task.tick();
             match tracker.as_mut() {
                 None => tracker = Some(Tracker::new(&r, n_modes)),
-                Some(t) => t.push(&r),
+                Some(t) => {
+                    t.push(&r);
+                }
             }
         }
+    }
+    Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
+}
+
+/// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate, [`Band`]) of a
+/// model whose Campbell sweep follows its modes. Measured per speed against the fresh solves
+/// (101 speeds, 6 to 8 modes): bandwidth 7 (one shaft: Friswell 5.9.1 and 5.9.2, ROSS's
+/// compressor) 0.19 against 0.57 ms, 0.51 against 1.1 ms and 0.49 against 1.8 ms; the
+/// single-disk rotor (15 after reordering, 450) 0.43 against 1.0 ms; the two-disk rotor (23,
+/// 1058) 1.49 against 1.48 ms, no gain.
+pub const FOLLOW_BAND_COST: usize = 600;
+
+/// One tracked mode as carried to the next speed: its eigenvalue and eigenvector over the
+/// model's coordinates at the last speed, and its eigenvalue at the speed before (for the
+/// prediction).
+struct Carried {
+    lambda: c64,
+    rpm: f64,
+    before: Option<(c64, f64)>,
+    vector: Vec<c64>,
+}
+
+impl Carried {
+    /// The branch to follow to `rpm`: the eigenvalue extrapolated linearly from the last two
+    /// speeds (held at the first), trusted to within the last step's change (at least 1e-4 |λ|).
+    fn branch(&self, rpm: f64) -> Branch {
+        let (shift, change) = match self.before {
+            Some((l0, r0)) if self.rpm > r0 => {
+                let d = (self.lambda - l0) * ((rpm - self.rpm) / (self.rpm - r0));
+                (self.lambda + d, d.norm())
+            }
+            _ => (self.lambda, 0.0),
+        };
+        Branch { shift, spread: change.max(1e-4 * self.lambda.norm()), vector: self.vector.clone() }
+    }
+}
+
+/// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
+/// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by
+/// MAC where following fails.
+fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
+    let task = crate::progress::Task::start("campbell", speeds.len());
+    let mut tracker: Option<Tracker> = None;
+    let mut carried: Option<Vec<Carried>> = None;
+    // the last fresh solve's scale (ζ's round-off allowance of the followed modes)
+    let mut scale = 0.0;
+    for &rpm in speeds {
+        let step = carried.as_ref().and_then(|c| {
+            let branches: Vec<Branch> = c.iter().map(|m| m.branch(rpm)).collect();
+            let pairs = follow(&sys.sparse_at(rpm, opt.assembly), band, &branches)?;
+            let found = modes::modes_of_followed(sys, rpm, opt, &pairs, scale)?;
+            Some((pairs, found))
+        });
+        carried = match (step, tracker.as_mut()) {
+            (Some((pairs, found)), Some(t)) => {
+                t.push_followed(found);
+                let last = carried.take().unwrap_or_default();
+                Some(last.into_iter().zip(pairs).map(|(c, (lambda, vector))| Carried { lambda, rpm, before: Some((c.lambda, c.rpm)), vector }).collect())
+            }
+            _ => {
+                let (r, vectors, s) = modes::analyze_with_vectors(sys, rpm, opt)?;
+                scale = s;
+                let picks: Vec<Option<usize>> = match tracker.as_mut() {
+                    None => {
+                        let t = Tracker::new(&r, n_modes);
+                        let picks = (0..t.n).map(Some).collect();
+                        tracker = Some(t);
+                        picks
+                    }
+                    Some(t) => t.push(&r),
+                };
+                let last = carried.take();
+                let lambda = |m: &Mode| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+                picks
+                    .iter()
+                    .enumerate()
+                    .map(|(a, p)| {
+                        let i = (*p)?;
+                        let before = last.as_ref().map(|l| (l[a].lambda, l[a].rpm));
+                        Some(Carried { lambda: lambda(&r.modes[i]), rpm, before, vector: vectors.get(i)?.clone() })
+                    })
+                    .collect()
+            }
+        };
+        task.tick();
     }
     Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
 }
@@ -155,6 +262,7 @@ struct Tracker {
     tracked: Vec<TrackedMode>,
     prev: Vec<Mode>,
     n: usize,
+    followed: usize,
 }
 
 fn push(t: &mut TrackedMode, m: &Mode, mac: f64) {
@@ -187,11 +295,12 @@ impl Tracker {
         for (t, m) in tracked.iter_mut().zip(&prev) {
             push(t, m, 1.0);
         }
-        Tracker { tracked, prev, n }
+        Tracker { tracked, prev, n, followed: 0 }
     }
 
-    /// Follow the tracked modes to the next speed's result.
-    fn push(&mut self, r: &ModalResult) {
+    /// Follow the tracked modes to the next speed's result: the candidate each one continues
+    /// (`None` when the candidates ran out and it keeps its last shape).
+    fn push(&mut self, r: &ModalResult) -> Vec<Option<usize>> {
         let n = self.n;
         let cands = &r.modes[..r.modes.len().min(2 * n + 4)];
         let got = match_by_mac(
@@ -209,6 +318,16 @@ impl Tracker {
                     self.prev[a] = cands[b].clone();
                 }
             }
+        }
+        got.into_iter().map(|g| g.map(|(b, _)| b)).collect()
+    }
+
+    /// The tracked modes at the next speed, in their order (followed: [`followed`]).
+    fn push_followed(&mut self, modes: Vec<Mode>) {
+        self.followed += 1;
+        for ((t, prev), m) in self.tracked.iter_mut().zip(self.prev.iter_mut()).zip(modes) {
+            push(t, &m, mac(&prev.vector, &m.vector));
+            *prev = m;
         }
     }
 
@@ -236,6 +355,14 @@ impl Tracker {
         critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
         let critical_speeds_rpm = critical.iter().filter(|c| c.whirl == Whirl::Forward).map(|c| c.speed_rpm).collect();
         let first_unstable_rpm = (0..speeds.len()).find(|&k| tracked.iter().any(|t| !t.stable[k])).map(|k| speeds[k]);
-        Campbell { speeds_rpm: speeds.to_vec(), modes: tracked, critical_speeds_rpm, critical_speeds: critical, first_unstable_rpm, warnings }
+        Campbell {
+            speeds_rpm: speeds.to_vec(),
+            modes: tracked,
+            critical_speeds_rpm,
+            critical_speeds: critical,
+            first_unstable_rpm,
+            warnings,
+            followed_speeds: self.followed,
+        }
     }
 }

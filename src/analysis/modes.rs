@@ -254,7 +254,7 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
     solver::check_dense(sys.n)?;
     let mats = sys.at(rpm, opt.assembly);
     let sol = solver::solve(&mats, false).map_err(|e| e.at_speed(rpm))?;
-    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
+    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|(_, p)| (p.lambda.re, p.lambda.im)).collect();
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
 }
 
@@ -272,7 +272,7 @@ pub fn lowest_spectrum(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> c
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
     let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
-    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|p| (p.lambda.re, p.lambda.im)).collect();
+    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|(_, p)| (p.lambda.re, p.lambda.im)).collect();
     Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
 }
 
@@ -337,7 +337,7 @@ pub const RIGID: f64 = 1e-7;
 
 /// The eigenpairs that count (finite, not rigid-body) and how many rigid-body ones were left
 /// out; an error when an eigenvalue is not finite or none is left.
-fn finite_roots<'a>(sys: &System, sol: &'a solver::Eigensolution, rpm: f64) -> crate::Result<(Vec<&'a solver::Eigenpair>, usize)> {
+fn finite_roots<'a>(sys: &System, sol: &'a solver::Eigensolution, rpm: f64) -> crate::Result<(Vec<(usize, &'a solver::Eigenpair)>, usize)> {
     if let Some(p) = sol.pairs.iter().find(|p| !(p.lambda.re.is_finite() && p.lambda.im.is_finite())) {
         return Err(crate::Error::EigenSolver {
             speed_rpm: Some(rpm),
@@ -345,11 +345,12 @@ fn finite_roots<'a>(sys: &System, sol: &'a solver::Eigensolution, rpm: f64) -> c
         });
     }
     let lmax = sol.pairs.iter().map(|p| p.lambda.norm()).fold(0.0, f64::max);
-    let tiny = |p: &&solver::Eigenpair| p.lambda.norm() <= RIGID * lmax;
-    let (keep, rigid): (Vec<&solver::Eigenpair>, Vec<&solver::Eigenpair>) = if sol.pairs.iter().any(|p| tiny(&p)) && sys.rigid_body_modes() > 0 {
-        sol.pairs.iter().partition(|p| !tiny(p))
+    let tiny = |p: &solver::Eigenpair| p.lambda.norm() <= RIGID * lmax;
+    type Indexed<'b> = Vec<(usize, &'b solver::Eigenpair)>;
+    let (keep, rigid): (Indexed, Indexed) = if sol.pairs.iter().any(tiny) && sys.rigid_body_modes() > 0 {
+        sol.pairs.iter().enumerate().partition(|(_, p)| !tiny(p))
     } else {
-        (sol.pairs.iter().collect(), Vec::new())
+        (sol.pairs.iter().enumerate().collect(), Vec::new())
     };
     if keep.is_empty() {
         return Err(crate::Error::NoResult { analysis: "eigen-solve", why: format!("no finite, non-rigid eigenvalue at {rpm} rpm") });
@@ -359,11 +360,20 @@ fn finite_roots<'a>(sys: &System, sol: &'a solver::Eigensolution, rpm: f64) -> c
 
 /// Modes of one solved pencil: (vibration modes by frequency, overdamped roots, rigid-body count).
 fn modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crate::Result<(Vec<Mode>, Vec<[f64; 2]>, usize)> {
+    let (modes, roots, rigid) = indexed_modes_of(sys, sol, rpm)?;
+    Ok((modes.into_iter().map(|(m, _)| m).collect(), roots, rigid))
+}
+
+/// Modes, each with the index of its pair in the solution.
+type IndexedModes = Vec<(Mode, usize)>;
+
+/// [`modes_of`] with each mode's pair index in `sol.pairs`.
+fn indexed_modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crate::Result<(IndexedModes, Vec<[f64; 2]>, usize)> {
     let model = sys.model();
     let (keep, rigid) = finite_roots(sys, sol, rpm)?;
     let mut modes = Vec::new();
     let mut roots = Vec::new();
-    for p in keep {
+    for (index, p) in keep {
         let (s, w) = (p.lambda.re, p.lambda.im);
         let tol = zeta_tolerance(p.lambda.norm(), sol.scale);
         if !is_vibration(s, w) {
@@ -371,11 +381,42 @@ fn modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crate::Resul
             continue;
         }
         let (fr, fi) = sys.expand(&p.re, &p.im);
-        modes.push(make_mode(model, s, w, tol, &fr, &fi));
+        modes.push((make_mode(model, s, w, tol, &fr, &fi), index));
     }
-    modes.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
+    modes.sort_by(|a, b| a.0.eigenvalue[1].total_cmp(&b.0.eigenvalue[1]));
     roots.sort_by(|a, b| b[0].total_cmp(&a[0]));
     Ok((modes, roots, rigid))
+}
+
+/// The modes of eigenpairs followed to `rpm` ([`crate::solver::follow`]), in their order: what
+/// [`analyze`] makes of each solved pair (ζ's round-off allowance from `scale`, the norm of the
+/// last full solve, [`Spectrum::scale`]; ζ = 0 on a conservative model). `None` when one of them
+/// is no longer a vibration mode ([`is_vibration`]): the caller then solves in full.
+pub fn modes_of_followed(sys: &System, rpm: f64, opt: ModalOptions, pairs: &[solver::follow::Pair], scale: f64) -> Option<Vec<Mode>> {
+    let neutral = sys.conservative_at(rpm, opt.assembly);
+    let mut out = Vec::with_capacity(pairs.len());
+    for (l, q) in pairs {
+        if !is_vibration(l.re, l.im) {
+            return None;
+        }
+        let (re, im): (Vec<f64>, Vec<f64>) = q.iter().map(|z| (z.re, z.im)).unzip();
+        let (fr, fi) = sys.expand(&re, &im);
+        let mut m = make_mode(sys.model(), l.re, l.im, zeta_tolerance(l.norm(), scale), &fr, &fi);
+        if neutral {
+            neutralize(&mut m);
+        }
+        out.push(m);
+    }
+    Some(out)
+}
+
+/// A mode of a conservative model: exactly imaginary by energy conservation, so what the
+/// solver left of σ is round-off.
+fn neutralize(m: &mut Mode) {
+    m.eigenvalue[0] = 0.0;
+    m.damping_ratio = 0.0;
+    m.log_dec = 0.0;
+    m.stable = true;
 }
 
 /// Signed whirl frequency of a mode: +ω_d forward, −ω_d backward.
@@ -402,6 +443,18 @@ fn signed_whirl(m: &Mode) -> f64 {
 /// assert!(r.stable);
 /// ```
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
+    Ok(analyze_keeping(sys, rpm, opt, false)?.0)
+}
+
+/// [`analyze`] with each mode's eigenvector over the model's coordinates beside it (that of
+/// `modes[i]` in `vectors[i]`), and the solve's [`Spectrum::scale`]: where a mode following
+/// starts ([`crate::solver::follow`]). The vectors are empty for a model with hysteretic
+/// terms, whose modes are iterated rather than solved once.
+pub fn analyze_with_vectors(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(ModalResult, Vec<Vec<faer::c64>>, f64)> {
+    analyze_keeping(sys, rpm, opt, true)
+}
+
+fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool) -> crate::Result<(ModalResult, Vec<Vec<faer::c64>>, f64)> {
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
@@ -421,8 +474,10 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
             solver::solve(&sys.at(rpm, opt.assembly), true).map_err(|e| e.at_speed(rpm))?
         }
     };
-    let (mut modes, mut roots, rigid) = modes_of(sys, &sol, rpm)?;
+    let (indexed, mut roots, rigid) = indexed_modes_of(sys, &sol, rpm)?;
+    let (mut modes, mut index): (Vec<Mode>, Vec<usize>) = indexed.into_iter().unzip();
     if sys.has_hysteresis() && !opt.assembly.undamped {
+        index.clear();
         let n = opt.lowest.unwrap_or(12).min(modes.len());
         let mut out = Vec::with_capacity(n);
         let mut first_roots = None;
@@ -452,19 +507,19 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
     }
     if let Some(k) = opt.lowest {
         modes.truncate(k.max(1));
+        index.truncate(k.max(1));
     }
     let neutral = !sys.has_hysteresis() && sys.conservative_at(rpm, opt.assembly);
     if neutral {
-        // exactly imaginary by energy conservation; what the solver left is round-off
-        for m in modes.iter_mut() {
-            m.eigenvalue[0] = 0.0;
-            m.damping_ratio = 0.0;
-            m.log_dec = 0.0;
-            m.stable = true;
-        }
+        modes.iter_mut().for_each(neutralize);
     }
+    let vectors = if keep_vectors {
+        index.iter().map(|&i| sol.pairs[i].re.iter().zip(&sol.pairs[i].im).map(|(&a, &b)| faer::c64::new(a, b)).collect()).collect()
+    } else {
+        Vec::new()
+    };
     let stable = neutral || (modes.iter().all(|m| m.stable) && roots.iter().all(|r| r[0] <= zeta_tolerance(r[0].hypot(r[1]), sol.scale) * r[0].hypot(r[1])));
-    Ok(ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings })
+    Ok((ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings }, vectors, sol.scale))
 }
 
 fn make_mode(model: &crate::Model, s: f64, w: f64, tol: f64, fr: &[f64], fi: &[f64]) -> Mode {

@@ -7,7 +7,9 @@
 //! of every shipped example (`tests/sparse.rs`) and takes over when only the lowest modes are
 //! needed (Campbell diagrams, `modes --count`) on models of more than 80 coordinates.
 
+pub mod band;
 pub mod dense;
+pub mod follow;
 pub mod hqr;
 pub mod sparse;
 pub mod state;

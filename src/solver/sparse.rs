@@ -104,7 +104,7 @@ impl LinOp<f64> for ShiftInvert<'_> {
 }
 
 /// The largest absolute row sum of a sparse matrix.
-fn norm_inf(a: &SparseMatrix) -> f64 {
+pub(super) fn norm_inf(a: &SparseMatrix) -> f64 {
     let mut rows = vec![0.0f64; a.n()];
     for (i, _, v) in a.entries() {
         rows[i] += v.abs();
@@ -485,7 +485,7 @@ fn refine(op: &ShiftInvert<'_>, theta: &mut [c64], vecs: &mut Mat<c64>, bad: &[u
 
 /// `‖(λ²M + λC + K) q‖∞ / ‖q‖∞` for a complex q: one pass over the pattern the three
 /// matrices share.
-fn residual(mats: &SparseMatrices, l: c64, q: faer::ColRef<'_, c64>) -> f64 {
+pub(super) fn residual(mats: &SparseMatrices, l: c64, q: faer::ColRef<'_, c64>) -> f64 {
     let n = q.nrows();
     let l2 = l * l;
     let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());

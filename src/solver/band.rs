@@ -1,0 +1,311 @@
+//! A complex band LU of `T(s) = s²M + sC + K` over the model's sparse pattern: the kernel of the
+//! mode following of [`super::sparse::follow`], which factors `T(σ)` once per followed mode and
+//! speed.
+//!
+//! A rotor's coordinates couple only to their neighbours along the shafts, so in a good order
+//! its matrices are banded: a single shaft numbered node by node has lower and upper bandwidth
+//! 7 (four coordinates a node, an element joining two nodes); a second shaft or a sleeve
+//! numbered after the first is joined to it at stations far apart in the numbering, which the
+//! reverse Cuthill–McKee order (George & Liu, *Computer Solution of Large Sparse Positive
+//! Definite Systems*, 1981, §4.3) brings back into a narrow band. The ordering ([`Band::new`])
+//! is made once per pattern; the order kept is the model's own or the reverse Cuthill–McKee one,
+//! whichever has the narrower band.
+//!
+//! The factorization is Gaussian elimination with partial (row) pivoting inside the band, the
+//! scheme of LAPACK's `zgbtrf` (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3.5): with
+//! lower bandwidth `kl` and upper `ku`, the row interchanges widen the upper band to `kl + ku`,
+//! and the cost is `n·kl·(kl + ku)` complex multiply–adds — for a 108-coordinate rotor about 10⁴,
+//! against the general sparse LU's symbolic bookkeeping. Rows are stored as bands of width
+//! `2 kl + ku + 1` starting `kl` columns left of the diagonal; the multipliers of each step are
+//! kept apart, and a solve replays the interchanges and eliminations in order.
+
+use faer::c64;
+
+use crate::assembly::Pattern;
+
+/// The band order of a pattern and where each stored entry lands in the band storage.
+#[derive(Debug)]
+pub struct Band {
+    n: usize,
+    /// `order[i]`: position in the band order of the model's coordinate i
+    order: Vec<usize>,
+    kl: usize,
+    ku: usize,
+    /// for each stored entry of the pattern (in value order), its index in a row-band array
+    slot: Vec<usize>,
+}
+
+/// A factored `T(s)` ([`Band::factor`]).
+#[derive(Debug)]
+pub struct BandLu<'a> {
+    band: &'a Band,
+    /// rows of U, each of width `w = 2 kl + ku + 1`, entry (i, j) at `i·w + j − i + kl`
+    u: Vec<c64>,
+    /// the multipliers of step j, rows j + 1 … j + kl, at `j·kl + (i − j − 1)`
+    l: Vec<c64>,
+    /// the row swapped with row j at step j
+    pivot: Vec<usize>,
+}
+
+impl Band {
+    /// The band order of `pattern` (module docs).
+    pub fn new(pattern: &Pattern) -> Band {
+        let n = pattern.n();
+        let (col_ptr, row_idx) = pattern.columns();
+        let identity: Vec<usize> = (0..n).collect();
+        let rcm = reverse_cuthill_mckee(n, col_ptr, row_idx);
+        let width = |order: &[usize]| bandwidths(order, col_ptr, row_idx);
+        let (a, b) = (width(&identity), width(&rcm));
+        // the cost of the factorization is n·kl·(kl + ku)
+        let cost = |(kl, ku): (usize, usize)| kl * (kl + ku);
+        let (order, (kl, ku)) = if cost(b) < cost(a) { (rcm, b) } else { (identity, a) };
+        let w = 2 * kl + ku + 1;
+        let slot = (0..n)
+            .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |e| (row_idx[e], j)))
+            .map(|(i, j)| (order[i], order[j]))
+            .map(|(i, j)| i * w + j + kl - i)
+            .collect();
+        Band { n, order, kl, ku, slot }
+    }
+
+    /// The complex multiply–adds of one factorization, `n·kl·(kl + ku)`.
+    pub fn factor_cost(&self) -> usize {
+        self.n * self.kl * (self.kl + self.ku)
+    }
+
+    /// Lower and upper bandwidth in the band order.
+    pub fn bandwidths(&self) -> (usize, usize) {
+        (self.kl, self.ku)
+    }
+
+    /// Factor `T(s) = s²M + sC + K` from the value arrays of M, C and K over the pattern;
+    /// `None` when a pivot is exactly zero (T(s) singular) or not finite.
+    pub fn factor(&self, m: &[f64], c: &[f64], k: &[f64], s: c64) -> Option<BandLu<'_>> {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        if m.len() != self.slot.len() || c.len() != self.slot.len() || k.len() != self.slot.len() {
+            return None;
+        }
+        let w = 2 * kl + ku + 1;
+        let zero = c64::new(0.0, 0.0);
+        let mut u = vec![zero; n * w];
+        let s2 = s * s;
+        for (((&at, &m), &c), &k) in self.slot.iter().zip(m).zip(c).zip(k) {
+            u[at] = c64::new(s2.re * m + s.re * c + k, s2.im * m + s.im * c);
+        }
+        let mut l = vec![zero; n * kl];
+        let mut pivot = vec![0; n];
+        for j in 0..n {
+            let last = (j + kl).min(n - 1);
+            let right = (j + kl + ku).min(n - 1);
+            // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
+            let col = |i: usize| i * w + j + kl - i;
+            let p = (j..=last).fold(j, |b, i| if u[col(i)].norm_sqr() > u[col(b)].norm_sqr() { i } else { b });
+            pivot[j] = p;
+            let len = right - j + 1;
+            if p != j {
+                let (a, b) = (col(j), col(p));
+                let (head, tail) = u.split_at_mut(b);
+                head[a..a + len].swap_with_slice(&mut tail[..len]);
+            }
+            let d = u[col(j)];
+            if !(d.norm_sqr() > 0.0 && d.re.is_finite() && d.im.is_finite()) {
+                return None;
+            }
+            let inv = c64::new(1.0, 0.0) / d;
+            let (head, tail) = u.split_at_mut(col(j) + len);
+            let pivot_row = &head[col(j) + 1..];
+            for (t, f_out) in (j + 1..=last).zip(l[j * kl..].iter_mut()) {
+                // row t −= f · row j over the columns j + 1 … right (both rows hold them; row
+                // t's storage lies after row j's)
+                let at = col(t) - (col(j) + len);
+                let f = tail[at] * inv;
+                *f_out = f;
+                if f == zero {
+                    continue;
+                }
+                for (x, &y) in tail[at + 1..at + len].iter_mut().zip(pivot_row) {
+                    *x -= f * y;
+                }
+            }
+        }
+        Some(BandLu { band: self, u, l, pivot })
+    }
+}
+
+impl BandLu<'_> {
+    /// Solve `T(s) x = b` in place (b and x in the model's coordinate order).
+    pub fn solve_in_place(&self, b: &mut [c64]) {
+        let band = self.band;
+        let (n, kl, ku) = (band.n, band.kl, band.ku);
+        let w = 2 * kl + ku + 1;
+        let mut x = vec![c64::new(0.0, 0.0); n];
+        for (&o, &v) in band.order.iter().zip(b.iter()) {
+            x[o] = v;
+        }
+        for j in 0..n {
+            let p = self.pivot[j];
+            if p != j {
+                x.swap(j, p);
+            }
+            let xj = x[j];
+            let last = (j + kl).min(n - 1);
+            for (xi, &f) in x[j + 1..=last].iter_mut().zip(&self.l[j * kl..]) {
+                *xi -= f * xj;
+            }
+        }
+        for j in (0..n).rev() {
+            let right = (j + kl + ku).min(n - 1);
+            let row = &self.u[j * w + kl..j * w + kl + (right - j) + 1];
+            let s = row[1..].iter().zip(&x[j + 1..=right]).fold(x[j], |s, (&a, &xc)| s - a * xc);
+            x[j] = s / row[0];
+        }
+        for (&o, v) in band.order.iter().zip(b.iter_mut()) {
+            *v = x[o];
+        }
+    }
+}
+
+/// Lower and upper bandwidth of the pattern with coordinate i moved to `order[i]`.
+fn bandwidths(order: &[usize], col_ptr: &[usize], row_idx: &[usize]) -> (usize, usize) {
+    let (mut kl, mut ku) = (0, 0);
+    for j in 0..order.len() {
+        for &i in &row_idx[col_ptr[j]..col_ptr[j + 1]] {
+            let (a, b) = (order[i], order[j]);
+            if a > b {
+                kl = kl.max(a - b);
+            } else {
+                ku = ku.max(b - a);
+            }
+        }
+    }
+    (kl, ku)
+}
+
+/// The reverse Cuthill–McKee order of the symmetrized pattern, as `order[i]` = new position of
+/// coordinate i: each connected part from a pseudo-peripheral start (the end of a breadth-first
+/// search from a node of least degree, repeated while it lengthens the search), neighbours taken
+/// by increasing degree, the whole sequence reversed.
+fn reverse_cuthill_mckee(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Vec<usize> {
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for j in 0..n {
+        for &i in &row_idx[col_ptr[j]..col_ptr[j + 1]] {
+            if i != j {
+                adj[i].push(j);
+                adj[j].push(i);
+            }
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    let degree: Vec<usize> = adj.iter().map(Vec::len).collect();
+    for a in &mut adj {
+        a.sort_by_key(|&v| degree[v]);
+    }
+    // breadth-first levels from `start` over the unvisited nodes: (sequence, depth)
+    let bfs = |start: usize, done: &[bool]| -> (Vec<usize>, Vec<usize>) {
+        let mut seen = done.to_vec();
+        let mut level = vec![usize::MAX; n];
+        let mut seq = vec![start];
+        seen[start] = true;
+        level[start] = 0;
+        let mut head = 0;
+        while head < seq.len() {
+            let v = seq[head];
+            head += 1;
+            for &u in &adj[v] {
+                if !seen[u] {
+                    seen[u] = true;
+                    level[u] = level[v] + 1;
+                    seq.push(u);
+                }
+            }
+        }
+        (seq, level)
+    };
+    let mut done = vec![false; n];
+    let mut sequence = Vec::with_capacity(n);
+    while sequence.len() < n {
+        let Some(start) = (0..n).filter(|&v| !done[v]).min_by_key(|&v| degree[v]) else { break };
+        let (mut seq, mut level) = bfs(start, &done);
+        loop {
+            let depth = level[*seq.last().expect("the start is in its own search")];
+            let far = seq.iter().copied().filter(|&v| level[v] == depth).min_by_key(|&v| degree[v]).expect("the last level is not empty");
+            let (s2, l2) = bfs(far, &done);
+            if l2[*s2.last().expect("the start is in its own search")] <= depth {
+                break;
+            }
+            (seq, level) = (s2, l2);
+        }
+        for &v in &seq {
+            done[v] = true;
+        }
+        sequence.extend(seq);
+    }
+    let mut order = vec![0; n];
+    for (pos, &v) in sequence.iter().rev().enumerate() {
+        order[v] = pos;
+    }
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::prelude::*;
+
+    /// A pattern of two "shafts" numbered one after the other and joined at both ends (a wide
+    /// band in the model's order), with values that make T(s) nonsymmetric and need pivoting:
+    /// the band solve agrees with a dense LU of the same complex matrix to round-off.
+    #[test]
+    fn band_solve_matches_dense() {
+        let n = 40;
+        let mut entries = Vec::new();
+        for i in 0..n {
+            for d in 1..=3 {
+                if i + d < n && (i < 20) == (i + d < 20) {
+                    entries.push((i, i + d));
+                    entries.push((i + d, i));
+                }
+            }
+        }
+        // the sleeve's ends joined to the shaft's
+        for (a, b) in [(0, 20), (19, 39), (5, 27)] {
+            entries.push((a, b));
+            entries.push((b, a));
+        }
+        let pattern = Pattern::new(n, entries);
+        let band = Band::new(&pattern);
+        let (kl, ku) = band.bandwidths();
+        assert!(kl < 20 && ku < 20, "the reverse Cuthill–McKee order narrows the band: {kl}, {ku}");
+        let nnz = pattern.nnz();
+        let val = |seed: f64| (0..nnz).map(|e| ((e as f64 * seed).sin() * 3.0).round() / 2.0).collect::<Vec<_>>();
+        let (m, c, k) = (val(0.37), val(1.91), val(2.73));
+        let s = c64::new(0.3, 1.7);
+        let lu = band.factor(&m, &c, &k, s).expect("nonsingular");
+        let (col_ptr, row_idx) = pattern.columns();
+        let mut t = Mat::<c64>::zeros(n, n);
+        for j in 0..n {
+            for e in col_ptr[j]..col_ptr[j + 1] {
+                t[(row_idx[e], j)] = s * s * m[e] + s * c[e] + c64::new(k[e], 0.0);
+            }
+        }
+        let b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, (i as f64).cos())).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x);
+        let xd = t.partial_piv_lu().solve(Mat::<c64>::from_fn(n, 1, |i, _| b[i]));
+        let err = (0..n).map(|i| (x[i] - xd[(i, 0)]).norm()).fold(0.0, f64::max);
+        let size = (0..n).map(|i| xd[(i, 0)].norm()).fold(0.0, f64::max);
+        assert!(err <= 1e-11 * size, "band vs dense: {err:e} of {size:e}");
+    }
+
+    /// A single chain keeps the model's order (already the narrowest band).
+    #[test]
+    fn chain_keeps_its_order() {
+        let n = 12;
+        let entries = (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]).collect();
+        let band = Band::new(&Pattern::new(n, entries));
+        assert_eq!(band.bandwidths(), (1, 1));
+    }
+}

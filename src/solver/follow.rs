@@ -1,0 +1,298 @@
+//! Mode following: the eigenpairs of `(λ²M + λC + K) q = 0` at one speed carried to the next
+//! by inverse iteration from the last speed's, instead of a fresh partial solve — the
+//! continuation a Campbell sweep needs (a tracked mode *is* the branch it continues).
+//!
+//! Each followed mode (a [`Branch`]) brings its eigenvalue predicted at the new speed (the
+//! caller extrapolates from the last two speeds) and its eigenvector there. Branches whose
+//! predictions lie close together (a rotor's x/y twins, forward and backward whirl at low
+//! speed, two modes at a crossing) are followed as one cluster: block inverse iteration with the
+//! shift-invert operator `S = (A − σB)⁻¹B` of [`super::sparse`] at the cluster's mean prediction
+//! σ, one complex band LU of `T(σ) = σ²M + σC + K` ([`super::band`]) and one solve per vector a
+//! step, from the branches' vectors `z = (q, σ_b q/w0)`, `w0 = |σ|`. Each step takes
+//! Rayleigh–Ritz on the current orthonormal block Z: `H = Zᴴ(SZ)`, `H w = θ w`, `λ = σ + 1/θ`,
+//! with the Ritz vector one step on (`SZw`). An eigenvalue nearest σ dominates any other λ₂ by
+//! `|λ₂ − σ| / |λ − σ|` a step, so a cluster converges in one or two steps when the prediction
+//! is good and no other eigenvalue is near.
+//!
+//! **Convergence** is judged by the backward error of the pair in the quadratic pencil itself
+//! (Tisseur, *Backward error and condition of polynomial eigenvalue problems*, Linear Algebra
+//! Appl. 309, 2000, Theorem 1 with the ∞-norm):
+//! `η(λ, q) = ‖T(λ) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖) ≤ 5e-15` ([`BACKWARD_ERROR`]) — a
+//! pair that is exact for matrices perturbed by 5e-15 of their norms, about what the
+//! backward-stable dense solve delivers (1e-15 to 4e-15 on the shipped rotors). The eigenvalue's
+//! error is η times its condition number, which the stiff fits of a built-up rotor make large:
+//! on the Vance–Ying rotor a pair at 177 Hz followed to η = 1e-14 was 3e-8 off the dense
+//! solve's, to 5e-15 within 1e-8. Where round-off stops the iteration above the target, a
+//! cluster whose largest η no longer halves in a step is accepted at up to 1e-13 ([`STALLED`]).
+//! (The residual of S, which the Arnoldi run tests, is no measure here: with σ a hair from λ, S
+//! is nearly singular and its residual stalls at round-off far above 1e-12 |θ| while λ is
+//! exact.) After five steps without convergence σ moves to the mean Ritz estimate and T is
+//! factored once more; after ten the cluster has failed.
+//!
+//! **Certainty.** The pairs of a cluster are matched to its branches by MAC with their last
+//! vectors; a branch is kept only with MAC ≥ 0.8 (the iteration did not settle on a neighbouring
+//! mode), and no two branches may arrive at the same eigenvalue (1e-8 relative). Any failure
+//! returns `None` and the caller solves that speed afresh.
+
+use faer::{Mat, c64};
+
+use super::band::Band;
+use super::sparse::{norm_inf, residual};
+use crate::assembly::SparseMatrices;
+
+/// The backward error a followed pair must reach (module docs).
+pub const BACKWARD_ERROR: f64 = 5e-15;
+
+/// The largest backward error accepted where round-off stops the iteration above
+/// [`BACKWARD_ERROR`] (module docs).
+pub const STALLED: f64 = 1e-13;
+
+/// The band LU cost ([`Band::factor_cost`], complex multiply–adds) from which [`follow`]
+/// shares a speed's clusters among the cores: about 0.1 ms of factorization, against some
+/// 20 µs to start a thread.
+const PARALLEL_FROM: usize = 50_000;
+
+/// An eigenvalue and its eigenvector over the model's coordinates.
+pub type Pair = (c64, Vec<c64>);
+
+/// One eigenpair to carry to a nearby pencil by [`follow`]: the eigenvalue predicted there and
+/// the vector at the last pencil, over the model's coordinates.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    /// the predicted eigenvalue, rad/s
+    pub shift: c64,
+    /// how far the prediction may be off, rad/s (the last step's change of the eigenvalue is a
+    /// safe guess): branches whose predictions lie within ten times this of each other are
+    /// followed together
+    pub spread: f64,
+    /// the eigenvector at the last pencil
+    pub vector: Vec<c64>,
+}
+
+/// The eigenpairs `(λ, q)` of `mats` that continue the `branches`, in their order, each with
+/// `Im λ ≥ 0` and `max |q_i| = 1`; `None` when any of them cannot be followed with certainty
+/// (module docs). `band` is the band order of the matrices' pattern.
+pub fn follow(mats: &SparseMatrices, band: &Band, branches: &[Branch]) -> Option<Vec<Pair>> {
+    let n = mats.k.n();
+    if branches.iter().any(|b| b.vector.len() != n || !(b.shift.re.is_finite() && b.shift.im.is_finite() && b.spread >= 0.0)) {
+        return None;
+    }
+    // clusters: a branch joins the first cluster with a member whose prediction is within ten
+    // times the larger spread
+    let mut clusters: Vec<Vec<usize>> = Vec::new();
+    for (b, br) in branches.iter().enumerate() {
+        let near = |o: &usize| (branches[*o].shift - br.shift).norm() <= 10.0 * br.spread.max(branches[*o].spread).max(1e-9 * br.shift.norm());
+        match clusters.iter().position(|c| c.iter().any(near)) {
+            Some(k) => clusters[k].push(b),
+            None => clusters.push(vec![b]),
+        }
+    }
+    let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
+    let run = |cs: &[Vec<usize>]| cs.iter().map(|members| follow_cluster(mats, band, norms, branches, members)).collect::<Vec<_>>();
+    // on a large model the clusters are shared among the cores (a cluster's factorization then
+    // outweighs a thread's start by far); the order of the results is the clusters'
+    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1).min(clusters.len());
+    let found: Vec<Option<Vec<Pair>>> = if cores > 1 && band.factor_cost() >= PARALLEL_FROM {
+        let per = clusters.len().div_ceil(cores);
+        std::thread::scope(|s| {
+            let handles: Vec<_> = clusters.chunks(per).skip(1).map(|cs| s.spawn(move || run(cs))).collect();
+            let mut all = run(&clusters[..per]);
+            for h in handles {
+                all.extend(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+            }
+            all
+        })
+    } else {
+        run(&clusters)
+    };
+    let mut out: Vec<Option<Pair>> = vec![None; branches.len()];
+    for (members, found) in clusters.iter().zip(found) {
+        for (b, pair) in members.iter().zip(found?) {
+            out[*b] = Some(pair);
+        }
+    }
+    let out: Vec<Pair> = out.into_iter().collect::<Option<_>>()?;
+    for (i, (l, _)) in out.iter().enumerate() {
+        if out[..i].iter().any(|(o, _)| (o - l).norm() <= 1e-8 * o.norm().max(l.norm())) {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// Block inverse iteration for one cluster of [`follow`]: the pairs of `members`, in order.
+fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), branches: &[Branch], members: &[usize]) -> Option<Vec<Pair>> {
+    let n = mats.k.n();
+    let p = members.len();
+    let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());
+    let (col_ptr, row_idx) = mats.k.pattern().columns();
+    let zero = c64::new(0.0, 0.0);
+    let one = c64::new(1.0, 0.0);
+    let mut sigma = members.iter().map(|&b| branches[b].shift).fold(zero, |a, s| a + s) / p as f64;
+    let w0 = sigma.norm().max(f64::MIN_POSITIVE.sqrt());
+    // the block, 2n × p, column-major: (q, σ_b q / w0) per branch, orthonormalized
+    let mut z: Vec<c64> = Vec::with_capacity(2 * n * p);
+    for &b in members {
+        let br = &branches[b];
+        z.extend(br.vector.iter().copied());
+        z.extend(br.vector.iter().map(|&v| v * br.shift / w0));
+    }
+    if !orthonormalize(&mut z, 2 * n, p) {
+        return None;
+    }
+    let eta = |l: c64, q: &[c64]| residual(mats, l, faer::ColRef::from_slice(q)) / (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2);
+    let dot = |a: &[c64], b: &[c64]| a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y);
+    let mut y = vec![zero; 2 * n * p];
+    let (mut x, mut sx) = (vec![zero; 2 * n], vec![zero; 2 * n]);
+    let mut estimate = sigma;
+    let mut last_worst = f64::INFINITY;
+    for _factor in 0..2 {
+        sigma = estimate;
+        let lu = band.factor(m, c, k, sigma)?;
+        for _step in 0..5 {
+            for j in 0..p {
+                let (x1, x2) = z[2 * n * j..2 * n * (j + 1)].split_at(n);
+                let (y1, y2) = y[2 * n * j..2 * n * (j + 1)].split_at_mut(n);
+                // y₁ = T(σ)⁻¹ (−w0 M x₂ − (C + σM) x₁), y₂ = (x₁ + σ y₁) / w0
+                y1.fill(zero);
+                for col in 0..n {
+                    let (a, b) = (x2[col] * w0 + x1[col] * sigma, x1[col]);
+                    for e in col_ptr[col]..col_ptr[col + 1] {
+                        y1[row_idx[e]] -= a * m[e] + b * c[e];
+                    }
+                }
+                lu.solve_in_place(y1);
+                for ((y2, &x1), &y1) in y2.iter_mut().zip(x1).zip(y1.iter()) {
+                    *y2 = (x1 + sigma * y1) / w0;
+                }
+            }
+            if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
+                return None;
+            }
+            // Rayleigh–Ritz on Z: H = Zᴴ Y
+            let h = Mat::<c64>::from_fn(p, p, |i, j| dot(&z[2 * n * i..2 * n * (i + 1)], &y[2 * n * j..2 * n * (j + 1)]));
+            let (theta, w) = match p {
+                1 => (vec![h[(0, 0)]], Mat::<c64>::from_fn(1, 1, |_, _| one)),
+                2 => eigen2(&h)?,
+                _ => super::dense::eigen_complex(&h).ok()?,
+            };
+            let mut worst = 0.0f64;
+            let mut pairs: Vec<Pair> = Vec::with_capacity(p);
+            for r in 0..p {
+                // the Ritz vector X = Z w and one step on, S X ≈ Y w; the pair is (σ + 1/θ, the
+                // q half of S X)
+                x.fill(zero);
+                sx.fill(zero);
+                for j in 0..p {
+                    let wj = w[(j, r)];
+                    for (i, (xv, sv)) in x.iter_mut().zip(sx.iter_mut()).enumerate() {
+                        *xv += z[2 * n * j + i] * wj;
+                        *sv += y[2 * n * j + i] * wj;
+                    }
+                }
+                let big = sx[..n].iter().map(|v| v.norm()).fold(0.0, f64::max);
+                if !(big > 0.0 && big.is_finite()) {
+                    return None;
+                }
+                let lambda = sigma + one / theta[r];
+                let q: Vec<c64> = sx[..n].iter().map(|v| v / big).collect();
+                worst = worst.max(eta(lambda, &q));
+                pairs.push((lambda, q));
+            }
+            // converged, or stopped by round-off above the target (module docs)
+            if worst <= BACKWARD_ERROR || (worst <= STALLED && worst >= 0.5 * last_worst) {
+                return assign(branches, members, pairs);
+            }
+            z.copy_from_slice(&y);
+            if !orthonormalize(&mut z, 2 * n, p) {
+                return None;
+            }
+            last_worst = if worst.is_nan() { f64::INFINITY } else { worst };
+            // the next factorization's shift: the mean Ritz estimate
+            estimate = pairs.iter().fold(zero, |a, q| a + q.0) / p as f64;
+        }
+    }
+    None
+}
+
+/// Eigenvalues and eigenvectors (columns) of a complex 2×2 matrix in closed form:
+/// `λ = t ± √(t² − det)` with `t` half the trace, the vector `(b, λ − a)` or `(λ − d, c)` (the
+/// larger), a diagonal matrix's the unit vectors; `None` for a defective matrix (a double
+/// eigenvalue with one vector).
+fn eigen2(h: &Mat<c64>) -> Option<(Vec<c64>, Mat<c64>)> {
+    let (a, b, c, d) = (h[(0, 0)], h[(0, 1)], h[(1, 0)], h[(1, 1)]);
+    let t = (a + d) * 0.5;
+    let disc = ((a - d) * 0.5 * ((a - d) * 0.5) + b * c).sqrt();
+    let l = [t + disc, t - disc];
+    let size = a.norm() + b.norm() + c.norm() + d.norm();
+    if b.norm() <= 1e-300 && c.norm() <= 1e-300 {
+        return Some((vec![a, d], Mat::<c64>::from_fn(2, 2, |i, j| if i == j { c64::new(1.0, 0.0) } else { c64::new(0.0, 0.0) })));
+    }
+    if !(disc.norm() > 1e-14 * size) {
+        return None;
+    }
+    let mut w = Mat::<c64>::zeros(2, 2);
+    for (r, &lr) in l.iter().enumerate() {
+        let (u, v) = if b.norm() >= c.norm() { (b, lr - a) } else { (lr - d, c) };
+        let nrm = (u.norm_sqr() + v.norm_sqr()).sqrt();
+        if !(nrm > 0.0) {
+            return None;
+        }
+        (w[(0, r)], w[(1, r)]) = (u / nrm, v / nrm);
+    }
+    Some((l.to_vec(), w))
+}
+
+/// The converged pairs of a cluster matched to its branches by MAC with their last vectors
+/// (greedy, largest MAC first); `None` if a branch's best match is below 0.8.
+fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Vec<Pair>> {
+    let zero = c64::new(0.0, 0.0);
+    let mac = |a: &[c64], b: &[c64]| {
+        let d = a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y).norm_sqr();
+        let (na, nb) = (a.iter().map(|v| v.norm_sqr()).sum::<f64>(), b.iter().map(|v| v.norm_sqr()).sum::<f64>());
+        d / (na * nb)
+    };
+    // a pair with Im λ < 0 is the conjugate of the branch's (the pencil is real)
+    let pairs: Vec<Pair> = pairs.into_iter().map(|(l, q)| if l.im < 0.0 { (l.conj(), q.iter().map(|v| v.conj()).collect()) } else { (l, q) }).collect();
+    let mut scores: Vec<(f64, usize, usize)> = Vec::new();
+    for (a, &b) in members.iter().enumerate() {
+        for (r, (_, q)) in pairs.iter().enumerate() {
+            scores.push((mac(&branches[b].vector, q), a, r));
+        }
+    }
+    scores.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let mut got: Vec<Option<usize>> = vec![None; members.len()];
+    let mut used = vec![false; pairs.len()];
+    for (s, a, r) in scores {
+        if got[a].is_none() && !used[r] && s >= 0.8 {
+            got[a] = Some(r);
+            used[r] = true;
+        }
+    }
+    got.into_iter().map(|r| r.map(|r| pairs[r].clone())).collect()
+}
+
+/// Modified Gram–Schmidt (twice) on the `p` complex columns of length `len` in `z`
+/// (column-major); false if a column is dependent on the others.
+fn orthonormalize(z: &mut [c64], len: usize, p: usize) -> bool {
+    let zero = c64::new(0.0, 0.0);
+    for j in 0..p {
+        for _ in 0..2 {
+            for i in 0..j {
+                let (head, tail) = z.split_at_mut(len * j);
+                let (qi, zj) = (&head[len * i..len * (i + 1)], &mut tail[..len]);
+                let d = qi.iter().zip(zj.iter()).fold(zero, |s, (a, b)| s + a.conj() * b);
+                for (v, &q) in zj.iter_mut().zip(qi) {
+                    *v -= d * q;
+                }
+            }
+        }
+        let zj = &mut z[len * j..len * (j + 1)];
+        let nrm = zj.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if !(nrm > 0.0 && nrm.is_finite()) {
+            return false;
+        }
+        zj.iter_mut().for_each(|v| *v /= nrm);
+    }
+    true
+}
