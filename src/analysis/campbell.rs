@@ -170,8 +170,38 @@ impl Carried {
 /// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
 /// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by
 /// MAC where following fails.
+///
+/// On a small model (whose band LU is too cheap for [`follow`] to share a speed's clusters among
+/// the cores) the speeds are cut into one contiguous segment per core, each followed from a
+/// fresh solve at its first speed, and the segments joined by MAC where they meet (the tracked
+/// modes at a segment's last speed matched to the next segment's first, as a fresh solve's are
+/// tracked); where that does not give every tracked mode a continuation, the sweep is followed
+/// again from the start in one piece.
 fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
     let task = crate::progress::Task::start("campbell", speeds.len());
+    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
+    let segments = if band.factor_cost() < crate::solver::follow::PARALLEL_FROM { cores.min(speeds.len() / 8).max(1) } else { 1 };
+    if segments > 1 {
+        let per = speeds.len().div_ceil(segments);
+        let parts: Vec<crate::Result<Tracker>> = std::thread::scope(|s| {
+            let handles: Vec<_> = speeds.chunks(per).map(|part| s.spawn(|| follow_segment(sys, part, n_modes, opt, band, &task))).collect();
+            handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+        });
+        let mut parts = parts.into_iter();
+        let mut whole = parts.next().expect("at least one segment")?;
+        let mut joined = true;
+        for part in parts {
+            joined = joined && whole.append(part?);
+        }
+        if joined {
+            return Ok(whole.finish(speeds, warnings));
+        }
+    }
+    Ok(follow_segment(sys, speeds, n_modes, opt, band, &task)?.finish(speeds, warnings))
+}
+
+/// The tracked modes of [`followed`] over consecutive `speeds`, from a fresh solve at the first.
+fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, task: &crate::progress::Task) -> crate::Result<Tracker> {
     let mut tracker: Option<Tracker> = None;
     let mut carried: Option<Vec<Carried>> = None;
     // the last fresh solve's scale (ζ's round-off allowance of the followed modes)
@@ -216,7 +246,7 @@ fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, ban
         };
         task.tick();
     }
-    Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
+    Ok(tracker.expect("a segment is not empty"))
 }
 
 /// Match each previous shape to one candidate: pairs assigned greedily by decreasing MAC, ties
@@ -260,6 +290,8 @@ pub fn track(speeds: &[f64], results: &[ModalResult], n_modes: usize, warnings: 
 /// shapes at the last speed.
 struct Tracker {
     tracked: Vec<TrackedMode>,
+    /// the tracked modes at the first speed
+    first: Vec<Mode>,
     prev: Vec<Mode>,
     n: usize,
     followed: usize,
@@ -295,7 +327,7 @@ impl Tracker {
         for (t, m) in tracked.iter_mut().zip(&prev) {
             push(t, m, 1.0);
         }
-        Tracker { tracked, prev, n, followed: 0 }
+        Tracker { tracked, first: prev.clone(), prev, n, followed: 0 }
     }
 
     /// Follow the tracked modes to the next speed's result: the candidate each one continues
@@ -320,6 +352,35 @@ impl Tracker {
             }
         }
         got.into_iter().map(|g| g.map(|(b, _)| b)).collect()
+    }
+
+    /// Continue with the tracking of the next speeds (`next`, started afresh at the speed after
+    /// this one's last): each tracked mode by the one of `next`'s whose first shape has the
+    /// largest MAC with its last ([`match_by_mac`]); false, and nothing changed, when they do
+    /// not all have one.
+    fn append(&mut self, next: Tracker) -> bool {
+        let got = match_by_mac(
+            &self.prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
+            &next.first.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
+            None,
+        );
+        let Some(got) = got.into_iter().collect::<Option<Vec<(usize, f64)>>>() else { return false };
+        let mut rest: Vec<Option<TrackedMode>> = next.tracked.into_iter().map(Some).collect();
+        for (a, (b, s)) in got.into_iter().enumerate() {
+            let Some(mut r) = rest[b].take() else { return false };
+            r.mac[0] = s;
+            let t = &mut self.tracked[a];
+            t.frequency_cpm.append(&mut r.frequency_cpm);
+            t.frequency_hz.append(&mut r.frequency_hz);
+            t.damping_ratio.append(&mut r.damping_ratio);
+            t.log_dec.append(&mut r.log_dec);
+            t.stable.append(&mut r.stable);
+            t.whirl.append(&mut r.whirl);
+            t.mac.append(&mut r.mac);
+            self.prev[a] = next.prev[b].clone();
+        }
+        self.followed += next.followed;
+        true
     }
 
     /// The tracked modes at the next speed, in their order (followed: [`followed`]).

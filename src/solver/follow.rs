@@ -50,7 +50,7 @@ pub const STALLED: f64 = 1e-13;
 /// The band LU cost ([`Band::factor_cost`], complex multiply–adds) from which [`follow`]
 /// shares a speed's clusters among the cores: about 0.1 ms of factorization, against some
 /// 20 µs to start a thread.
-const PARALLEL_FROM: usize = 50_000;
+pub const PARALLEL_FROM: usize = 50_000;
 
 /// An eigenvalue and its eigenvector over the model's coordinates.
 pub type Pair = (c64, Vec<c64>);
