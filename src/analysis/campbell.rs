@@ -6,7 +6,7 @@
 //! hysteretic terms whose matrices have a narrow band ([`FOLLOW_BAND_COST`]) each tracked mode
 //! is carried from one speed to the next by inverse iteration ([`crate::solver::follow`]) from
 //! its eigenvalue extrapolated from the last two speeds and its last eigenvector: the mode at
-//! the next speed *is* the eigenpair that continues it, to a backward error of 1e-14 in the
+//! the next speed *is* the eigenpair that continues it, to a backward error of 1e-15 in the
 //! pencil. Wherever that cannot be done with certainty (the iteration does not converge, lands
 //! on a neighbouring mode, or a mode stops vibrating), and on every other model, the speed is
 //! solved afresh and every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6,

@@ -17,13 +17,16 @@
 //! **Convergence** is judged by the backward error of the pair in the quadratic pencil itself
 //! (Tisseur, *Backward error and condition of polynomial eigenvalue problems*, Linear Algebra
 //! Appl. 309, 2000, Theorem 1 with the ∞-norm):
-//! `η(λ, q) = ‖T(λ) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖) ≤ 5e-15` ([`BACKWARD_ERROR`]) — a
-//! pair that is exact for matrices perturbed by 5e-15 of their norms, about what the
-//! backward-stable dense solve delivers (1e-15 to 4e-15 on the shipped rotors). The eigenvalue's
-//! error is η times its condition number, which the stiff fits of a built-up rotor make large:
-//! on the Vance–Ying rotor a pair at 177 Hz followed to η = 1e-14 was 3e-8 off the dense
-//! solve's, to 5e-15 within 1e-8. Where round-off stops the iteration above the target, a
-//! cluster whose largest η no longer halves in a step is accepted at up to 1e-13 ([`STALLED`]).
+//! `η(λ, q) = ‖T(λ) q‖ / ((|λ|²‖M‖ + |λ|‖C‖ + ‖K‖) ‖q‖) ≤ 1e-15` ([`BACKWARD_ERROR`]) — a
+//! pair that is exact for matrices perturbed by 1e-15 of their norms. The eigenvalue's error is
+//! η times its condition number, which the stiff fits of a built-up rotor make large: on the
+//! Vance–Ying rotor a pair at 181 Hz accepted at η = 3.3e-15 (about what the backward-stable
+//! dense solve leaves, 1e-15 to 4e-15 on the shipped rotors) was 3e-8 off the dense solve's
+//! value, a condition number near 1e7; inverse iteration goes on converging below that (one
+//! more step gives η ≈ 1e-17), so the target is set below the dense solver's own. Where
+//! round-off stops the iteration above it — with σ already refactored at the Ritz estimate, so
+//! that a slow decrease cannot be a far shift's slow convergence — a cluster whose largest η no
+//! longer halves in a step is accepted at up to 1e-13 ([`STALLED`]).
 //! (The residual of S, which the Arnoldi run tests, is no measure here: with σ a hair from λ, S
 //! is nearly singular and its residual stalls at round-off far above 1e-12 |θ| while λ is
 //! exact.) After five steps without convergence σ moves to the mean Ritz estimate and T is
@@ -41,7 +44,7 @@ use super::sparse::{norm_inf, residual};
 use crate::assembly::SparseMatrices;
 
 /// The backward error a followed pair must reach (module docs).
-pub const BACKWARD_ERROR: f64 = 5e-15;
+pub const BACKWARD_ERROR: f64 = 1e-15;
 
 /// The largest backward error accepted where round-off stops the iteration above
 /// [`BACKWARD_ERROR`] (module docs).
@@ -146,7 +149,7 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), br
     let (mut x, mut sx) = (vec![zero; 2 * n], vec![zero; 2 * n]);
     let mut estimate = sigma;
     let mut last_worst = f64::INFINITY;
-    for _factor in 0..2 {
+    for factor in 0..2 {
         sigma = estimate;
         let lu = band.factor(m, c, k, sigma)?;
         for _step in 0..5 {
@@ -200,7 +203,7 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), br
                 pairs.push((lambda, q));
             }
             // converged, or stopped by round-off above the target (module docs)
-            if worst <= BACKWARD_ERROR || (worst <= STALLED && worst >= 0.5 * last_worst) {
+            if worst <= BACKWARD_ERROR || (factor == 1 && worst <= STALLED && worst >= 0.5 * last_worst) {
                 return assign(branches, members, pairs);
             }
             z.copy_from_slice(&y);
