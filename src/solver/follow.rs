@@ -33,8 +33,10 @@
 //! factored once more; after ten the cluster has failed.
 //!
 //! **Certainty.** The pairs of a cluster are matched to its branches by MAC with their last
-//! vectors; a branch is kept only with MAC ≥ 0.8 (the iteration did not settle on a neighbouring
-//! mode), and no two branches may arrive at the same eigenvalue (1e-8 relative). Any failure
+//! vectors, and kept only if each branch's last vector lies in the span of the cluster's new
+//! ones (at least 0.8 of its squared norm; for a single branch, a MAC of 0.8): the iteration
+//! did not settle on a neighbouring mode. No two branches may arrive at the same eigenvalue
+//! (1e-8 relative). Any failure
 //! returns `None` and the caller solves that speed afresh.
 
 use faer::{Mat, c64};
@@ -218,10 +220,10 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), br
     None
 }
 
-/// Eigenvalues and eigenvectors (columns) of a complex 2×2 matrix in closed form:
-/// `λ = t ± √(t² − det)` with `t` half the trace, the vector `(b, λ − a)` or `(λ − d, c)` (the
-/// larger), a diagonal matrix's the unit vectors; `None` for a defective matrix (a double
-/// eigenvalue with one vector).
+/// Eigenvalues and eigenvectors (columns) of a complex 2×2 matrix `[a, b; c, d]` in closed
+/// form: `λ = t ± √(t² − det)` with `t` half the trace, the vector `(b, λ − a)` or `(λ − d, c)`
+/// from the row of `H − λI` with the larger entries, a diagonal matrix's the unit vectors;
+/// `None` for a defective matrix (a double eigenvalue with one vector).
 fn eigen2(h: &Mat<c64>) -> Option<(Vec<c64>, Mat<c64>)> {
     let (a, b, c, d) = (h[(0, 0)], h[(0, 1)], h[(1, 0)], h[(1, 1)]);
     let t = (a + d) * 0.5;
@@ -236,7 +238,9 @@ fn eigen2(h: &Mat<c64>) -> Option<(Vec<c64>, Mat<c64>)> {
     }
     let mut w = Mat::<c64>::zeros(2, 2);
     for (r, &lr) in l.iter().enumerate() {
-        let (u, v) = if b.norm() >= c.norm() { (b, lr - a) } else { (lr - d, c) };
+        // the null vector of the row of H − λI with the larger entries: as the block converges
+        // H turns diagonal, and the other row's entries are both round-off
+        let (u, v) = if (a - lr).norm() + b.norm() >= c.norm() + (d - lr).norm() { (b, lr - a) } else { (lr - d, c) };
         let nrm = (u.norm_sqr() + v.norm_sqr()).sqrt();
         if !(nrm > 0.0) {
             return None;
@@ -246,17 +250,30 @@ fn eigen2(h: &Mat<c64>) -> Option<(Vec<c64>, Mat<c64>)> {
     Some((l.to_vec(), w))
 }
 
-/// The converged pairs of a cluster matched to its branches by MAC with their last vectors
-/// (greedy, largest MAC first); `None` if a branch's best match is below 0.8.
+/// The converged pairs of a cluster matched to its branches (greedy, largest MAC with their last
+/// vectors first); `None` unless every branch's last vector lies in the span of the pairs'
+/// (at least 0.8 of its squared norm): the iteration did not settle on a neighbouring mode. For
+/// one branch that is a MAC of 0.8; for a cluster it accepts the turn of the vectors inside a
+/// nearly repeated pair (an isotropic rotor's x and y modes at rest become its forward and
+/// backward modes, to which each has a MAC of 0.5).
 fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Vec<Pair>> {
     let zero = c64::new(0.0, 0.0);
-    let mac = |a: &[c64], b: &[c64]| {
-        let d = a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y).norm_sqr();
-        let (na, nb) = (a.iter().map(|v| v.norm_sqr()).sum::<f64>(), b.iter().map(|v| v.norm_sqr()).sum::<f64>());
-        d / (na * nb)
-    };
+    let dot = |a: &[c64], b: &[c64]| a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y);
+    let mac = |a: &[c64], b: &[c64]| dot(a, b).norm_sqr() / (dot(a, a).re * dot(b, b).re);
     // a pair with Im λ < 0 is the conjugate of the branch's (the pencil is real)
     let pairs: Vec<Pair> = pairs.into_iter().map(|(l, q)| if l.im < 0.0 { (l.conj(), q.iter().map(|v| v.conj()).collect()) } else { (l, q) }).collect();
+    let n = pairs.first().map_or(0, |p| p.1.len());
+    let mut basis: Vec<c64> = pairs.iter().flat_map(|p| p.1.iter().copied()).collect();
+    if !orthonormalize(&mut basis, n, pairs.len()) {
+        return None;
+    }
+    for &b in members {
+        let v = &branches[b].vector;
+        let inside: f64 = basis.chunks(n).map(|q| dot(q, v).norm_sqr()).sum();
+        if !(inside >= 0.8 * dot(v, v).re) {
+            return None;
+        }
+    }
     let mut scores: Vec<(f64, usize, usize)> = Vec::new();
     for (a, &b) in members.iter().enumerate() {
         for (r, (_, q)) in pairs.iter().enumerate() {
@@ -266,8 +283,8 @@ fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Ve
     scores.sort_by(|x, y| y.0.total_cmp(&x.0));
     let mut got: Vec<Option<usize>> = vec![None; members.len()];
     let mut used = vec![false; pairs.len()];
-    for (s, a, r) in scores {
-        if got[a].is_none() && !used[r] && s >= 0.8 {
+    for (_, a, r) in scores {
+        if got[a].is_none() && !used[r] {
             got[a] = Some(r);
             used[r] = true;
         }
