@@ -23,7 +23,7 @@ use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::sweep;
 use crate::assembly::System;
 use crate::solver::band::Band;
-use crate::solver::follow::{Branch, follow};
+use crate::solver::follow::{self, Followed};
 
 /// One mode followed across the speeds.
 #[derive(Clone, Debug, Serialize)]
@@ -142,31 +142,6 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
 /// 1058) 1.49 against 1.48 ms, no gain.
 pub const FOLLOW_BAND_COST: usize = 600;
 
-/// One tracked mode as carried to the next speed: its eigenvalue and eigenvector over the
-/// model's coordinates at the last speed, and its eigenvalue at the speed before (for the
-/// prediction).
-struct Carried {
-    lambda: c64,
-    rpm: f64,
-    before: Option<(c64, f64)>,
-    vector: Vec<c64>,
-}
-
-impl Carried {
-    /// The branch to follow to `rpm`: the eigenvalue extrapolated linearly from the last two
-    /// speeds (held at the first), trusted to within the last step's change (at least 1e-4 |λ|).
-    fn branch(&self, rpm: f64) -> Branch {
-        let (shift, change) = match self.before {
-            Some((l0, r0)) if self.rpm > r0 => {
-                let d = (self.lambda - l0) * ((rpm - self.rpm) / (self.rpm - r0));
-                (self.lambda + d, d.norm())
-            }
-            _ => (self.lambda, 0.0),
-        };
-        Branch { shift, spread: change.max(1e-4 * self.lambda.norm()), vector: self.vector.clone() }
-    }
-}
-
 /// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
 /// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by
 /// MAC where following fails.
@@ -203,21 +178,20 @@ fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, ban
 /// The tracked modes of [`followed`] over consecutive `speeds`, from a fresh solve at the first.
 fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, task: &crate::progress::Task) -> crate::Result<Tracker> {
     let mut tracker: Option<Tracker> = None;
-    let mut carried: Option<Vec<Carried>> = None;
+    let mut carried: Option<Vec<Followed>> = None;
     // the last fresh solve's scale (ζ's round-off allowance of the followed modes)
     let mut scale = 0.0;
     for &rpm in speeds {
         let step = carried.as_ref().and_then(|c| {
-            let branches: Vec<Branch> = c.iter().map(|m| m.branch(rpm)).collect();
-            let pairs = follow(&sys.sparse_at(rpm, opt.assembly), band, &branches)?;
+            let next = follow::step(&sys.sparse_at(rpm, opt.assembly), band, c, rpm)?;
+            let pairs: Vec<follow::Pair> = next.iter().map(|f| (f.lambda, f.vector.clone())).collect();
             let found = modes::modes_of_followed(sys, rpm, opt, &pairs, scale)?;
-            Some((pairs, found))
+            Some((next, found))
         });
         carried = match (step, tracker.as_mut()) {
-            (Some((pairs, found)), Some(t)) => {
+            (Some((next, found)), Some(t)) => {
                 t.push_followed(found);
-                let last = carried.take().unwrap_or_default();
-                Some(last.into_iter().zip(pairs).map(|(c, (lambda, vector))| Carried { lambda, rpm, before: Some((c.lambda, c.rpm)), vector }).collect())
+                Some(next)
             }
             _ => {
                 let (r, vectors, s) = modes::analyze_with_vectors(sys, rpm, opt)?;
@@ -238,8 +212,8 @@ fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOption
                     .enumerate()
                     .map(|(a, p)| {
                         let i = (*p)?;
-                        let before = last.as_ref().map(|l| (l[a].lambda, l[a].rpm));
-                        Some(Carried { lambda: lambda(&r.modes[i]), rpm, before, vector: vectors.get(i)?.clone() })
+                        let before = last.as_ref().map(|l| (l[a].lambda, l[a].at));
+                        Some(Followed { lambda: lambda(&r.modes[i]), at: rpm, before, vector: vectors.get(i)?.clone() })
                     })
                     .collect()
             }

@@ -269,11 +269,19 @@ pub fn sparse_path(sys: &System) -> bool {
 /// [`solver::solve_lowest`]), as a [`Spectrum`] whose scale is that solve's. For a model
 /// without hysteretic terms; the threshold search follows these between full checks.
 pub fn lowest_spectrum(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> crate::Result<Spectrum> {
+    Ok(lowest_with_vectors(sys, rpm, opt, k)?.0)
+}
+
+/// [`lowest_spectrum`] with each root's eigenpair `(λ, q)`, q over the model's coordinates, in
+/// the order of [`Spectrum::roots`]: where a mode following starts ([`crate::solver::follow`]).
+pub fn lowest_with_vectors(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> crate::Result<(Spectrum, Vec<solver::follow::Pair>)> {
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
     let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
-    let roots = finite_roots(sys, &sol, rpm)?.0.iter().map(|(_, p)| (p.lambda.re, p.lambda.im)).collect();
-    Ok(Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) })
+    let keep = finite_roots(sys, &sol, rpm)?.0;
+    let roots = keep.iter().map(|(_, p)| (p.lambda.re, p.lambda.im)).collect();
+    let pairs = keep.iter().map(|(_, p)| (p.lambda, p.re.iter().zip(&p.im).map(|(&a, &b)| faer::c64::new(a, b)).collect())).collect();
+    Ok((Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) }, pairs))
 }
 
 /// The mode of an eigenvalue λ at `rpm` already found by a dense solve with state-matrix norm

@@ -33,6 +33,8 @@ use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, mac};
 use crate::analysis::sweep::par_map;
 use crate::assembly::System;
 use crate::model::ConnectionKind;
+use crate::solver::band::Band;
+use crate::solver::follow::{self, Followed};
 
 /// What to search and how.
 #[derive(Clone, Copy, Debug)]
@@ -187,6 +189,61 @@ fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<
     Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, scale))
 }
 
+/// `u(Ω)` over the tracked modes at every scan speed (module docs): followed from one speed to
+/// the next ([`crate::solver::follow`]) from a fresh solve of the [`TRACKED`] lowest modes at
+/// every full-check speed (every [`FULL_CHECK_EVERY`]-th, so that the followed set stays the
+/// lowest modes) and wherever following fails; on a small model in one segment of speeds per
+/// core. A model with rigid-body modes, or whose band is too wide for following to pay
+/// ([`crate::analysis::campbell::FOLLOW_BAND_COST`]), takes a fresh solve at every speed.
+fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<(f64, bool)>> {
+    let band = Band::new(sys.m.pattern());
+    let (kl, ku) = band.bandwidths();
+    if sys.rigid_body_modes() > 0 || kl * (kl + ku) > crate::analysis::campbell::FOLLOW_BAND_COST {
+        return par_map(speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect();
+    }
+    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
+    let segments = if band.factor_cost() < follow::PARALLEL_FROM { cores.min(speeds.len() / FULL_CHECK_EVERY).max(1) } else { 1 };
+    // segments start at full-check speeds, where the followed set is solved afresh anyway
+    let per = speeds.len().div_ceil(segments).div_ceil(FULL_CHECK_EVERY) * FULL_CHECK_EVERY;
+    let band = &band;
+    let parts: Vec<crate::Result<Vec<(f64, bool)>>> = std::thread::scope(|s| {
+        let handles: Vec<_> = speeds.chunks(per).map(|part| s.spawn(move || scan_segment(sys, part, opt, band))).collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    let mut out = Vec::with_capacity(speeds.len());
+    for p in parts {
+        out.extend(p?);
+    }
+    Ok(out)
+}
+
+/// [`tracked_scan`] over consecutive scan speeds starting at a full-check speed.
+fn scan_segment(sys: &System, part: &[f64], opt: ModalOptions, band: &Band) -> crate::Result<Vec<(f64, bool)>> {
+    let mut set: Option<Vec<Followed>> = None;
+    let mut out = Vec::with_capacity(part.len());
+    for (i, &rpm) in part.iter().enumerate() {
+        let next = if i % FULL_CHECK_EVERY == 0 { None } else { set.as_ref().and_then(|s| follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm)) };
+        let sp = match next {
+            Some(next) => {
+                let roots = next.iter().map(|f| (f.lambda.re, f.lambda.im)).collect();
+                let scale = next.iter().map(|f| f.lambda.norm()).fold(0.0, f64::max);
+                set = Some(next);
+                modes::Spectrum { roots, scale, neutral: sys.conservative_at(rpm, opt.assembly) }
+            }
+            None => {
+                let (sp, mut pairs) = modes::lowest_with_vectors(sys, rpm, opt, TRACKED)?;
+                // the TRACKED of smallest |λ| are followed (the solve's spare roots are not)
+                pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
+                pairs.truncate(TRACKED);
+                set = Some(pairs.into_iter().map(|(lambda, vector)| Followed { lambda, at: rpm, before: None, vector }).collect());
+                sp
+            }
+        };
+        out.push(margin_of(sys, rpm, opt, sp, None));
+    }
+    Ok(out)
+}
+
 fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum, scale: Option<f64>) -> (f64, bool) {
     let stuck = modes::stuck_spins(sys, rpm, opt);
     sp.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
@@ -268,8 +325,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
     let mut fast = fast;
     let mut evaluations = speeds.len();
-    let mut scan: Vec<(f64, bool)> =
-        if fast { par_map(&speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect::<crate::Result<_>>()? } else { full_scan()? };
+    let mut scan: Vec<(f64, bool)> = if fast { tracked_scan(sys, &speeds, opt)? } else { full_scan()? };
     // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
     // the bracket; the first disagreement in sign sends the search to the full spectrum
     let mut bracket_scale = None;

@@ -74,6 +74,44 @@ pub struct Branch {
     pub vector: Vec<c64>,
 }
 
+/// An eigenpair followed along a parameter (a sweep's speed): its eigenvalue and eigenvector at
+/// the last value, and its eigenvalue at the value before, for the prediction.
+#[derive(Clone, Debug)]
+pub struct Followed {
+    /// the eigenvalue at `at`, rad/s
+    pub lambda: c64,
+    /// the parameter's last value
+    pub at: f64,
+    /// the eigenvalue and parameter before, if any
+    pub before: Option<(c64, f64)>,
+    /// the eigenvector at `at`, over the model's coordinates
+    pub vector: Vec<c64>,
+}
+
+impl Followed {
+    /// The branch to follow to the value `at`: the eigenvalue extrapolated linearly from the last
+    /// two values (held at the first), trusted to within the last step's change (at least
+    /// 1e-4 |λ|).
+    pub fn branch(&self, at: f64) -> Branch {
+        let (shift, change) = match self.before {
+            Some((l0, a0)) if self.at > a0 => {
+                let d = (self.lambda - l0) * ((at - self.at) / (self.at - a0));
+                (self.lambda + d, d.norm())
+            }
+            _ => (self.lambda, 0.0),
+        };
+        Branch { shift, spread: change.max(1e-4 * self.lambda.norm()), vector: self.vector.clone() }
+    }
+}
+
+/// [`follow`] a set of [`Followed`] pairs to the value `at` of the parameter, whose matrices are
+/// `mats`: the set there, in its order; `None` as for [`follow`].
+pub fn step(mats: &SparseMatrices, band: &Band, set: &[Followed], at: f64) -> Option<Vec<Followed>> {
+    let branches: Vec<Branch> = set.iter().map(|f| f.branch(at)).collect();
+    let pairs = follow(mats, band, &branches)?;
+    Some(set.iter().zip(pairs).map(|(f, (lambda, vector))| Followed { lambda, at, before: Some((f.lambda, f.at)), vector }).collect())
+}
+
 /// The eigenpairs `(λ, q)` of `mats` that continue the `branches`, in their order, each with
 /// `Im λ ≥ 0` and `max |q_i| = 1`; `None` when any of them cannot be followed with certainty
 /// (module docs). `band` is the band order of the matrices' pattern.
