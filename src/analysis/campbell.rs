@@ -3,7 +3,7 @@
 //! speeds where a tracked mode's frequency crosses the 1X line.
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. On a model without
-//! hysteretic terms whose matrices have a narrow band ([`FOLLOW_BAND_COST`]) each tracked mode
+//! hysteretic terms where following pays ([`follow::pays`]: a narrow band, up to 5000 coordinates) each tracked mode
 //! is carried from one speed to the next by inverse iteration ([`crate::solver::follow`]) from
 //! its eigenvalue extrapolated from the last two speeds and its last eigenvector: the mode at
 //! the next speed *is* the eigenpair that continues it, to a backward error of 1e-15 in the
@@ -103,8 +103,7 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     if !sys.has_hysteresis() {
         let band = Band::new(sys.m.pattern());
-        let (kl, ku) = band.bandwidths();
-        if kl * (kl + ku) <= FOLLOW_BAND_COST {
+        if follow::pays(&band) {
             return followed(sys, speeds, n_modes, opt, &band, warnings);
         }
     }
@@ -133,14 +132,6 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     }
     Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
 }
-
-/// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate, [`Band`]) of a
-/// model whose Campbell sweep follows its modes. Measured per speed against the fresh solves
-/// (101 speeds, 6 to 8 modes): bandwidth 7 (one shaft: Friswell 5.9.1 and 5.9.2, ROSS's
-/// compressor) 0.19 against 0.57 ms, 0.51 against 1.1 ms and 0.49 against 1.8 ms; the
-/// single-disk rotor (15 after reordering, 450) 0.43 against 1.0 ms; the two-disk rotor (23,
-/// 1058) 1.49 against 1.48 ms, no gain.
-pub const FOLLOW_BAND_COST: usize = 600;
 
 /// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
 /// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by

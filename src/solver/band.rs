@@ -68,6 +68,11 @@ impl Band {
         Band { n, order, kl, ku, slot }
     }
 
+    /// The number of coordinates.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
     /// The complex multiply–adds of one factorization, `n·kl·(kl + ku)`.
     pub fn factor_cost(&self) -> usize {
         self.n * self.kl * (self.kl + self.ku)
