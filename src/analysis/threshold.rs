@@ -203,12 +203,11 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Resul
         return par_map(speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect();
     }
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
-    let segments = cores.min(speeds.len() / FULL_CHECK_EVERY).max(1);
-    // segments start at full-check speeds, where the followed set is solved afresh anyway
-    let per = speeds.len().div_ceil(segments).div_ceil(FULL_CHECK_EVERY) * FULL_CHECK_EVERY;
+    let segments = cores.min(speeds.len() / 4).max(1);
+    let per = speeds.len().div_ceil(segments);
     let band = &band;
     let parts: Vec<crate::Result<Vec<(f64, bool)>>> = std::thread::scope(|s| {
-        let handles: Vec<_> = speeds.chunks(per).map(|part| s.spawn(move || scan_segment(sys, part, opt, band))).collect();
+        let handles: Vec<_> = speeds.chunks(per).enumerate().map(|(k, part)| s.spawn(move || scan_segment(sys, part, k * per, opt, band))).collect();
         handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
     });
     let mut out = Vec::with_capacity(speeds.len());
@@ -218,12 +217,17 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Resul
     Ok(out)
 }
 
-/// [`tracked_scan`] over consecutive scan speeds starting at a full-check speed.
-fn scan_segment(sys: &System, part: &[f64], opt: ModalOptions, band: &Band) -> crate::Result<Vec<(f64, bool)>> {
+/// [`tracked_scan`] over consecutive scan speeds, the first the `first`-th of the scan: a fresh
+/// solve there and at every full-check speed.
+fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, band: &Band) -> crate::Result<Vec<(f64, bool)>> {
     let mut set: Option<Vec<Followed>> = None;
     let mut out = Vec::with_capacity(part.len());
     for (i, &rpm) in part.iter().enumerate() {
-        let next = if i % FULL_CHECK_EVERY == 0 { None } else { set.as_ref().and_then(|s| follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm)) };
+        let next = if i == 0 || (first + i) % FULL_CHECK_EVERY == 0 {
+            None
+        } else {
+            set.as_ref().and_then(|s| follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm))
+        };
         let sp = match next {
             Some(next) => {
                 let roots = next.iter().map(|f| (f.lambda.re, f.lambda.im)).collect();
