@@ -99,42 +99,97 @@ impl Band {
         }
         let mut l = vec![zero; n * kl];
         let mut pivot = vec![0; n];
-        for j in 0..n {
-            let last = (j + kl).min(n - 1);
-            let right = (j + kl + ku).min(n - 1);
-            // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
-            let col = |i: usize| i * w + j + kl - i;
-            let p = (j..=last).fold(j, |b, i| if u[col(i)].norm_sqr() > u[col(b)].norm_sqr() { i } else { b });
-            pivot[j] = p;
-            let len = right - j + 1;
-            if p != j {
-                let (a, b) = (col(j), col(p));
-                let (head, tail) = u.split_at_mut(b);
-                head[a..a + len].swap_with_slice(&mut tail[..len]);
-            }
-            let d = u[col(j)];
-            if !(d.norm_sqr() > 0.0 && d.re.is_finite() && d.im.is_finite()) {
-                return None;
-            }
-            let inv = c64::new(1.0, 0.0) / d;
-            let (head, tail) = u.split_at_mut(col(j) + len);
-            let pivot_row = &head[col(j) + 1..];
-            for (t, f_out) in (j + 1..=last).zip(l[j * kl..].iter_mut()) {
-                // row t −= f · row j over the columns j + 1 … right (both rows hold them; row
-                // t's storage lies after row j's)
-                let at = col(t) - (col(j) + len);
-                let f = tail[at] * inv;
-                *f_out = f;
-                if f == zero {
-                    continue;
-                }
-                for (x, &y) in tail[at + 1..at + len].iter_mut().zip(pivot_row) {
-                    *x -= f * y;
-                }
-            }
+        if !eliminate_fast(&mut u, &mut l, &mut pivot, n, kl, ku) {
+            return None;
         }
         Some(BandLu { band: self, u, l, pivot })
     }
+}
+
+/// Whether the processor has AVX2 and FMA (checked once at run time, as faer's kernels do):
+/// then [`eliminate`] and [`substitute`] run compiled for them — the same arithmetic,
+/// vectorized wider (measured, interleaved: the single-disk rotor's factorization 34–49 →
+/// 27–28 µs, its threshold 49.6 → 47.9 ms; Friswell 5.9.1's Campbell sweep 14.5 → 9.5 ms).
+fn avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// [`eliminate`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
+fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        #[target_feature(enable = "avx2,fma")]
+        fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+            eliminate(u, l, pivot, n, kl, ku)
+        }
+        // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
+        return unsafe { wide(u, l, pivot, n, kl, ku) };
+    }
+    eliminate(u, l, pivot, n, kl, ku)
+}
+
+/// [`substitute`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
+fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        #[target_feature(enable = "avx2,fma")]
+        fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+            substitute(x, l, u, pivot, kl, ku)
+        }
+        // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
+        return unsafe { wide(x, l, u, pivot, kl, ku) };
+    }
+    substitute(x, l, u, pivot, kl, ku)
+}
+
+/// Gaussian elimination with partial pivoting of the row-band storage `u` of [`BandLu`] in
+/// place, its multipliers into `l` and its interchanges into `pivot` (module docs); false at a
+/// zero or non-finite pivot.
+#[inline(always)]
+fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+    let w = 2 * kl + ku + 1;
+    let zero = c64::new(0.0, 0.0);
+    for j in 0..n {
+        let last = (j + kl).min(n - 1);
+        let right = (j + kl + ku).min(n - 1);
+        // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
+        let col = |i: usize| i * w + j + kl - i;
+        let p = (j..=last).fold(j, |b, i| if u[col(i)].norm_sqr() > u[col(b)].norm_sqr() { i } else { b });
+        pivot[j] = p;
+        let len = right - j + 1;
+        if p != j {
+            let (a, b) = (col(j), col(p));
+            let (head, tail) = u.split_at_mut(b);
+            head[a..a + len].swap_with_slice(&mut tail[..len]);
+        }
+        let d = u[col(j)];
+        if !(d.norm_sqr() > 0.0 && d.re.is_finite() && d.im.is_finite()) {
+            return false;
+        }
+        let inv = c64::new(1.0, 0.0) / d;
+        let (head, tail) = u.split_at_mut(col(j) + len);
+        let pivot_row = &head[col(j) + 1..];
+        for (t, f_out) in (j + 1..=last).zip(l[j * kl..].iter_mut()) {
+            // row t −= f · row j over the columns j + 1 … right (both rows hold them; row
+            // t's storage lies after row j's)
+            let at = col(t) - (col(j) + len);
+            let f = tail[at] * inv;
+            *f_out = f;
+            if f == zero {
+                continue;
+            }
+            for (x, &y) in tail[at + 1..at + len].iter_mut().zip(pivot_row) {
+                *x -= f * y;
+            }
+        }
+    }
+    true
 }
 
 impl BandLu<'_> {
@@ -142,31 +197,39 @@ impl BandLu<'_> {
     pub fn solve_in_place(&self, b: &mut [c64]) {
         let band = self.band;
         let (n, kl, ku) = (band.n, band.kl, band.ku);
-        let w = 2 * kl + ku + 1;
         let mut x = vec![c64::new(0.0, 0.0); n];
         for (&o, &v) in band.order.iter().zip(b.iter()) {
             x[o] = v;
         }
-        for j in 0..n {
-            let p = self.pivot[j];
-            if p != j {
-                x.swap(j, p);
-            }
-            let xj = x[j];
-            let last = (j + kl).min(n - 1);
-            for (xi, &f) in x[j + 1..=last].iter_mut().zip(&self.l[j * kl..]) {
-                *xi -= f * xj;
-            }
-        }
-        for j in (0..n).rev() {
-            let right = (j + kl + ku).min(n - 1);
-            let row = &self.u[j * w + kl..j * w + kl + (right - j) + 1];
-            let s = row[1..].iter().zip(&x[j + 1..=right]).fold(x[j], |s, (&a, &xc)| s - a * xc);
-            x[j] = s / row[0];
-        }
+        substitute_fast(&mut x, &self.l, &self.u, &self.pivot, kl, ku);
         for (&o, v) in band.order.iter().zip(b.iter_mut()) {
             *v = x[o];
         }
+    }
+}
+
+/// The interchanges and eliminations of a [`BandLu`] replayed on `x` (in band order), then the
+/// back substitution with U.
+#[inline(always)]
+fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+    let n = x.len();
+    let w = 2 * kl + ku + 1;
+    for j in 0..n {
+        let p = pivot[j];
+        if p != j {
+            x.swap(j, p);
+        }
+        let xj = x[j];
+        let last = (j + kl).min(n - 1);
+        for (xi, &f) in x[j + 1..=last].iter_mut().zip(&l[j * kl..]) {
+            *xi -= f * xj;
+        }
+    }
+    for j in (0..n).rev() {
+        let right = (j + kl + ku).min(n - 1);
+        let row = &u[j * w + kl..j * w + kl + (right - j) + 1];
+        let s = row[1..].iter().zip(&x[j + 1..=right]).fold(x[j], |s, (&a, &xc)| s - a * xc);
+        x[j] = s / row[0];
     }
 }
 
