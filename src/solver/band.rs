@@ -18,6 +18,8 @@
 //! against the general sparse LU's symbolic bookkeeping. Rows are stored as bands of width
 //! `2 kl + ku + 1` starting `kl` columns left of the diagonal; the multipliers of each step are
 //! kept apart, and a solve replays the interchanges and eliminations in order.
+//! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
+//! them ([`avx2_fma`], a run-time check), plain otherwise.
 
 use faer::c64;
 
