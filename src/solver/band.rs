@@ -1,5 +1,5 @@
 //! A complex band LU of `T(s) = s²M + sC + K` over the model's sparse pattern: the kernel of the
-//! mode following of [`super::sparse::follow`], which factors `T(σ)` once per followed mode and
+//! mode following of [`super::follow`], which factors `T(σ)` once per followed mode and
 //! speed.
 //!
 //! A rotor's coordinates couple only to their neighbours along the shafts, so in a good order
@@ -19,7 +19,7 @@
 //! `2 kl + ku + 1` starting `kl` columns left of the diagonal; the multipliers of each step are
 //! kept apart, and a solve replays the interchanges and eliminations in order.
 //! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
-//! them ([`avx2_fma`], a run-time check), plain otherwise.
+//! them (`avx2_fma`, a run-time check), plain otherwise.
 
 use faer::c64;
 
