@@ -101,7 +101,8 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // asked for, the lowest n + max(6, n/2)
     let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
-    if !sys.has_hysteresis() {
+    // following pays over many close speeds; a short sweep solves each afresh, in parallel
+    if !sys.has_hysteresis() && speeds.len() >= FOLLOW_FROM_SPEEDS {
         let band = Band::new(sys.m.pattern());
         if follow::pays(&band) {
             return followed(sys, speeds, n_modes, opt, &band, warnings);
@@ -133,6 +134,10 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
 }
 
+/// The fewest speeds of a sweep that follows its modes (a shorter one, like the three speeds
+/// of a quick look, solves each afresh in parallel).
+pub const FOLLOW_FROM_SPEEDS: usize = 8;
+
 /// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
 /// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by
 /// MAC where following fails.
@@ -141,8 +146,8 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
 /// the cores) the speeds are cut into one contiguous segment per core, each followed from a
 /// fresh solve at its first speed, and the segments joined by MAC where they meet (the tracked
 /// modes at a segment's last speed matched to the next segment's first, as a fresh solve's are
-/// tracked); where that does not give every tracked mode a continuation, the sweep is followed
-/// again from the start in one piece.
+/// tracked); where that does not give every tracked mode a continuation, or a segment's first
+/// solve fails, the sweep is followed again from the start in one piece.
 fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
@@ -153,14 +158,14 @@ fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, ban
             let handles: Vec<_> = speeds.chunks(per).map(|part| s.spawn(|| follow_segment(sys, part, n_modes, opt, band, &task))).collect();
             handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
         });
-        let mut parts = parts.into_iter();
-        let mut whole = parts.next().expect("at least one segment")?;
-        let mut joined = true;
-        for part in parts {
-            joined = joined && whole.append(part?);
-        }
-        if joined {
-            return Ok(whole.finish(speeds, warnings));
+        // (a segment that failed — a fresh solve at its first speed, which the sweep in one
+        // piece may follow instead — is answered by the sweep in one piece)
+        if let Ok(parts) = parts.into_iter().collect::<crate::Result<Vec<Tracker>>>() {
+            let mut parts = parts.into_iter();
+            let mut whole = parts.next().expect("at least one segment");
+            if parts.all(|part| whole.append(part)) {
+                return Ok(whole.finish(speeds, warnings));
+            }
         }
     }
     Ok(follow_segment(sys, speeds, n_modes, opt, band, &task)?.finish(speeds, warnings))

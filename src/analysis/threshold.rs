@@ -192,14 +192,18 @@ fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<
 /// `u(Ω)` over the tracked modes at every scan speed (module docs): followed from one speed to
 /// the next ([`crate::solver::follow`]) from a fresh solve of the [`TRACKED`] lowest modes at
 /// every full-check speed (every [`FULL_CHECK_EVERY`]-th, so that the followed set stays the
-/// lowest modes) and wherever following fails, in one segment of speeds per core. A model with
-/// rigid-body modes, where following does not pay ([`follow::pays`]), or large enough for
+/// lowest modes) and wherever following fails, in one segment of speeds per core. A short scan
+/// ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body modes, where following does not pay ([`follow::pays`]), or large enough for
 /// [`follow`] to share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) takes a
 /// fresh solve at every speed, in parallel over the speeds (measured on a 1004-coordinate
 /// shaft with rotating damping: following 0.31 s, fresh solves 0.26 s).
 fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<(f64, bool)>> {
     let band = Band::new(sys.m.pattern());
-    if sys.rigid_body_modes() > 0 || !follow::pays(&band) || band.factor_cost() >= follow::PARALLEL_FROM {
+    if speeds.len() < crate::analysis::campbell::FOLLOW_FROM_SPEEDS
+        || sys.rigid_body_modes() > 0
+        || !follow::pays(&band)
+        || band.factor_cost() >= follow::PARALLEL_FROM
+    {
         return par_map(speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect();
     }
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
