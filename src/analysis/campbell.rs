@@ -1,19 +1,21 @@
-//! Campbell diagram: damped modes across a speed range, **tracked by shape** (modal assurance
-//! criterion between consecutive speeds), not re-sorted by frequency, and the damped critical
-//! speeds where a tracked mode's frequency crosses the 1X line.
+//! Campbell diagram: damped modes across a speed range, **tracked** — each mode followed as the
+//! eigenpair that continues it, or matched by shape (modal assurance criterion) between
+//! consecutive speeds, never re-sorted by frequency — and the damped critical speeds where a
+//! tracked mode's frequency crosses the 1X line.
 //!
-//! Tracking: the `n_modes` lowest modes at the first speed are followed. On a model without
-//! hysteretic terms where following pays ([`follow::pays`]: a narrow band, up to 5000 coordinates) each tracked mode
-//! is carried from one speed to the next by inverse iteration ([`crate::solver::follow`]) from
-//! its eigenvalue extrapolated from the last two speeds and its last eigenvector: the mode at
-//! the next speed *is* the eigenpair that continues it, to a backward error of 1e-15 in the
-//! pencil. Wherever that cannot be done with certainty (the iteration does not converge, lands
-//! on a neighbouring mode, or a mode stops vibrating), and on every other model, the speed is
-//! solved afresh and every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6,
-//! n_modes/2)` on a model of more than 80 coordinates, solved by the sparse solver) is compared
-//! with each tracked mode's shape at the previous speed; pairs are assigned greedily by
-//! decreasing MAC, ties broken by closeness in frequency. Critical speeds are the 1X crossings,
-//! located by linear interpolation of `f(Ω) − Ω` between the two bracketing speeds.
+//! Tracking: the `n_modes` lowest modes at the first speed are followed. In a sweep of at least
+//! [`FOLLOW_FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
+//! ([`follow::pays`]: a narrow band, up to 5000 coordinates) each tracked mode is carried from
+//! one speed to the next by inverse iteration ([`crate::solver::follow`]) from its eigenvalue
+//! extrapolated from the last two speeds and its last eigenvector: the mode at the next speed
+//! *is* the eigenpair that continues it, to a backward error of 1e-15 in the pencil. Wherever
+//! that cannot be done with certainty (the iteration does not converge, lands on a neighbouring
+//! mode, or a mode stops vibrating), and in every other sweep, the speed is solved afresh and
+//! every candidate mode (the lowest `2 n_modes + 4`; `n_modes + max(6, n_modes/2)` on a model of
+//! more than 80 coordinates, solved by the sparse solver) is compared with each tracked mode's
+//! shape at the previous speed; pairs are assigned greedily by decreasing MAC, ties broken by
+//! closeness in frequency. Critical speeds are the 1X crossings, located by linear
+//! interpolation of `f(Ω) − Ω` between the two bracketing speeds.
 
 use serde::Serialize;
 

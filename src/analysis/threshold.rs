@@ -11,7 +11,9 @@
 //! following the least-stable mode by tracking, without the risk of a tracking swap.
 //!
 //! **Fast path.** On a model of more than 80 coordinates without hysteretic terms, the scan and
-//! the root finding follow only the [`TRACKED`] modes of smallest |λ| (the sparse solver), and
+//! the root finding follow only the [`TRACKED`] modes of smallest |λ| (the sparse solver; the
+//! scan carries them from one speed to the next by mode following where that pays,
+//! `tracked_scan`), and
 //! the full spectrum (the dense solver) is checked where a mode outside that set could change
 //! the answer: at both ends of the range, every [`FULL_CHECK_EVERY`]-th scan speed, both ends of
 //! the bracket and just below the root found. If any full check disagrees in sign with the
@@ -193,10 +195,11 @@ fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<
 /// the next ([`crate::solver::follow`]) from a fresh solve of the [`TRACKED`] lowest modes at
 /// every full-check speed (every [`FULL_CHECK_EVERY`]-th, so that the followed set stays the
 /// lowest modes) and wherever following fails, in one segment of speeds per core. A short scan
-/// ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body modes, where following does not pay ([`follow::pays`]), or large enough for
-/// [`follow`] to share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) takes a
-/// fresh solve at every speed, in parallel over the speeds (measured on a 1004-coordinate
-/// shaft with rotating damping: following 0.31 s, fresh solves 0.26 s).
+/// ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body modes, one
+/// where following does not pay ([`follow::pays`]), and one large enough for [`follow`] to
+/// share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) take a fresh solve at
+/// every speed, in parallel over the speeds (measured on a 1004-coordinate shaft with rotating
+/// damping: following 0.31 s, fresh solves 0.26 s).
 fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<(f64, bool)>> {
     let band = Band::new(sys.m.pattern());
     if speeds.len() < crate::analysis::campbell::FOLLOW_FROM_SPEEDS
