@@ -42,7 +42,7 @@
 use faer::{Mat, c64};
 
 use super::band::Band;
-use super::sparse::{norm_inf, residual};
+use super::sparse::{pencil_norm, residual};
 use crate::assembly::SparseMatrices;
 
 /// The backward error a followed pair must reach (module docs).
@@ -151,8 +151,8 @@ pub fn follow(mats: &SparseMatrices, band: &Band, branches: &[Branch]) -> Option
             None => clusters.push(vec![b]),
         }
     }
-    let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
-    let run = |cs: &[Vec<usize>]| cs.iter().map(|members| follow_cluster(mats, band, norms, branches, members)).collect::<Vec<_>>();
+    let norm = pencil_norm(mats);
+    let run = |cs: &[Vec<usize>]| cs.iter().map(|members| follow_cluster(mats, band, &norm, branches, members)).collect::<Vec<_>>();
     // on a large model the clusters are shared among the cores (a cluster's factorization then
     // outweighs a thread's start by far); the order of the results is the clusters'
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1).min(clusters.len());
@@ -185,7 +185,7 @@ pub fn follow(mats: &SparseMatrices, band: &Band, branches: &[Branch]) -> Option
 }
 
 /// Block inverse iteration for one cluster of [`follow`]: the pairs of `members`, in order.
-fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), branches: &[Branch], members: &[usize]) -> Option<Vec<Pair>> {
+fn follow_cluster(mats: &SparseMatrices, band: &Band, norm: &impl Fn(c64) -> f64, branches: &[Branch], members: &[usize]) -> Option<Vec<Pair>> {
     let n = mats.k.n();
     let p = members.len();
     let (m, c, k) = (mats.m.values(), mats.c.values(), mats.k.values());
@@ -204,7 +204,7 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norms: (f64, f64, f64), br
     if !orthonormalize(&mut z, 2 * n, p) {
         return None;
     }
-    let eta = |l: c64, q: &[c64]| residual(mats, l, faer::ColRef::from_slice(q)) / (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2);
+    let eta = |l: c64, q: &[c64]| residual(mats, l, faer::ColRef::from_slice(q)) / norm(l);
     let dot = |a: &[c64], b: &[c64]| a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y);
     let mut y = vec![zero; 2 * n * p];
     let (mut x, mut sx) = (vec![zero; 2 * n], vec![zero; 2 * n]);

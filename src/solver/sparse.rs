@@ -104,7 +104,7 @@ impl LinOp<f64> for ShiftInvert<'_> {
 }
 
 /// The largest absolute row sum of a sparse matrix.
-pub(super) fn norm_inf(a: &SparseMatrix) -> f64 {
+fn norm_inf(a: &SparseMatrix) -> f64 {
     let mut rows = vec![0.0f64; a.n()];
     for (i, _, v) in a.entries() {
         rows[i] += v.abs();
@@ -221,8 +221,15 @@ pub fn eigenvector(mats: &SparseMatrices, lambda: c64) -> Option<Vec<c64>> {
 /// The guard on a returned pair (module docs): `‖(λ²M + λC + K) q‖ / ‖q‖` may be at most
 /// `1e-7 (|λ|²‖M‖ + |λ|‖C‖ + ‖K‖)`; this is the bound as a function of λ.
 fn residual_tolerance(mats: &SparseMatrices) -> impl Fn(c64) -> f64 {
+    let norm = pencil_norm(mats);
+    move |l: c64| 1e-7 * norm(l)
+}
+
+/// `|λ|²‖M‖∞ + |λ|‖C‖∞ + ‖K‖∞` as a function of λ: the scale of [`residual`] for a pair of
+/// eigenvalue λ (the denominator of its backward error).
+pub(super) fn pencil_norm(mats: &SparseMatrices) -> impl Fn(c64) -> f64 + Sync {
     let norms = (norm_inf(&mats.m), norm_inf(&mats.c), norm_inf(&mats.k));
-    move |l: c64| 1e-7 * (l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2)
+    move |l: c64| l.norm_sqr() * norms.0 + l.norm() * norms.1 + norms.2
 }
 
 /// Whether two of the eigenvalues (not a conjugate pair) lie within 1e-5 of each other.
