@@ -280,7 +280,7 @@ pub fn lowest_with_vectors(sys: &System, rpm: f64, opt: ModalOptions, k: usize) 
     let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
     let keep = finite_roots(sys, &sol, rpm)?.0;
     let roots = keep.iter().map(|(_, p)| (p.lambda.re, p.lambda.im)).collect();
-    let pairs = keep.iter().map(|(_, p)| (p.lambda, p.re.iter().zip(&p.im).map(|(&a, &b)| faer::c64::new(a, b)).collect())).collect();
+    let pairs = keep.iter().map(|(_, p)| (p.lambda, p.vector())).collect();
     Ok((Spectrum { roots, scale: sol.scale, neutral: sys.conservative_at(rpm, opt.assembly) }, pairs))
 }
 
@@ -521,11 +521,7 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     if neutral {
         modes.iter_mut().for_each(neutralize);
     }
-    let vectors = if keep_vectors {
-        index.iter().map(|&i| sol.pairs[i].re.iter().zip(&sol.pairs[i].im).map(|(&a, &b)| faer::c64::new(a, b)).collect()).collect()
-    } else {
-        Vec::new()
-    };
+    let vectors = if keep_vectors { index.iter().map(|&i| sol.pairs[i].vector()).collect() } else { Vec::new() };
     let stable = neutral || (modes.iter().all(|m| m.stable) && roots.iter().all(|r| r[0] <= zeta_tolerance(r[0].hypot(r[1]), sol.scale) * r[0].hypot(r[1])));
     Ok((ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings }, vectors, sol.scale))
 }

@@ -30,6 +30,13 @@ pub struct Eigenpair {
     pub im: Vec<f64>,
 }
 
+impl Eigenpair {
+    /// The eigenvector as complex numbers (empty if not computed).
+    pub fn vector(&self) -> Vec<c64> {
+        self.re.iter().zip(&self.im).map(|(&a, &b)| c64::new(a, b)).collect()
+    }
+}
+
 /// All finite eigenvalues of the pencil with `Im λ ≥ 0` (one of each conjugate pair).
 #[derive(Clone, Debug)]
 pub struct Eigensolution {
