@@ -22,7 +22,7 @@ use serde::Serialize;
 use faer::c64;
 
 use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
-use crate::analysis::sweep::sweep;
+use crate::analysis::sweep::{par_map_with, sweep};
 use crate::assembly::System;
 use crate::solver::band::Band;
 use crate::solver::follow::{self, Followed};
@@ -153,13 +153,11 @@ pub const FOLLOW_FROM_SPEEDS: usize = 8;
 fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
-    let segments = if band.factor_cost() < crate::solver::follow::PARALLEL_FROM { cores.min(speeds.len() / 8).max(1) } else { 1 };
+    // (each segment long enough to follow)
+    let segments = if band.factor_cost() < follow::PARALLEL_FROM { cores.min(speeds.len() / FOLLOW_FROM_SPEEDS).max(1) } else { 1 };
     if segments > 1 {
-        let per = speeds.len().div_ceil(segments);
-        let parts: Vec<crate::Result<Tracker>> = std::thread::scope(|s| {
-            let handles: Vec<_> = speeds.chunks(per).map(|part| s.spawn(|| follow_segment(sys, part, n_modes, opt, band, &task))).collect();
-            handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
-        });
+        let parts: Vec<&[f64]> = speeds.chunks(speeds.len().div_ceil(segments)).collect();
+        let parts = par_map_with(&parts, segments, |part| follow_segment(sys, part, n_modes, opt, band, &task));
         // (a segment that failed — a fresh solve at its first speed, which the sweep in one
         // piece may follow instead — is answered by the sweep in one piece)
         if let Ok(parts) = parts.into_iter().collect::<crate::Result<Vec<Tracker>>>() {

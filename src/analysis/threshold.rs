@@ -32,7 +32,7 @@
 use serde::Serialize;
 
 use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, mac};
-use crate::analysis::sweep::par_map;
+use crate::analysis::sweep::{par_map, par_map_with};
 use crate::assembly::System;
 use crate::model::ConnectionKind;
 use crate::solver::band::Band;
@@ -212,11 +212,11 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Resul
     let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
     let segments = cores.min(speeds.len() / 4).max(1);
     let per = speeds.len().div_ceil(segments);
-    let band = &band;
-    let parts: Vec<crate::Result<Vec<(f64, bool)>>> = std::thread::scope(|s| {
-        let handles: Vec<_> = speeds.chunks(per).enumerate().map(|(k, part)| s.spawn(move || scan_segment(sys, part, k * per, opt, band))).collect();
-        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
-    });
+    // (each segment with the index of its first speed in the scan); the progress is counted in
+    // speeds, as the fresh scan's is
+    let parts: Vec<(usize, &[f64])> = speeds.chunks(per).enumerate().map(|(k, part)| (k * per, part)).collect();
+    let task = crate::progress::Task::start("sweep", speeds.len());
+    let parts = par_map_with(&parts, segments, |&(first, part)| scan_segment(sys, part, first, opt, &band, &task));
     let mut out = Vec::with_capacity(speeds.len());
     for p in parts {
         out.extend(p?);
@@ -226,7 +226,7 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Resul
 
 /// [`tracked_scan`] over consecutive scan speeds, the first the `first`-th of the scan: a fresh
 /// solve there and at every full-check speed.
-fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, band: &Band) -> crate::Result<Vec<(f64, bool)>> {
+fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, band: &Band, task: &crate::progress::Task) -> crate::Result<Vec<(f64, bool)>> {
     let mut set: Option<Vec<Followed>> = None;
     let mut out = Vec::with_capacity(part.len());
     for (i, &rpm) in part.iter().enumerate() {
@@ -252,6 +252,7 @@ fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, ban
             }
         };
         out.push(margin_of(sys, rpm, opt, sp, None));
+        task.tick();
     }
     Ok(out)
 }
