@@ -180,8 +180,7 @@ fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOption
     for &rpm in speeds {
         let step = carried.as_ref().and_then(|c| {
             let next = follow::step(&sys.sparse_at(rpm, opt.assembly), band, c, rpm)?;
-            let pairs: Vec<follow::Pair> = next.iter().map(|f| (f.lambda, f.vector.clone())).collect();
-            let found = modes::modes_of_followed(sys, rpm, opt, &pairs, scale)?;
+            let found = modes::modes_of_followed(sys, rpm, opt, &next, scale)?;
             Some((next, found))
         });
         carried = match (step, tracker.as_mut()) {

@@ -400,10 +400,10 @@ fn indexed_modes_of(sys: &System, sol: &solver::Eigensolution, rpm: f64) -> crat
 /// [`analyze`] makes of each solved pair (ζ's round-off allowance from `scale`, the norm of the
 /// last full solve, [`Spectrum::scale`]; ζ = 0 on a conservative model). `None` when one of them
 /// is no longer a vibration mode ([`is_vibration`]): the caller then solves in full.
-pub fn modes_of_followed(sys: &System, rpm: f64, opt: ModalOptions, pairs: &[solver::follow::Pair], scale: f64) -> Option<Vec<Mode>> {
+pub fn modes_of_followed(sys: &System, rpm: f64, opt: ModalOptions, pairs: &[solver::follow::Followed], scale: f64) -> Option<Vec<Mode>> {
     let neutral = sys.conservative_at(rpm, opt.assembly);
     let mut out = Vec::with_capacity(pairs.len());
-    for (l, q) in pairs {
+    for solver::follow::Followed { lambda: l, vector: q, .. } in pairs {
         if !is_vibration(l.re, l.im) {
             return None;
         }
