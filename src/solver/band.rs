@@ -112,22 +112,20 @@ impl Band {
 /// then [`eliminate`] and [`substitute`] run compiled for them — the same arithmetic,
 /// vectorized wider (measured, interleaved: the single-disk rotor's factorization 34–49 →
 /// 27–28 µs, its threshold 49.6 → 47.9 ms; Friswell 5.9.1's Campbell sweep 14.5 → 9.5 ms).
+#[cfg(target_arch = "x86_64")]
 fn avx2_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    false
+    static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
 }
 
 /// [`eliminate`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
 fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
+        // (an `unsafe fn`: a safe function with a target feature needs Rust 1.86, the crate
+        // promises 1.85; the caller must have checked the features)
         #[target_feature(enable = "avx2,fma")]
-        fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+        unsafe fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
             eliminate(u, l, pivot, n, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
@@ -140,8 +138,9 @@ fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, k
 fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
+        // (an `unsafe fn` for Rust 1.85, as in `eliminate_fast`)
         #[target_feature(enable = "avx2,fma")]
-        fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+        unsafe fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
             substitute(x, l, u, pivot, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
