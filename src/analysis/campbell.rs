@@ -117,7 +117,7 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // measured: 249 elements 28 MB peak with blocks of 8 speeds, 111 MB with all 101), and at
     // least four per core
     let task = crate::progress::Task::start("campbell", speeds.len());
-    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let cores = crate::solver::cores();
     let per_speed = candidates.max(1) * sys.model().nodes.len().max(1) * 200;
     let block = (16 << 20) / per_speed;
     let block = block.max(4 * cores);
@@ -152,7 +152,7 @@ pub const FOLLOW_FROM_SPEEDS: usize = 8;
 /// solve fails, the sweep is followed again from the start in one piece.
 fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
     let task = crate::progress::Task::start("campbell", speeds.len());
-    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
+    let cores = crate::solver::cores();
     // (each segment long enough to follow)
     let segments = if band.factor_cost() < follow::PARALLEL_FROM { cores.min(speeds.len() / FOLLOW_FROM_SPEEDS).max(1) } else { 1 };
     if segments > 1 {
@@ -207,8 +207,8 @@ fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOption
                     .enumerate()
                     .map(|(a, p)| {
                         let i = (*p)?;
-                        let before = last.as_ref().map(|l| (l[a].lambda, l[a].at));
-                        Some(Followed { lambda: lambda(&r.modes[i]), at: rpm, before, vector: vectors.get(i)?.clone() })
+                        let (before, earlier) = last.as_ref().map_or((None, None), |l| (Some((l[a].lambda, l[a].at)), l[a].before));
+                        Some(Followed { lambda: lambda(&r.modes[i]), at: rpm, before, earlier, vector: vectors.get(i)?.clone() })
                     })
                     .collect()
             }

@@ -11,7 +11,7 @@ use crate::assembly::System;
 
 /// `f` over `items` on all cores, in order.
 pub fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    par_map_with(items, std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1), f)
+    par_map_with(items, crate::solver::cores(), f)
 }
 
 /// `f` over `items` with at most `workers` threads, in order. Items are handed out one at a time

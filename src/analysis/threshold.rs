@@ -191,32 +191,54 @@ fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<
     Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, scale))
 }
 
+/// One speed of the fast path's scan: the tracked modes' margin and neutrality, and the full
+/// spectrum's margin and eigenvalues where the scan made the full check itself.
+struct Scanned {
+    tracked: (f64, bool),
+    full: Option<FullCheck>,
+}
+
+/// A full check: the full spectrum's margin `u(Ω)` and its eigenvalues.
+type FullCheck = (f64, modes::Spectrum);
+
 /// `u(Ω)` over the tracked modes at every scan speed (module docs): followed from one speed to
-/// the next ([`crate::solver::follow`]) from a fresh solve of the [`TRACKED`] lowest modes at
-/// every full-check speed (every [`FULL_CHECK_EVERY`]-th, so that the followed set stays the
-/// lowest modes) and wherever following fails, in one segment of speeds per core. A short scan
-/// ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body modes, one
-/// where following does not pay ([`follow::pays`]), and one large enough for [`follow`] to
-/// share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) take a fresh solve at
-/// every speed, in parallel over the speeds (measured on a 1004-coordinate shaft with rotating
-/// damping: following 0.31 s, fresh solves 0.26 s).
-fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Result<Vec<(f64, bool)>> {
+/// the next ([`crate::solver::follow`]) from a fresh solve of the [`TRACKED`] lowest modes, in
+/// one segment of speeds per core (cut at full-check speeds where the scan is long enough).
+/// With `check`, each segment makes the full checks at its full-check speeds (every
+/// [`FULL_CHECK_EVERY`]-th and the last; none past the first speed the tracked modes are
+/// unstable at, which the segments share) and keeps the followed set only while it is the
+/// [`TRACKED`] roots of smallest |λ| of that full spectrum (a fresh solve otherwise), so that
+/// the followed set stays the lowest modes. A fresh solve also wherever following fails.
+///
+/// A short scan ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body
+/// modes, one where following does not pay ([`follow::pays`]), and one large enough for
+/// [`follow`] to share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) take a
+/// fresh solve at every speed, in parallel over the speeds, and no full checks (measured on a
+/// 1004-coordinate shaft with rotating damping: following 0.31 s, fresh solves 0.26 s).
+fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) -> crate::Result<Vec<Scanned>> {
     let band = Band::new(sys.m.pattern());
     if speeds.len() < crate::analysis::campbell::FOLLOW_FROM_SPEEDS
         || sys.rigid_body_modes() > 0
         || !follow::pays(&band)
         || band.factor_cost() >= follow::PARALLEL_FROM
     {
-        return par_map(speeds, |&r| tracked_instability(sys, r, opt, None)).into_iter().collect();
+        return par_map(speeds, |&r| tracked_instability(sys, r, opt, None).map(|tracked| Scanned { tracked, full: None })).into_iter().collect();
     }
-    let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
-    let segments = cores.min(speeds.len() / 4).max(1);
+    let segments = crate::solver::cores().min(speeds.len() / 4).max(1);
     let per = speeds.len().div_ceil(segments);
+    // a segment's first speed is a fresh solve, a full-check speed's too when it is not followed:
+    // cut at the full-check speed nearest an even share
+    let per = match (per + FULL_CHECK_EVERY / 2) / FULL_CHECK_EVERY * FULL_CHECK_EVERY {
+        0 => per,
+        p => p,
+    };
     // (each segment with the index of its first speed in the scan); the progress is counted in
     // speeds, as the fresh scan's is
     let parts: Vec<(usize, &[f64])> = speeds.chunks(per).enumerate().map(|(k, part)| (k * per, part)).collect();
     let task = crate::progress::Task::start("sweep", speeds.len());
-    let parts = par_map_with(&parts, segments, |&(first, part)| scan_segment(sys, part, first, opt, &band, &task));
+    let unstable_from = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let last = speeds.len() - 1;
+    let parts = par_map_with(&parts, parts.len(), |&(first, part)| scan_segment(sys, part, first, opt, &band, &task, (check, last, &unstable_from)));
     let mut out = Vec::with_capacity(speeds.len());
     for p in parts {
         out.extend(p?);
@@ -224,17 +246,38 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions) -> crate::Resul
     Ok(out)
 }
 
-/// [`tracked_scan`] over consecutive scan speeds, the first the `first`-th of the scan: a fresh
-/// solve there and at every full-check speed.
-fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, band: &Band, task: &crate::progress::Task) -> crate::Result<Vec<(f64, bool)>> {
+/// [`tracked_scan`] over consecutive scan speeds, the first the `first`-th of the scan.
+/// `checks`: whether to make the full checks, the index of the scan's last speed, and the
+/// first index the tracked modes were found unstable at by any segment so far.
+fn scan_segment(
+    sys: &System,
+    part: &[f64],
+    first: usize,
+    opt: ModalOptions,
+    band: &Band,
+    task: &crate::progress::Task,
+    checks: (bool, usize, &std::sync::atomic::AtomicUsize),
+) -> crate::Result<Vec<Scanned>> {
+    use std::sync::atomic::Ordering::Relaxed;
+    let (check, last, unstable_from) = checks;
     let mut set: Option<Vec<Followed>> = None;
     let mut out = Vec::with_capacity(part.len());
     for (i, &rpm) in part.iter().enumerate() {
-        let next = if i == 0 || (first + i) % FULL_CHECK_EVERY == 0 {
-            None
-        } else {
-            set.as_ref().and_then(|s| follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm))
+        let k = first + i;
+        let known = unstable_from.load(Relaxed);
+        let at_check = k % FULL_CHECK_EVERY == 0;
+        let full = match check && k <= known && (at_check || (k == last && known == usize::MAX)) {
+            true => Some(modes::eigenvalues(sys, rpm, opt)?),
+            false => None,
         };
+        let next = match &set {
+            // (at a full-check speed past the known crossing, where no check is made, the set is
+            // solved afresh, so that it is the lowest roots there too)
+            Some(s) if i > 0 && (full.is_some() || !at_check) => follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm),
+            _ => None,
+        };
+        // a followed set that is no longer the lowest roots of the full spectrum is solved afresh
+        let next = next.filter(|n| full.as_ref().is_none_or(|sp| is_lowest(n, sp)));
         let sp = match next {
             Some(next) => {
                 let roots = next.iter().map(|f| (f.lambda.re, f.lambda.im)).collect();
@@ -247,14 +290,34 @@ fn scan_segment(sys: &System, part: &[f64], first: usize, opt: ModalOptions, ban
                 // the TRACKED of smallest |λ| are followed (the solve's spare roots are not)
                 pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
                 pairs.truncate(TRACKED);
-                set = Some(pairs.into_iter().map(|(lambda, vector)| Followed { lambda, at: rpm, before: None, vector }).collect());
+                set = Some(pairs.into_iter().map(|(lambda, vector)| Followed { lambda, at: rpm, before: None, earlier: None, vector }).collect());
                 sp
             }
         };
-        out.push(margin_of(sys, rpm, opt, sp, None));
+        let tracked = margin_of(sys, rpm, opt, sp, None);
+        if tracked.0 > 0.0 {
+            unstable_from.fetch_min(k, Relaxed);
+        }
+        let full = full.map(|sp| (margin_of(sys, rpm, opt, sp.clone(), None).0, sp));
+        out.push(Scanned { tracked, full });
         task.tick();
     }
     Ok(out)
+}
+
+/// Whether the followed eigenvalues are the roots of smallest |λ| of the full spectrum `sp`,
+/// one for one (each within 1e-6 |λ| of its own root).
+fn is_lowest(set: &[Followed], sp: &modes::Spectrum) -> bool {
+    let mut roots: Vec<faer::c64> = sp.roots.iter().map(|&(s, w)| faer::c64::new(s, w)).collect();
+    if roots.len() < set.len() {
+        return false;
+    }
+    roots.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    let mut used = vec![false; set.len()];
+    roots[..set.len()].iter().all(|r| {
+        let hit = set.iter().enumerate().position(|(j, f)| !used[j] && (f.lambda - r).norm() <= 1e-6 * r.norm());
+        hit.map(|j| used[j] = true).is_some()
+    })
 }
 
 fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum, scale: Option<f64>) -> (f64, bool) {
@@ -338,11 +401,13 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
     let mut fast = fast;
     let mut evaluations = speeds.len();
-    let mut scan: Vec<(f64, bool)> = if fast { tracked_scan(sys, &speeds, opt)? } else { full_scan()? };
-    // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
-    // the bracket; the first disagreement in sign sends the search to the full spectrum
-    let mut bracket_scale = None;
     let checked = !fast || sys.n <= FULL_CHECK_LIMIT;
+    let (mut scan, mut made): (Vec<(f64, bool)>, Vec<Option<FullCheck>>) =
+        if fast { tracked_scan(sys, &speeds, opt, checked)?.into_iter().map(|s| (s.tracked, s.full)).unzip() } else { (full_scan()?, Vec::new()) };
+    // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
+    // the bracket (those the scan made itself are not made again); the first disagreement in
+    // sign sends the search to the full spectrum
+    let mut bracket_scale = None;
     if !checked {
         warnings.push(format!(
             "the model has {} coordinates: the threshold is that of the {TRACKED} lowest modes (the sparse solver), without the full-spectrum \
@@ -357,16 +422,24 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     if fast && checked {
         let kb = scan.iter().position(|x| x.0 > 0.0);
         let last = kb.unwrap_or(speeds.len() - 1);
-        let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain([last, last.saturating_sub(1)]).collect();
+        let ends = match kb {
+            Some(kb) => vec![kb, kb.saturating_sub(1)],
+            None => vec![last],
+        };
+        let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain(ends).collect();
         at.sort_unstable();
         at.dedup();
-        let full: Vec<(f64, modes::Spectrum)> = par_map(&at, |&i| {
+        made.resize(speeds.len(), None);
+        let missing: Vec<usize> = at.iter().copied().filter(|&i| made[i].is_none()).collect();
+        let computed = par_map(&missing, |&i| -> crate::Result<FullCheck> {
             let sp = modes::eigenvalues(sys, speeds[i], opt)?;
             Ok((margin_of(sys, speeds[i], opt, sp.clone(), None).0, sp))
-        })
-        .into_iter()
-        .collect::<crate::Result<_>>()?;
+        });
+        for (&i, c) in missing.iter().zip(computed) {
+            made[i] = Some(c?);
+        }
         evaluations += at.len();
+        let full: Vec<&FullCheck> = at.iter().filter_map(|&i| made[i].as_ref()).collect();
         if at.iter().zip(&full).any(|(&i, f)| (f.0 > 0.0) != (scan[i].0 > 0.0)) {
             fast = false;
             scan = full_scan()?;
@@ -375,7 +448,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             bracket_scale = full.last().map(|f| f.1.scale);
             // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
             if at.last() == Some(&(speeds.len() - 1)) {
-                end_spectrum = full.into_iter().last().map(|f| f.1).filter(|sp| !sp.neutral);
+                end_spectrum = full.last().map(|f| f.1.clone()).filter(|sp| !sp.neutral);
             }
         }
     }
@@ -479,4 +552,29 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     out.threshold_rpm = Some(root);
     out.evaluations = evaluations;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::c64;
+
+    fn followed(l: &[(f64, f64)]) -> Vec<Followed> {
+        l.iter().map(|&(s, w)| Followed { lambda: c64::new(s, w), at: 0.0, before: None, earlier: None, vector: Vec::new() }).collect()
+    }
+
+    /// A followed set is "the lowest" only when it is the roots of smallest |λ| one for one: a
+    /// root that came below the set, a duplicate match, or a set larger than the spectrum fail.
+    #[test]
+    fn is_lowest_matches_the_smallest_roots_one_for_one() {
+        let sp = modes::Spectrum { roots: vec![(-1.0, 300.0), (-0.5, 100.0), (-2.0, 200.0), (-3.0, 400.0)], scale: 1.0, neutral: false };
+        assert!(is_lowest(&followed(&[(-2.0, 200.0), (-0.5, 100.0 * (1.0 + 1e-9))]), &sp));
+        // the 300 rad/s root is not among the two smallest
+        assert!(!is_lowest(&followed(&[(-0.5, 100.0), (-1.0, 300.0)]), &sp));
+        // one root cannot stand for two followed modes
+        assert!(!is_lowest(&followed(&[(-0.5, 100.0), (-0.5, 100.0)]), &sp));
+        // off by more than 1e-6 |λ|
+        assert!(!is_lowest(&followed(&[(-0.5, 100.001), (-2.0, 200.0)]), &sp));
+        assert!(!is_lowest(&followed(&[(-0.5, 100.0); 5]), &sp));
+    }
 }

@@ -113,7 +113,7 @@ impl Band {
 /// vectorized wider (measured, interleaved: the single-disk rotor's factorization 34–49 →
 /// 27–28 µs, its threshold 49.6 → 47.9 ms; Friswell 5.9.1's Campbell sweep 14.5 → 9.5 ms).
 #[cfg(target_arch = "x86_64")]
-fn avx2_fma() -> bool {
+pub(crate) fn avx2_fma() -> bool {
     static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
 }
@@ -161,7 +161,14 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: us
         let right = (j + kl + ku).min(n - 1);
         // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
         let col = |i: usize| i * w + j + kl - i;
-        let p = (j..=last).fold(j, |b, i| if u[col(i)].norm_sqr() > u[col(b)].norm_sqr() { i } else { b });
+        // (a plain loop, which is compiled into the caller's AVX2 code; the fold was not)
+        let (mut p, mut best) = (j, u[col(j)].norm_sqr());
+        for i in j + 1..=last {
+            let v = u[col(i)].norm_sqr();
+            if v > best {
+                (p, best) = (i, v);
+            }
+        }
         pivot[j] = p;
         let len = right - j + 1;
         if p != j {
@@ -185,12 +192,46 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: us
             if f == zero {
                 continue;
             }
-            for (x, &y) in tail[at + 1..at + len].iter_mut().zip(pivot_row) {
-                *x -= f * y;
-            }
+            axpy(&mut tail[at + 1..at + len], f, pivot_row);
         }
     }
     true
+}
+
+/// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the 256-bit vector units take
+/// both at once (one at a time, the compiler keeps each complex product in a 128-bit register).
+#[inline(always)]
+fn axpy(x: &mut [c64], f: c64, y: &[c64]) {
+    let (a, b) = (f.re, f.im);
+    let y = &y[..x.len()];
+    let mut xs = x.chunks_exact_mut(2);
+    let mut ys = y.chunks_exact(2);
+    for (x, y) in (&mut xs).zip(&mut ys) {
+        let (y0, y1) = (y[0], y[1]);
+        x[0] = c64::new(x[0].re - (a * y0.re - b * y0.im), x[0].im - (a * y0.im + b * y0.re));
+        x[1] = c64::new(x[1].re - (a * y1.re - b * y1.im), x[1].im - (a * y1.im + b * y1.re));
+    }
+    for (x, &y) in xs.into_remainder().iter_mut().zip(ys.remainder()) {
+        *x -= f * y;
+    }
+}
+
+/// `Σ a_i b_i` (no conjugate) over the length of `a` (b at least as long), two entries a step
+/// as in [`axpy`], into two partial sums.
+#[inline(always)]
+fn dot(a: &[c64], b: &[c64]) -> c64 {
+    let b = &b[..a.len()];
+    let (mut s0, mut s1) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+    let mut av = a.chunks_exact(2);
+    let mut bv = b.chunks_exact(2);
+    for (a, b) in (&mut av).zip(&mut bv) {
+        s0 = c64::new(s0.re + (a[0].re * b[0].re - a[0].im * b[0].im), s0.im + (a[0].re * b[0].im + a[0].im * b[0].re));
+        s1 = c64::new(s1.re + (a[1].re * b[1].re - a[1].im * b[1].im), s1.im + (a[1].re * b[1].im + a[1].im * b[1].re));
+    }
+    for (&a, &b) in av.remainder().iter().zip(bv.remainder()) {
+        s0 += a * b;
+    }
+    s0 + s1
 }
 
 impl BandLu<'_> {
@@ -222,15 +263,12 @@ fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, k
         }
         let xj = x[j];
         let last = (j + kl).min(n - 1);
-        for (xi, &f) in x[j + 1..=last].iter_mut().zip(&l[j * kl..]) {
-            *xi -= f * xj;
-        }
+        axpy(&mut x[j + 1..=last], xj, &l[j * kl..]);
     }
     for j in (0..n).rev() {
         let right = (j + kl + ku).min(n - 1);
         let row = &u[j * w + kl..j * w + kl + (right - j) + 1];
-        let s = row[1..].iter().zip(&x[j + 1..=right]).fold(x[j], |s, (&a, &xc)| s - a * xc);
-        x[j] = s / row[0];
+        x[j] = (x[j] - dot(&row[1..], &x[j + 1..=right])) / row[0];
     }
 }
 

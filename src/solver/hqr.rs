@@ -28,6 +28,19 @@ pub fn eigenvalues(h: MatRef<'_, f64>) -> Option<Vec<c64>> {
     assert_eq!(h.ncols(), n);
     // row-major, so that the reflectors' row updates run along rows
     let mut h: Vec<f64> = (0..n * n).map(|k| if k / n > k % n + 1 { 0.0 } else { h[(k / n, k % n)] }).collect();
+    #[cfg(target_arch = "x86_64")]
+    if super::band::avx2_fma() {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn wide(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
+            iterate(h, n)
+        }
+        return unsafe { wide(&mut h, n) };
+    }
+    iterate(&mut h, n)
+}
+
+#[inline(always)]
+fn iterate(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
     let mut out = vec![c64::new(0.0, 0.0); n];
     if n == 0 {
         return Some(out);
@@ -167,31 +180,40 @@ pub fn eigenvalues(h: MatRef<'_, f64>) -> Option<Vec<c64>> {
                     // rows k, k+1, k+2 from the left, columns k..=e
                     let (row_k, rest) = h[at(k, 0)..].split_at_mut(n);
                     let (row_k1, rest) = rest.split_at_mut(n);
+                    // (zipped slices of the active columns: no bounds checks, so the loops vectorize)
+                    let (row_k, row_k1) = (&mut row_k[k..=e], &mut row_k1[k..=e]);
                     if last {
-                        for j in k..=e {
-                            let pp = row_k[j] + q1 * row_k1[j];
-                            row_k1[j] -= pp * vy;
-                            row_k[j] -= pp * vx;
+                        for (a, b) in row_k.iter_mut().zip(row_k1.iter_mut()) {
+                            let pp = *a + q1 * *b;
+                            *b -= pp * vy;
+                            *a -= pp * vx;
                         }
                     } else {
-                        let row_k2 = &mut rest[..n];
-                        for j in k..=e {
-                            let pp = row_k[j] + q1 * row_k1[j] + r1 * row_k2[j];
-                            row_k2[j] -= pp * vz;
-                            row_k1[j] -= pp * vy;
-                            row_k[j] -= pp * vx;
+                        for ((a, b), c) in row_k.iter_mut().zip(row_k1.iter_mut()).zip(rest[k..=e].iter_mut()) {
+                            let pp = *a + q1 * *b + r1 * *c;
+                            *c -= pp * vz;
+                            *b -= pp * vy;
+                            *a -= pp * vx;
                         }
                     }
                     // columns k, k+1, k+2 from the right, rows l..=min(e, k+3)
-                    for i in l..=e.min(k + 3) {
-                        let row = &mut h[at(i, k)..at(i, k) + if last { 2 } else { 3 }];
-                        let mut pp = vx * row[0] + vy * row[1];
-                        if !last {
-                            pp += vz * row[2];
-                            row[2] -= pp * r1;
+                    // (row by row at the row length's stride, the branch on `last` outside the loop)
+                    let rows = h[at(l, k)..].chunks_mut(n).take(e.min(k + 3) + 1 - l);
+                    if last {
+                        for row in rows {
+                            let [a, b, ..] = row else { unreachable!("k + 1 < n") };
+                            let pp = vx * *a + vy * *b;
+                            *b -= pp * q1;
+                            *a -= pp;
                         }
-                        row[1] -= pp * q1;
-                        row[0] -= pp;
+                    } else {
+                        for row in rows {
+                            let [a, b, c, ..] = row else { unreachable!("k + 2 < n") };
+                            let pp = vx * *a + vy * *b + vz * *c;
+                            *c -= pp * r1;
+                            *b -= pp * q1;
+                            *a -= pp;
+                        }
                     }
                 }
                 k += 1;

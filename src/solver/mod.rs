@@ -19,6 +19,14 @@ use faer::prelude::*;
 use crate::assembly::{MAX_COORDINATES, Matrices, SparseMatrices};
 pub use state::{StateForm, condense, state_form};
 
+/// The cores the sweeps and solvers share, read once per process: the standard library's
+/// `available_parallelism` reads the cgroup quota files at every call (measured: 3 % of a
+/// single-disk threshold search, which asked once per followed speed).
+pub fn cores() -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
+}
+
 /// One eigenpair in reduced coordinates.
 #[derive(Clone, Debug)]
 pub struct Eigenpair {
