@@ -94,6 +94,33 @@ fn sparse_lowest_eigenvalues_equal_the_dense_ones_on_every_example() {
     }
 }
 
+/// Rotating (internal) damping β puts a root near −1/β + iΩ (Ω the spin) for every shaft mode
+/// far above 1/β rad/s: an accumulation of roots that the wanted set of 14 modes reaches on
+/// Friswell 5.9.2 with damped bearings at 3000 rpm, and that no Krylov space resolves. What the
+/// analyses get there (`solve_lowest`, the dense solver after the sparse one declines) is still
+/// the dense solve's lowest roots, to 1e-8.
+#[test]
+fn lowest_modes_at_an_accumulation_of_roots_equal_the_dense_ones() {
+    let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml"))
+        .unwrap()
+        .replace("name = \"rotor\"", "name = \"rotor\"\nrotating_damping = 2e-4")
+        .replace("kyy = 0.8e6", "kyy = 0.8e6\ncxx = 200\ncyy = 200");
+    let sys = System::new(&common::parse(&text)).unwrap();
+    let opt = AssemblyOptions { undamped: false, amplitude: None };
+    let dense = solver::solve(&sys.at(3000.0, opt), false).unwrap();
+    let mut want: Vec<faer::c64> = dense.pairs.iter().map(|p| p.lambda).collect();
+    want.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    // the accumulation, inside the 14 lowest
+    let point = faer::c64::new(-1.0 / 2e-4, whirl::units::rpm_to_rad(3000.0));
+    assert!(want.iter().filter(|l| (*l - point).norm() < 10.0).count() > 20);
+    assert!((want[13] - point).norm() < 10.0);
+    let used = solver::solve_lowest(&sys.sparse_at(3000.0, opt), 14).unwrap();
+    for w in &want[..14] {
+        let r = used.pairs.iter().map(|g| (g.lambda - w).norm()).fold(f64::INFINITY, f64::min) / w.norm();
+        assert!(r < 1e-8, "dense {w}, nearest at relative {r:.1e}");
+    }
+}
+
 fn uniform(n: usize) -> whirl::Model {
     whirl::model::reference::uniform_shaft(n).unwrap()
 }

@@ -19,9 +19,16 @@
 //! `2 kl + ku + 1` starting `kl` columns left of the diagonal; the multipliers of each step are
 //! kept apart, and a solve replays the interchanges and eliminations in order.
 //! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
-//! them (`avx2_fma`, a run-time check), plain otherwise.
+//! them (`avx2_fma`, a run-time check), plain otherwise (measured, interleaved: the
+//! single-disk rotor's factorization 34–49 → 27–28 µs; Friswell 5.9.1's Campbell sweep 14.5 →
+//! 9.5 ms). The inner loops take two complex entries a step (`axpy`, `dot`), which the
+//! compiler then keeps in 256-bit registers (the single-disk threshold 38.1 → 35.3 ms; the
+//! real and imaginary parts in separate arrays were 5–10 % slower on its rows of 30 entries).
 
 use faer::c64;
+
+#[cfg(target_arch = "x86_64")]
+use super::avx2_fma;
 
 use crate::assembly::Pattern;
 
@@ -108,16 +115,6 @@ impl Band {
     }
 }
 
-/// Whether the processor has AVX2 and FMA (checked once at run time, as faer's kernels do):
-/// then [`eliminate`] and [`substitute`] run compiled for them — the same arithmetic,
-/// vectorized wider (measured, interleaved: the single-disk rotor's factorization 34–49 →
-/// 27–28 µs, its threshold 49.6 → 47.9 ms; Friswell 5.9.1's Campbell sweep 14.5 → 9.5 ms).
-#[cfg(target_arch = "x86_64")]
-pub(crate) fn avx2_fma() -> bool {
-    static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
-}
-
 /// [`eliminate`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
 fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -198,8 +195,8 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: us
     true
 }
 
-/// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the 256-bit vector units take
-/// both at once (one at a time, the compiler keeps each complex product in a 128-bit register).
+/// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the
+/// 256-bit vector units take both at once (one at a time, the compiler keeps each complex product in a 128-bit register).
 #[inline(always)]
 fn axpy(x: &mut [c64], f: c64, y: &[c64]) {
     let (a, b) = (f.re, f.im);

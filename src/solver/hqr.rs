@@ -16,7 +16,10 @@
 //! hessenberg_qr`); faer's stays the dense reference solver, and this one is used only where it
 //! was measured to pay: the sparse solver's Ritz values (a rotor's Ritz matrix of 60 rows:
 //! 0.46 → 0.23 ms) and the dense eigenvalues-only solve of up to
-//! [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg reduction.
+//! [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg reduction. The iteration runs
+//! compiled for AVX2 and FMA where the processor has them (`avx2_fma`), its row updates
+//! over zipped slices so that they vectorize (measured on the single-disk rotor's 124-state
+//! matrix, whole eigenvalues-only solve: 2.2 → 1.75 ms).
 
 use faer::{Col, MatRef, c64};
 
@@ -29,16 +32,19 @@ pub fn eigenvalues(h: MatRef<'_, f64>) -> Option<Vec<c64>> {
     // row-major, so that the reflectors' row updates run along rows
     let mut h: Vec<f64> = (0..n * n).map(|k| if k / n > k % n + 1 { 0.0 } else { h[(k / n, k % n)] }).collect();
     #[cfg(target_arch = "x86_64")]
-    if super::band::avx2_fma() {
+    if super::avx2_fma() {
+        // (an `unsafe fn` for Rust 1.85, as in the band LU's kernels)
         #[target_feature(enable = "avx2,fma")]
         unsafe fn wide(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
             iterate(h, n)
         }
+        // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
         return unsafe { wide(&mut h, n) };
     }
     iterate(&mut h, n)
 }
 
+/// The QR iteration of [`eigenvalues`] on the row-major copy `h` of the n × n matrix.
 #[inline(always)]
 fn iterate(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
     let mut out = vec![c64::new(0.0, 0.0); n];

@@ -19,6 +19,15 @@ use faer::prelude::*;
 use crate::assembly::{MAX_COORDINATES, Matrices, SparseMatrices};
 pub use state::{StateForm, condense, state_form};
 
+/// Whether the processor has AVX2 and FMA (checked once at run time, as faer's kernels do):
+/// then the band LU ([`band`]) and the QR iteration ([`hqr`]) run compiled for them — the same
+/// arithmetic, vectorized wider.
+#[cfg(target_arch = "x86_64")]
+fn avx2_fma() -> bool {
+    static YES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *YES.get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"))
+}
+
 /// The cores the sweeps and solvers share, read once per process: the standard library's
 /// `available_parallelism` reads the cgroup quota files at every call (measured: 3 % of a
 /// single-disk threshold search, which asked once per followed speed).

@@ -156,6 +156,11 @@ pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>
     let tol = residual_tolerance(mats);
     let most = (2 * pairs + 4).min(ns);
     for widen in [1, 2] {
+        // a small model whose doubled Arnoldi space would be half its states or more goes to
+        // the dense solver at once (see ARNOLDI_UP_TO)
+        if widen == 2 && n <= ARNOLDI_UP_TO && 2 * (2 * (4 * most + 40)) >= ns {
+            break;
+        }
         let Some((mut theta, mut vecs)) = krylov(&op, pairs, most, widen, 0) else { continue };
         let count = theta.len();
 
@@ -237,13 +242,24 @@ fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
 }
 
-/// Models of up to this many coordinates try [`arnoldi`] first. Measured (lowest modes, 101
-/// speeds, on a noisy 2-core machine): the single Arnoldi run is faster than the restarted
-/// Krylov–Schur on models of a few hundred coordinates (the single-disk rotor's 108: 2.2 →
-/// 1.1 ms a speed; a 404-coordinate shaft 0.38 → 0.33 s); on thousands the evidence is mixed
-/// (the 5000-coordinate reference shaft 4.1 → 9.3 s, where the Gram–Schmidt against every
-/// vector of an unrestarted space dominates, but a 4004-coordinate shaft 4.2 → 3.3 s), so the
-/// restarted method, measured for the scale table, is kept there.
+/// Models of up to this many coordinates take [`arnoldi`] and not the restarted Krylov–Schur.
+/// Measured (lowest modes, 101 speeds, on a noisy 2-core machine): the single Arnoldi run is
+/// faster on models of a few hundred coordinates (the single-disk rotor's 108: 2.2 → 1.1 ms a
+/// speed; a 404-coordinate shaft 0.38 → 0.33 s); on thousands the evidence is mixed (the
+/// 5000-coordinate reference shaft 4.1 → 9.3 s, where the Gram–Schmidt against every vector of
+/// an unrestarted space dominates, but a 4004-coordinate shaft 4.2 → 3.3 s), so the restarted
+/// method, measured for the scale table, is kept there.
+///
+/// Where the Arnoldi run fails on these models, the restarted method is not tried: the dense
+/// solver follows (at most a few seconds here), after a second Arnoldi run with twice the space
+/// only where that space stays under half the states. The case is an accumulation of real
+/// roots inside the wanted set — rotating (internal) damping β puts a root near −1/β + iΩ (Ω
+/// the spin) for every shaft mode far above 1/β rad/s — which no Krylov space of that size
+/// resolves; the
+/// restarted method ground through its 1000 restarts first (measured, whole `whirl modes` at
+/// 3000 rpm, 14 modes, β = 2e-4 s: Friswell 5.9.2 with damped bearings 6.7 s → 0.14 s, of which
+/// the dense solve 0.12 s; a 100-element shaft 10.1 s → 1.1 s; their 8-mode Campbell sweeps of
+/// 101 speeds 6.2 s → 0.17 s and about 8 s → 1.4 s).
 pub const ARNOLDI_UP_TO: usize = 600;
 
 /// The eigenvalues of S of largest |θ| and their vectors, from the `which`-th deterministic
@@ -262,9 +278,8 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
     });
     v0 /= v0.norm_l2();
     if op.n <= ARNOLDI_UP_TO {
-        if let Some(found) = arnoldi(op, pairs, count, widen, v0.as_ref()) {
-            return Some(found);
-        }
+        // (no restarted run after it: see ARNOLDI_UP_TO)
+        return arnoldi(op, pairs, count, widen, v0.as_ref());
     }
     let params = PartialEigenParams {
         // the smallest subspace that converged on the models measured (uniform shafts of 100 to
