@@ -286,7 +286,12 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
         // 5000 elements, the shipped examples); a second try doubles it
         min_dim: (count * widen + 10).min(ns),
         max_dim: (3 * count * widen / 2 + 20).min(ns),
-        max_restarts: 1000,
+        // where the dense solver can take over (it does when this fails) it does so sooner: the
+        // converging runs measured took about ten restarts (uniform shafts of 250 to 5000
+        // elements), an accumulation of roots (see ARNOLDI_UP_TO) ran to the limit (a
+        // 250-element shaft with rotating damping, 14 modes: 28 s → 18 s, of which the dense
+        // solve of 2008 states about 13 s)
+        max_restarts: if op.n <= crate::assembly::MAX_COORDINATES { 100 } else { 1000 },
         ..Default::default()
     };
     let par = Par::Seq;
