@@ -324,7 +324,7 @@ mod tests {
             (seed % 100_000) as f64 / 50_000.0 - 1.0
         };
         let mut cases: Vec<Mat<f64>> = Vec::new();
-        for n in [1usize, 2, 3, 4, 7, 20, 61, 120] {
+        for n in [1usize, 2, 3, 4, 7, 20, 61, 120, 400] {
             cases.push(Mat::from_fn(n, n, |i, j| if i > j + 1 { 0.0 } else { rnd() }));
         }
         cases.push(Mat::from_fn(12, 12, |i, j| match (i / 2 == j / 2, i % 2, j % 2) {
