@@ -11,13 +11,21 @@
 //! is made once per pattern; the order kept is the model's own or the reverse Cuthill–McKee one,
 //! whichever has the narrower band.
 //!
-//! The factorization is Gaussian elimination with partial (row) pivoting inside the band, the
-//! scheme of LAPACK's `zgbtrf` (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3.5): with
-//! lower bandwidth `kl` and upper `ku`, the row interchanges widen the upper band to `kl + ku`,
-//! and the cost is `n·kl·(kl + ku)` complex multiply–adds — for a 108-coordinate rotor about 10⁴,
-//! against the general sparse LU's symbolic bookkeeping. Rows are stored as bands of width
-//! `2 kl + ku + 1` starting `kl` columns left of the diagonal; the multipliers of each step are
-//! kept apart, and a solve replays the interchanges and eliminations in order.
+//! The factorization is Gaussian elimination with row interchanges inside the band, the
+//! scheme of LAPACK's `zgbtrf` (Golub & Van Loan, *Matrix Computations*, 4th ed., §4.3.5), with
+//! threshold pivoting as sparse LU codes have it (Duff, Erisman & Reid, *Direct Methods for
+//! Sparse Matrices*, 1986, §7.8): the diagonal entry stays the pivot unless an entry below it is
+//! more than ten times larger (`THRESHOLD` 0.1, so that a multiplier is at most 10 in modulus).
+//! With lower bandwidth `kl` and upper `ku`, each interchange can widen the upper band up to
+//! `kl + ku`; the last column each row can reach is kept, so that the rows no interchange has
+//! touched are eliminated over their own width, and the cost lies between `n·kl·ku` and
+//! `n·kl·(kl + ku)` complex multiply–adds — for a 108-coordinate rotor about 10⁴, against the
+//! general sparse LU's symbolic bookkeeping (measured on the single-disk rotor, interleaved
+//! against partial pivoting: its threshold 57 → 51 ms, its Campbell sweep 26 → 23 ms; the
+//! followed modes still reach the backward error of [`super::follow`], which is what judges the
+//! solves). Rows are stored as bands of width `2 kl + ku + 1` starting `kl` columns left of the
+//! diagonal; the multipliers of each step are kept apart, and a solve replays the interchanges
+//! and eliminations in order.
 //! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
 //! them (`avx2_fma`, a run-time check), plain otherwise (measured, interleaved: the
 //! single-disk rotor's factorization 34–49 → 27–28 µs; Friswell 5.9.1's Campbell sweep 14.5 →
@@ -42,6 +50,8 @@ pub struct Band {
     ku: usize,
     /// for each stored entry of the pattern (in value order), its index in a row-band array
     slot: Vec<usize>,
+    /// the last column of each row's entries in the band order
+    reach: Vec<usize>,
 }
 
 /// A factored `T(s)` ([`Band::factor`]).
@@ -54,6 +64,8 @@ pub struct BandLu<'a> {
     l: Vec<c64>,
     /// the row swapped with row j at step j
     pivot: Vec<usize>,
+    /// the last column of each row of U that can be nonzero
+    reach: Vec<usize>,
 }
 
 impl Band {
@@ -69,12 +81,14 @@ impl Band {
         let cost = |(kl, ku): (usize, usize)| kl * (kl + ku);
         let (order, (kl, ku)) = if cost(b) < cost(a) { (rcm, b) } else { (identity, a) };
         let w = 2 * kl + ku + 1;
-        let slot = (0..n)
-            .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |e| (row_idx[e], j)))
-            .map(|(i, j)| (order[i], order[j]))
-            .map(|(i, j)| i * w + j + kl - i)
-            .collect();
-        Band { n, order, kl, ku, slot }
+        let entries: Vec<(usize, usize)> =
+            (0..n).flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |e| (row_idx[e], j))).map(|(i, j)| (order[i], order[j])).collect();
+        let slot = entries.iter().map(|&(i, j)| i * w + j + kl - i).collect();
+        let mut reach: Vec<usize> = (0..n).collect();
+        for &(i, j) in &entries {
+            reach[i] = reach[i].max(j);
+        }
+        Band { n, order, kl, ku, slot, reach }
     }
 
     /// The number of coordinates.
@@ -82,7 +96,7 @@ impl Band {
         self.n
     }
 
-    /// The complex multiply–adds of one factorization, `n·kl·(kl + ku)`.
+    /// The complex multiply–adds of one factorization at most, `n·kl·(kl + ku)`.
     pub fn factor_cost(&self) -> usize {
         self.n * self.kl * (self.kl + self.ku)
     }
@@ -108,57 +122,57 @@ impl Band {
         }
         let mut l = vec![zero; n * kl];
         let mut pivot = vec![0; n];
-        if !eliminate_fast(&mut u, &mut l, &mut pivot, n, kl, ku) {
+        let mut reach = self.reach.clone();
+        if !eliminate_fast(&mut u, &mut l, &mut pivot, &mut reach, n, kl, ku) {
             return None;
         }
-        Some(BandLu { band: self, u, l, pivot })
+        Some(BandLu { band: self, u, l, pivot, reach })
     }
 }
 
 /// [`eliminate`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
-fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // (an `unsafe fn`: a safe function with a target feature needs Rust 1.86, the crate
         // promises 1.85; the caller must have checked the features)
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
-            eliminate(u, l, pivot, n, kl, ku)
+        unsafe fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+            eliminate(u, l, pivot, reach, n, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
-        return unsafe { wide(u, l, pivot, n, kl, ku) };
+        return unsafe { wide(u, l, pivot, reach, n, kl, ku) };
     }
-    eliminate(u, l, pivot, n, kl, ku)
+    eliminate(u, l, pivot, reach, n, kl, ku)
 }
 
 /// [`substitute`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
-fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // (an `unsafe fn` for Rust 1.85, as in `eliminate_fast`)
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
-            substitute(x, l, u, pivot, kl, ku)
+        unsafe fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
+            substitute(x, l, u, pivot, reach, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
-        return unsafe { wide(x, l, u, pivot, kl, ku) };
+        return unsafe { wide(x, l, u, pivot, reach, kl, ku) };
     }
-    substitute(x, l, u, pivot, kl, ku)
+    substitute(x, l, u, pivot, reach, kl, ku)
 }
 
 /// Gaussian elimination with partial pivoting of the row-band storage `u` of [`BandLu`] in
 /// place, its multipliers into `l` and its interchanges into `pivot` (module docs); false at a
 /// zero or non-finite pivot.
 #[inline(always)]
-fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     let w = 2 * kl + ku + 1;
     let zero = c64::new(0.0, 0.0);
     for j in 0..n {
         let last = (j + kl).min(n - 1);
-        let right = (j + kl + ku).min(n - 1);
         // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
         let col = |i: usize| i * w + j + kl - i;
-        // (a plain loop, which is compiled into the caller's AVX2 code; the fold was not)
+        // (a plain loop, which is compiled into the caller's AVX2 code; a fold was not)
         let (mut p, mut best) = (j, u[col(j)].norm_sqr());
         for i in j + 1..=last {
             let v = u[col(i)].norm_sqr();
@@ -166,13 +180,22 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: us
                 (p, best) = (i, v);
             }
         }
+        // threshold pivoting: the diagonal stays unless an entry below it is over 1/THRESHOLD
+        // times larger
+        if u[col(j)].norm_sqr() >= THRESHOLD * THRESHOLD * best {
+            p = j;
+        }
         pivot[j] = p;
-        let len = right - j + 1;
         if p != j {
+            // (both rows' entries, up to the farther reach)
+            let len = reach[j].max(reach[p]) - j + 1;
             let (a, b) = (col(j), col(p));
             let (head, tail) = u.split_at_mut(b);
             head[a..a + len].swap_with_slice(&mut tail[..len]);
+            reach.swap(j, p);
         }
+        let right = reach[j];
+        let len = right - j + 1;
         let d = u[col(j)];
         if !(d.norm_sqr() > 0.0 && d.re.is_finite() && d.im.is_finite()) {
             return false;
@@ -190,10 +213,15 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], n: usize, kl: us
                 continue;
             }
             axpy(&mut tail[at + 1..at + len], f, pivot_row);
+            reach[t] = reach[t].max(right);
         }
     }
     true
 }
+
+/// The pivoting threshold of [`eliminate`]: the diagonal entry is kept as the pivot while its
+/// modulus is at least this fraction of the largest below it (module docs).
+const THRESHOLD: f64 = 0.1;
 
 /// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the
 /// 256-bit vector units take both at once (one at a time, the compiler keeps each complex product in a 128-bit register).
@@ -240,7 +268,7 @@ impl BandLu<'_> {
         for (&o, &v) in band.order.iter().zip(b.iter()) {
             x[o] = v;
         }
-        substitute_fast(&mut x, &self.l, &self.u, &self.pivot, kl, ku);
+        substitute_fast(&mut x, &self.l, &self.u, &self.pivot, &self.reach, kl, ku);
         for (&o, v) in band.order.iter().zip(b.iter_mut()) {
             *v = x[o];
         }
@@ -250,7 +278,7 @@ impl BandLu<'_> {
 /// The interchanges and eliminations of a [`BandLu`] replayed on `x` (in band order), then the
 /// back substitution with U.
 #[inline(always)]
-fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, ku: usize) {
+fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
     let n = x.len();
     let w = 2 * kl + ku + 1;
     for j in 0..n {
@@ -263,7 +291,7 @@ fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], kl: usize, k
         axpy(&mut x[j + 1..=last], xj, &l[j * kl..]);
     }
     for j in (0..n).rev() {
-        let right = (j + kl + ku).min(n - 1);
+        let right = reach[j];
         let row = &u[j * w + kl..j * w + kl + (right - j) + 1];
         x[j] = (x[j] - dot(&row[1..], &x[j + 1..=right])) / row[0];
     }
@@ -396,6 +424,45 @@ mod tests {
             }
         }
         let b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, (i as f64).cos())).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x);
+        let xd = t.partial_piv_lu().solve(Mat::<c64>::from_fn(n, 1, |i, _| b[i]));
+        let err = (0..n).map(|i| (x[i] - xd[(i, 0)]).norm()).fold(0.0, f64::max);
+        let size = (0..n).map(|i| xd[(i, 0)].norm()).fold(0.0, f64::max);
+        assert!(err <= 1e-11 * size, "band vs dense: {err:e} of {size:e}");
+    }
+
+    /// A band matrix whose diagonal is a thousandth of its neighbours, so that the threshold
+    /// pivoting interchanges rows and the upper band widens: the band solve agrees with a dense
+    /// LU to round-off.
+    #[test]
+    fn interchanges_widen_the_band_correctly() {
+        let n = 30;
+        let entries = (0..n).flat_map(|i| (1..=2).filter(move |d| i + d < n).flat_map(move |d| [(i, i + d), (i + d, i)])).collect();
+        let pattern = Pattern::new(n, entries);
+        let band = Band::new(&pattern);
+        let (col_ptr, row_idx) = pattern.columns();
+        let nnz = pattern.nnz();
+        let mut k = vec![0.0; nnz];
+        for j in 0..n {
+            for e in col_ptr[j]..col_ptr[j + 1] {
+                let i = row_idx[e];
+                k[e] = if i == j { 1e-3 } else { 1.0 + 0.1 * ((i * 7 + j * 3) % 5) as f64 * if i > j { 1.0 } else { -1.0 } };
+            }
+        }
+        let (m, c) = (vec![0.0; nnz], vec![0.0; nnz]);
+        let s = c64::new(0.0, 0.0);
+        let lu = band.factor(&m, &c, &k, s).expect("nonsingular");
+        let swaps = lu.pivot.iter().enumerate().filter(|(j, p)| *j != **p).count();
+        assert!(swaps >= 3, "the threshold pivoting interchanged rows: {swaps}");
+        assert!(lu.reach.iter().enumerate().any(|(i, &r)| r > i + band.ku), "an interchange widened a row");
+        let mut t = Mat::<c64>::zeros(n, n);
+        for j in 0..n {
+            for e in col_ptr[j]..col_ptr[j + 1] {
+                t[(row_idx[e], j)] = c64::new(k[e], 0.0);
+            }
+        }
+        let b: Vec<c64> = (0..n).map(|i| c64::new((i as f64).sin(), 1.0)).collect();
         let mut x = b.clone();
         lu.solve_in_place(&mut x);
         let xd = t.partial_piv_lu().solve(Mat::<c64>::from_fn(n, 1, |i, _| b[i]));
