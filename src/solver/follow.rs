@@ -57,13 +57,14 @@ pub const STALLED: f64 = 1e-13;
 /// 20 µs to start a thread.
 pub const PARALLEL_FROM: usize = 50_000;
 
-/// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate, [`Band`]) of a
-/// model whose sweeps follow their modes. Measured per speed of a Campbell sweep against its
+/// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate at most, [`Band`]) of
+/// a model whose sweeps follow their modes. Measured per speed of a Campbell sweep against its
 /// fresh solves (101 speeds, 6 to 8 modes, one core): bandwidth 7 (one shaft: Friswell 5.9.1
 /// and 5.9.2, ROSS's compressor) 0.19 against 0.57 ms, 0.51 against 1.1 ms and 0.49 against
 /// 1.8 ms; the single-disk rotor (15 after reordering, 450) 0.43 against 1.0 ms; the two-disk
-/// rotor (23, 1058) 1.49 against 1.48 ms, no gain.
-pub const FOLLOW_BAND_COST: usize = 600;
+/// rotor (23, 1058) 1.49 against 1.48 ms with partial pivoting, no gain, and since the band
+/// LU's threshold pivoting its whole Campbell sweep (6 modes) 0.14 → 0.06 s (interleaved).
+pub const FOLLOW_BAND_COST: usize = 1100;
 
 /// The most coordinates of a model whose sweeps follow their modes. Measured on the uniform
 /// shafts of the scale benchmark (10 modes, 101 speeds, whole sweeps on two cores, following
