@@ -416,6 +416,13 @@ mod tests {
         let (m, c, k) = (val(0.37), val(1.91), val(2.73));
         let s = c64::new(0.3, 1.7);
         let lu = band.factor(&m, &c, &k, s).expect("nonsingular");
+        let b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, (i as f64).cos())).collect();
+        solves_like_dense(&pattern, &lu, [&m, &c, &k], s, &b);
+    }
+
+    /// The band solve of `b` equals a dense LU's of the same `T(s)` to 1e-11 of the solution.
+    fn solves_like_dense(pattern: &Pattern, lu: &BandLu, [m, c, k]: [&[f64]; 3], s: c64, b: &[c64]) {
+        let n = pattern.n();
         let (col_ptr, row_idx) = pattern.columns();
         let mut t = Mat::<c64>::zeros(n, n);
         for j in 0..n {
@@ -423,8 +430,7 @@ mod tests {
                 t[(row_idx[e], j)] = s * s * m[e] + s * c[e] + c64::new(k[e], 0.0);
             }
         }
-        let b: Vec<c64> = (0..n).map(|i| c64::new(1.0 + i as f64, (i as f64).cos())).collect();
-        let mut x = b.clone();
+        let mut x = b.to_vec();
         lu.solve_in_place(&mut x);
         let xd = t.partial_piv_lu().solve(Mat::<c64>::from_fn(n, 1, |i, _| b[i]));
         let err = (0..n).map(|i| (x[i] - xd[(i, 0)]).norm()).fold(0.0, f64::max);
@@ -456,19 +462,8 @@ mod tests {
         let swaps = lu.pivot.iter().enumerate().filter(|(j, p)| *j != **p).count();
         assert!(swaps >= 3, "the threshold pivoting interchanged rows: {swaps}");
         assert!(lu.reach.iter().enumerate().any(|(i, &r)| r > i + band.ku), "an interchange widened a row");
-        let mut t = Mat::<c64>::zeros(n, n);
-        for j in 0..n {
-            for e in col_ptr[j]..col_ptr[j + 1] {
-                t[(row_idx[e], j)] = c64::new(k[e], 0.0);
-            }
-        }
         let b: Vec<c64> = (0..n).map(|i| c64::new((i as f64).sin(), 1.0)).collect();
-        let mut x = b.clone();
-        lu.solve_in_place(&mut x);
-        let xd = t.partial_piv_lu().solve(Mat::<c64>::from_fn(n, 1, |i, _| b[i]));
-        let err = (0..n).map(|i| (x[i] - xd[(i, 0)]).norm()).fold(0.0, f64::max);
-        let size = (0..n).map(|i| xd[(i, 0)].norm()).fold(0.0, f64::max);
-        assert!(err <= 1e-11 * size, "band vs dense: {err:e} of {size:e}");
+        solves_like_dense(&pattern, &lu, [&m, &c, &k], s, &b);
     }
 
     /// A single chain keeps the model's order (already the narrowest band).
