@@ -5,7 +5,7 @@
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. In a sweep of at least
 //! [`FOLLOW_FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
-//! ([`follow::pays`]: a narrow band, up to 5000 coordinates) each tracked mode is carried from
+//! ([`follow::pays`]: a narrow band) each tracked mode is carried from
 //! one speed to the next by inverse iteration ([`crate::solver::follow`]) from its eigenvalue
 //! extrapolated from the last two speeds and its last eigenvector: the mode at the next speed
 //! *is* the eigenpair that continues it, to a backward error of 1e-15 in the pencil. Wherever

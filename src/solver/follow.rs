@@ -66,17 +66,16 @@ pub const PARALLEL_FROM: usize = 50_000;
 /// LU's threshold pivoting its whole Campbell sweep (6 modes) 0.14 → 0.06 s (interleaved).
 pub const FOLLOW_BAND_COST: usize = 1100;
 
-/// The most coordinates of a model whose sweeps follow their modes. Measured on the uniform
-/// shafts of the scale benchmark (10 modes, 101 speeds, whole sweeps on two cores, following
-/// against the fresh restarted solves in parallel over the speeds): 1000 coordinates 0.72
-/// against 0.79 s, 5000 4.1–4.6 against 4.9 s, 20 000 25–31 against 19.6 s.
-pub const FOLLOW_UP_TO: usize = 5000;
-
-/// Whether following the modes of a model with this band pays ([`FOLLOW_BAND_COST`],
-/// [`FOLLOW_UP_TO`]).
+/// Whether following the modes of a model with this band pays ([`FOLLOW_BAND_COST`]), whatever
+/// its size. (Until the band LU's threshold pivoting, following was limited to 5000
+/// coordinates: on the uniform shafts of the scale benchmark, 10 modes over 101 speeds on two
+/// cores, it took 25–31 s on 20 000 coordinates against 19.6 s for fresh restarted solves in
+/// parallel over the speeds. Since then, in one run: 8.3 s and 122 MB against 31.2 s and
+/// 370 MB, the lowest frequencies agreeing to 2e-7: the followed pairs meet a backward error
+/// of 1e-15, the fresh ones the sparse solver's guard of 1e-7.)
 pub fn pays(band: &Band) -> bool {
     let (kl, ku) = band.bandwidths();
-    kl * (kl + ku) <= FOLLOW_BAND_COST && band.n() <= FOLLOW_UP_TO
+    kl * (kl + ku) <= FOLLOW_BAND_COST
 }
 
 /// An eigenvalue and its eigenvector over the model's coordinates.
