@@ -7,7 +7,7 @@
 //! [`FOLLOW_FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
 //! ([`follow::pays`]: a narrow band) each tracked mode is carried from
 //! one speed to the next by inverse iteration ([`crate::solver::follow`]) from its eigenvalue
-//! extrapolated from the last two speeds and its last eigenvector: the mode at the next speed
+//! extrapolated from the last three speeds and its last eigenvector: the mode at the next speed
 //! *is* the eigenpair that continues it, to a backward error of 1e-15 in the pencil. Wherever
 //! that cannot be done with certainty (the iteration does not converge, lands on a neighbouring
 //! mode, or a mode stops vibrating), and in every other sweep, the speed is solved afresh and

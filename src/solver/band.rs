@@ -161,9 +161,9 @@ fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: 
     substitute(x, l, u, pivot, reach, kl, ku)
 }
 
-/// Gaussian elimination with partial pivoting of the row-band storage `u` of [`BandLu`] in
-/// place, its multipliers into `l` and its interchanges into `pivot` (module docs); false at a
-/// zero or non-finite pivot.
+/// Gaussian elimination with threshold pivoting ([`THRESHOLD`]) of the row-band storage `u` of
+/// [`BandLu`] in place, its multipliers into `l`, its interchanges into `pivot` and each row's
+/// last reachable column into `reach` (module docs); false at a zero or non-finite pivot.
 #[inline(always)]
 fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     let w = 2 * kl + ku + 1;
@@ -224,7 +224,8 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usi
 const THRESHOLD: f64 = 0.1;
 
 /// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the
-/// 256-bit vector units take both at once (one at a time, the compiler keeps each complex product in a 128-bit register).
+/// 256-bit vector units take both at once (one at a time, the compiler keeps each complex
+/// product in a 128-bit register).
 #[inline(always)]
 fn axpy(x: &mut [c64], f: c64, y: &[c64]) {
     let (a, b) = (f.re, f.im);

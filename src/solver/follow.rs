@@ -221,7 +221,6 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norm: &impl Fn(c64) -> f64
         return None;
     }
     let eta = |l: c64, q: &[c64]| residual(mats, l, faer::ColRef::from_slice(q)) / norm(l);
-    let dot = |a: &[c64], b: &[c64]| a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y);
     let mut y = vec![zero; 2 * n * p];
     let mut sx = vec![zero; n];
     let mut estimate = sigma;
@@ -250,7 +249,7 @@ fn follow_cluster(mats: &SparseMatrices, band: &Band, norm: &impl Fn(c64) -> f64
                 return None;
             }
             // Rayleigh–Ritz on Z: H = Zᴴ Y
-            let h = Mat::<c64>::from_fn(p, p, |i, j| dot(&z[2 * n * i..2 * n * (i + 1)], &y[2 * n * j..2 * n * (j + 1)]));
+            let h = Mat::<c64>::from_fn(p, p, |i, j| inner(&z[2 * n * i..2 * n * (i + 1)], &y[2 * n * j..2 * n * (j + 1)]));
             let (theta, w) = match p {
                 1 => (vec![h[(0, 0)]], Mat::<c64>::from_fn(1, 1, |_, _| one)),
                 2 => eigen2(&h)?,
@@ -330,9 +329,7 @@ fn eigen2(h: &Mat<c64>) -> Option<(Vec<c64>, Mat<c64>)> {
 /// nearly repeated pair (an isotropic rotor's x and y modes at rest become its forward and
 /// backward modes, to which each has a MAC of 0.5).
 fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Vec<Pair>> {
-    let zero = c64::new(0.0, 0.0);
-    let dot = |a: &[c64], b: &[c64]| a.iter().zip(b).fold(zero, |s, (x, y)| s + x.conj() * y);
-    let mac = |a: &[c64], b: &[c64]| dot(a, b).norm_sqr() / (dot(a, a).re * dot(b, b).re);
+    let mac = |a: &[c64], b: &[c64]| inner(a, b).norm_sqr() / (inner(a, a).re * inner(b, b).re);
     // a pair with Im λ < 0 is the conjugate of the branch's (the pencil is real)
     let pairs: Vec<Pair> = pairs.into_iter().map(|(l, q)| if l.im < 0.0 { (l.conj(), q.iter().map(|v| v.conj()).collect()) } else { (l, q) }).collect();
     let n = pairs.first().map_or(0, |p| p.1.len());
@@ -342,8 +339,8 @@ fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Ve
     }
     for &b in members {
         let v = &branches[b].vector;
-        let inside: f64 = basis.chunks(n).map(|q| dot(q, v).norm_sqr()).sum();
-        if !(inside >= 0.8 * dot(v, v).re) {
+        let inside: f64 = basis.chunks(n).map(|q| inner(q, v).norm_sqr()).sum();
+        if !(inside >= 0.8 * inner(v, v).re) {
             return None;
         }
     }
@@ -365,16 +362,20 @@ fn assign(branches: &[Branch], members: &[usize], pairs: Vec<Pair>) -> Option<Ve
     got.into_iter().map(|r| r.map(|r| pairs[r].clone())).collect()
 }
 
+/// The inner product `aᴴ b` of two complex vectors (over the length of the shorter).
+fn inner(a: &[c64], b: &[c64]) -> c64 {
+    a.iter().zip(b).fold(c64::new(0.0, 0.0), |s, (x, y)| s + x.conj() * y)
+}
+
 /// Modified Gram–Schmidt (twice) on the `p` complex columns of length `len` in `z`
 /// (column-major); false if a column is dependent on the others.
 fn orthonormalize(z: &mut [c64], len: usize, p: usize) -> bool {
-    let zero = c64::new(0.0, 0.0);
     for j in 0..p {
         for _ in 0..2 {
             for i in 0..j {
                 let (head, tail) = z.split_at_mut(len * j);
                 let (qi, zj) = (&head[len * i..len * (i + 1)], &mut tail[..len]);
-                let d = qi.iter().zip(zj.iter()).fold(zero, |s, (a, b)| s + a.conj() * b);
+                let d = inner(qi, zj);
                 for (v, &q) in zj.iter_mut().zip(qi) {
                     *v -= d * q;
                 }

@@ -158,7 +158,7 @@ pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>
     for widen in [1, 2] {
         // a small model whose doubled Arnoldi space would be half its states or more goes to
         // the dense solver at once (see ARNOLDI_UP_TO)
-        if widen == 2 && n <= ARNOLDI_UP_TO && 2 * (2 * (4 * most + 40)) >= ns {
+        if widen == 2 && n <= ARNOLDI_UP_TO && 2 * arnoldi_space(most, widen) >= ns {
             break;
         }
         let Some((mut theta, mut vecs)) = krylov(&op, pairs, most, widen, 0) else { continue };
@@ -252,11 +252,10 @@ fn near_repeated(theta: &[c64]) -> bool {
 ///
 /// Where the Arnoldi run fails on these models, the restarted method is not tried: the dense
 /// solver follows (at most a few seconds here), after a second Arnoldi run with twice the space
-/// only where that space stays under half the states. The case is an accumulation of real
-/// roots inside the wanted set — rotating (internal) damping β puts a root near −1/β + iΩ (Ω
-/// the spin) for every shaft mode far above 1/β rad/s — which no Krylov space of that size
-/// resolves; the
-/// restarted method ground through its 1000 restarts first (measured, whole `whirl modes` at
+/// only where that space stays under half the states. The case is an accumulation of roots
+/// inside the wanted set — rotating (internal) damping β puts a root near −1/β + iΩ (Ω the
+/// spin) for every shaft mode far above 1/β rad/s — which no Krylov space of that size
+/// resolves; the restarted method ground through its 1000 restarts first (measured, whole `whirl modes` at
 /// 3000 rpm, 14 modes, β = 2e-4 s: Friswell 5.9.2 with damped bearings 6.7 s → 0.14 s, of which
 /// the dense solve 0.12 s; a 100-element shaft 10.1 s → 1.1 s; their 8-mode Campbell sweeps of
 /// 101 speeds 6.2 s → 0.17 s and about 8 s → 1.4 s).
@@ -289,7 +288,7 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
         // where the dense solver can take over (it does when this fails) it does so sooner: the
         // converging runs measured took about ten restarts (uniform shafts of 250 to 5000
         // elements), an accumulation of roots (see ARNOLDI_UP_TO) ran to the limit (a
-        // 250-element shaft with rotating damping, 14 modes: 28 s → 18 s, of which the dense
+        // 250-element shaft with rotating damping, 14 modes: 28 s → 17 s, of which the dense
         // solve of 2008 states about 13 s)
         max_restarts: if op.n <= crate::assembly::MAX_COORDINATES { 100 } else { 1000 },
         ..Default::default()
@@ -300,6 +299,12 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
     let mut theta = vec![c64::new(0.0, 0.0); count];
     let info = partial_eigen(vecs.as_mut(), &mut theta, op, v0.as_ref(), f64::EPSILON * 128.0, par, MemStack::new(&mut mem), params);
     (info.n_converged_eigen >= count).then_some((theta, vecs))
+}
+
+/// The largest Krylov space [`arnoldi`] grows for `count` wanted values: `widen · (4 count + 40)`
+/// vectors (before the cap at the state count).
+fn arnoldi_space(count: usize, widen: usize) -> usize {
+    widen * (4 * count + 40)
 }
 
 /// Arnoldi without restarts: the Krylov space `span{v0, S v0, …, S^(m−1) v0}` grows, with an
@@ -315,7 +320,7 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
 /// restarted method's one per restart.
 fn arnoldi(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, v0: faer::ColRef<'_, f64>) -> Option<(Vec<c64>, Mat<c64>)> {
     let ns = 2 * op.n;
-    let mmax = (widen * (4 * count + 40)).min(ns);
+    let mmax = arnoldi_space(count, widen).min(ns);
     // the first check when the fewest values wanted (2 pairs) could have converged
     let mut check = (2 * (2 * pairs).min(count) + 10).min(mmax);
     // the basis, column-major, and H, grown a column at a time (most runs end at the first
