@@ -1,7 +1,7 @@
 //! Benchmarks of the analyses on the Friswell 5.9.1 model (6 and 48 elements) and the dissertation's
 //! single-disk rotor, and the scale table's Campbell diagrams of uniform shafts of 100 to 20 000
-//! coordinates: `cargo bench`. Figures in the README are ratios against ROSS measured by
-//! `bench/ross_compare.py` in the same session.
+//! coordinates: `cargo bench`. The figures are in docs/benchmarks.md; its ratios against ROSS
+//! come from `bench/ross_compare.py`, which times ROSS and whirl in the same run.
 use std::path::Path;
 
 use whirl::analysis::modes::ModalOptions;

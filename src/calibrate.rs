@@ -228,6 +228,9 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
         return Err(bad("target threshold", target_rpm, &format!("must lie inside the search range {}..{} rpm", s.range.0, s.range.1)));
     }
+    if !(s.step > 0.0 && s.step.is_finite() && (s.range.1 - s.range.0) / s.step <= 100_000.0) {
+        return Err(bad("step", s.step, "the threshold scan step must be a positive, finite number of rpm, at most 100000 steps over the range"));
+    }
     if let Some(f) = target_cpm.filter(|f| !(*f > 0.0 && f.is_finite())) {
         return Err(bad("target frequency", f, "must be a positive number of cpm"));
     }

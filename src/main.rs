@@ -637,6 +637,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             let (dlo, dhi) = critical_map::default_range(&m);
             let (lo, hi) = (kmin.map_or(dlo, |k| k * f), kmax.map_or(dhi, |k| k * f));
             let c = critical_map::critical_map(&m, &bearings, lo, hi, points, count_arg("--modes", n, 1, 100)?)?;
+            for w in &c.warnings {
+                eprintln!("warning: {w}");
+            }
             emit(json, &model, m.units, &c, || report::critical_map_table(&c, m.units))?;
             svg_out(&svg, || plot::critical_map_svg(&c, m.units))?;
         }
@@ -653,6 +656,9 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Fit { file, speeds, fit_target, stress_speed, json, svg, stress_svg, yield_svg, compare, mark, compare_svg } => {
             let sp = grid(&speeds)?;
             let stress_speed = speed_arg("--stress-speed", stress_speed)?;
+            for &v in &mark {
+                speed_arg("--mark", v)?;
+            }
             let (fm, units, title) = fit_file::load_fit(&file)?;
             let l = units.to_si(Quantity::Length);
             if let Some(t) = fit_target.filter(|t| !(t.is_finite() && *t >= 0.0)) {

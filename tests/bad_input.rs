@@ -151,3 +151,63 @@ fn negative_loss_factor_and_interface_models() {
     let law = m.connections[2].law.as_any().downcast_ref::<whirl::model::law::HystereticInterface>().expect("a hysteretic law");
     assert_eq!(law.hysteretic_damping, 50.0);
 }
+
+/// A newcomer's first model. A bearing's `kyy` left out is its `kxx` (and `cyy` its `cxx`), as
+/// in ROSS: the same eigenvalues as the file that writes both.
+#[test]
+fn an_isotropic_bearing_is_written_once() {
+    let both = BASE.replace("kxx = 1e6\nkyy = 1e6", "kxx = 1e6\nkyy = 1e6\ncxx = 300.0\ncyy = 300.0");
+    let once = BASE.replace("kxx = 1e6\nkyy = 1e6", "kxx = 1e6\ncxx = 300.0");
+    let only_y = BASE.replace("kxx = 1e6\nkyy = 1e6", "kyy = 1e6\ncyy = 300.0");
+    assert!(both != BASE && once != BASE);
+    let want = common::abs_lambda(&common::parse(&both), 3000.0);
+    for text in [&once, &only_y] {
+        assert_eq!(common::abs_lambda(&common::parse(text), 3000.0), want);
+    }
+}
+
+/// A disk may be placed by its axial position: `z = 0.5` is station 3 of Example 5.9.1 (the
+/// same model); a position with no station, or one several shafts have a station at, is refused
+/// with the nearest station or the candidates and the way out.
+#[test]
+fn a_disk_is_placed_by_its_axial_position() {
+    let by_z = BASE.replacen("station = 3\n", "z = 0.5\n", 1);
+    assert_eq!(common::abs_lambda(&common::parse(&by_z), 3000.0), common::abs_lambda(&common::parse(BASE), 3000.0));
+    bad("station = 3\n", "z = 0.6\n", "z = 0.6", "no station at z = 0.6; the nearest is station 3 at z = 0.5");
+    bad("station = 3\n", "station = 3\nz = 0.5\n", "station = 3", "either as station = N or as z");
+    let two_shafts = format!(
+        "{BASE}\n[[shaft]]\nname = \"casing\"\nspin_ratio = 0.0\n  [[shaft.element]]\n  length = 1.0\n  od = 0.3\n  bore = 0.2\n  material = \"steel\"\n[[tie]]\nstations = [8, 0]\n[[tie]]\nstations = [9, 0]\n"
+    );
+    let ambiguous =
+        two_shafts.replacen("station = 3\n", "z = 0.0\nmass = 1.0\n", 1).replacen("od = 0.28\nbore = 0.05\nwidth = 0.07\nmaterial = \"steel\"\n", "", 1);
+    let err = whirl::io::model_file::parse(Path::new("model.toml"), &ambiguous).expect_err("ambiguous z").to_string();
+    assert!(err.contains("z = 0 is station 1 (shaft 'rotor') and 8 (shaft 'casing'); add shaft = \"NAME\""), "{err}");
+    let chosen = ambiguous.replacen("z = 0.0\n", "z = 0.0\nshaft = \"casing\"\n", 1);
+    let m = common::parse(&chosen);
+    assert_eq!(m.disks[0].station, 8);
+}
+
+/// A disk's `id` is the old name of `it` (its diametral inertia): beside a disk by geometry it
+/// is refused with that meaning and the key for a bore; a disk with a mass only is a point mass,
+/// and the note says so.
+#[test]
+fn a_disk_says_what_its_keys_mean() {
+    bad("bore = 0.05\nwidth = 0.07", "id = 0.05\nwidth = 0.07", "id = 0.05", "the old name of `it`, not an inner diameter");
+    let point = BASE.replacen("od = 0.28\nbore = 0.05\nwidth = 0.07\nmaterial = \"steel\"\n", "mass = 10.0\n", 1);
+    let m = common::parse(&point);
+    assert!(m.notes.iter().any(|n| n.contains("a point mass, without rotary inertia or gyroscopic moments")), "{:?}", m.notes);
+    assert!(common::parse(BASE).notes.is_empty());
+}
+
+/// At rest an isotropic rotor's modes come in pairs of one repeated eigenvalue, whose whirl
+/// direction is not defined: both are "unresolved"; at speed the gyroscopic split resolves them.
+#[test]
+fn repeated_modes_at_rest_have_no_whirl_direction() {
+    use whirl::analysis::modes::Whirl;
+    let m = common::parse(BASE);
+    let rest = common::modes_at(&m, 0.0);
+    assert!(rest.modes.len() >= 6);
+    assert!(rest.modes.iter().all(|md| md.whirl == Whirl::Unresolved), "{:?}", rest.modes.iter().map(|m| m.whirl).collect::<Vec<_>>());
+    let running = common::modes_at(&m, 3000.0);
+    assert!(running.modes.iter().all(|md| md.whirl == Whirl::Forward || md.whirl == Whirl::Backward));
+}

@@ -242,7 +242,7 @@ fn gyroscopic_forward_modes_rise_and_backward_modes_fall() {
             match w {
                 Whirl::Forward => assert!(d > 0.0, "forward mode {} falls at {} rpm", t.index, speeds[k]),
                 Whirl::Backward => assert!(d < 0.0, "backward mode {} rises at {} rpm", t.index, speeds[k]),
-                Whirl::Planar => panic!("mode {} planar at speed", t.index),
+                Whirl::Planar | Whirl::Unresolved => panic!("mode {} {:?} at speed", t.index, w),
             }
             assert_eq!(t.whirl[k], w, "mode {} changes whirl at {} rpm", t.index, speeds[k]);
         }

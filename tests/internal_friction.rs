@@ -135,7 +135,8 @@ fn rotating_damping_adds_damping_below_the_critical_speed() {
     let rpm = 0.5 * rad_to_rpm(wn);
     let zeta_f = |ci: f64| {
         let r = modes_at(&translational(ci, 60.0), rpm);
-        r.modes.iter().find(|m| m.whirl == Whirl::Forward).unwrap().damping_ratio
+        // (without rotating damping the two whirls are one repeated eigenvalue, "unresolved")
+        r.modes.iter().find(|m| m.whirl == Whirl::Forward || (ci == 0.0 && m.whirl == Whirl::Unresolved)).unwrap().damping_ratio
     };
     assert!(zeta_f(150.0) > zeta_f(0.0) + 1e-3, "ζ with ci {} vs without {}", zeta_f(150.0), zeta_f(0.0));
 }

@@ -124,3 +124,27 @@ fn study_errors_name_the_case() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("bad.toml:4:") && e.contains("case 'typo'") && e.contains("no key 'elemnt'"), "{e}");
 }
+
+/// The threshold is the root of ζ = 0, to the 1e-3 rpm the search promises — not of the round-off
+/// allowance the stability verdict uses, which on the single-disk rotor lies a few hundredths of
+/// an rpm higher. Checked against the least damping ratio of the full spectrum (every mode, the
+/// dense solver) on either side of the reported root, for three moment dampings that put the
+/// threshold across the range.
+#[test]
+fn threshold_is_the_root_of_zero_damping_on_the_single_disk_rotor() {
+    let text = std::fs::read_to_string(common::root().join("examples/jafri/single_disk_loose.toml")).unwrap();
+    assert!(text.contains("moment_damping = 6923.2 "));
+    for c in [6e4, 1.5e5, 3e5] {
+        let m = common::parse(&text.replace("moment_damping = 6923.2 ", &format!("moment_damping = {c:e} ")));
+        let sys = whirl::assembly::System::new(&m).unwrap();
+        let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0)).unwrap();
+        let root = t.threshold_rpm.expect("unstable below 15 000 rpm");
+        let least = |rpm: f64| {
+            let r = whirl::analysis::modes::analyze(&sys, rpm, Default::default()).unwrap();
+            r.modes.iter().map(|m| m.damping_ratio).fold(f64::INFINITY, f64::min)
+        };
+        // ζ is stable 1e-3 rpm below the root and unstable 1e-3 rpm above it
+        let (below, above) = (least(root - 1e-3), least(root + 1e-3));
+        assert!(below > 0.0 && above < 0.0, "C = {c}: threshold {root} rpm, least ζ {below:e} 1e-3 rpm below, {above:e} above");
+    }
+}

@@ -105,3 +105,34 @@ fn response_command_reports_probes_and_peaks() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["response", f.to_str().unwrap(), "--unbalance", "99:1:0"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// The peaks of a coarse grid are the true peaks: the dissertation's single-disk rotor with the
+/// report's 100 rpm grid and an unbalance of 0.13887 oz·in at the disk has its sharp forward
+/// critical (half-power width 26 rpm) between grid speeds, and the refined peak, its half-power
+/// points and its amplification factor equal the maximum and the 1/√2 crossings of the same
+/// response on a 0.02 rpm grid around it (amplitude 1e-6, speeds 0.02 rpm, AF 1e-3).
+#[test]
+fn response_peaks_are_refined_between_grid_speeds() {
+    use whirl::analysis::response::{Unbalance, response};
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let u = [Unbalance { station: 7, magnitude: 0.13887 * whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Unbalance), phase: 0.0 }];
+    let coarse: Vec<f64> = (0..=150).map(|k| k as f64 * 100.0).collect();
+    let r = response(&sys, &u, &coarse, &[7], None).unwrap();
+    let pk = r.peaks.iter().find(|p| (3400.0..3500.0).contains(&p.speed_rpm)).expect("the forward critical's peak");
+    let fine: Vec<f64> = (0..=3000).map(|k| 3400.0 + k as f64 * 0.02).collect();
+    let f = response(&sys, &u, &fine, &[7], None).unwrap();
+    let amp = &f.probes[0].major_axis;
+    let top = (0..amp.len()).max_by(|&a, &b| amp[a].total_cmp(&amp[b])).unwrap();
+    assert!((pk.speed_rpm - fine[top]).abs() <= 0.02, "peak at {} rpm, fine grid {} rpm", pk.speed_rpm, fine[top]);
+    common::assert_rel(pk.major_axis, amp[top], 1e-6, "peak amplitude");
+    let half = amp[top] / std::f64::consts::SQRT_2;
+    let n1 = fine[(0..top).rev().find(|&j| amp[j] < half).unwrap()];
+    let n2 = fine[(top..amp.len()).find(|&j| amp[j] < half).unwrap()];
+    let [h1, h2] = pk.half_power_rpm.unwrap();
+    assert!((h1 - n1).abs() <= 0.02 && (h2 - n2).abs() <= 0.02, "half-power {h1}, {h2}; fine grid {n1}, {n2}");
+    common::assert_rel(pk.amplification_factor.unwrap(), fine[top] / (n2 - n1), 2e-3, "amplification factor");
+    // the grid alone would have told a third of the peak and a fifth of its factor
+    let grid_top = r.probes[0].major_axis.iter().copied().fold(0.0, f64::max);
+    assert!(grid_top < 0.4 * pk.major_axis);
+}

@@ -245,9 +245,10 @@ fn fast_threshold_equals_the_full_spectrum_search() {
 }
 
 /// Above `FULL_CHECK_LIMIT` coordinates the threshold follows the tracked modes alone, and says
-/// so: on the uniform shaft with rotating (internal) damping, 160 elements (644 coordinates,
-/// unchecked) give the threshold that 140 elements (564, with the full-spectrum checks) give, to
-/// 1e-3 (the two meshes' own difference).
+/// so: on the uniform shaft with rotating (internal) damping, 162 elements (652 coordinates,
+/// unchecked) give the threshold that 141 elements (568, with the full-spectrum checks) give, to
+/// 1e-6 (both meshes put the disks at 0.5 and 1.0 m; their thresholds differ by 3e-8, and the
+/// eigenvalues' own round-off in ζ is worth about 1e-3 rpm).
 #[test]
 fn unchecked_threshold_of_a_large_model_matches_a_checked_one() {
     let with_damping = |n: usize| {
@@ -255,12 +256,34 @@ fn unchecked_threshold_of_a_large_model_matches_a_checked_one() {
         m.shafts[0].rotating_damping = 2e-4;
         System::new(&m).unwrap()
     };
-    let (big, small) = (with_damping(160), with_damping(140));
+    let (big, small) = (with_damping(162), with_damping(141));
     assert!(big.n > threshold::FULL_CHECK_LIMIT && small.n <= threshold::FULL_CHECK_LIMIT);
     let set = ThresholdSettings::new(0.0, 6000.0);
     let (tb, ts) = (threshold::threshold(&big, &set).unwrap(), threshold::threshold(&small, &set).unwrap());
     let (a, b) = (tb.threshold_rpm.unwrap(), ts.threshold_rpm.unwrap());
-    assert!((a - b).abs() < 1e-3 * b, "{a} vs {b} rpm");
+    assert!((a - b).abs() < 1e-6 * b, "{a} vs {b} rpm");
     assert!(tb.warnings.iter().any(|w| w.contains("without the full-spectrum checks")));
     assert!(!ts.warnings.iter().any(|w| w.contains("without the full-spectrum checks")));
+}
+
+/// Asked for the `k` lowest modes, the sparse path gives `k` vibration modes even where
+/// overdamped roots crowd the roots of smallest |λ|: Friswell 5.9.2 with three heavy dampers on
+/// the shaft (3e6 N·s/m on 1e3 N/m; six real roots below its first mode) has the same 6 lowest
+/// modes as the dense solve of every root, to 1e-8.
+#[test]
+fn lowest_modes_are_counted_in_vibration_modes_not_roots() {
+    let mut text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_2.toml")).unwrap();
+    for st in [2, 4, 6] {
+        text.push_str(&format!("\n[[bearing]]\nstations = [{st}, 0]\nkxx = 1e3\nkyy = 1e3\ncxx = 3e6\ncyy = 3e6\n"));
+    }
+    let sys = System::new(&common::parse(&text)).unwrap();
+    assert!(modes::sparse_path(&sys));
+    let sparse = modes::analyze(&sys, 4000.0, ModalOptions { lowest: Some(6), ..Default::default() }).unwrap();
+    let dense = modes::analyze(&sys, 4000.0, ModalOptions::default()).unwrap();
+    assert!(dense.overdamped_roots.len() >= 6, "the test needs overdamped roots: {:?}", dense.overdamped_roots);
+    assert_eq!(sparse.modes.len(), 6);
+    for (s, d) in sparse.modes.iter().zip(&dense.modes) {
+        let err = (s.eigenvalue[0] - d.eigenvalue[0]).hypot(s.eigenvalue[1] - d.eigenvalue[1]) / d.eigenvalue[1].hypot(d.eigenvalue[0]);
+        assert!(err < 1e-8, "sparse {:?}, dense {:?}", s.eigenvalue, d.eigenvalue);
+    }
 }

@@ -169,6 +169,17 @@ fn bad_command_line_values_exit_with_2() {
         vec!["fit", "examples/fit/single_disk_loose.toml", "--stress-speed", "nan"],
         vec!["modes", f, "--svg", "/tmp/never.svg", "--mode", "99"],
         vec!["modes", f, "--no-such-flag"],
+        // non-finite values of every option that takes a number
+        vec!["threshold", f, "--step", "inf"],
+        vec!["threshold", f, "--step", "nan"],
+        vec!["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--step", "inf"],
+        vec!["simulate", f, "--speed", "100", "--duration", "0.01", "--dt", "inf"],
+        vec!["simulate", f, "--speed", "100", "--duration", "inf"],
+        vec!["fit", "examples/fit/single_disk_loose.toml", "--mark", "inf", "--compare-svg", "/tmp/whirl-never.svg"],
+        vec!["fit", "examples/fit/single_disk_loose.toml", "--mark", "nan", "--compare-svg", "/tmp/whirl-never.svg"],
+        vec!["critical-map", f, "--kmax", "inf"],
+        vec!["threshold", f, "--max-frequency", "inf"],
+        vec!["level1", f, "--speed", "3000", "--stage", "3:inf:0.3:0.02"],
     ] {
         let o = whirl(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
@@ -246,20 +257,24 @@ fn the_library_refuses_non_finite_speeds() {
 }
 
 /// The critical-speed map follows each mode by its shape: a line is one mode, so it rises
-/// with the bearing stiffness (a stiffer support cannot lower a mode's critical speed) and
-/// never jumps to another branch (it once went from 28 800 to 7 170 rpm between two
-/// stiffnesses); the bearings' own stiffness curves come with it.
+/// with the bearing stiffness (a stiffer support cannot lower a mode's critical speed), no
+/// faster than the square root of the stiffness, and never jumps to another branch (on the
+/// single-disk rotor two lines veer near 1e7 and 4.6e7 N/m, where the sweep refines its step);
+/// the bearings' own stiffness curves come with it.
 #[test]
 fn the_critical_map_follows_modes() {
     let m = common::load("examples/jafri/single_disk_loose.toml");
     let (lo, hi) = whirl::analysis::critical_map::default_range(&m);
     let c = whirl::analysis::critical_map::critical_map(&m, &[], lo, hi, 25, 4).unwrap();
+    // along one mode Ω² grows with the bearing stiffness, and at most in proportion (the module
+    // docs' bound): each line keeps 1 ≤ Ω₁/Ω₀ ≤ √(k₁/k₀) at every step of the sweep
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+    assert!(c.stiffness.len() >= 25);
     for k in 0..4 {
-        let line: Vec<f64> = c.forward_rpm.iter().filter_map(|row| row[k]).collect();
-        assert!(line.len() >= 20, "mode {k} is followed over the sweep");
-        for w in line.windows(2) {
-            assert!(w[1] >= w[0] * (1.0 - 1e-6), "mode {}: {} then {} rpm", k + 1, w[0], w[1]);
-            assert!(w[1] <= 2.0 * w[0], "mode {}: jumps from {} to {} rpm", k + 1, w[0], w[1]);
+        for p in 1..c.stiffness.len() {
+            let (w0, w1) = (c.forward_rpm[p - 1][k].expect("followed"), c.forward_rpm[p][k].expect("followed"));
+            let bound = (c.stiffness[p] / c.stiffness[p - 1]).sqrt();
+            assert!(w1 >= w0 * (1.0 - 1e-6) && w1 <= w0 * bound * (1.0 + 1e-6), "mode {}: {w0} then {w1} rpm, bound ×{bound}", k + 1);
         }
     }
     assert_eq!(c.bearing_curves.len(), 2);

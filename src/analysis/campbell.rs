@@ -113,8 +113,7 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
     // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
     // take 400 MB): as many speeds as hold about 16 MB (a mode keeps about 200 bytes a node:
-    // its complex vector and eigenvector, four components each, and its station shape;
-    // measured: 249 elements 28 MB peak with blocks of 8 speeds, 111 MB with all 101), and at
+    // its complex vector and eigenvector, four components each, and its station shape), and at
     // least four per core
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = crate::solver::cores();

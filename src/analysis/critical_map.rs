@@ -11,6 +11,14 @@
 //! critical is followed from one stiffness to the next by its shape (MAC,
 //! [`crate::analysis::campbell::match_by_mac`]), so that a line of the map is one mode, not the
 //! n-th lowest root; the bearings' own kxx and kyy versus speed are returned to overlay.
+//!
+//! **Continuity.** Along one mode `μ = Ω²` grows with the bearing stiffness k, and at most in
+//! proportion: `dμ/dk = qᴴ B q / qᴴ (M − iG) q ≤ μ/k` with `K = K_s + k B`, `K_s ≥ 0` (a forward
+//! mode has `qᴴ (M − iG) q > 0`). A step from k₀ to k₁ over which a followed line falls, or rises
+//! by more than `√(k₁/k₀)`, has matched the line to another mode: where two modes veer, their
+//! shapes trade places within a step. Such a step is halved (in log k) until the lines keep the
+//! bound or the step is down to [`MIN_STEP`], where the line's identity is lost and the result's
+//! warnings say at which stiffness; the map then has the extra stiffness points.
 
 use std::sync::Arc;
 
@@ -42,6 +50,8 @@ pub struct CriticalMap {
     /// the swept bearings' own stiffness versus speed (from their tables), to overlay: where
     /// a bearing's curve crosses a critical-speed line the rotor runs at that critical
     pub bearing_curves: Vec<BearingCurve>,
+    /// where a line could not be followed continuously (module docs)
+    pub warnings: Vec<String>,
 }
 
 /// A bearing's direct stiffnesses versus speed.
@@ -58,6 +68,7 @@ pub struct BearingCurve {
 }
 
 /// One synchronous critical speed and its shape over the massive coordinates.
+#[derive(Clone)]
 struct Critical {
     rpm: f64,
     whirl: Whirl,
@@ -152,41 +163,77 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
         backward_rpm: Vec::new(),
         bearings: idx.iter().map(|&i| model.connections[i].name.clone()).collect(),
         bearing_curves: idx.iter().map(|&i| bearing_curve(&model.connections[i])).collect(),
+        warnings: Vec::new(),
     };
-    // the modes followed: the lowest `n_modes` forward criticals at the first stiffness
-    let mut prev: Vec<Critical> = Vec::new();
-    for p in 0..points {
-        let k = k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64);
+    // every critical with every swept bearing at stiffness k, lowest first
+    let at = |k: f64| -> crate::Result<Vec<Critical>> {
         let mut m = model.clone();
         for &i in &idx {
             m.connections[i].law = Arc::new(Tabulated::isotropic(k, 0.0));
         }
-        let all = synchronous(&System::new(&m)?)?;
-        let (fw, bw): (Vec<Critical>, Vec<Critical>) = all.into_iter().partition(|c| c.whirl != Whirl::Backward);
-        let row = if p == 0 {
-            prev = fw.into_iter().take(n_modes).collect();
-            prev.iter().map(|c| Some(c.rpm)).collect()
-        } else {
-            let cands: Vec<Critical> = fw.into_iter().take(2 * n_modes + 4).collect();
-            let got = crate::analysis::campbell::match_by_mac(
-                &prev.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
-                &cands.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
-                Some(CONTINUATION),
-            );
-            let row: Vec<Option<f64>> = got.iter().map(|g| g.map(|(b, _)| cands[b].rpm)).collect();
-            let mut cands: Vec<Option<Critical>> = cands.into_iter().map(Some).collect();
-            for (a, g) in got.iter().enumerate() {
-                if let Some(c) = g.and_then(|(b, _)| cands[b].take()) {
-                    prev[a] = c;
+        synchronous(&System::new(&m)?)
+    };
+    let backward = |all: &[Critical]| all.iter().filter(|c| c.whirl == Whirl::Backward).take(n_modes).map(|c| c.rpm).collect();
+    let grid: Vec<f64> = (0..points).map(|p| k_lo * (k_hi / k_lo).powf(p as f64 / (points - 1) as f64)).collect();
+    // the modes followed: the lowest `n_modes` forward criticals at the first stiffness
+    let all = at(grid[0])?;
+    let mut prev: Vec<Critical> = all.iter().filter(|c| c.whirl != Whirl::Backward).take(n_modes).cloned().collect();
+    out.stiffness.push(grid[0]);
+    out.forward_rpm.push(prev.iter().map(|c| Some(c.rpm)).collect());
+    out.backward_rpm.push(backward(&all));
+    for &target in &grid[1..] {
+        let mut k0 = *out.stiffness.last().expect("the first stiffness");
+        while k0 < target {
+            let mut k1 = target;
+            loop {
+                let all = at(k1)?;
+                let bound = (k1 / k0).sqrt() * (1.0 + 1e-6);
+                let (row, next) = follow_lines(&prev, &all, n_modes, bound);
+                let jumped: Vec<usize> =
+                    (0..row.len()).filter(|&l| row[l].is_some_and(|r| r > bound * prev[l].rpm || r < (1.0 - 1e-6) * prev[l].rpm)).collect();
+                if jumped.is_empty() || k1 / k0 <= 1.0 + MIN_STEP {
+                    for l in jumped {
+                        out.warnings.push(format!(
+                            "forward line {} jumps from {:.1} to {:.1} rpm between {:.4e} and {:.4e} N/m: its mode could not be followed there",
+                            l + 1,
+                            prev[l].rpm,
+                            row[l].unwrap_or(f64::NAN),
+                            k0,
+                            k1
+                        ));
+                    }
+                    out.stiffness.push(k1);
+                    out.forward_rpm.push(row);
+                    out.backward_rpm.push(backward(&all));
+                    prev = next;
+                    k0 = k1;
+                    break;
                 }
+                k1 = (k0 * k1).sqrt();
             }
-            row
-        };
-        out.stiffness.push(k);
-        out.forward_rpm.push(row);
-        out.backward_rpm.push(bw.iter().take(n_modes).map(|c| c.rpm).collect());
+        }
     }
     Ok(out)
+}
+
+/// The smallest stiffness step (as `k₁/k₀ − 1`) the map takes to follow a line (module docs).
+pub const MIN_STEP: f64 = 1e-3;
+
+/// The followed lines `prev` at the next stiffness, among all its criticals `all` (a nearly
+/// planar mode's whirl may turn from forward to backward along its line), each continuation
+/// within the factor `window` of the line's last critical speed: each line's critical speed (None
+/// where it has no continuation) and the lines' criticals to follow from there.
+fn follow_lines(prev: &[Critical], all: &[Critical], n_modes: usize, window: f64) -> (Vec<Option<f64>>, Vec<Critical>) {
+    let top = prev.iter().map(|c| c.rpm).fold(0.0, f64::max) * window;
+    let cands: Vec<&Critical> = all.iter().filter(|c| c.rpm <= top).take(4 * n_modes + 8).collect();
+    let got = crate::analysis::campbell::match_by_mac(
+        &prev.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
+        &cands.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
+        Some(window.min(CONTINUATION)),
+    );
+    let row = got.iter().map(|g| g.map(|(b, _)| cands[b].rpm)).collect();
+    let next = prev.iter().zip(&got).map(|(p, g)| g.map_or_else(|| p.clone(), |(b, _)| cands[b].clone())).collect();
+    (row, next)
 }
 
 /// The largest factor by which a followed critical speed may change from one stiffness to the

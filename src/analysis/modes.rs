@@ -24,6 +24,9 @@ pub enum Whirl {
     Backward,
     /// a straight-line orbit (|w| below [`PLANAR`])
     Planar,
+    /// one of a repeated eigenvalue's modes (an isotropic rotor at rest): any combination of
+    /// the pair is a mode, so neither has a whirl direction of its own ([`REPEATED`])
+    Unresolved,
 }
 
 impl Whirl {
@@ -33,12 +36,32 @@ impl Whirl {
             Whirl::Forward => "forward",
             Whirl::Backward => "backward",
             Whirl::Planar => "planar",
+            Whirl::Unresolved => "unresolved",
         }
     }
 }
 
 /// Planar-orbit threshold on |w| of [`Orbit::ratio`].
 pub const PLANAR: f64 = 1e-3;
+
+/// Two modes whose eigenvalues differ by less than this fraction of |λ| are one repeated
+/// eigenvalue: their whirl is [`Whirl::Unresolved`] (the solver's round-off on a double
+/// eigenvalue is near 1e-13; a gyroscopic split at 1 rpm is near 1e-5).
+pub const REPEATED: f64 = 1e-8;
+
+/// Label the modes of a repeated eigenvalue [`Whirl::Unresolved`] (adjacent in damped
+/// frequency).
+fn mark_repeated(modes: &mut [Mode]) {
+    let mut order: Vec<usize> = (0..modes.len()).collect();
+    order.sort_by(|&a, &b| modes[a].eigenvalue[1].total_cmp(&modes[b].eigenvalue[1]));
+    for w in order.windows(2) {
+        let (a, b) = (&modes[w[0]].eigenvalue, &modes[w[1]].eigenvalue);
+        if (a[0] - b[0]).hypot(a[1] - b[1]) <= REPEATED * a[0].hypot(a[1]) {
+            modes[w[0]].whirl = Whirl::Unresolved;
+            modes[w[1]].whirl = Whirl::Unresolved;
+        }
+    }
+}
 
 /// The elliptical orbit `x = Re(X e^{iωt})`, `y = Re(Y e^{iωt})` of complex amplitudes X, Y
 /// (given as `[re, im]`), split into a forward circle of radius `|X + iY|/2` and a backward one
@@ -215,6 +238,16 @@ impl Spectrum {
                 s / a - zeta_tolerance(a, self.scale)
             })
             .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// `max_k (−ζ_k)` without the round-off allowance: its zero is where the least-stable root
+    /// crosses ζ = 0 (the threshold's root, once [`Spectrum::margin`] has bracketed it beyond the
+    /// allowance); `−STABILITY_TOL` for a neutral model.
+    pub fn margin_from_zero(&self) -> f64 {
+        if self.neutral {
+            return -STABILITY_TOL;
+        }
+        self.roots.iter().map(|&(s, w)| s / s.hypot(w)).fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -415,6 +448,7 @@ pub fn modes_of_followed(sys: &System, rpm: f64, opt: ModalOptions, pairs: &[sol
         }
         out.push(m);
     }
+    mark_repeated(&mut out);
     Some(out)
 }
 
@@ -468,7 +502,7 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     let mut warnings = sys.model().check_speed(rpm)?;
     let sol = match opt.lowest {
         Some(k) if !sys.has_hysteresis() => {
-            let sol = solver::solve_lowest(&sys.sparse_at(rpm, opt.assembly), k).map_err(|e| e.at_speed(rpm))?;
+            let sol = lowest_vibrating(sys, rpm, opt, k)?;
             if sol.pairs.len() < sol.state_size / 2 {
                 warnings.push(format!(
                     "only the {} roots of smallest |λ| were computed (the sparse solver): the stability verdict covers them; `whirl threshold` checks every mode",
@@ -514,6 +548,12 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
         roots = first_roots.unwrap_or(roots);
     }
     if let Some(k) = opt.lowest {
+        if modes.len() < k && sol.pairs.len() >= sol.state_size / 2 {
+            warnings.push(format!(
+                "the model has {} vibration modes at this speed, fewer than the {k} asked for (its other roots are overdamped or real)",
+                modes.len()
+            ));
+        }
         modes.truncate(k.max(1));
         index.truncate(k.max(1));
     }
@@ -521,9 +561,30 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     if neutral {
         modes.iter_mut().for_each(neutralize);
     }
+    // (iterated modes come from a pencil each: two of them alike are no repeated eigenvalue)
+    if !sys.has_hysteresis() {
+        mark_repeated(&mut modes);
+    }
     let vectors = if keep_vectors { index.iter().map(|&i| sol.pairs[i].vector()).collect() } else { Vec::new() };
     let stable = neutral || (modes.iter().all(|m| m.stable) && roots.iter().all(|r| r[0] <= zeta_tolerance(r[0].hypot(r[1]), sol.scale) * r[0].hypot(r[1])));
     Ok((ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings }, vectors, sol.scale))
+}
+
+/// The sparse solve of the roots of smallest |λ| at `rpm` that holds the `k` lowest vibration
+/// modes: the solver is asked for `k` pairs, and for twice as many each time overdamped or real
+/// roots among them leave fewer than `k` vibration modes, until it has them or has solved every
+/// root (the model then has fewer, and the result says so).
+fn lowest_vibrating(sys: &System, rpm: f64, opt: ModalOptions, k: usize) -> crate::Result<solver::Eigensolution> {
+    let mats = sys.sparse_at(rpm, opt.assembly);
+    let mut ask = k.max(1);
+    loop {
+        let sol = solver::solve_lowest(&mats, ask).map_err(|e| e.at_speed(rpm))?;
+        let vibrating = finite_roots(sys, &sol, rpm)?.0.iter().filter(|(_, p)| is_vibration(p.lambda.re, p.lambda.im)).count();
+        if vibrating >= k || sol.pairs.len() >= sol.state_size / 2 {
+            return Ok(sol);
+        }
+        ask *= 2;
+    }
 }
 
 fn make_mode(model: &crate::Model, s: f64, w: f64, tol: f64, fr: &[f64], fi: &[f64]) -> Mode {

@@ -14,10 +14,12 @@
 //! unbalance's reference), likewise y; the orbit is an ellipse of semi-major axis
 //! `r_f + r_b` with `r_f = |Q_x + i Q_y|/2` (forward part) and `r_b = |Q_x − i Q_y|/2`.
 //!
-//! **Amplification factors** (API 684 §2.6.2, the half-power method): for each peak of a probe's
-//! major axis over the speed grid, `AF = N_c / (N_2 − N_1)` with N_1 < N_c < N_2 the speeds
-//! where the amplitude is the peak's `1/√2` (linear interpolation between grid speeds); a peak
-//! whose half-power points are not both on the grid has no factor. With an operating speed
+//! **Peaks and amplification factors** (API 684 §2.6.2, the half-power method): each local
+//! maximum of a probe's major axis on the speed grid is refined between its grid neighbours to
+//! the true maximum (Brent's method on the response itself, so the peak does not depend on the
+//! grid), and `AF = N_c / (N_2 − N_1)` with N_1 < N_c < N_2 the speeds where the amplitude is the
+//! peak's `1/√2`, each refined as a root of the response; a peak whose half-power level is not
+//! crossed within the grid on both sides has no factor. With an operating speed
 //! range, the **separation margin** of each peak is its distance from the nearest edge of the
 //! range, in percent of that edge (API 684 §2.6.2), and the margin API 684 asks for a peak of
 //! that AF: none below AF 2.5, else `17 (1 − 1/(AF − 1.5))` % below the minimum operating
@@ -191,102 +193,136 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
                 x_phase_deg: z.iter().map(|q| deg(q[0], q[1])).collect(),
                 y_amplitude: z.iter().map(|q| q[2].hypot(q[3])).collect(),
                 y_phase_deg: z.iter().map(|q| deg(q[2], q[3])).collect(),
-                major_axis: orbit.iter().map(|o| o.forward + o.backward).collect(),
+                major_axis: z.iter().map(major_axis).collect(),
                 minor_axis: orbit.iter().map(|o| (o.forward - o.backward).abs()).collect(),
                 whirl_ratio: orbit.iter().map(|o| o.ratio).collect(),
             }
         })
         .collect();
-    let peaks = probes_out.iter().flat_map(|p| peaks_of(p.station, speeds, &p.major_axis, operating)).collect();
+    // each grid peak refined between its grid neighbours (module docs), in parallel
+    let found: Vec<(usize, &ProbeResponse)> = probes_out.iter().flat_map(|p| grid_maxima(&p.major_axis).into_iter().map(move |k| (k, p))).collect();
+    let peaks = crate::analysis::sweep::par_map(&found, |&(k, p)| {
+        let major = |rpm: f64| one(rpm).map(|sh| major_axis(&sh[p.station - 1]));
+        refine_peak(p.station, speeds, &p.major_axis, k, major, operating)
+    })
+    .into_iter()
+    .collect::<crate::Result<Vec<Peak>>>()?;
     Ok(Response { speeds_rpm: speeds.to_vec(), amplitude: "zero-to-peak, m", probes: probes_out, peaks, warnings, shapes })
 }
 
-/// The local maxima of `amp` over `speeds` with their half-power amplification factors and
-/// margins (module docs).
-pub fn peaks_of(station: usize, speeds: &[f64], amp: &[f64], operating: Option<(f64, f64)>) -> Vec<Peak> {
-    let n = amp.len();
-    let mut out = Vec::new();
-    for k in 1..n.saturating_sub(1) {
-        if !(amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]) {
-            continue;
+/// The semi-major axis of a station's orbit `[x_re, x_im, y_re, y_im]`.
+fn major_axis(q: &[f64; 4]) -> f64 {
+    let o = Orbit::of([q[0], q[1]], [q[2], q[3]]);
+    o.forward + o.backward
+}
+
+/// The grid indices of the local maxima of `amp` (not its ends).
+pub fn grid_maxima(amp: &[f64]) -> Vec<usize> {
+    (1..amp.len().saturating_sub(1)).filter(|&k| amp[k] > amp[k - 1] && amp[k] >= amp[k + 1]).collect()
+}
+
+/// Relative precision in speed of a refined peak and its half-power points: the amplitude is
+/// then exact to far better than 1e-6 (it is flat to second order at the peak).
+const REFINE_TOL: f64 = 1e-8;
+
+/// The peak of one probe's major axis at its grid maximum `k` (module docs), refined between
+/// grid speeds: the maximum of `major(rpm)` on `[speeds[k−1], speeds[k+1]]` by Brent's method
+/// ([`crate::root::maximize`]), then each half-power speed as the root of `major = peak/√2`
+/// ([`crate::root::illinois`]) between the peak and the nearest grid speed on that side whose
+/// amplitude is below it; no factor when a side has none on the grid.
+pub fn refine_peak(
+    station: usize,
+    speeds: &[f64],
+    amp: &[f64],
+    k: usize,
+    mut major: impl FnMut(f64) -> crate::Result<f64>,
+    operating: Option<(f64, f64)>,
+) -> crate::Result<Peak> {
+    let ((nc, top), _) = crate::root::maximize(&mut major, speeds[k - 1], (speeds[k], amp[k]), speeds[k + 1], REFINE_TOL, 200)?;
+    let half = top / std::f64::consts::SQRT_2;
+    // the nearest grid speed below the half-power level on one side, then the crossing between
+    // it and the last grid speed (or the peak) above the level
+    let mut side = |grid: &mut dyn Iterator<Item = usize>| -> crate::Result<Option<f64>> {
+        let mut above = (nc, top - half);
+        for j in grid {
+            let lo = (speeds[j], amp[j] - half);
+            if lo.1 < 0.0 {
+                let ((a, b), _) = crate::root::illinois(|x| major(x).map(|m| m - half), lo, above, |a, b| (a - b).abs() <= REFINE_TOL * nc, 200)?;
+                return Ok(Some(0.5 * (a + b)));
+            }
+            above = lo;
         }
-        let half = amp[k] / std::f64::consts::SQRT_2;
-        let cross = |range: &mut dyn Iterator<Item = usize>| -> Option<f64> {
-            for j in range {
-                let (a, b) = (amp[j], amp[j + 1]);
-                if (a - half) * (b - half) <= 0.0 && a != b {
-                    return Some(speeds[j] + (speeds[j + 1] - speeds[j]) * (half - a) / (b - a));
-                }
-            }
-            None
-        };
-        // the nearest half-power crossing below the peak, then above it
-        let n1 = cross(&mut (0..k).rev());
-        let n2 = cross(&mut (k..n - 1));
-        let (af, hp) = match (n1, n2) {
-            (Some(a), Some(b)) if b > a => (Some(speeds[k] / (b - a)), Some([a, b])),
-            _ => (None, None),
-        };
-        let (sm, req) = match operating {
-            Some((lo, hi)) => {
-                let nc = speeds[k];
-                let sm = if nc < lo {
-                    Some(100.0 * (lo - nc) / lo)
-                } else if nc > hi {
-                    Some(100.0 * (nc - hi) / hi)
-                } else {
-                    Some(0.0)
-                };
-                let req = af.map(|af| {
-                    if af < 2.5 {
-                        0.0
-                    } else {
-                        let base = 17.0 * (1.0 - 1.0 / (af - 1.5));
-                        if nc > hi { 10.0 + base } else { base }
-                    }
-                });
-                (sm, req)
-            }
-            None => (None, None),
-        };
-        out.push(Peak {
-            station,
-            speed_rpm: speeds[k],
-            major_axis: amp[k],
-            amplification_factor: af,
-            half_power_rpm: hp,
-            separation_margin_pct: sm,
-            required_margin_pct: req,
-        });
-    }
-    out
+        Ok(None)
+    };
+    let below = speeds.iter().rposition(|&s| s < nc).unwrap_or(0);
+    let n1 = side(&mut (0..=below).rev().filter(|&j| speeds[j] < nc))?;
+    let n2 = side(&mut (below + 1..speeds.len()).filter(|&j| speeds[j] > nc))?;
+    let (af, hp) = match (n1, n2) {
+        (Some(a), Some(b)) if b > a => (Some(nc / (b - a)), Some([a, b])),
+        _ => (None, None),
+    };
+    let (sm, req) = margins(nc, af, operating);
+    Ok(Peak { station, speed_rpm: nc, major_axis: top, amplification_factor: af, half_power_rpm: hp, separation_margin_pct: sm, required_margin_pct: req })
+}
+
+/// The separation margin of a peak at `nc` rpm from the operating range, and the margin API 684
+/// asks of its amplification factor (module docs), both in %.
+fn margins(nc: f64, af: Option<f64>, operating: Option<(f64, f64)>) -> (Option<f64>, Option<f64>) {
+    let Some((lo, hi)) = operating else { return (None, None) };
+    let sm = if nc < lo {
+        100.0 * (lo - nc) / lo
+    } else if nc > hi {
+        100.0 * (nc - hi) / hi
+    } else {
+        0.0
+    };
+    let req = af.map(|af| {
+        if af < 2.5 {
+            0.0
+        } else {
+            let base = 17.0 * (1.0 - 1.0 / (af - 1.5));
+            if nc > hi { 10.0 + base } else { base }
+        }
+    });
+    (Some(sm), req)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A single-degree-of-freedom resonance sampled finely: the half-power AF equals Q = 1/(2ζ)
-    /// to the usual O(ζ) (the half-power width of |H| is 2ζω_n for small ζ).
+    /// A single-degree-of-freedom resonance on a coarse grid (50 rpm steps, wider than the
+    /// peak's 40 rpm half-power width): the refined peak is the exact maximum of
+    /// r²/√((1 − r²)² + (2ζr)²), at r = 1/√(1 − 2ζ²), of height 1/(2ζ√(1 − ζ²)), and the
+    /// half-power factor equals Q = 1/(2ζ) to the usual O(ζ) (the half-power width of |H| is 2ζω_n
+    /// for small ζ).
     #[test]
-    fn half_power_factor_of_a_resonance_is_one_over_two_zeta() {
+    fn a_peak_between_grid_speeds_is_refined() {
         let zeta = 0.02;
-        let speeds: Vec<f64> = (0..=4000).map(|k| 500.0 + k as f64 * 0.25).collect();
-        let amp: Vec<f64> = speeds
-            .iter()
-            .map(|&s| {
-                let r = s / 1000.0;
-                r * r / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt()
-            })
-            .collect();
-        let p = peaks_of(1, &speeds, &amp, Some((1200.0, 1400.0)));
-        assert_eq!(p.len(), 1);
-        let af = p[0].amplification_factor.unwrap();
+        let amp_at = |s: f64| {
+            let r = s / 1000.0;
+            r * r / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt()
+        };
+        let speeds: Vec<f64> = (0..=60).map(|k| 500.0 + k as f64 * 50.0 + 17.0).collect();
+        let amp: Vec<f64> = speeds.iter().map(|&s| amp_at(s)).collect();
+        let ks = grid_maxima(&amp);
+        assert_eq!(ks.len(), 1);
+        let p = refine_peak(1, &speeds, &amp, ks[0], |s| Ok(amp_at(s)), Some((1200.0, 1400.0))).unwrap();
+        let nc = 1000.0 / (1.0 - 2.0 * zeta * zeta).sqrt();
+        assert!((p.speed_rpm - nc).abs() < 1e-4, "{}", p.speed_rpm);
+        let top = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt());
+        assert!((p.major_axis - top).abs() < 1e-9 * top, "{} {top}", p.major_axis);
+        // the half-power points are where the amplitude is the peak's 1/√2
+        let [n1, n2] = p.half_power_rpm.unwrap();
+        for n in [n1, n2] {
+            assert!((amp_at(n) - top / std::f64::consts::SQRT_2).abs() < 1e-6 * top, "{n}");
+        }
+        let af = p.amplification_factor.unwrap();
         assert!((af - 1.0 / (2.0 * zeta)).abs() < 0.03 / (2.0 * zeta), "{af}");
         // 1000 rpm below a 1200 rpm minimum operating speed: 16.7 %; API asks 17(1 − 1/(25 − 1.5)) = 16.3 %
-        let sm = p[0].separation_margin_pct.unwrap();
-        assert!((sm - 100.0 * 200.0 / 1200.0).abs() < 0.5, "{sm}");
-        let req = p[0].required_margin_pct.unwrap();
+        let sm = p.separation_margin_pct.unwrap();
+        assert!((sm - 100.0 * (1200.0 - p.speed_rpm) / 1200.0).abs() < 1e-12, "{sm}");
+        let req = p.required_margin_pct.unwrap();
         assert!((req - 17.0 * (1.0 - 1.0 / (af - 1.5))).abs() < 1e-12);
     }
 }

@@ -221,8 +221,8 @@ struct StepMatrix {
 /// Run the simulation (module docs).
 pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Simulation> {
     let bad = crate::Error::invalid;
-    if !(set.dt > 0.0 && set.duration > 0.0 && set.duration.is_finite()) || set.duration / set.dt > 1e7 {
-        return Err(bad("duration / dt", crate::io::num(set.duration / set.dt), "need dt > 0, duration > 0 and at most 1e7 steps"));
+    if !(set.dt > 0.0 && set.dt.is_finite() && set.duration > 0.0 && set.duration.is_finite()) || set.duration / set.dt > 1e7 {
+        return Err(bad("duration / dt", crate::io::num(set.duration / set.dt), "need a finite dt > 0, a finite duration > 0 and at most 1e7 steps"));
     }
     for (name, v) in [("speed", Some(set.rpm)), ("end speed", set.end_rpm)] {
         if let Some(v) = v

@@ -1,8 +1,8 @@
 //! The one parallel loop of the speed sweeps, and the library's choice of inner parallelism.
 //!
 //! A sweep runs one eigen-solve per speed on every core. faer's own
-//! threads inside those solves would only compete with the sweep's (measured on a 2-core
-//! machine: a 392-state eigen-solve is 2.6× faster sequential than with a nested pool), so while
+//! threads inside those solves would only compete with the sweep's (a solve in a nested pool is
+//! slower than the same solve run sequentially), so while
 //! a sweep runs several workers it sets faer to sequential and restores the caller's setting
 //! afterwards. A single solve outside a sweep uses whatever the caller set.
 

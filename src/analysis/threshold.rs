@@ -5,7 +5,10 @@
 //! non-rigid eigenvalue (oscillatory or real) is continuous in speed, and the threshold is its
 //! first zero crossing. The range is scanned on a grid (eigenvalues only), the first interval
 //! where `u` passes [`STABILITY_TOL`] is bracketed, and the crossing is found by the Illinois
-//! (modified regula falsi) method to 10⁻³ rpm ([`crate::root::illinois`]). The unstable mode —
+//! (modified regula falsi) method to 10⁻³ rpm ([`crate::root::illinois`]). The bracket is the
+//! verdict's, made with each root's round-off allowance ([`modes::zeta_tolerance`]); the root is
+//! that of `max_k (−ζ_k) = 0` without it, whenever the bracket's ends hold without it too (the
+//! allowance's own root otherwise, where the eigenvalues cannot tell more). The unstable mode —
 //! frequency, whirl, shape, the slip of each interface — is then reported just above the
 //! threshold. Taking the max over all modes at each speed gives the same first crossing as
 //! following the least-stable mode by tracking, without the risk of a tracking swap.
@@ -172,7 +175,17 @@ pub fn interface_slip(model: &crate::Model, m: &Mode, rpm: f64) -> Vec<Interface
 
 /// `u(Ω)` of the module docs, and whether the model is neutral (conservative) there.
 pub fn instability(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(f64, bool)> {
-    Ok(margin_of(sys, rpm, opt, modes::eigenvalues(sys, rpm, opt)?, None))
+    Ok(margin_of(sys, rpm, opt, modes::eigenvalues(sys, rpm, opt)?, Against::Allowance(None)))
+}
+
+/// What a margin measures ζ against.
+#[derive(Clone, Copy, Debug)]
+enum Against {
+    /// the round-off allowance ([`modes::zeta_tolerance`]) of the solve's own state-matrix norm,
+    /// or of the given one: the stability verdict
+    Allowance(Option<f64>),
+    /// ζ = 0 exactly: the root, once the verdict has bracketed it
+    Zero,
 }
 
 /// How many of the lowest modes the fast path follows (module docs).
@@ -186,9 +199,9 @@ pub const FULL_CHECK_EVERY: usize = 20;
 /// [`TRACKED`] lowest modes, and the result says so in its warnings.
 pub const FULL_CHECK_LIMIT: usize = 600;
 
-/// `u(Ω)` over the [`TRACKED`] lowest modes, with the round-off allowance of `scale` when given.
-fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, scale: Option<f64>) -> crate::Result<(f64, bool)> {
-    Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, scale))
+/// `u(Ω)` over the [`TRACKED`] lowest modes.
+fn tracked_instability(sys: &System, rpm: f64, opt: ModalOptions, against: Against) -> crate::Result<(f64, bool)> {
+    Ok(margin_of(sys, rpm, opt, modes::lowest_spectrum(sys, rpm, opt, TRACKED)?, against))
 }
 
 /// One speed of the fast path's scan: the tracked modes' margin and neutrality, and the full
@@ -213,8 +226,8 @@ type FullCheck = (f64, modes::Spectrum);
 /// A short scan ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body
 /// modes, one where following does not pay ([`follow::pays`]), and one large enough for
 /// [`follow`] to share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) take a
-/// fresh solve at every speed, in parallel over the speeds, and no full checks (measured on a
-/// 1004-coordinate shaft with rotating damping: following 0.31 s, fresh solves 0.26 s).
+/// fresh solve at every speed, in parallel over the speeds, and no full checks (on a large model
+/// the fresh solves in parallel are the faster of the two: docs/benchmarks.md).
 fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) -> crate::Result<Vec<Scanned>> {
     let band = Band::new(sys.m.pattern());
     if speeds.len() < crate::analysis::campbell::FOLLOW_FROM_SPEEDS
@@ -222,7 +235,9 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) ->
         || !follow::pays(&band)
         || band.factor_cost() >= follow::PARALLEL_FROM
     {
-        return par_map(speeds, |&r| tracked_instability(sys, r, opt, None).map(|tracked| Scanned { tracked, full: None })).into_iter().collect();
+        return par_map(speeds, |&r| tracked_instability(sys, r, opt, Against::Allowance(None)).map(|tracked| Scanned { tracked, full: None }))
+            .into_iter()
+            .collect();
     }
     let segments = crate::solver::cores().min(speeds.len() / 4).max(1);
     let per = speeds.len().div_ceil(segments);
@@ -294,11 +309,11 @@ fn scan_segment(
                 sp
             }
         };
-        let tracked = margin_of(sys, rpm, opt, sp, None);
+        let tracked = margin_of(sys, rpm, opt, sp, Against::Allowance(None));
         if tracked.0 > 0.0 {
             unstable_from.fetch_min(k, Relaxed);
         }
-        let full = full.map(|sp| (margin_of(sys, rpm, opt, sp.clone(), None).0, sp));
+        let full = full.map(|sp| (margin_of(sys, rpm, opt, sp.clone(), Against::Allowance(None)).0, sp));
         out.push(Scanned { tracked, full });
         task.tick();
     }
@@ -320,13 +335,20 @@ fn is_lowest(set: &[Followed], sp: &modes::Spectrum) -> bool {
     })
 }
 
-fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum, scale: Option<f64>) -> (f64, bool) {
+/// The margin of `sp` at `rpm` against `against`, and whether the model is neutral there; the
+/// roots of stuck friction joints ([`modes::stuck_spins`]) left out.
+fn margin_of(sys: &System, rpm: f64, opt: ModalOptions, mut sp: modes::Spectrum, against: Against) -> (f64, bool) {
     let stuck = modes::stuck_spins(sys, rpm, opt);
     sp.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
-    if let Some(s) = scale {
-        sp.scale = s;
+    match against {
+        Against::Allowance(scale) => {
+            if let Some(s) = scale {
+                sp.scale = s;
+            }
+            (sp.margin(), sp.neutral)
+        }
+        Against::Zero => (sp.margin_from_zero(), sp.neutral),
     }
-    (sp.margin(), sp.neutral)
 }
 
 /// The threshold at one relative tilt amplitude of the friction interfaces.
@@ -388,11 +410,11 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             expected: "need 0 ≤ START < STOP, both finite (rpm)".into(),
         });
     }
-    if !(step > 0.0) || (hi - lo) / step > 100_000.0 {
+    if !(step > 0.0 && step.is_finite()) || (hi - lo) / step > 100_000.0 {
         return Err(crate::Error::InvalidArgument {
             name: "step".into(),
             value: crate::io::num(step),
-            expected: format!("need a positive scan step with at most 100000 steps over {lo}..{hi} rpm"),
+            expected: format!("need a positive, finite scan step with at most 100000 steps over {lo}..{hi} rpm"),
         });
     }
     let mut warnings = sys.model().check_range(lo, hi)?;
@@ -433,7 +455,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         let missing: Vec<usize> = at.iter().copied().filter(|&i| made[i].is_none()).collect();
         let computed = par_map(&missing, |&i| -> crate::Result<FullCheck> {
             let sp = modes::eigenvalues(sys, speeds[i], opt)?;
-            Ok((margin_of(sys, speeds[i], opt, sp.clone(), None).0, sp))
+            Ok((margin_of(sys, speeds[i], opt, sp.clone(), Against::Allowance(None)).0, sp))
         });
         for (&i, c) in missing.iter().zip(computed) {
             made[i] = Some(c?);
@@ -505,18 +527,33 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
         if fa >= 0.0 {
             a
         } else {
-            let f = |x: f64| if fast { tracked_instability(sys, x, opt, bracket_scale) } else { instability(sys, x, opt) }.map(|r| r.0);
+            let margin = |x: f64, against: Against| {
+                if fast {
+                    tracked_instability(sys, x, opt, against)
+                } else {
+                    let sp = modes::eigenvalues(sys, x, opt)?;
+                    Ok(margin_of(sys, x, opt, sp, against))
+                }
+                .map(|r| r.0)
+            };
             // on the checked fast path the bracket's ends are re-evaluated with the full solve's
             // allowance (unchecked, the scan's values already are the tracked margins)
             let rescaled = fast && bracket_scale.is_some();
-            let (fa, fb) = if rescaled { (f(a)?, f(b)?) } else { (fa, fb) };
+            let (fa, fb) = if rescaled { (margin(a, Against::Allowance(bracket_scale))?, margin(b, Against::Allowance(bracket_scale))?) } else { (fa, fb) };
             if rescaled {
                 evaluations += 2;
                 if !(fa < 0.0 && fb > 0.0) {
                     return threshold_full_spectrum(sys, set);
                 }
             }
-            let ((a, b), n) = crate::root::illinois(f, (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+            // the verdict's bracket holds beyond the allowance; the root is that of ζ = 0 when the
+            // bracket holds without it too (it does unless the lower end is within the allowance
+            // of ζ = 0, where the allowance's own root is the best the eigenvalues can tell)
+            let (za, zb) = (margin(a, Against::Zero)?, margin(b, Against::Zero)?);
+            evaluations += 2;
+            let against = if za < 0.0 && zb > 0.0 { Against::Zero } else { Against::Allowance(bracket_scale) };
+            let (fa, fb) = if let Against::Zero = against { (za, zb) } else { (fa, fb) };
+            let ((a, b), n) = crate::root::illinois(|x| margin(x, against), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
             evaluations += n;
             0.5 * (a + b)
         }

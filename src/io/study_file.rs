@@ -99,10 +99,11 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
             let sp = parse_range(s.speeds.as_deref().unwrap_or("0:15000:250")).map_err(|e| map.error(span, e))?;
             let range = parse_span(s.range.as_deref().unwrap_or("0:15000")).map_err(|e| map.error(span, e))?;
             let step = s.step.unwrap_or(100.0);
-            if !(step > 0.0) || (range.1 - range.0) / step > 100_000.0 {
-                return Err(
-                    map.error(span, format!("step = {}: the threshold scan step must be positive, with at most 100000 steps over the range", super::num(step)))
-                );
+            if !(step > 0.0 && step.is_finite()) || (range.1 - range.0) / step > 100_000.0 {
+                return Err(map.error(
+                    span,
+                    format!("step = {}: the threshold scan step must be positive and finite, with at most 100000 steps over the range", super::num(step)),
+                ));
             }
             (sp, range, step, s.set.clone(), span)
         }

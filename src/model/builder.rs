@@ -273,6 +273,27 @@ impl ModelBuilder {
         Ok(())
     }
 
+    /// The stations so far at axial position `z` (m) within `tol`, each with its shaft's name;
+    /// with `shaft`, only that shaft's.
+    pub fn stations_at(&self, z: f64, tol: f64, shaft: Option<&str>) -> Vec<(usize, String)> {
+        let m = &self.model;
+        (1..=self.n_stations())
+            .filter(|&s| (m.station_z(s) - z).abs() <= tol)
+            .map(|s| (s, m.shafts[m.shaft_of_station(s)].name.clone()))
+            .filter(|(_, name)| shaft.is_none_or(|want| want == name))
+            .collect()
+    }
+
+    /// The station so far nearest axial position `z` (m), on `shaft` when given, with its
+    /// position.
+    pub fn nearest_station(&self, z: f64, shaft: Option<&str>) -> Option<(usize, f64)> {
+        let m = &self.model;
+        (1..=self.n_stations())
+            .filter(|&s| shaft.is_none_or(|want| m.shafts[m.shaft_of_station(s)].name == want))
+            .map(|s| (s, m.station_z(s)))
+            .min_by(|a, b| (a.1 - z).abs().total_cmp(&(b.1 - z).abs()))
+    }
+
     /// A rigid disk at `station`.
     pub fn disk(&mut self, station: usize, d: DiskSpec) -> crate::Result<&mut Self> {
         self.check_station(station, "disk", false)?;

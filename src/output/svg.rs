@@ -18,7 +18,7 @@ fn whirl_color(w: Whirl) -> &'static str {
     match w {
         Whirl::Forward => FWD,
         Whirl::Backward => BWD,
-        Whirl::Planar => PLN,
+        Whirl::Planar | Whirl::Unresolved => PLN,
     }
 }
 

@@ -20,18 +20,17 @@
 //! `kl + ku`; the last column each row can reach is kept, so that the rows no interchange has
 //! touched are eliminated over their own width, and the cost lies between `n·kl·ku` and
 //! `n·kl·(kl + ku)` complex multiply–adds — for a 108-coordinate rotor about 10⁴, against the
-//! general sparse LU's symbolic bookkeeping (measured on the single-disk rotor, interleaved
-//! against partial pivoting: its threshold 57 → 51 ms, its Campbell sweep 26 → 23 ms; the
-//! followed modes still reach the backward error of [`super::follow`], which is what judges the
-//! solves). Rows are stored as bands of width `2 kl + ku + 1` starting `kl` columns left of the
-//! diagonal; the multipliers of each step are kept apart, and a solve replays the interchanges
-//! and eliminations in order.
+//! general sparse LU's symbolic bookkeeping. Threshold pivoting interchanges fewer rows than
+//! partial pivoting, so less of the band widens and the factorization is cheaper; the followed
+//! modes still reach the backward error of [`super::follow`], which is what judges the solves
+//! (docs/theory.md §5.6). Rows are stored as bands of width `2 kl + ku + 1` starting `kl`
+//! columns left of the diagonal; the multipliers of each step are kept apart, and a solve
+//! replays the interchanges and eliminations in order.
 //! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
-//! them (`avx2_fma`, a run-time check), plain otherwise (measured, interleaved: the
-//! single-disk rotor's factorization 34–49 → 27–28 µs; Friswell 5.9.1's Campbell sweep 14.5 →
-//! 9.5 ms). The inner loops take two complex entries a step (`axpy`, `dot`), which the
-//! compiler then keeps in 256-bit registers (the single-disk threshold 38.1 → 35.3 ms; the
-//! real and imaginary parts in separate arrays were 5–10 % slower on its rows of 30 entries).
+//! them (`avx2_fma`, a run-time check), plain otherwise. The inner loops take two complex
+//! entries a step (`axpy`, `dot`), which the compiler then keeps in 256-bit registers; the
+//! entries stay interleaved (real, imaginary), which suits rows this short better than
+//! separate real and imaginary arrays.
 
 use faer::c64;
 
@@ -172,7 +171,7 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usi
         let last = (j + kl).min(n - 1);
         // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
         let col = |i: usize| i * w + j + kl - i;
-        // (a plain loop, which is compiled into the caller's AVX2 code; a fold was not)
+        // (a plain loop, which is compiled into the caller's AVX2 code where a fold is not)
         let (mut p, mut best) = (j, u[col(j)].norm_sqr());
         for i in j + 1..=last {
             let v = u[col(i)].norm_sqr();

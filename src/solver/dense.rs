@@ -22,14 +22,11 @@ fn params() -> Spec<EvdParams, f64> {
 }
 
 /// State matrices of up to this many rows take [`eigenvalues_by_hqr`] when only eigenvalues
-/// are asked for. Measured on the state matrices of shipped rotors at 8000 rpm (faer's unblocked
-/// evd → Hessenberg reduction and [`super::hqr`], medians of `cargo bench --bench analyses --
-/// eigenvalues`): 56 states 342 → 299 µs, 124 states 2.46 → 1.78 ms. Since the QR iteration
-/// runs compiled for AVX2 (best of five at 5000 rpm, one core, the two runs of a probe
-/// interleaved): 392 states (Friswell 5.9.2) 67–81 → 46–58 ms, 380 (the two-disk rotor) 69–85
-/// → 40–51 ms, 448 (ROSS's compressor) 140–160 → 65–81 ms, 808 (a 100-element shaft) 314 →
-/// 161–206 ms, and 2008 (250 elements, one run) 11.3 → 9.6 s; faer's solver computes the whole
-/// Schur form, this one only the active block. Larger state matrices were not measured.
+/// are asked for: faer's Hessenberg reduction and then [`super::hqr`], which is faster than
+/// faer's unblocked evd because its QR iteration works on the active block only, where faer's
+/// computes the whole Schur form (`cargo bench --bench analyses -- eigenvalues`). The bound is
+/// the largest state matrix this was checked on (a 250-element shaft); larger ones keep faer's
+/// solver.
 pub const HQR_UP_TO: usize = 2008;
 
 /// Every eigenvalue of `a` and, with `vectors`, the right eigenvectors (columns), complex.

@@ -53,26 +53,23 @@ pub const BACKWARD_ERROR: f64 = 1e-15;
 pub const STALLED: f64 = 1e-13;
 
 /// The band LU cost ([`Band::factor_cost`], complex multiply–adds) from which [`follow`]
-/// shares a speed's clusters among the cores: about 0.1 ms of factorization, against some
-/// 20 µs to start a thread.
+/// shares a speed's clusters among the cores: from there a factorization outweighs the cost of
+/// starting a thread several times over.
 pub const PARALLEL_FROM: usize = 50_000;
 
 /// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate at most, [`Band`]) of
-/// a model whose sweeps follow their modes. Measured per speed of a Campbell sweep against its
-/// fresh solves (101 speeds, 6 to 8 modes, one core): bandwidth 7 (one shaft: Friswell 5.9.1
-/// and 5.9.2, ROSS's compressor) 0.19 against 0.57 ms, 0.51 against 1.1 ms and 0.49 against
-/// 1.8 ms; the single-disk rotor (15 after reordering, 450) 0.43 against 1.0 ms; the two-disk
-/// rotor (23, 1058) 1.49 against 1.48 ms with partial pivoting, no gain, and since the band
-/// LU's threshold pivoting its whole Campbell sweep (6 modes) 0.14 → 0.06 s (interleaved).
+/// a model whose sweeps follow their modes: up to it a followed speed costs less than a fresh
+/// partial solve. The bound takes in the shipped models' bands — one shaft (bandwidth 7, cost
+/// 98), the single-disk rotor (bandwidth 15 after reordering, cost 450) and the two-disk rotor
+/// (bandwidth 23, cost 1058), which gains too under the band LU's threshold pivoting
+/// (docs/theory.md §5.6).
 pub const FOLLOW_BAND_COST: usize = 1100;
 
 /// Whether following the modes of a model with this band pays ([`FOLLOW_BAND_COST`]), whatever
-/// its size. (Until the band LU's threshold pivoting, following was limited to 5000
-/// coordinates: on the uniform shafts of the scale benchmark, 10 modes over 101 speeds on two
-/// cores, it took 25–31 s on 20 000 coordinates against 19.6 s for fresh restarted solves in
-/// parallel over the speeds. Since then, in one run: 8.3 s and 122 MB against 31.2 s and
-/// 370 MB, the lowest frequencies agreeing to 2e-7: the followed pairs meet a backward error
-/// of 1e-15, the fresh ones the sparse solver's guard of 1e-7.)
+/// its size: the band LU's cost grows linearly with the coordinates, so on large models too
+/// following is faster and holds less memory than fresh restarted solves (docs/benchmarks.md),
+/// and its pairs meet a backward error of 1e-15 ([`BACKWARD_ERROR`]) where the fresh ones meet
+/// the sparse solver's guard of 1e-7.
 pub fn pays(band: &Band) -> bool {
     let (kl, ku) = band.bandwidths();
     kl * (kl + ku) <= FOLLOW_BAND_COST
@@ -115,10 +112,9 @@ impl Followed {
     /// The branch to follow to the value `at`: the eigenvalue extrapolated from the last three
     /// values by the parabola through them (Lagrange form), from two by the line (held at the
     /// first), trusted to within the last step's change as the line extrapolates it (at least
-    /// 1e-4 |λ|). The parabola's error is of third order in the step against the line's second:
-    /// measured on the single-disk rotor's threshold scan (100 rpm steps), the first inverse
-    /// iteration then reached the backward error target for 80 % of the followed modes
-    /// instead of 45 %.
+    /// 1e-4 |λ|). The parabola's error is of third order in the step against the line's second,
+    /// so that more of the followed modes reach [`BACKWARD_ERROR`] in the first inverse
+    /// iteration.
     pub fn branch(&self, at: f64) -> Branch {
         let (shift, change) = match self.before {
             Some((l1, a1)) if self.at > a1 => {

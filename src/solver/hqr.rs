@@ -11,15 +11,13 @@
 //! updated). A subdiagonal entry is set to zero when `|h_(i,i−1)| ≤ ε (|h_(i−1,i−1)| + |h_ii|)`,
 //! and a new step starts where two consecutive subdiagonals are small enough for the bulge to be
 //! decoupled there. Backward stable like LAPACK's `dlahqr`, whose Schur-vector bookkeeping it
-//! leaves out. On the Hessenberg matrices of shift-invert Arnoldi runs it is 2.3× (30 rows),
-//! 1.9× (60) and 1.4× (120) faster than faer's general solver (`cargo bench --bench analyses --
-//! hessenberg_qr`); faer's stays the dense reference solver, and this one is used only where it
-//! was measured to pay: the sparse solver's Ritz values (a rotor's Ritz matrix of 60 rows:
-//! 0.46 → 0.23 ms) and the dense eigenvalues-only solve of up to
-//! [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg reduction. The iteration runs
-//! compiled for AVX2 and FMA where the processor has them (`avx2_fma`), its row updates
-//! over zipped slices so that they vectorize (measured on the single-disk rotor's 124-state
-//! matrix, whole eigenvalues-only solve: 2.2 → 1.75 ms).
+//! leaves out. Updating only the active block makes it faster than faer's general solver on the
+//! Hessenberg matrices of shift-invert Arnoldi runs, the more so the smaller they are (`cargo
+//! bench --bench analyses -- hessenberg_qr`); faer's stays the dense reference solver, and this
+//! one is used only where it pays: the sparse solver's Ritz values and the dense
+//! eigenvalues-only solve of up to [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg
+//! reduction (docs/theory.md §5.6). The iteration runs compiled for AVX2 and FMA where the
+//! processor has them (`avx2_fma`), its row updates over zipped slices so that they vectorize.
 
 use faer::{Col, MatRef, c64};
 

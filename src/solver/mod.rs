@@ -29,8 +29,8 @@ fn avx2_fma() -> bool {
 }
 
 /// The cores the sweeps and solvers share, read once per process: the standard library's
-/// `available_parallelism` reads the cgroup quota files at every call (measured: 3 % of a
-/// single-disk threshold search, which asked once per followed speed).
+/// `available_parallelism` reads the cgroup quota files at every call, a visible cost in a
+/// threshold search, which asks once per followed speed.
 pub fn cores() -> usize {
     static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
     *CORES.get_or_init(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))

@@ -242,23 +242,19 @@ fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
 }
 
-/// Models of up to this many coordinates take [`arnoldi`] and not the restarted Krylov–Schur.
-/// Measured (lowest modes, 101 speeds, on a noisy 2-core machine): the single Arnoldi run is
-/// faster on models of a few hundred coordinates (the single-disk rotor's 108: 2.2 → 1.1 ms a
-/// speed; a 404-coordinate shaft 0.38 → 0.33 s); on thousands the evidence is mixed (the
-/// 5000-coordinate reference shaft 4.1 → 9.3 s, where the Gram–Schmidt against every vector of
-/// an unrestarted space dominates, but a 4004-coordinate shaft 4.2 → 3.3 s), so the restarted
-/// method, measured for the scale table, is kept there.
+/// Models of up to this many coordinates take [`arnoldi`] and not the restarted Krylov–Schur:
+/// on models of a few hundred coordinates the single Arnoldi run is faster (each restart costs
+/// a Schur decomposition of the projected matrix); on thousands the Gram–Schmidt against every
+/// vector of an unrestarted space can dominate instead, so the restarted method is kept there
+/// (docs/theory.md §5.6).
 ///
 /// Where the Arnoldi run fails on these models, the restarted method is not tried: the dense
 /// solver follows (at most a few seconds here), after a second Arnoldi run with twice the space
 /// only where that space stays under half the states. The case is an accumulation of roots
 /// inside the wanted set — rotating (internal) damping β puts a root near −1/β + iΩ (Ω the
 /// spin) for every shaft mode far above 1/β rad/s — which no Krylov space of that size
-/// resolves; the restarted method ground through its 1000 restarts first (measured, whole `whirl modes` at
-/// 3000 rpm, 14 modes, β = 2e-4 s: Friswell 5.9.2 with damped bearings 6.7 s → 0.14 s, of which
-/// the dense solve 0.12 s; a 100-element shaft 10.1 s → 1.1 s; their 8-mode Campbell sweeps of
-/// 101 speeds 6.2 s → 0.17 s and about 8 s → 1.4 s).
+/// resolves, so the restarted method would only spend all its restarts before the dense solver
+/// took over anyway.
 pub const ARNOLDI_UP_TO: usize = 600;
 
 /// The eigenvalues of S of largest |θ| and their vectors, from the `which`-th deterministic
@@ -281,15 +277,13 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
         return arnoldi(op, pairs, count, widen, v0.as_ref());
     }
     let params = PartialEigenParams {
-        // the smallest subspace that converged on the models measured (uniform shafts of 100 to
-        // 5000 elements, the shipped examples); a second try doubles it
+        // the smallest subspace that converges on the uniform shafts of 100 to 5000 elements and
+        // the shipped examples; a second try doubles it
         min_dim: (count * widen + 10).min(ns),
         max_dim: (3 * count * widen / 2 + 20).min(ns),
-        // where the dense solver can take over (it does when this fails) it does so sooner: the
-        // converging runs measured took about ten restarts (uniform shafts of 250 to 5000
-        // elements), an accumulation of roots (see ARNOLDI_UP_TO) ran to the limit (a
-        // 250-element shaft with rotating damping, 14 modes: 28 s → 17 s, of which the dense
-        // solve of 2008 states about 13 s)
+        // where the dense solver can take over (it does when this fails) it does so sooner:
+        // converging runs take about ten restarts, while an accumulation of roots (see
+        // ARNOLDI_UP_TO) runs to the limit, so a low limit cuts the wasted restarts short
         max_restarts: if op.n <= crate::assembly::MAX_COORDINATES { 100 } else { 1000 },
         ..Default::default()
     };
