@@ -12,12 +12,9 @@
 
 use serde::Serialize;
 
-use std::sync::Arc;
-
 use crate::analysis::modes::Whirl;
 use crate::analysis::threshold::{ThresholdSettings, threshold};
 use crate::assembly::System;
-use crate::model::law::ViscousInterface;
 use crate::model::{ConnectionKind, Model};
 
 /// A calibrated interface.
@@ -66,17 +63,19 @@ pub struct Settings {
     pub tol_rpm: f64,
 }
 
-/// The viscous law of a connection, if it has one.
-fn viscous(model: &Model, i: usize) -> Option<&ViscousInterface> {
-    model.connections[i].law.as_any().downcast_ref::<ViscousInterface>()
+/// The calibratable moment damping and stiffness `(C, K)` of a connection, if its law has them
+/// ([`crate::model::law::ConnectionLaw::moment_coefficients`]).
+fn moments(model: &Model, i: usize) -> Option<(f64, f64)> {
+    model.connections[i].law.moment_coefficients()
 }
 
 fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> Model {
     let mut m = model.clone();
     for &i in idx {
-        let Some(v) = viscous(model, i) else { continue };
-        let law = ViscousInterface { moment_damping: c_si, moment_stiffness: k_si.unwrap_or(v.moment_stiffness), ..v.clone() };
-        m.connections[i].law = Arc::new(law);
+        let Some((_, k)) = moments(model, i) else { continue };
+        if let Some(law) = model.connections[i].law.with_moment_coefficients(c_si, k_si.unwrap_or(k)) {
+            m.connections[i].law = law;
+        }
     }
     m
 }
@@ -211,7 +210,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
             valid: model.connections.iter().map(|c| format!("{} ({})", c.name, c.stations_label())).collect(),
         })?;
         let con = &model.connections[i];
-        if con.kind != ConnectionKind::Interface || viscous(model, i).is_none() {
+        if con.kind != ConnectionKind::Interface || moments(model, i).is_none() {
             return Err(crate::Error::WrongConnection {
                 connection: k.to_string(),
                 problem: format!(
@@ -240,9 +239,8 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     if !(s.c_max > s.c_min && s.c_max.is_finite()) {
         return Err(bad("c_max", s.c_max, &format!("the upper bound of the moment damping must be finite and above c_min = {}", s.c_min)));
     }
-    let v0 = viscous(model, idx[0]).cloned().unwrap_or_default();
-    let c0 = if v0.moment_damping > 0.0 { v0.moment_damping } else { s.c_min.max(1.0).min(s.c_max) };
-    let k0 = v0.moment_stiffness;
+    let (c_given, k0) = moments(model, idx[0]).unwrap_or_default();
+    let c0 = if c_given > 0.0 { c_given } else { s.c_min.max(1.0).min(s.c_max) };
     let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
     let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0, task: crate::progress::Task::start("calibrate", 40) };
     let notes = Vec::new();

@@ -5,8 +5,6 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use crate::model::ConnectionKind;
-
 /// An error in a model (or other input) file.
 #[derive(Debug, Clone)]
 pub struct InputError {
@@ -84,8 +82,8 @@ pub enum Error {
         speed_rpm: f64,
         /// the connection's name
         connection: String,
-        /// its kind
-        kind: ConnectionKind,
+        /// its kind (`bearing`, `support`, …: [`crate::model::ConnectionKind::as_str`])
+        kind: &'static str,
         /// the coefficient (`kxx`, …)
         coefficient: String,
         /// the table's range
@@ -137,7 +135,14 @@ pub enum Error {
     Io {
         /// the file (the target, never a temporary file)
         path: PathBuf,
-        /// what went wrong
+        /// what went wrong, as the operating system said it ([`std::error::Error::source`])
+        source: std::io::Error,
+    },
+    /// a result that could not be written as JSON
+    Serialize {
+        /// what was being written
+        what: &'static str,
+        /// the serializer's words
         message: String,
     },
 }
@@ -183,7 +188,7 @@ impl fmt::Display for Error {
                 f,
                 "speed {speed_rpm} rpm is outside the table of {coefficient} of {} '{connection}' ({lo}..{hi} rpm); \
                  extend the table or set extrapolate = \"hold\" on that connection",
-                kind.as_str()
+                kind
             ),
             Error::Singular { part, speed_rpm } => match part {
                 SingularPart::MasslessStiffness => write!(
@@ -206,12 +211,29 @@ impl fmt::Display for Error {
             Error::WrongConnection { connection, problem } => write!(f, "connection '{connection}': {problem}"),
             Error::Calibration { message } => write!(f, "{message}"),
             Error::NoResult { analysis, why } => write!(f, "{analysis}: {why}"),
-            Error::Io { path, message } => write!(f, "{}: {message}", path.display()),
+            Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            Error::Serialize { what, message } => write!(f, "{what}: {message}"),
         }
     }
 }
 
-impl std::error::Error for Error {}
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Input(e) => Some(e),
+            Error::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+impl Error {
+    /// An error reading or writing `path` that the operating system did not report itself (a
+    /// missing folder found by a check, a name that cannot be made): `kind` and what went wrong.
+    pub fn io(path: impl Into<PathBuf>, kind: std::io::ErrorKind, what: impl Into<String>) -> Error {
+        Error::Io { path: path.into(), source: std::io::Error::new(kind, what.into()) }
+    }
+}
 
 impl From<InputError> for Error {
     fn from(e: InputError) -> Self {

@@ -397,12 +397,12 @@ fn print_out(text: &str) -> Result<(), Error> {
     match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
-        Err(e) => Err(Error::Io { path: "standard output".into(), message: e.to_string() }),
+        Err(e) => Err(Error::Io { path: "standard output".into(), source: e }),
     }
 }
 
 fn to_json<T: Serialize>(v: &T) -> Result<String, Error> {
-    serde_json::to_string_pretty(v).map(|s| s + "\n").map_err(|e| Error::Io { path: "JSON output".into(), message: e.to_string() })
+    serde_json::to_string_pretty(v).map(|s| s + "\n").map_err(|e| Error::Serialize { what: "JSON output", message: e.to_string() })
 }
 
 /// JSON (SI values, speeds in rpm, frequencies in Hz and cpm) or the text table.
@@ -693,11 +693,11 @@ fn run(cli: Cli) -> Result<(), Error> {
             let st = whirl::io::study_file::load(&base, &study)?;
             if let Some(dir) = &out {
                 if !dir.is_dir() {
-                    return Err(Error::Io { path: dir.clone(), message: "the output folder does not exist; create it first".into() });
+                    return Err(Error::io(dir.clone(), std::io::ErrorKind::NotFound, "the output folder does not exist; create it first"));
                 }
                 // a folder we cannot write to is found now, not after the whole study has run
                 write_atomic(&dir.join(".whirl-write-check"), "")
-                    .and_then(|_| std::fs::remove_file(dir.join(".whirl-write-check")).map_err(|e| Error::Io { path: dir.clone(), message: e.to_string() }))?;
+                    .and_then(|_| std::fs::remove_file(dir.join(".whirl-write-check")).map_err(|e| Error::Io { path: dir.clone(), source: e }))?;
             }
             let n = st.cases.len();
             eprintln!("running {n} cases");

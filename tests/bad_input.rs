@@ -117,17 +117,16 @@ fn unknown_units() {
 
 #[test]
 fn cli_exits_nonzero_with_the_place() {
-    let dir = std::env::temp_dir().join(format!("whirl-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("bad");
     let f = dir.join("bad.toml");
     std::fs::write(&f, BASE.replacen("stations = [7, 0]", "stations = [70, 0]", 1)).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["modes", f.to_str().unwrap()]).output().unwrap();
+    let out = common::whirl(&["modes", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::stderr(&out);
     assert!(err.contains("bad.toml:") && err.contains("station 70 does not exist"), "{err}");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["modes", "/nonexistent/model.toml"]).output().unwrap();
+    let out = common::whirl(&["modes", "/nonexistent/model.toml"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the model file"));
+    assert!(common::stderr(&out).contains("cannot read the model file"));
 }
 
 #[test]
@@ -148,8 +147,11 @@ fn negative_loss_factor_and_interface_models() {
         + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nhysteretic_damping = 50.0\n";
     let m = whirl::io::model_file::parse(Path::new("model.toml"), &ok).unwrap();
     assert_eq!(m.shafts[0].loss_factor, 0.002);
-    let law = m.connections[2].law.as_any().downcast_ref::<whirl::model::law::HystereticInterface>().expect("a hysteretic law");
-    assert_eq!(law.hysteretic_damping, 50.0);
+    let law = &m.connections[2].law;
+    assert_eq!(law.name(), "hysteretic");
+    // a mode whirling at 2 rad/s on a shaft at rest sees the equivalent moment damping C/|Ω| = 25
+    let co = law.linear(&whirl::model::law::LinearContext { rpm: 0.0, spin: 0.0, whirl: Some(2.0), undamped: false, amplitude: None });
+    assert_eq!(co.c[2][2], 25.0);
 }
 
 /// A newcomer's first model. A bearing's `kyy` left out is its `kxx` (and `cyy` its `cxx`), as

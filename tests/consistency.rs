@@ -7,7 +7,8 @@ use common::*;
 
 use whirl::analysis::modes::Whirl;
 
-/// One model written in either unit system. Every number is a US value times the SI factor of
+/// One model written in either unit system (tests/fixtures/mixed_units_template.toml, whose
+/// `{name}` placeholders are filled in here). Every number is a US value times the SI factor of
 /// its quantity; the factors are written here from their definitions (1 in = 0.0254 m,
 /// 1 lbf = 4.4482216152605 N), independently of whirl's own units module.
 fn mixed_model(si: bool) -> String {
@@ -16,109 +17,39 @@ fn mixed_model(si: bool) -> String {
     let units = if si { "si" } else { "us" };
     let wd = f / (l * l * l);
     let p = f / (l * l);
-    format!(
-        r#"
-units = "{units}"
-[[material]]
-name = "steel"
-weight_density = {rho:.17e}
-e = {e:.17e}
-g = {g:.17e}
-[[material]]
-name = "alu"
-density = {rhoa:.17e}
-e = {ea:.17e}
-nu = 0.28
-[[shaft]]
-  [[shaft.element]]
-  length = {l1:.17e}
-  od = {d1:.17e}
-  material = "steel"
-  repeat = 4
-  [[shaft.element]]
-  length = {l2:.17e}
-  od_left = {d1:.17e}
-  od_right = {d2:.17e}
-  bore_left = {di:.17e}
-  bore_right = {di:.17e}
-  material = "steel"
-  subelements = 3
-    [[shaft.element.layer]]
-    od = {dl:.17e}
-    bore = {d1:.17e}
-    material = "alu"
-    stiffness = false
-[[shaft]]
-start = {z2:.17e}
-spin_ratio = 0.0
-  [[shaft.element]]
-  length = {l1:.17e}
-  od = {d2:.17e}
-  material = "steel"
-  repeat = 2
-[[disk]]
-station = 3
-weight = {wdisk:.17e}
-ip = {ip:.17e}
-it = {id:.17e}
-[[bearing]]
-stations = [1, 0]
-speeds_rpm = [0, 5000, 10000]
-kxx = [{k1:.17e}, {k2:.17e}, {k3:.17e}]
-kyy = {k1:.17e}
-kxy = {kx:.17e}
-cxx = {c:.17e}
-cyy = {c:.17e}
-[[bearing]]
-stations = [6, 7]
-kxx = {k2:.17e}
-kyy = {k2:.17e}
-[[support]]
-station = 7
-kx = {k1:.17e}
-ky = {k2:.17e}
-cx = {c:.17e}
-mx = {m1:.17e}
-my = {m1:.17e}
-[[support]]
-station = 9
-kx = {k1:.17e}
-ky = {k2:.17e}
-[[interface]]
-stations = [3, 4]
-moment_stiffness = {km:.17e}
-moment_damping = {cm:.17e}
-translational_stiffness = {k3:.17e}
-[[connection]]
-stations = [5, 8]
-k = {{ xx = {k1:.17e}, yy = {k1:.17e}, xax = {kc:.17e} }}
-c = {{ axax = {cm:.17e} }}
-"#,
-        rho = 0.283 * wd,
-        e = 30e6 * p,
-        g = 11.5e6 * p,
-        rhoa = 0.1 / 386.088 * mass / (l * l * l),
-        ea = 10e6 * p,
-        l1 = 6.0 * l,
-        l2 = 8.0 * l,
-        d1 = 2.5 * l,
-        d2 = 3.0 * l,
-        di = 0.5 * l,
-        dl = 4.0 * l,
-        z2 = 24.0 * l,
-        wdisk = 60.0 * f,
-        ip = 1.2 * mass * l * l,
-        id = 0.7 * mass * l * l,
-        k1 = 4e5 * f / l,
-        k2 = 6e5 * f / l,
-        k3 = 2e6 * f / l,
-        kx = 5e4 * f / l,
-        c = 80.0 * f / l,
-        m1 = 0.3 * mass,
-        km = 2e4 * f * l,
-        cm = 500.0 * f * l,
-        kc = 1e3 * f,
-    )
+    let values = [
+        ("rho", 0.283 * wd),
+        ("e", 30e6 * p),
+        ("g", 11.5e6 * p),
+        ("rhoa", 0.1 / 386.088 * mass / (l * l * l)),
+        ("ea", 10e6 * p),
+        ("l1", 6.0 * l),
+        ("l2", 8.0 * l),
+        ("d1", 2.5 * l),
+        ("d2", 3.0 * l),
+        ("di", 0.5 * l),
+        ("dl", 4.0 * l),
+        ("z2", 24.0 * l),
+        ("wdisk", 60.0 * f),
+        ("ip", 1.2 * mass * l * l),
+        ("id", 0.7 * mass * l * l),
+        ("k1", 4e5 * f / l),
+        ("k2", 6e5 * f / l),
+        ("k3", 2e6 * f / l),
+        ("kx", 5e4 * f / l),
+        ("c", 80.0 * f / l),
+        ("m1", 0.3 * mass),
+        ("km", 2e4 * f * l),
+        ("cm", 500.0 * f * l),
+        ("kc", 1e3 * f),
+    ];
+    let mut text = include_str!("fixtures/mixed_units_template.toml").replace("{units}", units);
+    for (name, v) in values {
+        let key = format!("{{{name}}}");
+        assert!(text.contains(&key), "{key} is not in the template");
+        text = text.replace(&key, &format!("{v:.17e}"));
+    }
+    text
 }
 
 #[test]
@@ -143,52 +74,9 @@ fn si_and_us_give_the_same_modes() {
     }
 }
 
+/// The split-shaft rotor with `joint` between stations 4 and 5.
 fn friswell_split(joint: &str) -> String {
-    format!(
-        r#"
-units = "si"
-[[material]]
-name = "steel"
-density = 7810.0
-e = 211e9
-g = 81.2e9
-[[shaft]]
-  [[shaft.element]]
-  length = 0.25
-  od = 0.05
-  material = "steel"
-  repeat = 3
-[[shaft]]
-start = 0.75
-  [[shaft.element]]
-  length = 0.25
-  od = 0.05
-  material = "steel"
-  repeat = 3
-[[disk]]
-station = 3
-od = 0.28
-bore = 0.05
-width = 0.07
-material = "steel"
-[[disk]]
-station = 6
-od = 0.35
-bore = 0.05
-width = 0.07
-material = "steel"
-[[bearing]]
-stations = [1, 0]
-kxx = 1e6
-kyy = 1e6
-cxx = 500.0
-[[bearing]]
-stations = [8, 0]
-kxx = 1e6
-kyy = 0.8e6
-{joint}
-"#
-    )
+    format!("{}{joint}\n", include_str!("fixtures/friswell_5_9_1_split_shaft.toml"))
 }
 
 #[test]
@@ -255,31 +143,7 @@ fn gyroscopic_forward_modes_rise_and_backward_modes_fall() {
 /// slender 10 mm bar (r_g = d/4), inside the tolerance; for the 40 mm bar it was 1.1e-3.
 #[test]
 fn free_free_beam_first_bending_mode() {
-    let m = parse(
-        r#"
-units = "si"
-[[material]]
-name = "steel"
-density = 7800.0
-e = 2.0e11
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-  [[shaft.element]]
-  length = 0.05
-  od = 0.01
-  material = "steel"
-  repeat = 30
-[[bearing]]
-stations = [1, 0]
-kxx = 1e6
-kyy = 1e6
-[[bearing]]
-stations = [31, 0]
-kxx = 1e6
-kyy = 1e6
-"#,
-    );
+    let m = load("tests/fixtures/free_free_beam.toml");
     let ff = m.free_free();
     let r = modes_at(&ff, 0.0);
     let (e, d, rho, l) = (2.0e11f64, 0.01f64, 7800.0f64, 1.5f64);

@@ -39,16 +39,10 @@ fn a_loss_factor_turns_the_sag_by_atan_eta_at_every_speed() {
 /// On the command line, with the angle and the sag in the model's units.
 #[test]
 fn deflection_command() {
-    let dir = std::env::temp_dir().join(format!("whirl-defl-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("defl");
     let f = dir.join("j.toml");
     std::fs::write(&f, common::jeffcott::jeffcott_text(IT, 2e-4, "")).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["deflection", f.to_str().unwrap(), "--speeds", "0:10000:2500", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&["deflection", f.to_str().unwrap(), "--speeds", "0:10000:2500", "--json"]));
     let a = v["stations"][1]["angle_deg"].as_array().unwrap();
     assert_eq!(a.len(), 5);
     assert!(a[4].as_f64().unwrap() > a[1].as_f64().unwrap(), "the sideways angle grows with speed");

@@ -1,7 +1,6 @@
 //! Every shipped example model runs through `whirl campbell` and `whirl threshold` (the CLI,
 //! JSON output), and the JSON carries the documented keys (docs/json-schema.md).
 mod common;
-use std::process::Command;
 
 fn examples() -> Vec<std::path::PathBuf> {
     let mut out = Vec::new();
@@ -22,8 +21,8 @@ fn examples() -> Vec<std::path::PathBuf> {
 }
 
 fn run_json(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).output().unwrap();
-    assert!(out.status.success(), "whirl {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    let out = common::whirl(args);
+    assert!(out.status.success(), "whirl {args:?} failed: {}", common::stderr(&out));
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("whirl {args:?}: bad JSON: {e}"))
 }
 

@@ -3,6 +3,7 @@
 //! and an independent assembly of the dissertation's three-cylinder equations (A7–A14).
 // index loops below keep the textbook form of the equations
 #![allow(clippy::needless_range_loop)]
+mod common;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -218,12 +219,7 @@ fn bad_fit_files_name_the_line() {
 
 #[test]
 fn unit_systems_agree_and_cli_prints_the_acceptance_keys() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["fit", concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"), "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&["fit", concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fit/single_disk_loose.toml"), "--json"]));
     let f = &v["interfaces"][0];
     // eq. A46 in psi: 30e6 · 0.00116 · (25 − 1.5625) / (2 · 1.25 · 25) = 13 050 psi; JSON is SI
     let psi = whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Stress);
@@ -246,10 +242,9 @@ fn every_fit_example_runs() {
     for e in std::fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
-            let out =
-                std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["fit", p.to_str().unwrap(), "--fit-target", "0.001", "--json"]).output().unwrap();
-            assert!(out.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&out.stderr));
-            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let out = common::whirl(&["fit", p.to_str().unwrap(), "--fit-target", "0.001", "--json"]);
+            assert!(out.status.success(), "{}: {}", p.display(), common::stderr(&out));
+            let v = common::json(&out);
             assert!(!v["interfaces"].as_array().unwrap().is_empty());
             n += 1;
         }

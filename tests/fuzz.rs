@@ -253,13 +253,7 @@ fn mutated_command_lines_exit_cleanly() {
             ],
             _ => vec!["free-free".into(), f.into(), "--speed".into(), rng.pick(&nums).to_string(), "--modes".into(), rng.pick(&nums).to_string()],
         };
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-            .args(&args)
-            .current_dir(common::root())
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
+        let mut child = common::command().args(&args).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::piped()).spawn().unwrap();
         let start = std::time::Instant::now();
         let status = loop {
             if let Some(s) = child.try_wait().unwrap() {

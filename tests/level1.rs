@@ -40,18 +40,10 @@ fn level1_on_the_jeffcott_rotor_matches_the_closed_form() {
 #[test]
 fn level1_command() {
     let f = common::root().join("examples/friswell_5_9_5.toml");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["level1", f.to_str().unwrap(), "--speed", "4000", "--stage", "3:2000:0.3:0.02:1.5", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&["level1", f.to_str().unwrap(), "--speed", "4000", "--stage", "3:2000:0.3:0.02:1.5", "--json"]));
     assert!(v["q_a"].as_f64().unwrap() > 0.0);
     assert!(v["q_0"].as_f64().unwrap() > v["q_a"].as_f64().unwrap());
     assert!(v["passes"].is_boolean());
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["level1", f.to_str().unwrap(), "--speed", "4000", "--stage", "3:2000:0.3"])
-        .output()
-        .unwrap();
+    let out = common::whirl(&["level1", f.to_str().unwrap(), "--speed", "4000", "--stage", "3:2000:0.3"]);
     assert_eq!(out.status.code(), Some(2));
 }

@@ -69,15 +69,11 @@ fn coulomb_interface_whirls_steadily_at_ms_over_ce_omega_n() {
 /// The command line gives the same, with the keys a user scripts against.
 #[test]
 fn limit_cycle_command_reports_frequency_and_amplitudes() {
-    let dir = std::env::temp_dir().join(format!("whirl-lc-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("lc");
     let f = dir.join("coulomb.toml");
     let text = std::fs::read_to_string(common::root().join("examples/friction/coulomb_tilting_disk.toml")).unwrap();
     std::fs::write(&f, text).unwrap();
-    let out =
-        std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["limit-cycle", f.to_str().unwrap(), "--speed", "12000", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&["limit-cycle", f.to_str().unwrap(), "--speed", "12000", "--json"]));
     assert!(v["frequency_hz"].as_f64().unwrap() > 0.0);
     assert!(v["interfaces"][0]["tilt_amplitude"].as_f64().unwrap() > 0.0);
     assert_eq!(v["interfaces"][0]["id"], "fit");
@@ -114,18 +110,13 @@ fn simulate_command_reports_the_limit_cycle() {
     let f = common::root().join("examples/friction/coulomb_tilting_disk.toml");
     let args =
         ["simulate", f.to_str().unwrap(), "--speed", "13500", "--duration", "1.2", "--initial", "2:ax=3e-4", "--initial-velocity", "2:ay=0.21", "--json"];
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&args));
     let lc = &v["limit_cycle"];
     common::assert_rel(lc["interfaces"][0]["tilt_amplitude"].as_f64().unwrap(), 2.0 / (3.0 * 709.0), 0.02, "a* from the command line");
     assert_eq!(lc["interfaces"][0]["id"], "fit");
     assert!(lc["frequency_hz"].as_f64().unwrap() > 100.0);
     // a bad initial condition is bad input
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--initial", "2:az=1"])
-        .output()
-        .unwrap();
+    let out = common::whirl(&["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--initial", "2:az=1"]);
     assert_eq!(out.status.code(), Some(2));
 }
 

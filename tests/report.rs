@@ -7,15 +7,13 @@ use std::process::Command;
 
 #[test]
 fn report_is_self_contained_and_renders_in_chromium() {
-    let dir = std::env::temp_dir().join(format!("whirl-report-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = common::Scratch::new("report");
+    let dir = scratch.path();
     let model = common::root().join("examples/jafri/single_disk_loose.toml");
     let fit = common::root().join("examples/fit/single_disk_loose.toml");
-    let out = Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["report", model.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--speeds", "0:15000:250", "--fit", fit.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = ["report", model.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--speeds", "0:15000:250", "--fit", fit.to_str().unwrap()];
+    let out = common::whirl(&report);
+    assert!(out.status.success(), "{}", common::stderr(&out));
     let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
     for id in ["model", "campbell", "stability", "critical-map", "response", "fit", "warnings"] {
         assert!(page.contains(&format!("<section id=\"{id}\">")), "section {id}");
@@ -28,14 +26,11 @@ fn report_is_self_contained_and_renders_in_chromium() {
 
     // a friction model still gets its report, the linear sections saying why they are missing
     let coulomb = common::root().join("examples/friction/coulomb_tilting_disk.toml");
-    let out = Command::new(env!("CARGO_BIN_EXE_whirl")).args(["report", coulomb.to_str().unwrap(), "--out", dir.to_str().unwrap()]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = common::whirl(&["report", coulomb.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
     assert!(std::fs::read_to_string(dir.join("report.html")).unwrap().contains("Not available for this model"));
     // put the first report back for the browser
-    let out = Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["report", model.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--speeds", "0:15000:250", "--fit", fit.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = common::whirl(&report);
     assert!(out.status.success());
 
     let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"].into_iter().find(|p| std::path::Path::new(p).exists());
@@ -67,10 +62,10 @@ fn report_is_self_contained_and_renders_in_chromium() {
         .arg(&url)
         .output()
         .unwrap();
-    assert!(out.status.success(), "chromium: {}", String::from_utf8_lossy(&out.stderr));
-    let dom = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "chromium: {}", common::stderr(&out));
+    let dom = common::stdout(&out);
     assert!(dom.contains("<section id=\"warnings\">") && dom.contains("Interference fit versus speed"), "the page loaded whole");
-    let log = String::from_utf8_lossy(&out.stderr);
+    let log = common::stderr(&out);
     for bad in ["ERROR:CONSOLE", "Uncaught", "Failed to load resource", "net::ERR_"] {
         assert!(!log.contains(bad), "chromium reported {bad}: {log}");
     }
@@ -81,6 +76,6 @@ fn report_is_self_contained_and_renders_in_chromium() {
         .arg(&url)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000, "a screenshot with something on it");
 }

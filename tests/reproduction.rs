@@ -2,17 +2,11 @@
 //! ch. VII: single-disk loose fit unstable at 5800 rpm), its independent re-check, the
 //! unreachable case, and the shipped App. C study files.
 mod common;
-use std::process::Command;
-
-fn whirl(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).current_dir(common::root()).output().unwrap()
-}
+use common::{Scratch, json, stderr, stdout, whirl};
 
 #[test]
 fn calibrate_single_disk_loose_to_5800_rpm() {
-    let out = whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--json"]));
     for key in ["moment_damping", "moment_stiffness", "threshold_rpm", "frequency_cpm"] {
         assert!(v.get(key).is_some(), "calibrate JSON lacks {key}");
     }
@@ -44,8 +38,8 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
 fn calibrate_with_an_unreachable_frequency_target_fails_and_says_why() {
     let out =
         whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "6-14", "--target-threshold", "5800", "--target-frequency", "3100"]);
-    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
-    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    let e = stderr(&out);
     assert!(e.contains("frequency target 3100 cpm not reached") && e.contains("closest"), "{e}");
     assert!(out.stdout.is_empty());
 }
@@ -68,18 +62,18 @@ fn calibrate_says_why_a_target_is_out_of_reach() {
         "1e7",
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let e = String::from_utf8_lossy(&out.stderr);
+    let e = stderr(&out);
     assert!(e.contains("stays stable") && e.contains("external damping"), "{e}");
     // a bearing is not an interface
     let out = whirl(&["calibrate", "examples/jafri/single_disk_loose.toml", "--connection", "coupling-end", "--target-threshold", "5800"]);
     assert_eq!(out.status.code(), Some(1));
-    let e = String::from_utf8_lossy(&out.stderr);
+    let e = stderr(&out);
     assert!(e.contains("it is a bearing") && e.contains("viscous [[interface]]"), "{e}");
 }
 
 #[test]
 fn app_c_study_files_run() {
-    let root = std::env::temp_dir().join(format!("whirl-study-{}", std::process::id()));
+    let root = Scratch::new("study");
     for (k, (base, study, n)) in [
         ("examples/jafri/single_disk_loose.toml", "examples/studies/single_disk_app_c.toml", 13),
         ("examples/jafri/two_disk_config3.toml", "examples/studies/two_disk_app_c.toml", 10),
@@ -92,9 +86,7 @@ fn app_c_study_files_run() {
         // a fresh folder per study, so that each study's files are its own
         let dir = root.join(k.to_string());
         std::fs::create_dir_all(&dir).unwrap();
-        let out = whirl(&["study", base, study, "--json", "--out", dir.to_str().unwrap()]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = json(&whirl(&["study", base, study, "--json", "--out", dir.to_str().unwrap()]));
         let cases = v["cases"].as_array().unwrap();
         assert_eq!(cases.len(), n);
         if study.contains("app_b") {
@@ -115,13 +107,12 @@ fn app_c_study_files_run() {
 
 #[test]
 fn study_errors_name_the_case() {
-    let dir = std::env::temp_dir().join(format!("whirl-study-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("study-bad");
     let f = dir.join("bad.toml");
     std::fs::write(&f, "[[case]]\nname = \"base\"\n\n[[case]]\nname = \"typo\"\nset = { \"shaft.0.elemnt.1.length\" = 2.0 }\n").unwrap();
     let out = whirl(&["study", "examples/jafri/single_disk_loose.toml", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    let e = String::from_utf8_lossy(&out.stderr);
+    let e = stderr(&out);
     assert!(e.contains("bad.toml:4:") && e.contains("case 'typo'") && e.contains("no key 'elemnt'"), "{e}");
 }
 

@@ -88,12 +88,7 @@ fn response_agrees_with_a_simulation_in_time() {
 #[test]
 fn response_command_reports_probes_and_peaks() {
     let f = common::root().join("examples/friswell_5_9_5.toml");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["response", f.to_str().unwrap(), "--unbalance", "3:1e-4:0", "--speeds", "0:8000:50", "--probes", "3", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::json(&common::whirl(&["response", f.to_str().unwrap(), "--unbalance", "3:1e-4:0", "--speeds", "0:8000:50", "--probes", "3", "--json"]));
     let p = &v["probes"][0];
     assert_eq!(p["station"], 3);
     for key in ["x_amplitude", "x_phase_deg", "y_amplitude", "y_phase_deg", "major_axis"] {
@@ -102,7 +97,7 @@ fn response_command_reports_probes_and_peaks() {
     assert!(v["amplitude"].as_str().unwrap().contains("zero-to-peak"));
     assert!(!v["peaks"].as_array().unwrap().is_empty());
     // no unbalance, or one on a missing station, is bad input
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl")).args(["response", f.to_str().unwrap(), "--unbalance", "99:1:0"]).output().unwrap();
+    let out = common::whirl(&["response", f.to_str().unwrap(), "--unbalance", "99:1:0"]);
     assert_eq!(out.status.code(), Some(2));
 }
 

@@ -69,19 +69,26 @@ fn gravity_sags_the_disk_by_mg_over_k() {
 /// JSON has the speed per sample and the probes, and the waterfall is written.
 #[test]
 fn run_up_on_the_command_line() {
-    let dir = std::env::temp_dir().join(format!("whirl-sim-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("sim");
     let f = common::root().join("examples/friction/coulomb_tilting_disk.toml");
     let w = dir.join("waterfall.svg");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["simulate", f.to_str().unwrap(), "--run-up", "1000:9000", "--duration", "1", "--unbalance", "2:1e-4:0", "--gravity", "--json"])
-        .args(["--waterfall-svg", w.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = common::whirl(&[
+        "simulate",
+        f.to_str().unwrap(),
+        "--run-up",
+        "1000:9000",
+        "--duration",
+        "1",
+        "--unbalance",
+        "2:1e-4:0",
+        "--gravity",
+        "--json",
+        "--waterfall-svg",
+        w.to_str().unwrap(),
+    ]);
+    let v = common::json(&out);
     // stderr is a pipe here, not a terminal: no progress bar
-    assert!(!String::from_utf8_lossy(&out.stderr).contains('\r'), "no progress bar off a terminal");
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(!common::stderr(&out).contains('\r'), "no progress bar off a terminal");
     let speed = v["speed"].as_array().unwrap();
     common::assert_rel(speed[0].as_f64().unwrap(), 1000.0, 1e-12, "start speed");
     common::assert_rel(speed[speed.len() - 1].as_f64().unwrap(), 9000.0, 1e-9, "end speed");
@@ -90,12 +97,9 @@ fn run_up_on_the_command_line() {
     let svg = std::fs::read_to_string(&w).unwrap();
     assert!(svg.contains("<polyline") && svg.contains("waterfall"));
     // a bad unbalance is bad input naming the flag
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--unbalance", "9:1e-4:0"])
-        .output()
-        .unwrap();
+    let out = common::whirl(&["simulate", f.to_str().unwrap(), "--speed", "1000", "--duration", "0.1", "--unbalance", "9:1e-4:0"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--unbalance"));
+    assert!(common::stderr(&out).contains("--unbalance"));
 }
 
 /// The README's worked example: the rotor run up through its first critical with an unbalance.

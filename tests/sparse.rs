@@ -173,7 +173,7 @@ fn followed_campbell_equals_fresh_dense_solves() {
     let mut followed = 0;
     for (name, m, amplitude) in models {
         let sys = System::new(&m).unwrap();
-        if sys.has_hysteresis() {
+        if sys.whirl_dependent() {
             continue;
         }
         let opt = ModalOptions { assembly: AssemblyOptions { undamped: false, amplitude }, ..Default::default() };

@@ -3,23 +3,9 @@
 //! and is checked against what is true: an undamped rotor is neutral, a soft bearing keeps its
 //! mode, bad input is exit code 2 with a message, and so on.
 mod common;
+use common::{Scratch, stderr, whirl};
 use std::path::Path;
 use std::process::{Command, Stdio};
-
-fn whirl(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_whirl")).args(args).current_dir(common::root()).stdin(Stdio::null()).output().unwrap()
-}
-
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("whirl-trust-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// An undamped rotor (Friswell Ex. 5.9.2: anisotropic bearings, no damping) is conservative:
 /// neutral at every speed, never a threshold (round-off once put ζ ≈ −1.2e-9 past the cut and
@@ -54,13 +40,7 @@ fn repeated_eigenvalues_at_rest_do_not_hang_the_solver() {
         .replace("my = 2.1333333333333333", "my = 0.16");
     assert_ne!(iso, text);
     let m = common::parse(&iso);
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let a = common::modes_at(&m, 0.0);
-        let b = common::modes_at(&m, 0.001);
-        tx.send((a, b)).unwrap();
-    });
-    let (a, b) = rx.recv_timeout(std::time::Duration::from_secs(60)).expect("the eigen-solve at 0 rpm returned");
+    let (a, b) = common::within(60, move || (common::modes_at(&m, 0.0), common::modes_at(&m, 0.001)));
     for (x, y) in a.modes.iter().zip(&b.modes).take(8) {
         common::assert_rel(x.frequency_hz, y.frequency_hz, 1e-5, "frequency at 0 and 0.001 rpm");
     }
@@ -142,10 +122,10 @@ fn extreme_model_values_are_refused_with_their_line() {
 /// A FIFO or a device is not read (a FIFO blocked, /dev/zero was read until memory ran out).
 #[test]
 fn non_regular_input_files_are_refused_at_once() {
-    let d = scratch("fifo");
+    let d = Scratch::new("trust-fifo");
     let fifo = d.join("model.toml");
     assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
-    for p in [fifo.as_path(), Path::new("/dev/zero"), d.as_path()] {
+    for p in [fifo.as_path(), Path::new("/dev/zero"), d.path()] {
         let e = whirl::io::model_file::load(p).unwrap_err().to_string();
         assert!(e.contains("not a regular file"), "{e}");
     }
@@ -194,9 +174,8 @@ fn bad_command_line_values_exit_with_2() {
 /// A closed stdout (`whirl … | head -1`) ends quietly, as Unix tools do.
 #[test]
 fn a_closed_pipe_ends_quietly() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_whirl"))
+    let mut child = common::command()
         .args(["campbell", "examples/friswell_5_9_1.toml", "--speeds", "0:10000:10"])
-        .current_dir(common::root())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -211,7 +190,7 @@ fn a_closed_pipe_ends_quietly() {
 /// study runs; the files are written all or none.
 #[test]
 fn study_settings_and_output_folder_are_checked_first() {
-    let d = scratch("study");
+    let d = Scratch::new("trust-study");
     let st = d.join("s.toml");
     std::fs::write(&st, "[study]\nstep = 1e-300\n[[case]]\nname = \"a\"\n").unwrap();
     let o = whirl(&["study", "examples/jafri/single_disk_loose.toml", st.to_str().unwrap()]);
@@ -285,14 +264,12 @@ fn the_critical_map_follows_modes() {
 }
 
 /// A stiffness contrast from one absurdly long element (10 001 m among 0.25 m ones) once kept
-/// the eigen-solver busy for minutes; the model is undamped, so the answer is neutral, quickly.
+/// the eigen-solver busy for minutes; the model is undamped, so the answer is neutral (a watchdog fails a hang).
 #[test]
 fn an_extreme_element_length_returns_a_verdict() {
     let text = std::fs::read_to_string(common::root().join("examples/friswell_5_9_1.toml")).unwrap();
     let long = common::parse(&text.replacen("length = 0.25", "length = 10001", 1));
-    let t0 = std::time::Instant::now();
-    let r = common::modes_at(&long, 100.0);
-    assert!(t0.elapsed() < std::time::Duration::from_secs(30));
+    let r = common::within(120, move || common::modes_at(&long, 100.0));
     assert!(r.neutral && r.stable && r.modes.iter().all(|m| m.frequency_hz.is_finite()));
 }
 

@@ -104,7 +104,7 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     // following pays over many close speeds; a short sweep solves each afresh, in parallel
-    if !sys.has_hysteresis() && speeds.len() >= FOLLOW_FROM_SPEEDS {
+    if !sys.whirl_dependent() && speeds.len() >= FOLLOW_FROM_SPEEDS {
         let band = Band::new(sys.m.pattern());
         if follow::pays(&band) {
             return followed(sys, speeds, n_modes, opt, &band, warnings);

@@ -90,10 +90,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let [ci] = nl[..] else {
         return Err(crate::Error::NoResult {
             analysis: "limit-cycle",
-            why: format!(
-                "the model has {} amplitude-dependent (coulomb or stick-slip) interfaces; the describing-function search handles exactly one",
-                nl.len()
-            ),
+            why: format!("the model has {} amplitude-dependent (friction) interfaces; the describing-function search handles exactly one", nl.len()),
         });
     };
     let (lo, hi) = set.a_range;

@@ -276,7 +276,7 @@ pub fn is_stuck(w: f64, spins: &[f64]) -> bool {
 /// Eigenvalues at `rpm` only. Cheaper than [`analyze`]; a model with hysteretic terms goes
 /// through [`analyze`]'s per-mode iteration.
 pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Spectrum> {
-    if sys.has_hysteresis() {
+    if sys.whirl_dependent() {
         let r = analyze(sys, rpm, opt)?;
         let mut roots: Vec<(f64, f64)> = r.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
         roots.extend(r.overdamped_roots.iter().map(|e| (e[0], e[1])));
@@ -295,7 +295,7 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
 /// more than [`solver::DENSE_UP_TO`] coordinates and no hysteretic terms (whose per-mode
 /// iteration solves the whole pencil).
 pub fn sparse_path(sys: &System) -> bool {
-    sys.n > solver::DENSE_UP_TO && !sys.has_hysteresis()
+    sys.n > solver::DENSE_UP_TO && !sys.whirl_dependent()
 }
 
 /// The eigenvalues of the `k` modes of smallest |λ| at `rpm` (the sparse solver,
@@ -323,7 +323,7 @@ pub fn lowest_with_vectors(sys: &System, rpm: f64, opt: ModalOptions, k: usize) 
 /// model with hysteretic terms (whose modes are iterated), for a root that is not a vibration
 /// mode, or when the inverse iteration fails its residual check: the caller then solves in full.
 pub fn mode_of_eigenvalue(sys: &System, rpm: f64, opt: ModalOptions, lambda: (f64, f64), scale: f64) -> crate::Result<Option<Mode>> {
-    if sys.has_hysteresis() {
+    if sys.whirl_dependent() {
         return Ok(None);
     }
     check_speed_value(rpm)?;
@@ -336,7 +336,10 @@ pub fn mode_of_eigenvalue(sys: &System, rpm: f64, opt: ModalOptions, lambda: (f6
 /// linearization (a pure Coulomb slider sticks: a rigid joint) needs an amplitude.
 fn check_linearizable(sys: &System, opt: ModalOptions) -> crate::Result<()> {
     if opt.assembly.amplitude.is_none() {
-        linearizable(sys.model(), "use `whirl limit-cycle` (amplitude-dependent), or model = \"stick-slip\" with a moment_stiffness for the stuck joint")?;
+        linearizable(
+            sys.model(),
+            "use `whirl limit-cycle` or `threshold --amplitude` (amplitude-dependent), or a friction law with a stiffness for the stuck joint (docs/model-format.md, friction interfaces)",
+        )?;
     }
     Ok(())
 }
@@ -501,7 +504,7 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
     let sol = match opt.lowest {
-        Some(k) if !sys.has_hysteresis() => {
+        Some(k) if !sys.whirl_dependent() => {
             let sol = lowest_vibrating(sys, rpm, opt, k)?;
             if sol.pairs.len() < sol.state_size / 2 {
                 warnings.push(format!(
@@ -518,7 +521,7 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     };
     let (indexed, mut roots, rigid) = indexed_modes_of(sys, &sol, rpm)?;
     let (mut modes, mut index): (Vec<Mode>, Vec<usize>) = indexed.into_iter().unzip();
-    if sys.has_hysteresis() && !opt.assembly.undamped {
+    if sys.whirl_dependent() && !opt.assembly.undamped {
         index.clear();
         let n = opt.lowest.unwrap_or(12).min(modes.len());
         let mut out = Vec::with_capacity(n);
@@ -557,12 +560,12 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
         modes.truncate(k.max(1));
         index.truncate(k.max(1));
     }
-    let neutral = !sys.has_hysteresis() && sys.conservative_at(rpm, opt.assembly);
+    let neutral = !sys.whirl_dependent() && sys.conservative_at(rpm, opt.assembly);
     if neutral {
         modes.iter_mut().for_each(neutralize);
     }
     // (iterated modes come from a pencil each: two of them alike are no repeated eigenvalue)
-    if !sys.has_hysteresis() {
+    if !sys.whirl_dependent() {
         mark_repeated(&mut modes);
     }
     let vectors = if keep_vectors { index.iter().map(|&i| sol.pairs[i].vector()).collect() } else { Vec::new() };

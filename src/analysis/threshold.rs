@@ -373,7 +373,7 @@ pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64
         return Err(crate::Error::invalid(
             "amplitude",
             format!("{} amplitudes", amplitudes.len()),
-            "a model with a friction interface (model = \"coulomb\" or \"stick-slip\"); this one's threshold does not depend on an amplitude",
+            "a model with an amplitude-dependent (friction) interface; this one's threshold does not depend on an amplitude",
         ));
     }
     amplitudes

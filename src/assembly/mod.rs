@@ -265,9 +265,9 @@ impl System {
         &self.model
     }
 
-    /// Whether the model has whirl-frequency-dependent (hysteretic) terms that need per-mode
-    /// iteration.
-    pub fn has_hysteresis(&self) -> bool {
+    /// Whether the model has whirl-frequency-dependent terms (a hysteretic interface, a shaft
+    /// loss factor) that need per-mode iteration.
+    pub fn whirl_dependent(&self) -> bool {
         !self.loss_factors.is_empty() || self.model.connections.iter().any(|c| c.law.whirl_dependent())
     }
 
@@ -329,11 +329,6 @@ impl System {
     /// [`slip_rate`].
     pub fn at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> Matrices {
         self.assemble(rpm, opt, Some(whirl_rad)).to_dense()
-    }
-
-    /// [`System::at_whirl`] over the sparse pattern.
-    pub fn sparse_at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> SparseMatrices {
-        self.assemble(rpm, opt, Some(whirl_rad))
     }
 
     fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> SparseMatrices {

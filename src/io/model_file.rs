@@ -704,11 +704,7 @@ impl<'a> Reader<'a> {
             if let Some(b) = r.bore.as_ref().filter(|_| bore >= od_v) {
                 return self.err(b.span(), "bore must be smaller than od");
             }
-            let m = self.material(mat)?;
-            // m = ρ π (D² − d²)/4 w, Ip = m (D² + d²)/8, It = Ip/2 + m w²/12
-            let mass = m.rho * std::f64::consts::PI * (od_v * od_v - bore * bore) / 4.0 * w_v;
-            let ip = mass * (od_v * od_v + bore * bore) / 8.0;
-            DiskSpec { mass, ip, it: ip / 2.0 + mass * w_v * w_v / 12.0, od: Some(od_v), width: Some(w_v) }
+            DiskSpec::by_geometry(od_v, bore, w_v, &self.material(mat)?)
         } else {
             let mass = match (&r.mass, &r.weight) {
                 (Some(m), None) => f.nonneg(m, "mass", Q::Mass)?,

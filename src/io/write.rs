@@ -9,8 +9,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> crate::Error {
-    crate::Error::Io { path: path.to_path_buf(), message: e.to_string() }
+fn io_err(path: &Path, e: std::io::Error) -> crate::Error {
+    crate::Error::Io { path: path.to_path_buf(), source: e }
 }
 
 /// Whether `path` should be written in place (stdout, a device, a FIFO) rather than replaced.
@@ -25,7 +25,7 @@ fn folder(path: &Path) -> crate::Result<PathBuf> {
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
-        return Err(io_err(path, format!("the folder {} does not exist; create it first", dir.display())));
+        return Err(crate::Error::io(path, std::io::ErrorKind::NotFound, format!("the folder {} does not exist; create it first", dir.display())));
     }
     Ok(dir)
 }
@@ -58,7 +58,7 @@ fn stage(path: &Path, text: &str) -> crate::Result<Staged> {
             Err(e) => return Err(io_err(path, e)),
         }
     }
-    Err(io_err(path, "could not create a unique temporary file beside it"))
+    Err(crate::Error::io(path, std::io::ErrorKind::AlreadyExists, "could not create a unique temporary file beside it"))
 }
 
 fn commit(s: Staged) -> crate::Result<()> {

@@ -139,6 +139,14 @@ impl DiskSpec {
     pub fn point_mass(mass: f64) -> DiskSpec {
         DiskSpec { mass, ip: 0.0, it: 0.0, od: None, width: None }
     }
+
+    /// A solid disk (a tube) of outer diameter `od`, bore `bore` and axial width `width` (m):
+    /// `m = ρ π (D² − d²) w / 4`, `Ip = m (D² + d²)/8`, `It = Ip/2 + m w²/12`.
+    pub fn by_geometry(od: f64, bore: f64, width: f64, material: &Material) -> DiskSpec {
+        let mass = material.rho * std::f64::consts::PI * (od * od - bore * bore) / 4.0 * width;
+        let ip = mass * (od * od + bore * bore) / 8.0;
+        DiskSpec { mass, ip, it: ip / 2.0 + mass * width * width / 12.0, od: Some(od), width: Some(width) }
+    }
 }
 
 /// Builds a [`Model`] step by step (see the module docs for an example).

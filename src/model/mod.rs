@@ -168,7 +168,7 @@ impl Model {
                         return Err(crate::Error::OutsideTable {
                             speed_rpm: rpm,
                             connection: c.name.clone(),
-                            kind: c.kind,
+                            kind: c.kind.as_str(),
                             coefficient: coef,
                             range_rpm: (lo, hi),
                         });

@@ -2,8 +2,10 @@
 //! can be had without shipping a file per size.
 
 use crate::Model;
+use crate::model::law::Tabulated;
+use crate::model::{DiskSpec, ElementSpec, Material, ModelBuilder, ShaftSpec, SpeedTable};
 
-/// The uniform shaft of the README's scale table and `bench/ross_compare.py`: a 1.5 m steel
+/// The uniform shaft of the scale benchmark and `bench/ross_compare.py`: a 1.5 m steel
 /// shaft of 50 mm diameter (ρ = 7810 kg/m³, E = 211 GPa, G = 81.2 GPa; Friswell et al. 2010,
 /// Example 5.9.1's material) in `n_elements` Timoshenko elements, Example 5.9.1's two disks
 /// (70 mm wide, 50 mm bore, OD 280 mm and 350 mm) at stations `n/3 + 1` and `2n/3 + 1`, and
@@ -14,52 +16,15 @@ pub fn uniform_shaft(n_elements: usize) -> crate::Result<Model> {
         return Err(crate::Error::invalid("n_elements", n_elements.to_string(), "from 3 to 10000 elements"));
     }
     let n = n_elements;
-    let text = format!(
-        r#"units = "si"
-title = "uniform shaft, {n} elements, two disks, two damped bearings"
-[[material]]
-name = "steel"
-density = 7810.0
-e = 211e9
-g = 81.2e9
-[[shaft]]
-name = "rotor"
-  [[shaft.element]]
-  length = {l:?}
-  od = 0.05
-  material = "steel"
-  repeat = {n}
-[[disk]]
-station = {d1}
-od = 0.28
-bore = 0.05
-width = 0.07
-material = "steel"
-[[disk]]
-station = {d2}
-od = 0.35
-bore = 0.05
-width = 0.07
-material = "steel"
-[[bearing]]
-name = "left"
-stations = [1, 0]
-kxx = 1e6
-kyy = 0.8e6
-cxx = 100.0
-cyy = 100.0
-[[bearing]]
-name = "right"
-stations = [{last}, 0]
-kxx = 1e6
-kyy = 0.8e6
-cxx = 100.0
-cyy = 100.0
-"#,
-        l = 1.5 / n as f64,
-        d1 = n / 3 + 1,
-        d2 = 2 * n / 3 + 1,
-        last = n + 1
-    );
-    Ok(crate::io::model_file::parse(std::path::Path::new("uniform_shaft.toml"), &text)?)
+    let steel = Material { name: "steel".into(), rho: 7810.0, e: 211e9, g: 81.2e9 };
+    let mut b = ModelBuilder::new(&format!("uniform shaft, {n} elements, two disks, two damped bearings"));
+    b.shaft(ShaftSpec::rotating("rotor"));
+    b.element(ElementSpec { repeat: n, ..ElementSpec::tube(1.5 / n as f64, 0.05, 0.0, &steel) })?;
+    b.disk(n / 3 + 1, DiskSpec::by_geometry(0.28, 0.05, 0.07, &steel))?;
+    b.disk(2 * n / 3 + 1, DiskSpec::by_geometry(0.35, 0.05, 0.07, &steel))?;
+    let mut bearing = Tabulated::isotropic(1e6, 100.0);
+    bearing.k[1][1] = Some(SpeedTable::Constant(0.8e6));
+    b.bearing("left", 1, 0, bearing.clone())?;
+    b.bearing("right", n + 1, 0, bearing)?;
+    b.build()
 }

@@ -1,5 +1,7 @@
 #![allow(dead_code)]
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use whirl::Model;
 use whirl::analysis::modes::{self, ModalResult};
@@ -7,6 +9,82 @@ use whirl::assembly::System;
 
 pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The whirl binary, run from the repository root: for the cases that need pipes, environment
+/// variables or a spawned child (the others use [`whirl`]).
+pub fn command() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_whirl"));
+    c.current_dir(root());
+    c
+}
+
+/// `whirl ARGS` from the repository root, stdin closed, its output captured.
+pub fn whirl(args: &[&str]) -> Output {
+    command().args(args).stdin(Stdio::null()).output().unwrap_or_else(|e| panic!("cannot run whirl {args:?}: {e}"))
+}
+
+/// What a run printed on stdout (lossy UTF-8).
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// What a run printed on stderr (lossy UTF-8).
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The JSON a successful run printed (a failed run fails the test with its stderr).
+pub fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "whirl failed ({}): {}", o.status, stderr(o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("whirl printed no JSON ({e}): {}", stdout(o)))
+}
+
+/// A fresh, empty folder of its own for one test, removed when dropped (also when the test
+/// panics).
+pub struct Scratch {
+    path: PathBuf,
+}
+
+static SCRATCH_COUNT: AtomicUsize = AtomicUsize::new(0);
+
+impl Scratch {
+    /// `<temp>/whirl-NAME-PID-N`, N counting the folders of this test process.
+    pub fn new(name: &str) -> Scratch {
+        let n = SCRATCH_COUNT.fetch_add(1, Ordering::Relaxed);
+        let path = std::env::temp_dir().join(format!("whirl-{name}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        std::fs::create_dir_all(&path).unwrap_or_else(|e| panic!("cannot create {}: {e}", path.display()));
+        Scratch { path }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn join(&self, p: impl AsRef<Path>) -> PathBuf {
+        self.path.join(p)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.path);
+    }
+}
+
+/// `f()` on a thread of its own, failing the test if no answer comes within `secs` seconds: a
+/// watchdog for a hang, not a timing assertion (a hung thread ends with the test process).
+pub fn within<T: Send + 'static>(secs: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    match rx.recv_timeout(std::time::Duration::from_secs(secs)) {
+        Ok(v) => v,
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => panic!("no answer within {secs} s (a hang)"),
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => panic!("the computation panicked"),
+    }
 }
 
 pub fn load(rel: &str) -> Model {

@@ -21,8 +21,6 @@
 //! linearization; the linear analyses need an amplitude, or the stick–slip law of
 //! [`super::StickSlipInterface`], whose elastic spring is the stuck joint.
 
-use std::any::Any;
-
 use super::{
     Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
 };
@@ -99,9 +97,5 @@ impl ConnectionLaw for CoulombInterface {
         ft.stiffness[3][2] = -w * jyy;
         ft.stiffness[3][3] = w * jxy;
         ft
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }

@@ -8,8 +8,6 @@
 //! iterate each mode on its own Ω ([`crate::analysis::modes::analyze`]). `|Ω − ω|` is floored at
 //! 1e-6 |Ω| (and 1e-12 rad/s), so that a mode exactly at its synchronous point stays finite.
 
-use std::any::Any;
-
 use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
 
 /// Hysteretic interface coefficients, SI.
@@ -45,9 +43,5 @@ impl ConnectionLaw for HystereticInterface {
 
     fn whirl_dependent(&self) -> bool {
         self.hysteretic_damping > 0.0
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }

@@ -17,7 +17,6 @@
 //! (θy = dx/dz, θx = −dy/dz). Adding a law is one file in this folder that implements the trait,
 //! plus its section in the model-file reader ([`crate::io::model_file`]).
 
-use std::any::Any;
 use std::fmt::Debug;
 
 use super::table::SpeedTable;
@@ -138,8 +137,18 @@ pub trait ConnectionLaw: Debug + Send + Sync {
         ForceTangent { force, stiffness: co.k, damping: co.c }
     }
 
-    /// The law as `Any`, so that a tool that edits one kind of law (calibration) can find it.
-    fn as_any(&self) -> &dyn Any;
+    /// The rotating moment damping C and moment stiffness K of a law that has them as its own
+    /// parameters (`(C, K)`, SI), which a calibration to a measured threshold may set; `None` for
+    /// a law whose moments are not such a pair.
+    fn moment_coefficients(&self) -> Option<(f64, f64)> {
+        None
+    }
+
+    /// The same law with moment damping `c` and moment stiffness `k` (SI), for a law that has
+    /// [`ConnectionLaw::moment_coefficients`].
+    fn with_moment_coefficients(&self, _c: f64, _k: f64) -> Option<std::sync::Arc<dyn ConnectionLaw>> {
+        None
+    }
 }
 
 /// The common part of an interface law: translational stiffness and damping `kt`, `ct` on x and

@@ -19,8 +19,6 @@
 //! and the slider moves to `x − e`. Exact for any step in the stuck and the steadily slipping
 //! state; its tangent is `k_j I` (stuck) or `k_j (a_s/|e*|)(I − êêᵀ)` (slipping).
 
-use std::any::Any;
-
 use super::{
     Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
 };
@@ -120,10 +118,6 @@ impl ConnectionLaw for StickSlipInterface {
             }
         }
         ft
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }
 

@@ -2,8 +2,6 @@
 //! or a table versus speed (Jafri 2007, eq. 60: the Kxx … Kayay and Cxx … Cayay of a general
 //! connection). Bearings use its translational 2×2 part, supports with mass its diagonal.
 
-use std::any::Any;
-
 use super::{Coefficients, ConnectionLaw, LinearContext};
 use crate::model::connection::AXES;
 use crate::model::table::SpeedTable;
@@ -61,9 +59,5 @@ impl ConnectionLaw for Tabulated {
             }
         }
         out
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }

@@ -11,8 +11,6 @@
 //! Tables 1–5). Its work per cycle (eq. 21) is negative for forward whirl below the spin: the
 //! source of the instability above the first forward critical speed.
 
-use std::any::Any;
-
 use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
 
 /// Viscous interface coefficients, SI.
@@ -41,7 +39,11 @@ impl ConnectionLaw for ViscousInterface {
         co
     }
 
-    fn as_any(&self) -> &dyn Any {
-        self
+    fn moment_coefficients(&self) -> Option<(f64, f64)> {
+        Some((self.moment_damping, self.moment_stiffness))
+    }
+
+    fn with_moment_coefficients(&self, c: f64, k: f64) -> Option<std::sync::Arc<dyn ConnectionLaw>> {
+        Some(std::sync::Arc::new(ViscousInterface { moment_damping: c, moment_stiffness: k, ..self.clone() }))
     }
 }
