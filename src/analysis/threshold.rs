@@ -401,8 +401,65 @@ pub fn threshold(sys: &System, set: &ThresholdSettings) -> crate::Result<Thresho
     search(sys, set, modes::sparse_path(sys))
 }
 
+/// The search of the module docs, in its phases: the scan grid, the scan (with the fast path's
+/// full-spectrum checks), then either the least-stable mode of a stable range or the root and
+/// the unstable mode.
 fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Threshold> {
-    let (lo, hi, step, opt) = (set.lo, set.hi, set.step, set.modal);
+    let speeds = scan_grid(set)?;
+    let fmax = set.max_frequency_hz.unwrap_or(10.0 * set.hi / 60.0);
+    if !(fmax > 0.0 && fmax.is_finite()) {
+        return Err(crate::Error::InvalidArgument {
+            name: "max_frequency_hz".into(),
+            value: crate::io::num(fmax),
+            expected: "a positive frequency in Hz".into(),
+        });
+    }
+    let mut warnings = sys.model().check_range(set.lo, set.hi)?;
+    let mut scan = scan(sys, &speeds, set.modal, fast)?;
+    if !scan.checked {
+        warnings.push(format!(
+            "the model has {} coordinates: the threshold is that of the {TRACKED} lowest modes (the sparse solver), without the full-spectrum \
+             checks made up to {FULL_CHECK_LIMIT} coordinates",
+            sys.n
+        ));
+    }
+    let mut out = Threshold {
+        threshold_rpm: None,
+        unstable_mode: None,
+        unstable_at_start: false,
+        range_rpm: [set.lo, set.hi],
+        scan_step_rpm: set.step,
+        scan_speeds_rpm: speeds.clone(),
+        scan_min_damping_ratio: scan.margins.iter().map(|x| -x.0).collect(),
+        least_stable_at_end: None,
+        max_frequency_hz: fmax,
+        neutral: scan.margins.iter().all(|x| x.1),
+        evaluations: 0,
+        warnings,
+    };
+    let Some(kb) = scan.margins.iter().position(|x| x.0 > 0.0) else {
+        out.least_stable_at_end = least_stable_at_end(sys, set, &scan, fmax)?;
+        out.evaluations = scan.evaluations + 1;
+        return Ok(out);
+    };
+    out.unstable_at_start = kb == 0;
+    let Some(root) = refine_root(sys, set, &mut scan, kb)? else { return threshold_full_spectrum(sys, set) };
+    // on the fast path, no mode of the full spectrum may be unstable just below the root
+    if scan.fast && scan.checked && root > set.lo {
+        scan.evaluations += 1;
+        if instability(sys, (root - (1e-4 * set.step).max(1e-3)).max(set.lo), set.modal)?.0 > 0.0 {
+            return threshold_full_spectrum(sys, set);
+        }
+    }
+    out.unstable_mode = unstable_mode(sys, set, &scan, root)?;
+    out.threshold_rpm = Some(root);
+    out.evaluations = scan.evaluations + 2;
+    Ok(out)
+}
+
+/// The scan speeds of a checked range and step: `lo`, `lo + step`, … and `hi`.
+fn scan_grid(set: &ThresholdSettings) -> crate::Result<Vec<f64>> {
+    let (lo, hi, step) = (set.lo, set.hi, set.step);
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
         return Err(crate::Error::InvalidArgument {
             name: "range".into(),
@@ -417,178 +474,164 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
             expected: format!("need a positive, finite scan step with at most 100000 steps over {lo}..{hi} rpm"),
         });
     }
-    let mut warnings = sys.model().check_range(lo, hi)?;
     let n = ((hi - lo) / step).ceil() as usize;
-    let speeds: Vec<f64> = (0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect();
-    let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(&speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
-    let mut fast = fast;
-    let mut evaluations = speeds.len();
+    Ok((0..=n).map(|k| (lo + k as f64 * step).min(hi)).collect())
+}
+
+/// The margins over the scan grid and what the fast path's checks established.
+struct Scan {
+    speeds: Vec<f64>,
+    /// `u(Ω)` and neutrality at each scan speed
+    margins: Vec<(f64, bool)>,
+    /// the margins are the tracked modes' (the fast path, its checks agreeing with it)
+    fast: bool,
+    /// the fast path made its full-spectrum checks (always true off the fast path)
+    checked: bool,
+    /// the state-matrix norm of the last full check, for the bracket's round-off allowance
+    bracket_scale: Option<f64>,
+    /// the full spectrum at the end of the range, when the checks made there agreed
+    end_spectrum: Option<modes::Spectrum>,
+    /// eigen-solves so far
+    evaluations: usize,
+}
+
+/// The scan: on the fast path the tracked modes at every speed, then the full-spectrum checks
+/// at the ends, every [`FULL_CHECK_EVERY`]-th speed and the bracket (those the scan made itself
+/// are not made again); the first disagreement in sign sends the scan to the full spectrum.
+fn scan(sys: &System, speeds: &[f64], opt: ModalOptions, fast: bool) -> crate::Result<Scan> {
+    let full_scan = || -> crate::Result<Vec<(f64, bool)>> { par_map(speeds, |&r| instability(sys, r, opt)).into_iter().collect() };
     let checked = !fast || sys.n <= FULL_CHECK_LIMIT;
-    let (mut scan, mut made): (Vec<(f64, bool)>, Vec<Option<FullCheck>>) =
-        if fast { tracked_scan(sys, &speeds, opt, checked)?.into_iter().map(|s| (s.tracked, s.full)).unzip() } else { (full_scan()?, Vec::new()) };
-    // the full-spectrum checks of the fast path: the ends, every FULL_CHECK_EVERY-th speed and
-    // the bracket (those the scan made itself are not made again); the first disagreement in
-    // sign sends the search to the full spectrum
-    let mut bracket_scale = None;
-    if !checked {
-        warnings.push(format!(
-            "the model has {} coordinates: the threshold is that of the {TRACKED} lowest modes (the sparse solver), without the full-spectrum \
-             checks made up to {FULL_CHECK_LIMIT} coordinates",
-            sys.n
-        ));
-    }
-    // the modal solves that report the unstable or least-stable mode
-    let report_opt = if checked { opt } else { ModalOptions { lowest: Some(TRACKED), ..opt } };
-    // the full spectrum at the end of the range, when the checks made there agreed
-    let mut end_spectrum = None;
-    if fast && checked {
-        let kb = scan.iter().position(|x| x.0 > 0.0);
-        let last = kb.unwrap_or(speeds.len() - 1);
-        let ends = match kb {
-            Some(kb) => vec![kb, kb.saturating_sub(1)],
-            None => vec![last],
-        };
-        let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain(ends).collect();
-        at.sort_unstable();
-        at.dedup();
-        made.resize(speeds.len(), None);
-        let missing: Vec<usize> = at.iter().copied().filter(|&i| made[i].is_none()).collect();
-        let computed = par_map(&missing, |&i| -> crate::Result<FullCheck> {
-            let sp = modes::eigenvalues(sys, speeds[i], opt)?;
-            Ok((margin_of(sys, speeds[i], opt, sp.clone(), Against::Allowance(None)).0, sp))
-        });
-        for (&i, c) in missing.iter().zip(computed) {
-            made[i] = Some(c?);
-        }
-        evaluations += at.len();
-        let full: Vec<&FullCheck> = at.iter().filter_map(|&i| made[i].as_ref()).collect();
-        if at.iter().zip(&full).any(|(&i, f)| (f.0 > 0.0) != (scan[i].0 > 0.0)) {
-            fast = false;
-            scan = full_scan()?;
-            evaluations += speeds.len();
-        } else {
-            bracket_scale = full.last().map(|f| f.1.scale);
-            // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
-            if at.last() == Some(&(speeds.len() - 1)) {
-                end_spectrum = full.last().map(|f| f.1.clone()).filter(|sp| !sp.neutral);
-            }
-        }
-    }
-    let u: Vec<f64> = scan.iter().map(|x| x.0).collect();
-    let fmax = set.max_frequency_hz.unwrap_or(10.0 * hi / 60.0);
-    if !(fmax > 0.0 && fmax.is_finite()) {
-        return Err(crate::Error::InvalidArgument {
-            name: "max_frequency_hz".into(),
-            value: crate::io::num(fmax),
-            expected: "a positive frequency in Hz".into(),
-        });
-    }
-    let mut out = Threshold {
-        threshold_rpm: None,
-        unstable_mode: None,
-        unstable_at_start: false,
-        range_rpm: [lo, hi],
-        scan_step_rpm: step,
-        scan_speeds_rpm: speeds.clone(),
-        scan_min_damping_ratio: u.iter().map(|x| -x).collect(),
-        least_stable_at_end: None,
-        max_frequency_hz: fmax,
-        neutral: scan.iter().all(|x| x.1),
-        evaluations: 0,
-        warnings,
-    };
-    let Some(kb) = u.iter().position(|&x| x > 0.0) else {
-        let least =
-            |r: &modes::ModalResult| r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned();
-        // on the checked fast path the full check at the end has every eigenvalue: the
-        // least-stable vibration mode below fmax among them gets its shape by inverse iteration
-        // (a dense solve with every vector otherwise)
-        let vibrates = |&&(s, w): &&(f64, f64)| w / (2.0 * std::f64::consts::PI) <= fmax && modes::is_vibration(s, w);
-        let from_full = match end_spectrum {
-            Some(sp) => match sp.roots.iter().filter(vibrates).min_by(|a, b| modes::damping_ratio(a.0, a.1).total_cmp(&modes::damping_ratio(b.0, b.1))) {
-                Some(&root) => modes::mode_of_eigenvalue(sys, hi, opt, root, sp.scale)?,
-                None => None,
-            },
-            None => None,
-        };
-        out.least_stable_at_end = match from_full {
-            Some(m) => Some(m),
-            None => least(&modes::analyze(sys, hi, report_opt)?),
-        };
-        out.evaluations = evaluations + 1;
+    let mut out = Scan { speeds: speeds.to_vec(), margins: Vec::new(), fast, checked, bracket_scale: None, end_spectrum: None, evaluations: speeds.len() };
+    if !fast {
+        out.margins = full_scan()?;
         return Ok(out);
+    }
+    let (margins, mut made): (Vec<(f64, bool)>, Vec<Option<FullCheck>>) =
+        tracked_scan(sys, speeds, opt, checked)?.into_iter().map(|s| (s.tracked, s.full)).unzip();
+    out.margins = margins;
+    if !checked {
+        return Ok(out);
+    }
+    let kb = out.margins.iter().position(|x| x.0 > 0.0);
+    let last = kb.unwrap_or(speeds.len() - 1);
+    let ends = match kb {
+        Some(kb) => vec![kb, kb.saturating_sub(1)],
+        None => vec![last],
     };
-    let root = if kb == 0 {
-        out.unstable_at_start = true;
-        lo
+    let mut at: Vec<usize> = (0..=last).step_by(FULL_CHECK_EVERY).chain(ends).collect();
+    at.sort_unstable();
+    at.dedup();
+    made.resize(speeds.len(), None);
+    let missing: Vec<usize> = at.iter().copied().filter(|&i| made[i].is_none()).collect();
+    let computed = par_map(&missing, |&i| -> crate::Result<FullCheck> {
+        let sp = modes::eigenvalues(sys, speeds[i], opt)?;
+        Ok((margin_of(sys, speeds[i], opt, sp.clone(), Against::Allowance(None)).0, sp))
+    });
+    for (&i, c) in missing.iter().zip(computed) {
+        made[i] = Some(c?);
+    }
+    out.evaluations += at.len();
+    let full: Vec<&FullCheck> = at.iter().filter_map(|&i| made[i].as_ref()).collect();
+    if at.iter().zip(&full).any(|(&i, f)| (f.0 > 0.0) != (out.margins[i].0 > 0.0)) {
+        out.fast = false;
+        out.margins = full_scan()?;
+        out.evaluations += speeds.len();
     } else {
-        let (a, b) = (speeds[kb - 1], speeds[kb]);
-        let (fa, fb) = (u[kb - 1], u[kb]);
-        if fa >= 0.0 {
-            a
-        } else {
-            let margin = |x: f64, against: Against| {
-                if fast {
-                    tracked_instability(sys, x, opt, against)
-                } else {
-                    let sp = modes::eigenvalues(sys, x, opt)?;
-                    Ok(margin_of(sys, x, opt, sp, against))
-                }
-                .map(|r| r.0)
-            };
-            // on the checked fast path the bracket's ends are re-evaluated with the full solve's
-            // allowance (unchecked, the scan's values already are the tracked margins)
-            let rescaled = fast && bracket_scale.is_some();
-            let (fa, fb) = if rescaled { (margin(a, Against::Allowance(bracket_scale))?, margin(b, Against::Allowance(bracket_scale))?) } else { (fa, fb) };
-            if rescaled {
-                evaluations += 2;
-                if !(fa < 0.0 && fb > 0.0) {
-                    return threshold_full_spectrum(sys, set);
-                }
-            }
-            // the verdict's bracket holds beyond the allowance; the root is that of ζ = 0 when the
-            // bracket holds without it too (it does unless the lower end is within the allowance
-            // of ζ = 0, where the allowance's own root is the best the eigenvalues can tell)
-            let (za, zb) = (margin(a, Against::Zero)?, margin(b, Against::Zero)?);
-            evaluations += 2;
-            let against = if za < 0.0 && zb > 0.0 { Against::Zero } else { Against::Allowance(bracket_scale) };
-            let (fa, fb) = if let Against::Zero = against { (za, zb) } else { (fa, fb) };
-            let ((a, b), n) = crate::root::illinois(|x| margin(x, against), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
-            evaluations += n;
-            0.5 * (a + b)
-        }
-    };
-    // on the fast path, no mode of the full spectrum may be unstable just below the root
-    if fast && checked && root > lo {
-        evaluations += 1;
-        if instability(sys, (root - (1e-4 * step).max(1e-3)).max(lo), opt)?.0 > 0.0 {
-            return threshold_full_spectrum(sys, set);
+        out.bracket_scale = full.last().map(|f| f.1.scale);
+        // (a neutral model's modes are all ζ = 0: the full solve reports them in order)
+        if at.last() == Some(&(speeds.len() - 1)) {
+            out.end_spectrum = full.last().map(|f| f.1.clone()).filter(|sp| !sp.neutral);
         }
     }
-    // the unstable mode just above the threshold, and the same mode just below, by MAC
-    let h = (1e-4 * step).max(1e-3);
-    let (up, down) = ((root + h).min(hi), (root - h).max(lo));
-    // on the fast path the root is a zero of the tracked modes' margin (and the full check just
-    // below it saw no other mode unstable): the unstable mode is one of them, from their solve
-    let report_opt = if fast { ModalOptions { lowest: Some(TRACKED), ..opt } } else { report_opt };
+    Ok(out)
+}
+
+/// The least-stable mode below `fmax` at the end of a stable range. On the checked fast path
+/// the full check at the end has every eigenvalue: the least-stable vibration mode below fmax
+/// among them gets its shape by inverse iteration (a dense solve with every vector otherwise).
+fn least_stable_at_end(sys: &System, set: &ThresholdSettings, scan: &Scan, fmax: f64) -> crate::Result<Option<Mode>> {
+    let (hi, opt) = (set.hi, set.modal);
+    let vibrates = |&&(s, w): &&(f64, f64)| w / (2.0 * std::f64::consts::PI) <= fmax && modes::is_vibration(s, w);
+    if let Some(sp) = &scan.end_spectrum
+        && let Some(&root) = sp.roots.iter().filter(vibrates).min_by(|a, b| modes::damping_ratio(a.0, a.1).total_cmp(&modes::damping_ratio(b.0, b.1)))
+        && let Some(m) = modes::mode_of_eigenvalue(sys, hi, opt, root, sp.scale)?
+    {
+        return Ok(Some(m));
+    }
+    let report_opt = if scan.checked { opt } else { ModalOptions { lowest: Some(TRACKED), ..opt } };
+    let r = modes::analyze(sys, hi, report_opt)?;
+    Ok(r.modes.iter().filter(|m| m.frequency_hz <= fmax).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)).cloned())
+}
+
+/// The threshold inside the scan's first unstable interval, ending at scan index `kb` (module
+/// docs: the verdict's bracket, then the root of ζ = 0 beyond the allowance); `None` when the
+/// fast path's bracket does not hold on the full solve's allowance, so that the search is to be
+/// made on the full spectrum.
+fn refine_root(sys: &System, set: &ThresholdSettings, scan: &mut Scan, kb: usize) -> crate::Result<Option<f64>> {
+    if kb == 0 {
+        return Ok(Some(set.lo));
+    }
+    let (a, b) = (scan.speeds[kb - 1], scan.speeds[kb]);
+    let (fa, fb) = (scan.margins[kb - 1].0, scan.margins[kb].0);
+    if fa >= 0.0 {
+        return Ok(Some(a));
+    }
+    let (fast, opt, bracket_scale) = (scan.fast, set.modal, scan.bracket_scale);
+    let margin = |x: f64, against: Against| {
+        if fast {
+            tracked_instability(sys, x, opt, against)
+        } else {
+            let sp = modes::eigenvalues(sys, x, opt)?;
+            Ok(margin_of(sys, x, opt, sp, against))
+        }
+        .map(|r| r.0)
+    };
+    // on the checked fast path the bracket's ends are re-evaluated with the full solve's
+    // allowance (unchecked, the scan's values already are the tracked margins)
+    let rescaled = fast && bracket_scale.is_some();
+    let (fa, fb) = if rescaled { (margin(a, Against::Allowance(bracket_scale))?, margin(b, Against::Allowance(bracket_scale))?) } else { (fa, fb) };
+    if rescaled {
+        scan.evaluations += 2;
+        if !(fa < 0.0 && fb > 0.0) {
+            return Ok(None);
+        }
+    }
+    // the verdict's bracket holds beyond the allowance; the root is that of ζ = 0 when the
+    // bracket holds without it too (it does unless the lower end is within the allowance of
+    // ζ = 0, where the allowance's own root is the best the eigenvalues can tell)
+    let (za, zb) = (margin(a, Against::Zero)?, margin(b, Against::Zero)?);
+    scan.evaluations += 2;
+    let against = if za < 0.0 && zb > 0.0 { Against::Zero } else { Against::Allowance(bracket_scale) };
+    let (fa, fb) = if let Against::Zero = against { (za, zb) } else { (fa, fb) };
+    let ((a, b), n) = crate::root::illinois(|x| margin(x, against), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
+    scan.evaluations += n;
+    Ok(Some(0.5 * (a + b)))
+}
+
+/// The unstable mode just above the threshold `root`, with its damping slope from the same mode
+/// just below (by MAC). On the fast path the root is a zero of the tracked modes' margin (and
+/// the full check just below it saw no other mode unstable): the unstable mode is one of them,
+/// from their solve.
+fn unstable_mode(sys: &System, set: &ThresholdSettings, scan: &Scan, root: f64) -> crate::Result<Option<UnstableMode>> {
+    let opt = set.modal;
+    let h = (1e-4 * set.step).max(1e-3);
+    let (up, down) = ((root + h).min(set.hi), (root - h).max(set.lo));
+    let report_opt = if scan.fast || !scan.checked { ModalOptions { lowest: Some(TRACKED), ..opt } } else { opt };
     let above = modes::analyze(sys, up, report_opt)?;
     let below = modes::analyze(sys, down, report_opt)?;
-    evaluations += 2;
     let stuck = modes::stuck_spins(sys, up, opt);
-    if let Some(m) = above.modes.iter().filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck)).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) {
-        let mb = below.modes.iter().max_by(|a, b| mac(&a.vector, &m.vector).total_cmp(&mac(&b.vector, &m.vector)));
-        out.unstable_mode = Some(UnstableMode {
-            frequency_cpm: m.frequency_cpm,
-            frequency_hz: m.frequency_hz,
-            whirl: m.whirl,
-            damping_slope_per_krpm: mb.map(|mb| (m.damping_ratio - mb.damping_ratio) / (up - down) * 1000.0),
-            interface_slip: interface_slip(sys.model(), m, up),
-            mode: m.clone(),
-        });
-    }
-    out.threshold_rpm = Some(root);
-    out.evaluations = evaluations;
-    Ok(out)
+    let Some(m) = above.modes.iter().filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck)).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio)) else {
+        return Ok(None);
+    };
+    let mb = below.modes.iter().max_by(|a, b| mac(&a.vector, &m.vector).total_cmp(&mac(&b.vector, &m.vector)));
+    Ok(Some(UnstableMode {
+        frequency_cpm: m.frequency_cpm,
+        frequency_hz: m.frequency_hz,
+        whirl: m.whirl,
+        damping_slope_per_krpm: mb.map(|mb| (m.damping_ratio - mb.damping_ratio) / (up - down) * 1000.0),
+        interface_slip: interface_slip(sys.model(), m, up),
+        mode: m.clone(),
+    }))
 }
 
 #[cfg(test)]

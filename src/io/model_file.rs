@@ -22,7 +22,7 @@ use toml::Spanned;
 use super::num;
 use super::source::SourceMap;
 use crate::error::InputError;
-use crate::model::law::{CoulombInterface, HystereticInterface, SlipMoment, StickSlipInterface, Tabulated, ViscousInterface};
+use crate::model::law::{SlipMoment, Tabulated};
 use crate::model::{
     AXES, BeamTheory, Connection, ConnectionKind, DiskSpec, ElementSpec, Extrapolation, LayerSpec, Material, Model, ModelBuilder, ShaftSpec, SpeedTable,
 };
@@ -360,10 +360,6 @@ impl Fields<'_> {
         Ok(n)
     }
 }
-
-/// A key of an interface table and which of the four interface laws (viscous, hysteretic,
-/// coulomb, stick-slip) take it.
-type KeyUse<'a> = (&'static str, &'a Option<S<f64>>, [bool; 4]);
 
 /// Reads the tables of a model file into a [`ModelBuilder`].
 struct Reader<'a> {
@@ -784,7 +780,7 @@ impl<'a> Reader<'a> {
 
     /// The slip moment from a fit file (`fit`, `fit_interface`, `friction`), for a friction law;
     /// `None` when the interface gives no `fit`.
-    fn slip_from_fit(&self, r: &InterfaceIn, f: &S<InterfaceIn>, friction_law: bool) -> Result<Option<SlipMoment>, InputError> {
+    fn slip_from_fit(&self, r: &InterfaceIn, f: &S<InterfaceIn>, friction_law: bool, law: &str) -> Result<Option<SlipMoment>, InputError> {
         let Some(file) = &r.fit else {
             for (k, span) in [("fit_interface", r.fit_interface.as_ref().map(|v| v.span())), ("friction", r.friction.as_ref().map(|v| v.span()))] {
                 if let Some(span) = span {
@@ -794,7 +790,9 @@ impl<'a> Reader<'a> {
             return Ok(None);
         };
         if !friction_law {
-            return self.err(file.span(), "fit gives the slip moment of a friction law: model = \"coulomb\" or \"stick-slip\"");
+            let takers: Vec<&str> =
+                crate::model::law::INTERFACE_LAWS.iter().filter(|l| l.takes.contains(&crate::model::law::InterfaceKey::SlipMoment)).map(|l| l.name).collect();
+            return self.err(file.span(), format!("fit gives the slip moment of a friction law ({}), not of model = \"{law}\"", takers.join(", ")));
         }
         let dir = self.map.file.parent().unwrap_or(Path::new("."));
         let path = dir.join(file.get_ref());
@@ -926,70 +924,54 @@ impl<'a> Reader<'a> {
     }
 
     fn build_interface(&mut self, f: &S<InterfaceIn>, n: usize) -> Result<Connection, InputError> {
+        use crate::model::law::{InterfaceKey, InterfaceParams, interface_law, interface_law_names};
         let r = f.get_ref();
         let (i, j) = self.station_pair(&r.stations, false)?;
-        // the interface laws, and which of the keys below each takes
-        const LAWS: [&str; 4] = ["viscous", "hysteretic", "coulomb", "stick-slip"];
-        let li = match &r.model {
-            None => 0,
-            Some(m) => LAWS.iter().position(|l| l == m.get_ref()).ok_or_else(|| {
-                self.map.error(
-                    m.span().start,
-                    format!("model = \"{}\": valid values are \"viscous\" (default), \"hysteretic\", \"coulomb\" and \"stick-slip\"", m.get_ref()),
-                )
-            })?,
+        let law = match &r.model {
+            None => &crate::model::law::INTERFACE_LAWS[0],
+            Some(m) => interface_law(m.get_ref())
+                .ok_or_else(|| self.map.error(m.span().start, format!("model = \"{}\": valid values are {}", m.get_ref(), interface_law_names())))?,
         };
-        let keys: [KeyUse; 3] = [
-            ("moment_damping", &r.moment_damping, [true, false, false, false]),
-            ("hysteretic_damping", &r.hysteretic_damping, [false, true, false, false]),
-            ("friction_moment", &r.friction_moment, [false, false, true, true]),
-        ];
-        let from_fit = self.slip_from_fit(r, f, li >= 2)?;
-        if let Some((key, ..)) = keys.iter().find(|(key, v, takes)| takes[li] && v.is_none() && !(*key == "friction_moment" && from_fit.is_some())) {
-            return self.err(f.span(), format!("a {} interface needs {key}", LAWS[li]));
-        }
-        if let Some((key, Some(v), _)) = keys.iter().find(|(_, v, takes)| !takes[li] && v.is_some()) {
-            return self.err(v.span(), format!("{key} does not belong to model = \"{}\"", LAWS[li]));
-        }
-        match (LAWS[li], &r.moment_stiffness) {
-            ("coulomb", Some(k)) => {
-                return self.err(k.span(), "a coulomb interface has no moment_stiffness; a friction slider with an elastic spring is model = \"stick-slip\"");
+        // each key the laws may take, where it stands in the table
+        let given = |k: InterfaceKey| -> Option<std::ops::Range<usize>> {
+            match k {
+                InterfaceKey::MomentStiffness => r.moment_stiffness.as_ref().map(|v| v.span()),
+                InterfaceKey::MomentDamping => r.moment_damping.as_ref().map(|v| v.span()),
+                InterfaceKey::HystereticDamping => r.hysteretic_damping.as_ref().map(|v| v.span()),
+                InterfaceKey::SlipMoment => r.friction_moment.as_ref().map(|v| v.span()),
             }
-            ("stick-slip", k) if k.as_ref().is_none_or(|k| !(*k.get_ref() > 0.0)) => {
-                return self.err(f.span(), "a stick-slip interface needs a positive moment_stiffness (the elastic spring of the stuck joint)");
+        };
+        let from_fit = self.slip_from_fit(r, f, law.takes.contains(&InterfaceKey::SlipMoment), law.name)?;
+        for &k in law.requires {
+            if given(k).is_none() && !(k == InterfaceKey::SlipMoment && from_fit.is_some()) {
+                let or_fit = if k == InterfaceKey::SlipMoment { " (or fit = \"FILE\" for the slip moment of an interference fit)" } else { "" };
+                return self.err(f.span(), format!("a {} interface needs {}{or_fit}", law.name, k.name()));
             }
-            _ => {}
+        }
+        for k in InterfaceKey::ALL {
+            if let Some(span) = given(k).filter(|_| !law.takes.contains(&k)) {
+                let takers: Vec<&str> = crate::model::law::INTERFACE_LAWS.iter().filter(|l| l.takes.contains(&k)).map(|l| l.name).collect();
+                return self.err(span, format!("{} does not belong to model = \"{}\" (it is a key of {})", k.name(), law.name, takers.join(", ")));
+            }
         }
         let fl = self.f();
-        let translational_stiffness = fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?;
-        let translational_damping = fl.opt_nonneg(&r.translational_damping, "translational_damping", Q::Damping)?;
-        let moment_stiffness = fl.opt_nonneg(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?;
-        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
-        let k = ConnectionKind::Interface;
-        let friction_moment = fl.opt_nonneg(&r.friction_moment, "friction_moment", Q::MomentStiffness)?;
-        let slip = match from_fit {
-            Some(s) => {
-                if let Some(v) = &r.friction_moment {
-                    return self.err(v.span(), "give friction_moment or fit, not both");
-                }
-                s
-            }
-            None => SlipMoment::Constant(friction_moment),
+        let slip_moment = match (from_fit, &r.friction_moment) {
+            (Some(_), Some(v)) => return self.err(v.span(), "give friction_moment or fit, not both"),
+            (Some(s), None) => Some(s),
+            (None, v) => v.as_ref().map(|v| fl.nonneg(v, "friction_moment", Q::MomentStiffness).map(SlipMoment::Constant)).transpose()?,
         };
-        Ok(match LAWS[li] {
-            "hysteretic" => {
-                let hysteretic_damping = fl.opt_nonneg(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?;
-                Connection::new(&name, k, i, j, HystereticInterface { moment_stiffness, hysteretic_damping, translational_stiffness, translational_damping })
-            }
-            "viscous" => {
-                let moment_damping = fl.opt_nonneg(&r.moment_damping, "moment_damping", Q::MomentDamping)?;
-                Connection::new(&name, k, i, j, ViscousInterface { moment_stiffness, moment_damping, translational_stiffness, translational_damping })
-            }
-            "coulomb" => Connection::new(&name, k, i, j, CoulombInterface { friction_moment: slip, translational_stiffness, translational_damping }),
-            _ => {
-                Connection::new(&name, k, i, j, StickSlipInterface { moment_stiffness, friction_moment: slip, translational_stiffness, translational_damping })
-            }
-        })
+        let opt = |v: &Option<S<f64>>, key: &str, q: Q| v.as_ref().map(|v| fl.nonneg(v, key, q)).transpose();
+        let params = InterfaceParams {
+            moment_stiffness: opt(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?,
+            moment_damping: opt(&r.moment_damping, "moment_damping", Q::MomentDamping)?,
+            hysteretic_damping: opt(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?,
+            slip_moment,
+            translational_stiffness: fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?,
+            translational_damping: fl.opt_nonneg(&r.translational_damping, "translational_damping", Q::Damping)?,
+        };
+        let built = (law.build)(&params).map_err(|e| self.map.error(e.key.and_then(given).unwrap_or(f.span()).start, e.message))?;
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
+        Ok(Connection::new_shared(&name, ConnectionKind::Interface, i, j, built))
     }
 }
 

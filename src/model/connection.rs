@@ -61,7 +61,12 @@ pub struct Connection {
 impl Connection {
     /// A connection without mass whose tables refuse speeds outside their range.
     pub fn new(name: &str, kind: ConnectionKind, i: usize, j: usize, law: impl ConnectionLaw + 'static) -> Self {
-        Connection { name: name.to_string(), kind, i, j, law: Arc::new(law), mass: (0.0, 0.0), extrapolation: Extrapolation::Error }
+        Connection::new_shared(name, kind, i, j, Arc::new(law))
+    }
+
+    /// [`Connection::new`] with a law already shared (as an interface law's builder gives it).
+    pub fn new_shared(name: &str, kind: ConnectionKind, i: usize, j: usize, law: Arc<dyn ConnectionLaw>) -> Self {
+        Connection { name: name.to_string(), kind, i, j, law, mass: (0.0, 0.0), extrapolation: Extrapolation::Error }
     }
 
     /// Linear coefficients over `(x, y, θx, θy)` (see [`ConnectionLaw::linear`]). Tables hold

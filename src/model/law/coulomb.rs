@@ -22,7 +22,8 @@
 //! [`super::StickSlipInterface`], whose elastic spring is the stuck joint.
 
 use super::{
-    Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
+    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, TimeContext,
+    add_rotating_moment_damping, interface_coefficients, slip_rate,
 };
 
 /// The regularization scale of the slip rate in time integration, rad/s.
@@ -38,6 +39,20 @@ pub struct CoulombInterface {
     /// radial damping, N·s/m
     pub translational_damping: f64,
 }
+
+/// `model = "coulomb"`: the slip moment (`friction_moment`, or `fit`) and no moment stiffness.
+pub const LAW: InterfaceLaw = InterfaceLaw {
+    name: "coulomb",
+    requires: &[InterfaceKey::SlipMoment],
+    takes: &[InterfaceKey::SlipMoment],
+    build: |p: &InterfaceParams| -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError> {
+        Ok(std::sync::Arc::new(CoulombInterface {
+            friction_moment: p.slip_moment.clone().unwrap_or_default(),
+            translational_stiffness: p.translational_stiffness,
+            translational_damping: p.translational_damping,
+        }))
+    },
+};
 
 impl CoulombInterface {
     /// The describing function's equivalent moment damping `M_s / (a |Ω − ω|)`.

@@ -8,7 +8,9 @@
 //! iterate each mode on its own Ω ([`crate::analysis::modes::analyze`]). `|Ω − ω|` is floored at
 //! 1e-6 |Ω| (and 1e-12 rad/s), so that a mode exactly at its synchronous point stays finite.
 
-use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
+use super::{
+    Coefficients, ConnectionLaw, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, add_rotating_moment_damping, interface_coefficients,
+};
 
 /// Hysteretic interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -22,6 +24,21 @@ pub struct HystereticInterface {
     /// radial damping, N·s/m
     pub translational_damping: f64,
 }
+
+/// `model = "hysteretic"`: `hysteretic_damping` C, and `moment_stiffness` K if given.
+pub const LAW: InterfaceLaw = InterfaceLaw {
+    name: "hysteretic",
+    requires: &[InterfaceKey::HystereticDamping],
+    takes: &[InterfaceKey::HystereticDamping, InterfaceKey::MomentStiffness],
+    build: |p: &InterfaceParams| -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError> {
+        Ok(std::sync::Arc::new(HystereticInterface {
+            moment_stiffness: p.moment_stiffness.unwrap_or(0.0),
+            hysteretic_damping: p.hysteretic_damping.unwrap_or(0.0),
+            translational_stiffness: p.translational_stiffness,
+            translational_damping: p.translational_damping,
+        }))
+    },
+};
 
 /// `|Ω − ω|` with the floor of the module docs.
 pub fn slip_rate(whirl: f64, spin: f64) -> f64 {

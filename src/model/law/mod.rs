@@ -14,8 +14,12 @@
 //!   coefficients; a nonlinear one (Coulomb friction, a stick–slip slider) overrides it.
 //!
 //! Every coordinate here is physical: `(x, y, θx, θy)` with θ the rotation-vector components
-//! (θy = dx/dz, θx = −dy/dz). Adding a law is one file in this folder that implements the trait,
-//! plus its section in the model-file reader ([`crate::io::model_file`]).
+//! (θy = dx/dz, θx = −dy/dz).
+//!
+//! An interface (friction) law also describes itself to the model file: its `model = "…"` name,
+//! the keys of the `[[interface]]` table it requires and takes, and how it is built from their
+//! values, checked ([`InterfaceLaw`]). Adding one is a file in this folder that implements the
+//! trait and declares its [`InterfaceLaw`], plus its line in [`INTERFACE_LAWS`].
 
 use std::fmt::Debug;
 
@@ -34,6 +38,89 @@ pub use slip_moment::SlipMoment;
 pub use stick_slip::StickSlipInterface;
 pub use tabulated::Tabulated;
 pub use viscous::ViscousInterface;
+
+/// A key of an `[[interface]]` table that an interface law may take, beside the translational
+/// stiffness and damping every interface takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InterfaceKey {
+    /// `moment_stiffness`, N·m/rad
+    MomentStiffness,
+    /// `moment_damping`, N·m·s/rad
+    MomentDamping,
+    /// `hysteretic_damping`, N·m/rad
+    HystereticDamping,
+    /// the slip moment: `friction_moment` (N·m) or `fit = "FILE"` (from the fit at speed)
+    SlipMoment,
+}
+
+impl InterfaceKey {
+    /// Every key, in the order of the messages.
+    pub const ALL: [InterfaceKey; 4] = [InterfaceKey::MomentStiffness, InterfaceKey::MomentDamping, InterfaceKey::HystereticDamping, InterfaceKey::SlipMoment];
+
+    /// The key as written in the model file.
+    pub fn name(self) -> &'static str {
+        match self {
+            InterfaceKey::MomentStiffness => "moment_stiffness",
+            InterfaceKey::MomentDamping => "moment_damping",
+            InterfaceKey::HystereticDamping => "hysteretic_damping",
+            InterfaceKey::SlipMoment => "friction_moment",
+        }
+    }
+}
+
+/// The values of an `[[interface]]` table, SI, as the model file read them (a key left out is
+/// `None`; the translational ones default to 0).
+#[derive(Clone, Debug, Default)]
+pub struct InterfaceParams {
+    /// `moment_stiffness`
+    pub moment_stiffness: Option<f64>,
+    /// `moment_damping`
+    pub moment_damping: Option<f64>,
+    /// `hysteretic_damping`
+    pub hysteretic_damping: Option<f64>,
+    /// `friction_moment` as a constant, or the slip moment of `fit = "FILE"`
+    pub slip_moment: Option<SlipMoment>,
+    /// `translational_stiffness`
+    pub translational_stiffness: f64,
+    /// `translational_damping`
+    pub translational_damping: f64,
+}
+
+/// An interface law's parameters that break one of its rules: the key at fault (`None`: the
+/// table as a whole) and what would be valid.
+#[derive(Clone, Debug)]
+pub struct LawInputError {
+    /// the key at fault
+    pub key: Option<InterfaceKey>,
+    /// what is wrong and what would be valid
+    pub message: String,
+}
+
+/// An interface law as the model file knows it (module docs).
+pub struct InterfaceLaw {
+    /// its `model = "…"` name
+    pub name: &'static str,
+    /// the keys it needs
+    pub requires: &'static [InterfaceKey],
+    /// the keys it takes when given (its required ones included)
+    pub takes: &'static [InterfaceKey],
+    /// the law from its checked parameters, or what is wrong with them
+    pub build: fn(&InterfaceParams) -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError>,
+}
+
+/// Every interface law, the default (`model` left out) first.
+pub const INTERFACE_LAWS: [InterfaceLaw; 4] = [viscous::LAW, hysteretic::LAW, coulomb::LAW, stick_slip::LAW];
+
+/// The interface law called `name` in a model file.
+pub fn interface_law(name: &str) -> Option<&'static InterfaceLaw> {
+    INTERFACE_LAWS.iter().find(|l| l.name == name)
+}
+
+/// The interface laws' names for a message: `"viscous" (default), "hysteretic", …`.
+pub fn interface_law_names() -> String {
+    let names: Vec<String> = INTERFACE_LAWS.iter().enumerate().map(|(i, l)| format!("\"{}\"{}", l.name, if i == 0 { " (default)" } else { "" })).collect();
+    names.join(", ")
+}
 
 /// A 4×4 matrix over `(x, y, θx, θy)`.
 pub type Block = [[f64; 4]; 4];
@@ -189,6 +276,32 @@ mod tests {
         let want = [7.0 * 1.0, 7.0 * 2.0 + 0.5 * 1.0, 5.0 * 0.1 + 2.0 * (0.3 + 3.0 * -0.2), 5.0 * -0.2 + 2.0 * (0.4 - 3.0 * 0.1)];
         for (a, w) in want.iter().enumerate() {
             assert!((ft.force[a] - w).abs() < 1e-14, "{a}: {} vs {w}", ft.force[a]);
+        }
+    }
+
+    /// The registry of interface laws is consistent: unique names, the required keys among the
+    /// taken ones, the default first, and every law built from parameters with its required keys
+    /// (a positive value for each) has its own name.
+    #[test]
+    fn interface_laws_describe_themselves() {
+        let names: Vec<&str> = INTERFACE_LAWS.iter().map(|l| l.name).collect();
+        let mut unique = names.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len());
+        assert_eq!(interface_law("viscous").map(|l| l.name), Some(INTERFACE_LAWS[0].name));
+        for l in &INTERFACE_LAWS {
+            assert!(l.requires.iter().all(|k| l.takes.contains(k)), "{}", l.name);
+            assert!(interface_law_names().contains(&format!("\"{}\"", l.name)));
+            let p = InterfaceParams {
+                moment_stiffness: Some(1e4),
+                moment_damping: Some(10.0),
+                hysteretic_damping: Some(5.0),
+                slip_moment: Some(SlipMoment::Constant(2.0)),
+                ..Default::default()
+            };
+            let built = (l.build)(&p).unwrap_or_else(|e| panic!("{}: {}", l.name, e.message));
+            assert_eq!(built.name(), l.name);
         }
     }
 }

@@ -20,7 +20,8 @@
 //! state; its tangent is `k_j I` (stuck) or `k_j (a_s/|e*|)(I − êêᵀ)` (slipping).
 
 use super::{
-    Coefficients, ConnectionLaw, ForceTangent, LinearContext, SlipMoment, TimeContext, add_rotating_moment_damping, interface_coefficients, slip_rate,
+    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, TimeContext,
+    add_rotating_moment_damping, interface_coefficients, slip_rate,
 };
 
 /// Stick–slip interface coefficients, SI.
@@ -35,6 +36,30 @@ pub struct StickSlipInterface {
     /// radial damping, N·s/m
     pub translational_damping: f64,
 }
+
+/// `model = "stick-slip"`: the slip moment (`friction_moment`, or `fit`) and a positive
+/// `moment_stiffness`, the spring of the stuck joint.
+pub const LAW: InterfaceLaw = InterfaceLaw {
+    name: "stick-slip",
+    // (moment_stiffness is required too: the check below says why)
+    requires: &[InterfaceKey::SlipMoment],
+    takes: &[InterfaceKey::SlipMoment, InterfaceKey::MomentStiffness],
+    build: |p: &InterfaceParams| -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError> {
+        let k = p.moment_stiffness.unwrap_or(0.0);
+        if !(k > 0.0) {
+            return Err(LawInputError {
+                key: Some(InterfaceKey::MomentStiffness),
+                message: "a stick-slip interface needs a positive moment_stiffness (the elastic spring of the stuck joint)".into(),
+            });
+        }
+        Ok(std::sync::Arc::new(StickSlipInterface {
+            moment_stiffness: k,
+            friction_moment: p.slip_moment.clone().unwrap_or_default(),
+            translational_stiffness: p.translational_stiffness,
+            translational_damping: p.translational_damping,
+        }))
+    },
+};
 
 impl StickSlipInterface {
     /// The slip amplitude `a_s = M_s / k_j` at the shaft's spin, rad.

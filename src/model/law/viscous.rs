@@ -11,7 +11,9 @@
 //! Tables 1–5). Its work per cycle (eq. 21) is negative for forward whirl below the spin: the
 //! source of the instability above the first forward critical speed.
 
-use super::{Coefficients, ConnectionLaw, LinearContext, add_rotating_moment_damping, interface_coefficients};
+use super::{
+    Coefficients, ConnectionLaw, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, add_rotating_moment_damping, interface_coefficients,
+};
 
 /// Viscous interface coefficients, SI.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -25,6 +27,21 @@ pub struct ViscousInterface {
     /// radial damping, N·s/m (not rotating: no cross-coupling)
     pub translational_damping: f64,
 }
+
+/// `model = "viscous"` (the default): `moment_damping` C, and `moment_stiffness` K if given.
+pub const LAW: InterfaceLaw = InterfaceLaw {
+    name: "viscous",
+    requires: &[InterfaceKey::MomentDamping],
+    takes: &[InterfaceKey::MomentDamping, InterfaceKey::MomentStiffness],
+    build: |p: &InterfaceParams| -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError> {
+        Ok(std::sync::Arc::new(ViscousInterface {
+            moment_stiffness: p.moment_stiffness.unwrap_or(0.0),
+            moment_damping: p.moment_damping.unwrap_or(0.0),
+            translational_stiffness: p.translational_stiffness,
+            translational_damping: p.translational_damping,
+        }))
+    },
+};
 
 impl ConnectionLaw for ViscousInterface {
     fn name(&self) -> &'static str {

@@ -1,0 +1,85 @@
+//! `threshold`, `calibrate` and `level1`: the speed at which the rotor goes unstable, an
+//! interface calibrated to a measured one, and the API Level I screen.
+
+use whirl::Error;
+use whirl::analysis::modes::ModalOptions;
+use whirl::analysis::threshold::ThresholdSettings;
+use whirl::analysis::{campbell, threshold};
+use whirl::assembly::System;
+use whirl::io::speeds::parse_range;
+use whirl::output::{svg as plot, table as report};
+use whirl::units::Quantity;
+
+use super::args::{arg_err, span, speed_arg, stage_arg};
+use super::output::{emit, load, svg_out, title_or};
+use crate::{CalibrateArgs, Level1Args, ThresholdArgs};
+
+pub fn threshold(mut a: ThresholdArgs) -> Result<(), Error> {
+    match a.amplitude.take() {
+        Some(list) => versus_amplitude(a, &list),
+        None => linear(a),
+    }
+}
+
+/// `threshold --amplitude A1,A2,…`: the threshold of each describing-function linearization.
+fn versus_amplitude(a: ThresholdArgs, list: &str) -> Result<(), Error> {
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _ } = a;
+    let (lo, hi) = span(&range)?;
+    if svg.is_some() || mode_svg.is_some() {
+        return Err(arg_err("--svg", "with --amplitude", "is drawn for one linearization; leave out --amplitude to draw it"));
+    }
+    let amps = list
+        .split(',')
+        .map(|a| a.trim().parse::<f64>().ok().filter(|v| *v > 0.0 && v.is_finite()))
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(|| arg_err("--amplitude", list, "must be a comma-separated list of positive relative tilt amplitudes in rad, e.g. 1e-5,1e-4"))?;
+    let m = load(&model)?;
+    let sys = System::new(&m)?;
+    let t = threshold::versus_amplitude(&sys, &ThresholdSettings { step, max_frequency_hz: max_frequency, ..ThresholdSettings::new(lo, hi) }, &amps)?;
+    emit(json, &model, m.units, &serde_json::json!({ "range_rpm": [lo, hi], "threshold_vs_amplitude": t }), || report::amplitude_threshold_table(&t, lo, hi))
+}
+
+/// `threshold` of the linear model, with its stability map and unstable mode.
+fn linear(a: ThresholdArgs) -> Result<(), Error> {
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _ } = a;
+    let (lo, hi) = span(&range)?;
+    let m = load(&model)?;
+    let sys = System::new(&m)?;
+    let t = threshold::threshold(&sys, &ThresholdSettings { step, max_frequency_hz: max_frequency, ..ThresholdSettings::new(lo, hi) })?;
+    emit(json, &model, m.units, &t, || report::threshold_table(&t))?;
+    if svg.is_some() {
+        let g = parse_range(&format!("{lo}:{hi}:{}", step.max((hi - lo) / 400.0))).map_err(|e| arg_err("--step", step, e))?;
+        let c = campbell::campbell(&sys, &g, 8, ModalOptions::default())?;
+        svg_out(&svg, || plot::stability_svg(&c, t.threshold_rpm, &format!("stability map: {}", m.title)))?;
+    }
+    if mode_svg.is_some() {
+        let (Some(at), Some(um)) = (t.threshold_rpm, &t.unstable_mode) else {
+            return Err(Error::NoResult {
+                analysis: "--mode-svg",
+                why: format!("the model is stable over {lo}..{hi} rpm, so there is no unstable mode to draw"),
+            });
+        };
+        svg_out(&mode_svg, || plot::mode_shape_svg(&m, &um.mode, at))?;
+    }
+    Ok(())
+}
+
+pub fn calibrate(a: CalibrateArgs) -> Result<(), Error> {
+    let CalibrateArgs { model, connection, target_threshold, target_frequency, range, step, c_min, c_max, json } = a;
+    let (lo, hi) = span(&range)?;
+    let m = load(&model)?;
+    let fc = m.units.to_si(Quantity::MomentDamping);
+    let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min: c_min * fc, c_max: c_max * fc, tol_rpm: 0.5 };
+    let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
+    emit(json, &model, m.units, &c, || report::calibration_table(&c, m.units))
+}
+
+pub fn level1(a: Level1Args) -> Result<(), Error> {
+    let Level1Args { model, speed, stage, axial, json, svg } = a;
+    let speed = speed_arg("--speed", speed)?;
+    let m = load(&model)?;
+    let stages = stage.iter().map(|s| stage_arg(s, axial, &m)).collect::<Result<Vec<_>, _>>()?;
+    let r = whirl::analysis::level1::level1(&m, speed, &stages)?;
+    emit(json, &model, m.units, &r, || report::level1_table(&r, m.units))?;
+    svg_out(&svg, || plot::level1_svg(&r, m.units, title_or(&m, "Level I")))
+}
