@@ -83,6 +83,9 @@ fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> 
 /// Threshold (rpm), unstable-mode frequency (cpm) and whirl of one evaluation.
 type Outcome = (Option<f64>, Option<f64>, Option<Whirl>);
 
+/// A calibration's C and K (SI) with the [`Outcome`] they give.
+type Calibrated = (f64, f64, Option<f64>, Option<f64>, Option<Whirl>);
+
 struct Evaluator<'a> {
     model: &'a Model,
     idx: Vec<usize>,
@@ -203,6 +206,40 @@ impl Evaluator<'_> {
 /// Calibrate the interface(s) `key` — a name or `i-j`, or several separated by commas, which
 /// then share one C (and K) — to the target threshold (and frequency).
 pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f64>, s: Settings) -> crate::Result<Calibration> {
+    let idx = calibrated_interfaces(model, key)?;
+    check_settings(target_rpm, target_cpm, &s)?;
+    let (c_given, k0) = moments(model, idx[0]).unwrap_or_default();
+    let c0 = if c_given > 0.0 { c_given } else { s.c_min.max(1.0).min(s.c_max) };
+    let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
+    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0, task: crate::progress::Task::start("calibrate", 40) };
+    let (c, k, t, f, w) = match target_cpm {
+        None => {
+            let (c, (t, f, w)) = ev.calibrate_c(target_rpm, None, c0)?;
+            (c, k0, t, f, w)
+        }
+        Some(fstar) => ev.calibrate_ck(target_rpm, fstar, k0, c0)?,
+    };
+    let (sens, elas) = ev.sensitivity(c, target_cpm.map(|_| k), t, target_rpm)?;
+    Ok(Calibration {
+        connection: names.join(","),
+        moment_damping: c,
+        moment_stiffness: k,
+        threshold_rpm: t,
+        frequency_cpm: f,
+        whirl: w,
+        target_threshold_rpm: target_rpm,
+        target_frequency_cpm: target_cpm,
+        threshold_sensitivity: sens,
+        threshold_elasticity: elas,
+        history: ev.history,
+        threshold_evaluations: ev.evals,
+        notes: Vec::new(),
+    })
+}
+
+/// The interfaces named by `key` (comma-separated names or `i-j`), each an `[[interface]]`
+/// whose law has a moment damping and stiffness to calibrate.
+fn calibrated_interfaces(model: &Model, key: &str) -> crate::Result<Vec<usize>> {
     let mut idx = Vec::new();
     for k in key.split(',').map(str::trim) {
         let i = model.find_connection(k).ok_or_else(|| crate::Error::UnknownConnection {
@@ -222,8 +259,16 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
         }
         idx.push(i);
     }
-    let bad =
-        |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument { name: name.into(), value: crate::io::num(value), expected: expected.into() };
+    Ok(idx)
+}
+
+/// The targets and settings a calibration accepts.
+fn check_settings(target_rpm: f64, target_cpm: Option<f64>, s: &Settings) -> crate::Result<()> {
+    let bad = |name: &str, value: f64, expected: &str| crate::Error::InvalidArgument {
+        name: name.into(),
+        value: crate::error::num(value),
+        expected: expected.into(),
+    };
     if !(target_rpm > s.range.0 && target_rpm < s.range.1) {
         return Err(bad("target threshold", target_rpm, &format!("must lie inside the search range {}..{} rpm", s.range.0, s.range.1)));
     }
@@ -239,89 +284,73 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     if !(s.c_max > s.c_min && s.c_max.is_finite()) {
         return Err(bad("c_max", s.c_max, &format!("the upper bound of the moment damping must be finite and above c_min = {}", s.c_min)));
     }
-    let (c_given, k0) = moments(model, idx[0]).unwrap_or_default();
-    let c0 = if c_given > 0.0 { c_given } else { s.c_min.max(1.0).min(s.c_max) };
-    let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
-    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0, task: crate::progress::Task::start("calibrate", 40) };
-    let notes = Vec::new();
-    let (c, k, t, f, w) = match target_cpm {
-        None => {
-            let (c, (t, f, w)) = ev.calibrate_c(target_rpm, None, c0)?;
-            (c, k0, t, f, w)
-        }
-        Some(fstar) => {
-            // secant in log K on the frequency error
-            let mut k_a = if k0 > 0.0 { k0 } else { 1e3 };
-            let (mut c, (mut t, mut f, mut w)) = ev.calibrate_c(target_rpm, Some(k_a), c0)?;
-            let mut e_a = f.unwrap_or(f64::NAN) - fstar;
-            let mut k_b = k_a * 2.0;
-            let mut out = (c, k_a, t, f, w);
-            let mut seen: Vec<(f64, f64)> = f.map(|x| vec![(k_a, x)]).unwrap_or_default();
-            for _ in 0..12 {
-                if e_a.abs() <= 1.0 {
-                    break;
-                }
-                (c, (t, f, w)) = ev.calibrate_c(target_rpm, Some(k_b), c)?;
-                if let Some(x) = f {
-                    seen.push((k_b, x));
-                }
-                let e_b = f.unwrap_or(f64::NAN) - fstar;
-                if e_b.abs() < (out.3.unwrap_or(f64::NAN) - fstar).abs() {
-                    out = (c, k_b, t, f, w);
-                }
-                if e_b.abs() <= 1.0 || !(e_b.is_finite() && e_a.is_finite()) || e_b == e_a {
-                    break;
-                }
-                let (la, lb) = (k_a.ln(), k_b.ln());
-                let ln = (lb - e_b * (lb - la) / (e_b - e_a)).clamp(lb - 4.6, lb + 4.6);
-                (k_a, e_a) = (k_b, e_b);
-                k_b = ln.exp();
+    Ok(())
+}
+
+impl Evaluator<'_> {
+    /// C and K for a threshold and an unstable-mode frequency `fstar` (cpm): for each K the C
+    /// that gives the threshold ([`Evaluator::calibrate_c`]), K by the secant in log K on the
+    /// frequency error, until within 1 cpm (an error when 1 % is not reached, saying what range
+    /// the frequency moves over).
+    fn calibrate_ck(&mut self, target_rpm: f64, fstar: f64, k0: f64, c0: f64) -> crate::Result<Calibrated> {
+        let mut k_a = if k0 > 0.0 { k0 } else { 1e3 };
+        let (mut c, (mut t, mut f, mut w)) = self.calibrate_c(target_rpm, Some(k_a), c0)?;
+        let mut e_a = f.unwrap_or(f64::NAN) - fstar;
+        let mut k_b = k_a * 2.0;
+        let mut out = (c, k_a, t, f, w);
+        let mut seen: Vec<(f64, f64)> = f.map(|x| vec![(k_a, x)]).unwrap_or_default();
+        for _ in 0..12 {
+            if e_a.abs() <= 1.0 {
+                break;
             }
-            if out.3.is_none_or(|fr| (fr - fstar).abs() > 0.01 * fstar) {
-                let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-                let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-                return Err(crate::Error::Calibration {
-                    message: format!(
-                        "frequency target {fstar} cpm not reached (within 1 %): with the threshold held at {target_rpm} rpm, moment stiffness from {klo:.3e} to {khi:.3e} N·m/rad \
-                         moves the unstable mode only between {lo:.1} and {hi:.1} cpm (closest {:.1} cpm); the frequency is set by the rest of the model, not by this interface",
-                        out.3.unwrap_or(f64::NAN)
-                    ),
-                });
+            (c, (t, f, w)) = self.calibrate_c(target_rpm, Some(k_b), c)?;
+            if let Some(x) = f {
+                seen.push((k_b, x));
             }
-            out
+            let e_b = f.unwrap_or(f64::NAN) - fstar;
+            if e_b.abs() < (out.3.unwrap_or(f64::NAN) - fstar).abs() {
+                out = (c, k_b, t, f, w);
+            }
+            if e_b.abs() <= 1.0 || !(e_b.is_finite() && e_a.is_finite()) || e_b == e_a {
+                break;
+            }
+            let (la, lb) = (k_a.ln(), k_b.ln());
+            let ln = (lb - e_b * (lb - la) / (e_b - e_a)).clamp(lb - 4.6, lb + 4.6);
+            (k_a, e_a) = (k_b, e_b);
+            k_b = ln.exp();
         }
-    };
-    // sensitivity by central differences (±2 % in C)
-    let kk = if target_cpm.is_some() { Some(k) } else { None };
-    // each searched to 25 % past the target first, over the whole range if it lies beyond
-    let mut near = |c: f64| -> crate::Result<Option<f64>> {
-        match ev.eval_upto(c, kk, Some(target_rpm * 1.25))?.0 {
-            Some(t) => Ok(Some(t)),
-            None => Ok(ev.eval_upto(c, kk, None)?.0),
+        if out.3.is_none_or(|fr| (fr - fstar).abs() > 0.01 * fstar) {
+            let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+            let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+            return Err(crate::Error::Calibration {
+                message: format!(
+                    "frequency target {fstar} cpm not reached (within 1 %): with the threshold held at {target_rpm} rpm, moment stiffness from {klo:.3e} to {khi:.3e} N·m/rad \
+                     moves the unstable mode only between {lo:.1} and {hi:.1} cpm (closest {:.1} cpm); the frequency is set by the rest of the model, not by this interface",
+                    out.3.unwrap_or(f64::NAN)
+                ),
+            });
         }
-    };
-    let tp = near(c * 1.02)?;
-    let tm = near(c / 1.02)?;
-    let (sens, elas) = match (tp, tm, t) {
-        (Some(a), Some(b), Some(t0)) => {
-            let d = (a - b) / (c * 1.02 - c / 1.02);
-            (Some(d), Some(d * c / t0))
-        }
-        _ => (None, None),
-    };
-    Ok(Calibration {
-        connection: names.join(","),
-        moment_damping: c,
-        moment_stiffness: k,
-        threshold_rpm: t,
-        frequency_cpm: f,
-        whirl: w,
-        target_threshold_rpm: target_rpm,
-        target_frequency_cpm: target_cpm,
-        threshold_sensitivity: sens,
-        threshold_elasticity: elas,
-        history: ev.history,
-        threshold_evaluations: ev.evals,
-        notes,
-    })
+        Ok(out)
+    }
+
+    /// The threshold's sensitivity dΩ/dC and elasticity d ln Ω / d ln C at C (with K when
+    /// given), by central differences of ±2 % in C, each threshold searched to 25 % past the
+    /// target first and over the whole range if it lies beyond.
+    fn sensitivity(&mut self, c: f64, k: Option<f64>, t: Option<f64>, target_rpm: f64) -> crate::Result<(Option<f64>, Option<f64>)> {
+        let mut near = |c: f64| -> crate::Result<Option<f64>> {
+            match self.eval_upto(c, k, Some(target_rpm * 1.25))?.0 {
+                Some(t) => Ok(Some(t)),
+                None => Ok(self.eval_upto(c, k, None)?.0),
+            }
+        };
+        let tp = near(c * 1.02)?;
+        let tm = near(c / 1.02)?;
+        Ok(match (tp, tm, t) {
+            (Some(a), Some(b), Some(t0)) => {
+                let d = (a - b) / (c * 1.02 - c / 1.02);
+                (Some(d), Some(d * c / t0))
+            }
+            _ => (None, None),
+        })
+    }
 }

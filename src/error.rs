@@ -241,5 +241,10 @@ impl From<InputError> for Error {
     }
 }
 
+/// A number as a person reads it in a message: `1e300`, `2.5e-17`, `0.25`, `15000`.
+pub fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
+}
+
 /// whirl's result type.
 pub type Result<T> = std::result::Result<T, Error>;

@@ -6,6 +6,9 @@
 //! foundation masses, and densities may be given as weight densities (lbf/in³), as the dissertation
 //! does. Speeds are always rpm at the boundary and frequencies are reported in Hz and cpm.
 
+/// The highest speed whirl analyses, rpm (well above any rotor's).
+pub const MAX_RPM: f64 = 1e7;
+
 use serde::Serialize;
 
 /// Metres per inch (exact by definition).

@@ -4,8 +4,8 @@
 //! tracked mode's frequency crosses the 1X line.
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. In a sweep of at least
-//! [`FOLLOW_FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
-//! ([`follow::pays`]: a narrow band) each tracked mode is carried from
+//! [`FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
+//! ([`Sweep::new`]: a narrow band) each tracked mode is carried from
 //! one speed to the next by inverse iteration ([`crate::solver::follow`]) from its eigenvalue
 //! extrapolated from the last three speeds and its last eigenvector: the mode at the next speed
 //! *is* the eigenpair that continues it, to a backward error of 1e-15 in the pencil. Wherever
@@ -24,8 +24,7 @@ use faer::c64;
 use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::{par_map_with, sweep};
 use crate::assembly::System;
-use crate::solver::band::Band;
-use crate::solver::follow::{self, Followed};
+use crate::solver::follow::{FROM_SPEEDS, Followed, Follower, Sweep};
 
 /// One mode followed across the speeds.
 #[derive(Clone, Debug, Serialize)]
@@ -104,11 +103,11 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     // following pays over many close speeds; a short sweep solves each afresh, in parallel
-    if !sys.whirl_dependent() && speeds.len() >= FOLLOW_FROM_SPEEDS {
-        let band = Band::new(sys.m.pattern());
-        if follow::pays(&band) {
-            return followed(sys, speeds, n_modes, opt, &band, warnings);
-        }
+    if !sys.whirl_dependent()
+        && speeds.len() >= FROM_SPEEDS
+        && let Some(sweep) = Sweep::new(sys.m.pattern())
+    {
+        return followed(sys, speeds, n_modes, opt, &sweep, warnings);
     }
     // speeds are solved in parallel a block at a time and tracked as each block arrives, so that
     // only a block's mode shapes are held (a 5000-coordinate model's shapes at 101 speeds would
@@ -135,10 +134,6 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     Ok(tracker.expect("a checked speed grid is not empty").finish(speeds, warnings))
 }
 
-/// The fewest speeds of a sweep that follows its modes (a shorter one, like the three speeds
-/// of a quick look, solves each afresh in parallel).
-pub const FOLLOW_FROM_SPEEDS: usize = 8;
-
 /// The Campbell sweep by mode following (module docs): sequential over the speeds, each one
 /// followed from the last, or solved afresh (`opt`, with its candidate count) and tracked by
 /// MAC where following fails.
@@ -149,14 +144,14 @@ pub const FOLLOW_FROM_SPEEDS: usize = 8;
 /// modes at a segment's last speed matched to the next segment's first, as a fresh solve's are
 /// tracked); where that does not give every tracked mode a continuation, or a segment's first
 /// solve fails, the sweep is followed again from the start in one piece.
-fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, warnings: Vec<String>) -> crate::Result<Campbell> {
+fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, sweep: &Sweep, warnings: Vec<String>) -> crate::Result<Campbell> {
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = crate::solver::cores();
     // (each segment long enough to follow)
-    let segments = if band.factor_cost() < follow::PARALLEL_FROM { cores.min(speeds.len() / FOLLOW_FROM_SPEEDS).max(1) } else { 1 };
+    let segments = if sweep.parallel_within_a_speed() { 1 } else { cores.min(speeds.len() / FROM_SPEEDS).max(1) };
     if segments > 1 {
         let parts: Vec<&[f64]> = speeds.chunks(speeds.len().div_ceil(segments)).collect();
-        let parts = par_map_with(&parts, segments, |part| follow_segment(sys, part, n_modes, opt, band, &task));
+        let parts = par_map_with(&parts, segments, |part| follow_segment(sys, part, n_modes, opt, sweep, &task));
         // (a segment that failed — a fresh solve at its first speed, which the sweep in one
         // piece may follow instead — is answered by the sweep in one piece)
         if let Ok(parts) = parts.into_iter().collect::<crate::Result<Vec<Tracker>>>() {
@@ -167,82 +162,63 @@ fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, ban
             }
         }
     }
-    Ok(follow_segment(sys, speeds, n_modes, opt, band, &task)?.finish(speeds, warnings))
+    Ok(follow_segment(sys, speeds, n_modes, opt, sweep, &task)?.finish(speeds, warnings))
 }
 
 /// The tracked modes of [`followed`] over consecutive `speeds`, from a fresh solve at the first.
-fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, band: &Band, task: &crate::progress::Task) -> crate::Result<Tracker> {
-    let mut tracker: Option<Tracker> = None;
-    let mut carried: Option<Vec<Followed>> = None;
-    // the last fresh solve's scale (ζ's round-off allowance of the followed modes)
-    let mut scale = 0.0;
-    for &rpm in speeds {
-        let step = carried.as_ref().and_then(|c| {
-            let next = follow::step(&sys.sparse_at(rpm, opt.assembly), band, c, rpm)?;
-            let found = modes::modes_of_followed(sys, rpm, opt, &next, scale)?;
-            Some((next, found))
-        });
-        carried = match (step, tracker.as_mut()) {
-            (Some((next, found)), Some(t)) => {
-                t.push_followed(found);
-                Some(next)
-            }
-            _ => {
-                let (r, vectors, s) = modes::analyze_with_vectors(sys, rpm, opt)?;
-                scale = s;
-                let picks: Vec<Option<usize>> = match tracker.as_mut() {
-                    None => {
-                        let t = Tracker::new(&r, n_modes);
-                        let picks = (0..t.n).map(Some).collect();
-                        tracker = Some(t);
-                        picks
-                    }
-                    Some(t) => t.push(&r),
-                };
-                let last = carried.take();
-                let lambda = |m: &Mode| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
-                picks
-                    .iter()
-                    .enumerate()
-                    .map(|(a, p)| {
-                        let i = (*p)?;
-                        let (before, earlier) = last.as_ref().map_or((None, None), |l| (Some((l[a].lambda, l[a].at)), l[a].before));
-                        Some(Followed { lambda: lambda(&r.modes[i]), at: rpm, before, earlier, vector: vectors.get(i)?.clone() })
-                    })
-                    .collect()
-            }
-        };
-        task.tick();
-    }
-    Ok(tracker.expect("a segment is not empty"))
+fn follow_segment(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, sweep: &Sweep, task: &crate::progress::Task) -> crate::Result<Tracker> {
+    let mut t = Tracking { sys, opt, n_modes, tracker: None, scale: 0.0 };
+    sweep.run(speeds, 0, |rpm| sys.sparse_at(rpm, opt.assembly), &mut t, || task.tick())?;
+    Ok(t.tracker.expect("a segment is not empty"))
 }
 
-/// Match each previous shape to one candidate: pairs assigned greedily by decreasing MAC, ties
-/// broken by closeness in frequency; `(shape, frequency)` in, `(candidate, MAC)` per previous
-/// shape out (`None` when the candidates ran out). With `window = Some(r)`, a candidate whose
-/// frequency differs from the previous one by more than the factor r is not a continuation. The
-/// one mode matcher of the Campbell diagram and the critical-speed map.
-pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], window: Option<f64>) -> Vec<Option<(usize, f64)>> {
-    let mut scores = Vec::new();
-    for (a, p) in prev.iter().enumerate() {
-        for (b, c) in cands.iter().enumerate() {
-            if window.is_some_and(|r| !(c.1 <= r * p.1 && p.1 <= r * c.1)) {
-                continue;
+/// The Campbell diagram's side of a followed sweep ([`Follower`]): the tracked modes, and the
+/// last fresh solve's scale (ζ's round-off allowance of the followed modes).
+struct Tracking<'a> {
+    sys: &'a System,
+    opt: ModalOptions,
+    n_modes: usize,
+    tracker: Option<Tracker>,
+    scale: f64,
+}
+
+impl Follower for Tracking<'_> {
+    fn followed(&mut self, _k: usize, rpm: f64, next: &[Followed]) -> crate::Result<bool> {
+        let Some(t) = self.tracker.as_mut() else { return Ok(false) };
+        match modes::modes_of_followed(self.sys, rpm, self.opt, next, self.scale) {
+            Some(found) => {
+                t.push_followed(found);
+                Ok(true)
             }
-            let df = (p.1 - c.1).abs() / p.1.abs().max(1e-12);
-            scores.push((mac(p.0, c.0), df, a, b));
+            None => Ok(false),
         }
     }
-    scores.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.total_cmp(&y.1)));
-    let mut got: Vec<Option<(usize, f64)>> = vec![None; prev.len()];
-    let mut used = vec![false; cands.len()];
-    for (s, _, a, b) in scores {
-        if got[a].is_none() && !used[b] {
-            got[a] = Some((b, s));
-            used[b] = true;
-        }
+
+    /// The speed solved afresh and tracked by MAC; each tracked mode with a match is followed
+    /// from there (none is, where one has no match).
+    fn fresh(&mut self, _k: usize, rpm: f64, last: Option<&[Followed]>) -> crate::Result<Option<Vec<Followed>>> {
+        let (r, vectors, s) = modes::analyze_with_vectors(self.sys, rpm, self.opt)?;
+        self.scale = s;
+        let picks: Vec<Option<usize>> = match self.tracker.as_mut() {
+            None => {
+                let t = Tracker::new(&r, self.n_modes);
+                let picks = (0..t.n).map(Some).collect();
+                self.tracker = Some(t);
+                picks
+            }
+            Some(t) => t.push(&r),
+        };
+        let lambda = |m: &Mode| c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+        Ok(picks
+            .iter()
+            .enumerate()
+            .map(|(a, p)| {
+                let i = (*p)?;
+                let (before, earlier) = last.map_or((None, None), |l| (Some((l[a].lambda, l[a].at)), l[a].before));
+                Some(Followed { lambda: lambda(&r.modes[i]), at: rpm, before, earlier, vector: vectors.get(i)?.clone() })
+            })
+            .collect())
     }
-    got
 }
 
 /// Track modes through precomputed modal results (see module docs).
@@ -303,7 +279,7 @@ impl Tracker {
     fn push(&mut self, r: &ModalResult) -> Vec<Option<usize>> {
         let n = self.n;
         let cands = &r.modes[..r.modes.len().min(2 * n + 4)];
-        let got = match_by_mac(
+        let got = modes::match_by_mac(
             &self.prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             &cands.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             None,
@@ -327,7 +303,7 @@ impl Tracker {
     /// largest MAC with its last ([`match_by_mac`]); false, and nothing changed, when they do
     /// not all have one.
     fn append(&mut self, next: Tracker) -> bool {
-        let got = match_by_mac(
+        let got = modes::match_by_mac(
             &self.prev.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             &next.first.iter().map(|m| (&m.vector[..], m.frequency_hz)).collect::<Vec<_>>(),
             None,

@@ -9,7 +9,7 @@
 //! exactly (they carry neither mass nor gyroscopic terms). Real positive eigenvalues `μ = Ω²`
 //! are the criticals; their whirl (forward/backward) comes from the mode shape. Each forward
 //! critical is followed from one stiffness to the next by its shape (MAC,
-//! [`crate::analysis::campbell::match_by_mac`]), so that a line of the map is one mode, not the
+//! [`crate::analysis::modes::match_by_mac`]), so that a line of the map is one mode, not the
 //! n-th lowest root; the bearings' own kxx and kyy versus speed are returned to overlay.
 //!
 //! **Continuity.** Along one mode `μ = Ω²` grows with the bearing stiffness k, and at most in
@@ -153,7 +153,7 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     if !range_ok || !(2..=10_000).contains(&points) {
         return Err(crate::Error::InvalidArgument {
             name: "stiffness range".into(),
-            value: format!("{}..{} N/m, {points} points", crate::io::num(k_lo), crate::io::num(k_hi)),
+            value: format!("{}..{} N/m, {points} points", crate::error::num(k_lo), crate::error::num(k_hi)),
             expected: "need 0 < k_min < k_max (finite) and 2 to 10000 points".into(),
         });
     }
@@ -226,7 +226,7 @@ pub const MIN_STEP: f64 = 1e-3;
 fn follow_lines(prev: &[Critical], all: &[Critical], n_modes: usize, window: f64) -> (Vec<Option<f64>>, Vec<Critical>) {
     let top = prev.iter().map(|c| c.rpm).fold(0.0, f64::max) * window;
     let cands: Vec<&Critical> = all.iter().filter(|c| c.rpm <= top).take(4 * n_modes + 8).collect();
-    let got = crate::analysis::campbell::match_by_mac(
+    let got = crate::analysis::modes::match_by_mac(
         &prev.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
         &cands.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
         Some(window.min(CONTINUATION)),

@@ -119,8 +119,8 @@ fn first_forward(model: &crate::Model, stages: &[Stage], shares: &[f64], rpm: f6
 /// Run the Level I screen at `rpm` (the maximum continuous speed) for `stages`.
 pub fn level1(model: &crate::Model, rpm: f64, stages: &[Stage]) -> crate::Result<Level1> {
     let bad = crate::Error::invalid;
-    if !(rpm > 0.0 && rpm <= crate::io::speeds::MAX_RPM) {
-        return Err(bad("speed", crate::io::num(rpm), "the maximum continuous speed, > 0 rpm"));
+    if !(rpm > 0.0 && rpm <= crate::units::MAX_RPM) {
+        return Err(bad("speed", crate::error::num(rpm), "the maximum continuous speed, > 0 rpm"));
     }
     if stages.is_empty() {
         return Err(bad("stage", "none".into(), "at least one stage STATION:POWER:DIAMETER:HEIGHT[:DENSITY_RATIO]"));
@@ -129,7 +129,7 @@ pub fn level1(model: &crate::Model, rpm: f64, stages: &[Stage]) -> crate::Result
     for s in stages {
         for (name, v) in [("power", s.power), ("diameter", s.diameter), ("height", s.height), ("density ratio", s.density_ratio)] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(bad(&format!("stage {name}"), crate::io::num(v), "a positive number"));
+                return Err(bad(&format!("stage {name}"), crate::error::num(v), "a positive number"));
             }
         }
     }

@@ -97,7 +97,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     if !(lo > 0.0 && hi > lo && hi.is_finite() && (3..=10_000).contains(&set.points)) {
         return Err(crate::Error::InvalidArgument {
             name: "amplitude range".into(),
-            value: format!("{}..{}", crate::io::num(lo), crate::io::num(hi)),
+            value: format!("{}..{}", crate::error::num(lo), crate::error::num(hi)),
             expected: "0 < low < high and 3 to 10000 points".into(),
         });
     }
@@ -115,7 +115,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let scan: Vec<[f64; 2]> = amps.iter().zip(&margins).map(|(a, m)| [*a, *m]).collect();
     let mut out = LimitCycle { speed_rpm: set.rpm, limit_cycle: None, scan, notes: Vec::new() };
     if margins[margins.len() - 1] > 0.0 {
-        out.notes.push(format!("the motion still grows at the largest amplitude searched, {} rad: no limit cycle within the range", crate::io::num(hi)));
+        out.notes.push(format!("the motion still grows at the largest amplitude searched, {} rad: no limit cycle within the range", crate::error::num(hi)));
         return Ok(out);
     }
     let Some(k) = (1..margins.len()).rev().find(|&k| margins[k - 1] > 0.0 && margins[k] <= 0.0) else {

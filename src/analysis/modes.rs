@@ -370,7 +370,7 @@ fn check_speed_value(rpm: f64) -> crate::Result<()> {
     if rpm.is_finite() && rpm >= 0.0 {
         Ok(())
     } else {
-        Err(crate::Error::InvalidArgument { name: "speed".into(), value: crate::io::num(rpm), expected: "a finite speed ≥ 0 rpm".into() })
+        Err(crate::Error::InvalidArgument { name: "speed".into(), value: crate::error::num(rpm), expected: "a finite speed ≥ 0 rpm".into() })
     }
 }
 
@@ -675,6 +675,34 @@ pub fn mac(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
         nb += q[0] * q[0] + q[1] * q[1];
     }
     if na == 0.0 || nb == 0.0 { 0.0 } else { (re * re + im * im) / (na * nb) }
+}
+
+/// Match each previous shape to one candidate: pairs assigned greedily by decreasing MAC, ties
+/// broken by closeness in frequency; `(shape, frequency)` in, `(candidate, MAC)` per previous
+/// shape out (`None` when the candidates ran out). With `window = Some(r)`, a candidate whose
+/// frequency differs from the previous one by more than the factor r is not a continuation. The
+/// one mode matcher of the Campbell diagram and the critical-speed map.
+pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], window: Option<f64>) -> Vec<Option<(usize, f64)>> {
+    let mut scores = Vec::new();
+    for (a, p) in prev.iter().enumerate() {
+        for (b, c) in cands.iter().enumerate() {
+            if window.is_some_and(|r| !(c.1 <= r * p.1 && p.1 <= r * c.1)) {
+                continue;
+            }
+            let df = (p.1 - c.1).abs() / p.1.abs().max(1e-12);
+            scores.push((mac(p.0, c.0), df, a, b));
+        }
+    }
+    scores.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.total_cmp(&y.1)));
+    let mut got: Vec<Option<(usize, f64)>> = vec![None; prev.len()];
+    let mut used = vec![false; cands.len()];
+    for (s, _, a, b) in scores {
+        if got[a].is_none() && !used[b] {
+            got[a] = Some((b, s));
+            used[b] = true;
+        }
+    }
+    got
 }
 
 #[cfg(test)]

@@ -55,8 +55,8 @@ impl Unbalance {
         if self.station == 0 || self.station > n_stations || !(0.0..=MAX_UNBALANCE).contains(&self.magnitude) || !self.phase.is_finite() {
             return Err(crate::Error::invalid(
                 "unbalance",
-                format!("{}:{}", self.station, crate::io::num(self.magnitude)),
-                format!("a station 1..{n_stations}, a magnitude from 0 to {} kg·m and a finite phase", crate::io::num(MAX_UNBALANCE)),
+                format!("{}:{}", self.station, crate::error::num(self.magnitude)),
+                format!("a station 1..{n_stations}, a magnitude from 0 to {} kg·m and a finite phase", crate::error::num(MAX_UNBALANCE)),
             ));
         }
         Ok(())

@@ -222,19 +222,19 @@ struct StepMatrix {
 pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Simulation> {
     let bad = crate::Error::invalid;
     if !(set.dt > 0.0 && set.dt.is_finite() && set.duration > 0.0 && set.duration.is_finite()) || set.duration / set.dt > 1e7 {
-        return Err(bad("duration / dt", crate::io::num(set.duration / set.dt), "need a finite dt > 0, a finite duration > 0 and at most 1e7 steps"));
+        return Err(bad("duration / dt", crate::error::num(set.duration / set.dt), "need a finite dt > 0, a finite duration > 0 and at most 1e7 steps"));
     }
     for (name, v) in [("speed", Some(set.rpm)), ("end speed", set.end_rpm)] {
         if let Some(v) = v
-            && !(0.0..=crate::io::speeds::MAX_RPM).contains(&v)
+            && !(0.0..=crate::units::MAX_RPM).contains(&v)
         {
-            return Err(bad(name, crate::io::num(v), "a finite speed ≥ 0 rpm"));
+            return Err(bad(name, crate::error::num(v), "a finite speed ≥ 0 rpm"));
         }
     }
     if let Some(tol) = set.tolerance
         && !(tol > 1e-14 && tol < 1.0)
     {
-        return Err(bad("tolerance", crate::io::num(tol), "a relative error per step between 1e-14 and 1"));
+        return Err(bad("tolerance", crate::error::num(tol), "a relative error per step between 1e-14 and 1"));
     }
     let model = sys_full.model();
     let n_st = model.n_stations();
@@ -353,7 +353,7 @@ pub fn simulate(sys_full: &System, set: &SimulationSettings) -> crate::Result<Si
         }
     }
     if !(0.0..=1.0).contains(&set.rho_inf) {
-        return Err(bad("rho_inf", crate::io::num(set.rho_inf), "a spectral radius at infinite frequency from 0 to 1"));
+        return Err(bad("rho_inf", crate::error::num(set.rho_inf), "a spectral radius at infinite frequency from 0 to 1"));
     }
     // generalized-α (Chung & Hulbert 1993) from ρ∞
     let rho = set.rho_inf;
@@ -618,14 +618,14 @@ fn steady_whirl(sim: &Simulation, spin_hz: f64, notes: &mut Vec<String>) -> Opti
         let (lo, hi) = amp.iter().fold((f64::INFINITY, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
         let start = tr.iter().take(n / 20 + 1).map(|x| x[0].hypot(x[1])).fold(0.0, f64::max);
         if hi <= 1e-3 * start || hi == 0.0 {
-            notes.push(format!("interface '{name}': the relative tilt decayed to {} rad", crate::io::num(hi)));
+            notes.push(format!("interface '{name}': the relative tilt decayed to {} rad", crate::error::num(hi)));
             return None;
         }
         if hi - lo > 0.02 * hi {
             notes.push(format!(
                 "interface '{name}': the relative tilt varies from {} to {} rad over the last quarter: not (yet) a steady whirl",
-                crate::io::num(lo),
-                crate::io::num(hi)
+                crate::error::num(lo),
+                crate::error::num(hi)
             ));
             return None;
         }
@@ -649,7 +649,7 @@ fn steady_whirl(sim: &Simulation, spin_hz: f64, notes: &mut Vec<String>) -> Opti
         notes.push(format!(
             "the relative tilt settled into a synchronous whirl at the running speed ({:.3} Hz, amplitude {} rad): forced or a stuck joint turning with the shaft, not a self-excited limit cycle",
             1.0 / period,
-            crate::io::num(amplitudes[0].1)
+            crate::error::num(amplitudes[0].1)
         ));
         return None;
     }

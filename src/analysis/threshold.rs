@@ -38,8 +38,7 @@ use crate::analysis::modes::{self, ModalOptions, Mode, Orbit, mac};
 use crate::analysis::sweep::{par_map, par_map_with};
 use crate::assembly::System;
 use crate::model::ConnectionKind;
-use crate::solver::band::Band;
-use crate::solver::follow::{self, Followed};
+use crate::solver::follow::{Followed, Follower, Sweep};
 
 /// What to search and how.
 #[derive(Clone, Copy, Debug)]
@@ -223,22 +222,20 @@ type FullCheck = (f64, modes::Spectrum);
 /// [`TRACKED`] roots of smallest |λ| of that full spectrum (a fresh solve otherwise), so that
 /// the followed set stays the lowest modes. A fresh solve also wherever following fails.
 ///
-/// A short scan ([`crate::analysis::campbell::FOLLOW_FROM_SPEEDS`]), a model with rigid-body
-/// modes, one where following does not pay ([`follow::pays`]), and one large enough for
-/// [`follow`] to share a speed's clusters among the cores ([`follow::PARALLEL_FROM`]) take a
+/// A short scan ([`crate::solver::follow::FROM_SPEEDS`]), a model with rigid-body
+/// modes, one where following does not pay ([`Sweep::new`]), and one large enough for the
+/// sweep to share a speed's clusters among the cores ([`Sweep::parallel_within_a_speed`]) take a
 /// fresh solve at every speed, in parallel over the speeds, and no full checks (on a large model
 /// the fresh solves in parallel are the faster of the two: docs/benchmarks.md).
 fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) -> crate::Result<Vec<Scanned>> {
-    let band = Band::new(sys.m.pattern());
-    if speeds.len() < crate::analysis::campbell::FOLLOW_FROM_SPEEDS
-        || sys.rigid_body_modes() > 0
-        || !follow::pays(&band)
-        || band.factor_cost() >= follow::PARALLEL_FROM
-    {
-        return par_map(speeds, |&r| tracked_instability(sys, r, opt, Against::Allowance(None)).map(|tracked| Scanned { tracked, full: None }))
-            .into_iter()
-            .collect();
-    }
+    let sweep = match Sweep::new(sys.m.pattern()) {
+        Some(sw) if speeds.len() >= crate::solver::follow::FROM_SPEEDS && sys.rigid_body_modes() == 0 && !sw.parallel_within_a_speed() => sw,
+        _ => {
+            return par_map(speeds, |&r| tracked_instability(sys, r, opt, Against::Allowance(None)).map(|tracked| Scanned { tracked, full: None }))
+                .into_iter()
+                .collect();
+        }
+    };
     let segments = crate::solver::cores().min(speeds.len() / 4).max(1);
     let per = speeds.len().div_ceil(segments);
     // a segment's first speed is a fresh solve, a full-check speed's too when it is not followed:
@@ -253,7 +250,11 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) ->
     let task = crate::progress::Task::start("sweep", speeds.len());
     let unstable_from = std::sync::atomic::AtomicUsize::new(usize::MAX);
     let last = speeds.len() - 1;
-    let parts = par_map_with(&parts, parts.len(), |&(first, part)| scan_segment(sys, part, first, opt, &band, &task, (check, last, &unstable_from)));
+    let parts = par_map_with(&parts, parts.len(), |&(first, part)| -> crate::Result<Vec<Scanned>> {
+        let mut m = ScanMargins { sys, opt, check, last, unstable_from: &unstable_from, full: None, at_check: false, out: Vec::with_capacity(part.len()) };
+        sweep.run(part, first, |rpm| sys.sparse_at(rpm, opt.assembly), &mut m, || task.tick())?;
+        Ok(m.out)
+    });
     let mut out = Vec::with_capacity(speeds.len());
     for p in parts {
         out.extend(p?);
@@ -261,63 +262,75 @@ fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) ->
     Ok(out)
 }
 
-/// [`tracked_scan`] over consecutive scan speeds, the first the `first`-th of the scan.
-/// `checks`: whether to make the full checks, the index of the scan's last speed, and the
-/// first index the tracked modes were found unstable at by any segment so far.
-fn scan_segment(
-    sys: &System,
-    part: &[f64],
-    first: usize,
+/// The threshold scan's side of a followed sweep ([`Follower`]) over one segment of the scan:
+/// the full checks at the full-check speeds (every [`FULL_CHECK_EVERY`]-th and the last; none
+/// past the first speed the tracked modes are unstable at, `unstable_from`, which the segments
+/// share) when `check`, and the followed set kept only while it is the [`TRACKED`] roots of
+/// smallest |λ| of that full spectrum.
+struct ScanMargins<'a> {
+    sys: &'a System,
     opt: ModalOptions,
-    band: &Band,
-    task: &crate::progress::Task,
-    checks: (bool, usize, &std::sync::atomic::AtomicUsize),
-) -> crate::Result<Vec<Scanned>> {
-    use std::sync::atomic::Ordering::Relaxed;
-    let (check, last, unstable_from) = checks;
-    let mut set: Option<Vec<Followed>> = None;
-    let mut out = Vec::with_capacity(part.len());
-    for (i, &rpm) in part.iter().enumerate() {
-        let k = first + i;
-        let known = unstable_from.load(Relaxed);
-        let at_check = k % FULL_CHECK_EVERY == 0;
-        let full = match check && k <= known && (at_check || (k == last && known == usize::MAX)) {
-            true => Some(modes::eigenvalues(sys, rpm, opt)?),
+    check: bool,
+    /// the index of the scan's last speed
+    last: usize,
+    unstable_from: &'a std::sync::atomic::AtomicUsize,
+    /// the full check at the current speed, if one is made there
+    full: Option<modes::Spectrum>,
+    /// the current speed is a full-check speed
+    at_check: bool,
+    out: Vec<Scanned>,
+}
+
+impl ScanMargins<'_> {
+    /// Record the tracked modes' spectrum at the `k`-th speed with the full check made there.
+    fn record(&mut self, k: usize, rpm: f64, sp: modes::Spectrum) {
+        let tracked = margin_of(self.sys, rpm, self.opt, sp, Against::Allowance(None));
+        if tracked.0 > 0.0 {
+            self.unstable_from.fetch_min(k, std::sync::atomic::Ordering::Relaxed);
+        }
+        let full = self.full.take().map(|sp| (margin_of(self.sys, rpm, self.opt, sp.clone(), Against::Allowance(None)).0, sp));
+        self.out.push(Scanned { tracked, full });
+    }
+}
+
+impl Follower for ScanMargins<'_> {
+    fn prepare(&mut self, k: usize, rpm: f64) -> crate::Result<()> {
+        let known = self.unstable_from.load(std::sync::atomic::Ordering::Relaxed);
+        self.at_check = k % FULL_CHECK_EVERY == 0;
+        self.full = match self.check && k <= known && (self.at_check || (k == self.last && known == usize::MAX)) {
+            true => Some(modes::eigenvalues(self.sys, rpm, self.opt)?),
             false => None,
         };
-        let next = match &set {
-            // (at a full-check speed past the known crossing, where no check is made, the set is
-            // solved afresh, so that it is the lowest roots there too)
-            Some(s) if i > 0 && (full.is_some() || !at_check) => follow::step(&sys.sparse_at(rpm, opt.assembly), band, s, rpm),
-            _ => None,
-        };
-        // a followed set that is no longer the lowest roots of the full spectrum is solved afresh
-        let next = next.filter(|n| full.as_ref().is_none_or(|sp| is_lowest(n, sp)));
-        let sp = match next {
-            Some(next) => {
-                let roots = next.iter().map(|f| (f.lambda.re, f.lambda.im)).collect();
-                let scale = next.iter().map(|f| f.lambda.norm()).fold(0.0, f64::max);
-                set = Some(next);
-                modes::Spectrum { roots, scale, neutral: sys.conservative_at(rpm, opt.assembly) }
-            }
-            None => {
-                let (sp, mut pairs) = modes::lowest_with_vectors(sys, rpm, opt, TRACKED)?;
-                // the TRACKED of smallest |λ| are followed (the solve's spare roots are not)
-                pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
-                pairs.truncate(TRACKED);
-                set = Some(pairs.into_iter().map(|(lambda, vector)| Followed { lambda, at: rpm, before: None, earlier: None, vector }).collect());
-                sp
-            }
-        };
-        let tracked = margin_of(sys, rpm, opt, sp, Against::Allowance(None));
-        if tracked.0 > 0.0 {
-            unstable_from.fetch_min(k, Relaxed);
-        }
-        let full = full.map(|sp| (margin_of(sys, rpm, opt, sp.clone(), Against::Allowance(None)).0, sp));
-        out.push(Scanned { tracked, full });
-        task.tick();
+        Ok(())
     }
-    Ok(out)
+
+    /// At a full-check speed past the known crossing, where no check is made, the set is solved
+    /// afresh, so that it is the lowest roots there too.
+    fn must_solve(&self, _k: usize) -> bool {
+        self.at_check && self.full.is_none()
+    }
+
+    /// A followed set that is no longer the lowest roots of the full spectrum is solved afresh.
+    fn followed(&mut self, k: usize, rpm: f64, next: &[Followed]) -> crate::Result<bool> {
+        if self.full.as_ref().is_some_and(|sp| !is_lowest(next, sp)) {
+            return Ok(false);
+        }
+        let roots = next.iter().map(|f| (f.lambda.re, f.lambda.im)).collect();
+        let scale = next.iter().map(|f| f.lambda.norm()).fold(0.0, f64::max);
+        let neutral = self.sys.conservative_at(rpm, self.opt.assembly);
+        self.record(k, rpm, modes::Spectrum { roots, scale, neutral });
+        Ok(true)
+    }
+
+    /// The [`TRACKED`] roots of smallest |λ| from a fresh solve, followed from here (the solve's
+    /// spare roots are not).
+    fn fresh(&mut self, k: usize, rpm: f64, _last: Option<&[Followed]>) -> crate::Result<Option<Vec<Followed>>> {
+        let (sp, mut pairs) = modes::lowest_with_vectors(self.sys, rpm, self.opt, TRACKED)?;
+        pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
+        pairs.truncate(TRACKED);
+        self.record(k, rpm, sp);
+        Ok(Some(pairs.into_iter().map(|(lambda, vector)| Followed { lambda, at: rpm, before: None, earlier: None, vector }).collect()))
+    }
 }
 
 /// Whether the followed eigenvalues are the roots of smallest |λ| of the full spectrum `sp`,
@@ -380,7 +393,7 @@ pub fn versus_amplitude(sys: &System, set: &ThresholdSettings, amplitudes: &[f64
         .iter()
         .map(|&a| {
             if !(a > 0.0 && a.is_finite()) {
-                return Err(crate::Error::invalid("amplitude", crate::io::num(a), "a positive relative tilt amplitude, rad"));
+                return Err(crate::Error::invalid("amplitude", crate::error::num(a), "a positive relative tilt amplitude, rad"));
             }
             let mut s = *set;
             s.modal.assembly.amplitude = Some(a);
@@ -410,7 +423,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
     if !(fmax > 0.0 && fmax.is_finite()) {
         return Err(crate::Error::InvalidArgument {
             name: "max_frequency_hz".into(),
-            value: crate::io::num(fmax),
+            value: crate::error::num(fmax),
             expected: "a positive frequency in Hz".into(),
         });
     }
@@ -463,14 +476,14 @@ fn scan_grid(set: &ThresholdSettings) -> crate::Result<Vec<f64>> {
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
         return Err(crate::Error::InvalidArgument {
             name: "range".into(),
-            value: format!("{}:{}", crate::io::num(lo), crate::io::num(hi)),
+            value: format!("{}:{}", crate::error::num(lo), crate::error::num(hi)),
             expected: "need 0 ≤ START < STOP, both finite (rpm)".into(),
         });
     }
     if !(step > 0.0 && step.is_finite()) || (hi - lo) / step > 100_000.0 {
         return Err(crate::Error::InvalidArgument {
             name: "step".into(),
-            value: crate::io::num(step),
+            value: crate::error::num(step),
             expected: format!("need a positive, finite scan step with at most 100000 steps over {lo}..{hi} rpm"),
         });
     }

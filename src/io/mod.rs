@@ -31,7 +31,4 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
     std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read the {what}: {e}")))
 }
 
-/// A number as a person reads it in a message: `1e300`, `2.5e-17`, `0.25`, `15000`.
-pub fn num(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e7).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
-}
+pub use crate::error::num;

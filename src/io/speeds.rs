@@ -1,7 +1,6 @@
 //! Speed ranges as written on the command line and in study files.
 
-/// The highest speed whirl analyses, rpm (well above any rotor's).
-pub const MAX_RPM: f64 = 1e7;
+pub use crate::units::MAX_RPM;
 
 /// `START:STOP` → (START, STOP) in rpm, with 0 ≤ START < STOP ≤ [`MAX_RPM`].
 pub fn parse_span(s: &str) -> Result<(f64, f64), String> {

@@ -38,6 +38,12 @@
 //! did not settle on a neighbouring mode. No two branches may arrive at the same eigenvalue
 //! (1e-8 relative). Any failure
 //! returns `None` and the caller solves that speed afresh.
+//!
+//! **The sweep.** [`Sweep::run`] is the one driver of a followed sweep, for the Campbell diagram
+//! and the threshold scan alike: it carries the set from speed to speed by [`step`] and leaves to
+//! the caller's [`Follower`] what a speed means — accepting the followed set (or refusing it, so
+//! that the speed is solved afresh), the fresh solve and the set it starts, and any check made
+//! at a speed before it is followed.
 
 use faer::{Mat, c64};
 
@@ -134,6 +140,82 @@ impl Followed {
             _ => (self.lambda, 0.0),
         };
         Branch { shift, spread: change.max(1e-4 * self.lambda.norm()), vector: self.vector.clone() }
+    }
+}
+
+/// The fewest speeds of a sweep that follows its modes (a shorter one, like the three speeds
+/// of a quick look, solves each afresh in parallel).
+pub const FROM_SPEEDS: usize = 8;
+
+/// What a followed sweep does at each of its speeds: the caller's side of [`Sweep::run`] (the
+/// Campbell diagram tracks modes by it, the threshold scan its margins). The sweep follows the
+/// set of pairs from one speed to the next and asks [`Follower::followed`] to accept it, or
+/// solves the speed afresh by [`Follower::fresh`] — at its first speed, wherever following
+/// fails, is refused, or [`Follower::must_solve`] says so.
+pub trait Follower {
+    /// Before the `k`-th speed of the sweep (at `rpm`) is followed or solved: what the caller
+    /// prepares there (a full-spectrum check).
+    fn prepare(&mut self, _k: usize, _rpm: f64) -> crate::Result<()> {
+        Ok(())
+    }
+    /// Whether the `k`-th speed is to be solved afresh without trying to follow.
+    fn must_solve(&self, _k: usize) -> bool {
+        false
+    }
+    /// The set followed to `rpm` (the `k`-th speed): whether the caller takes it (`false`: the
+    /// speed is solved afresh instead).
+    fn followed(&mut self, k: usize, rpm: f64, next: &[Followed]) -> crate::Result<bool>;
+    /// A fresh solve at `rpm` (the `k`-th speed): the set to follow from there (`None`: solve
+    /// the next speed afresh too). `last` is the set at the speed before, when there was one,
+    /// for the new set's history.
+    fn fresh(&mut self, k: usize, rpm: f64, last: Option<&[Followed]>) -> crate::Result<Option<Vec<Followed>>>;
+}
+
+/// A sweep whose modes are followed from speed to speed (module docs): the band order of the
+/// model's pattern, made only where following pays ([`pays`]).
+pub struct Sweep {
+    band: Band,
+}
+
+impl Sweep {
+    /// The followed sweep of a model of this sparsity pattern, `None` where following does not
+    /// pay.
+    pub fn new(pattern: &crate::assembly::sparse::Pattern) -> Option<Sweep> {
+        let band = Band::new(pattern);
+        pays(&band).then_some(Sweep { band })
+    }
+
+    /// Whether one speed's clusters are shared among the cores ([`PARALLEL_FROM`]): then a sweep
+    /// is followed in one piece, not in a segment of speeds per core.
+    pub fn parallel_within_a_speed(&self) -> bool {
+        self.band.factor_cost() >= PARALLEL_FROM
+    }
+
+    /// Follow `follower` over the consecutive `speeds` (the first the `first`-th of the whole
+    /// sweep), with `matrices(rpm)` the pencil at a speed; `tick` after each speed.
+    pub fn run<F: Follower>(
+        &self,
+        speeds: &[f64],
+        first: usize,
+        matrices: impl Fn(f64) -> SparseMatrices,
+        follower: &mut F,
+        tick: impl Fn(),
+    ) -> crate::Result<()> {
+        let mut set: Option<Vec<Followed>> = None;
+        for (i, &rpm) in speeds.iter().enumerate() {
+            let k = first + i;
+            follower.prepare(k, rpm)?;
+            let next = match &set {
+                Some(s) if !follower.must_solve(k) => step(&matrices(rpm), &self.band, s, rpm),
+                _ => None,
+            };
+            set = match next {
+                Some(next) if follower.followed(k, rpm, &next)? => Some(next),
+                _ => follower.fresh(k, rpm, set.as_deref())?,
+            };
+            tick();
+        }
+        Ok(())
     }
 }
 

@@ -43,6 +43,12 @@ pub fn eigenvalues(h: MatRef<'_, f64>) -> Option<Vec<c64>> {
 }
 
 /// The QR iteration of [`eigenvalues`] on the row-major copy `h` of the n × n matrix.
+///
+/// A textbook kernel kept in one piece: the deflation test, the exceptional shifts, the search
+/// for two small consecutive subdiagonals and the double-shift bulge chase of the Francis sweep
+/// (Golub & Van Loan, *Matrix Computations*, 4th ed., §7.5; the structure of EISPACK's `hqr`)
+/// share their loop indices and running values, and splitting them would only pass those
+/// around; it is compiled for AVX2 and FMA in one piece too (`wide` above).
 #[inline(always)]
 fn iterate(h: &mut [f64], n: usize) -> Option<Vec<c64>> {
     let mut out = vec![c64::new(0.0, 0.0); n];

@@ -1,0 +1,362 @@
+//! Connections: bearings, supports, general 4×4 connections and interfaces, their speed
+//! tables, and rigid ties.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::Deserialize;
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+
+use super::{Reader, S, in_range, out_of_range, renamed};
+use crate::error::InputError;
+use crate::model::law::{SlipMoment, Tabulated};
+use crate::model::{AXES, Connection, ConnectionKind, Extrapolation, SpeedTable};
+use crate::units::Quantity as Q;
+
+/// A coefficient in a file: one number, or one number per entry of `speeds_rpm`.
+#[derive(Clone, Debug)]
+pub enum Coef {
+    /// one value for every speed
+    Scalar(f64),
+    /// one value per entry of `speeds_rpm`
+    Array(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for Coef {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Coef;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, or an array of numbers with one entry per speed in speeds_rpm")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Coef, E> {
+                Ok(Coef::Scalar(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Coef, E> {
+                Ok(Coef::Scalar(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Coef, E> {
+                Ok(Coef::Scalar(v as f64))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Coef, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = a.next_element::<f64>()? {
+                    v.push(x);
+                }
+                Ok(Coef::Array(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BearingIn {
+    name: Option<S<String>>,
+    /// deprecated: `name`
+    id: Option<S<String>>,
+    stations: S<Vec<i64>>,
+    speeds_rpm: Option<S<Vec<f64>>>,
+    extrapolate: Option<S<String>>,
+    kxx: Option<S<Coef>>,
+    kxy: Option<S<Coef>>,
+    kyx: Option<S<Coef>>,
+    kyy: Option<S<Coef>>,
+    cxx: Option<S<Coef>>,
+    cxy: Option<S<Coef>>,
+    cyx: Option<S<Coef>>,
+    cyy: Option<S<Coef>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SupportIn {
+    name: Option<S<String>>,
+    /// deprecated: `name`
+    id: Option<S<String>>,
+    station: S<i64>,
+    kx: Option<S<f64>>,
+    ky: Option<S<f64>>,
+    cx: Option<S<f64>>,
+    cy: Option<S<f64>>,
+    mass: Option<S<f64>>,
+    mx: Option<S<f64>>,
+    my: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct GeneralIn {
+    name: Option<S<String>>,
+    /// deprecated: `name`
+    id: Option<S<String>>,
+    stations: S<Vec<i64>>,
+    speeds_rpm: Option<S<Vec<f64>>>,
+    extrapolate: Option<S<String>>,
+    k: Option<S<BTreeMap<String, S<Coef>>>>,
+    c: Option<S<BTreeMap<String, S<Coef>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct InterfaceIn {
+    name: Option<S<String>>,
+    /// deprecated: `name`
+    id: Option<S<String>>,
+    stations: S<Vec<i64>>,
+    model: Option<S<String>>,
+    moment_stiffness: Option<S<f64>>,
+    moment_damping: Option<S<f64>>,
+    hysteretic_damping: Option<S<f64>>,
+    friction_moment: Option<S<f64>>,
+    /// a fit file whose contact pressure at speed gives the slip moment
+    pub(super) fit: Option<S<String>>,
+    /// which of its interfaces (1-based)
+    pub(super) fit_interface: Option<S<i64>>,
+    /// friction coefficient μ (default: the fit file's)
+    pub(super) friction: Option<S<f64>>,
+    translational_stiffness: Option<S<f64>>,
+    translational_damping: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TieIn {
+    stations: S<Vec<i64>>,
+}
+
+impl Reader<'_> {
+    fn extrapolation(&self, v: &Option<S<String>>) -> Result<Extrapolation, InputError> {
+        match v {
+            None => Ok(Extrapolation::Error),
+            Some(s) => match s.get_ref().as_str() {
+                "error" => Ok(Extrapolation::Error),
+                "hold" => Ok(Extrapolation::Hold),
+                o => self.err(s.span(), format!("extrapolate = \"{o}\": valid values are \"error\" (default) and \"hold\"")),
+            },
+        }
+    }
+
+    fn speeds(&self, v: &Option<S<Vec<f64>>>) -> Result<Option<Vec<f64>>, InputError> {
+        let Some(s) = v else { return Ok(None) };
+        let x = s.get_ref();
+        if x.is_empty() {
+            return self.err(s.span(), "speeds_rpm is empty; give at least one speed");
+        }
+        for w in x.windows(2) {
+            if !(w[1] > w[0]) {
+                return self.err(s.span(), format!("speeds_rpm must be strictly increasing ({} is followed by {})", w[0], w[1]));
+            }
+        }
+        if x.iter().any(|v| !v.is_finite() || *v < 0.0) {
+            return self.err(s.span(), "speeds_rpm must be finite and non-negative");
+        }
+        Ok(Some(x.clone()))
+    }
+
+    fn table(&self, c: &S<Coef>, name: &str, speeds: &Option<Vec<f64>>, q: Q) -> Result<SpeedTable, InputError> {
+        let f = self.units.to_si(q);
+        match c.get_ref() {
+            Coef::Scalar(v) => {
+                if !in_range(v * f) {
+                    return self.err(c.span(), out_of_range(name, *v));
+                }
+                Ok(SpeedTable::Constant(v * f))
+            }
+            Coef::Array(vals) => {
+                let Some(sp) = speeds else {
+                    return self.err(c.span(), format!("{name} is a table but the connection has no speeds_rpm; add speeds_rpm = [...] or give one number"));
+                };
+                if vals.len() != sp.len() {
+                    return self.err(c.span(), format!("{name} has {} values but speeds_rpm has {}; give one value per speed", vals.len(), sp.len()));
+                }
+                if let Some(v) = vals.iter().find(|v| !in_range(*v * f)) {
+                    return self.err(c.span(), out_of_range(name, *v));
+                }
+                Ok(SpeedTable::Table { speeds_rpm: sp.clone(), values: vals.iter().map(|v| v * f).collect() })
+            }
+        }
+    }
+
+    /// The connection's name: `name`, its deprecated spelling `id`, or `<kind><n>`.
+    fn conn_name(&mut self, name: &Option<S<String>>, id: &Option<S<String>>, kind: ConnectionKind, n: usize) -> Result<String, InputError> {
+        let key = renamed(self, name, id, &format!("a {}'s name", kind.as_str()), "name", "id")?;
+        Ok(key.as_ref().map(|s| s.get_ref().clone()).unwrap_or_else(|| format!("{}{}", kind.as_str(), n + 1)))
+    }
+
+    pub(super) fn build_bearing(&mut self, b: &S<BearingIn>, n: usize) -> Result<Connection, InputError> {
+        let r = b.get_ref();
+        let (i, j) = self.station_pair(&r.stations, false)?;
+        let sp = self.speeds(&r.speeds_rpm)?;
+        let mut law = Tabulated::default();
+        let entries = [
+            (&r.kxx, "kxx", 0, 0, true),
+            (&r.kxy, "kxy", 0, 1, true),
+            (&r.kyx, "kyx", 1, 0, true),
+            (&r.kyy, "kyy", 1, 1, true),
+            (&r.cxx, "cxx", 0, 0, false),
+            (&r.cxy, "cxy", 0, 1, false),
+            (&r.cyx, "cyx", 1, 0, false),
+            (&r.cyy, "cyy", 1, 1, false),
+        ];
+        for (v, name, a, bb, is_k) in entries {
+            if let Some(v) = v {
+                let t = self.table(v, name, &sp, if is_k { Q::Stiffness } else { Q::Damping })?;
+                if is_k { law.k[a][bb] = Some(t) } else { law.c[a][bb] = Some(t) }
+            }
+        }
+        // a direct coefficient given for one direction only is the other's too (kyy = kxx,
+        // cyy = cxx, and the reverse), as in ROSS: an isotropic bearing is written once
+        for t in [&mut law.k, &mut law.c] {
+            match (&t[0][0], &t[1][1]) {
+                (Some(x), None) => t[1][1] = Some(x.clone()),
+                (None, Some(y)) => t[0][0] = Some(y.clone()),
+                _ => {}
+            }
+        }
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Bearing, n)?;
+        let mut c = Connection::new(&name, ConnectionKind::Bearing, i, j, law);
+        c.extrapolation = self.extrapolation(&r.extrapolate)?;
+        Ok(c)
+    }
+
+    pub(super) fn build_support(&mut self, s: &S<SupportIn>, n: usize) -> Result<Connection, InputError> {
+        let r = s.get_ref();
+        let i = self.station(*r.station.get_ref(), r.station.span(), false)?;
+        let f = self.f();
+        let val = |v: &Option<S<f64>>, name: &str, q: Q| f.opt_nonneg(v, name, q);
+        let mut law = Tabulated::default();
+        law.k[0][0] = Some(SpeedTable::Constant(val(&r.kx, "kx", Q::Stiffness)?));
+        law.k[1][1] = Some(SpeedTable::Constant(val(&r.ky, "ky", Q::Stiffness)?));
+        law.c[0][0] = Some(SpeedTable::Constant(val(&r.cx, "cx", Q::Damping)?));
+        law.c[1][1] = Some(SpeedTable::Constant(val(&r.cy, "cy", Q::Damping)?));
+        let mass = match (&r.mass, &r.mx, &r.my) {
+            (Some(m), None, None) => {
+                let m = f.nonneg(m, "mass", Q::Mass)?;
+                (m, m)
+            }
+            (None, mx, my) => (val(mx, "mx", Q::Mass)?, val(my, "my", Q::Mass)?),
+            (Some(m), _, _) => return self.err(m.span(), "give either mass (both directions) or mx and my, not both"),
+        };
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Support, n)?;
+        Ok(Connection { mass, ..Connection::new(&name, ConnectionKind::Support, i, 0, law) })
+    }
+
+    pub(super) fn build_general(&mut self, g: &S<GeneralIn>, n: usize) -> Result<Connection, InputError> {
+        let r = g.get_ref();
+        let (i, j) = self.station_pair(&r.stations, false)?;
+        let sp = self.speeds(&r.speeds_rpm)?;
+        let mut law = Tabulated::default();
+        for (tab, is_k) in [(&r.k, true), (&r.c, false)] {
+            let Some(tab) = tab else { continue };
+            for (key, v) in tab.get_ref() {
+                let Some((a, b)) = split_axes(key) else {
+                    let valid: Vec<String> = AXES.iter().flat_map(|a| AXES.iter().map(move |b| format!("{a}{b}"))).collect();
+                    return self.err(v.span(), format!("unknown coefficient \"{key}\"; valid keys are {}", valid.join(", ")));
+                };
+                // units: translation rows/cols give force/length, rotation rows and cols moment/rad,
+                // mixed ones force/rad (= moment/length)
+                let q = match (a < 2, b < 2, is_k) {
+                    (true, true, true) => Q::Stiffness,
+                    (false, false, true) => Q::MomentStiffness,
+                    (_, _, true) => Q::CouplingStiffness,
+                    (true, true, false) => Q::Damping,
+                    (false, false, false) => Q::MomentDamping,
+                    (_, _, false) => Q::CouplingDamping,
+                };
+                let name = format!("{}.{key}", if is_k { "k" } else { "c" });
+                let t = self.table(v, &name, &sp, q)?;
+                if is_k { law.k[a][b] = Some(t) } else { law.c[a][b] = Some(t) }
+            }
+        }
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Connection, n)?;
+        let mut c = Connection::new(&name, ConnectionKind::Connection, i, j, law);
+        c.extrapolation = self.extrapolation(&r.extrapolate)?;
+        Ok(c)
+    }
+
+    pub(super) fn build_interface(&mut self, f: &S<InterfaceIn>, n: usize) -> Result<Connection, InputError> {
+        use crate::model::law::{InterfaceKey, InterfaceParams, interface_law, interface_law_names};
+        let r = f.get_ref();
+        let (i, j) = self.station_pair(&r.stations, false)?;
+        let law = match &r.model {
+            None => &crate::model::law::INTERFACE_LAWS[0],
+            Some(m) => interface_law(m.get_ref())
+                .ok_or_else(|| self.map.error(m.span().start, format!("model = \"{}\": valid values are {}", m.get_ref(), interface_law_names())))?,
+        };
+        // each key the laws may take, where it stands in the table
+        let given = |k: InterfaceKey| -> Option<std::ops::Range<usize>> {
+            match k {
+                InterfaceKey::MomentStiffness => r.moment_stiffness.as_ref().map(|v| v.span()),
+                InterfaceKey::MomentDamping => r.moment_damping.as_ref().map(|v| v.span()),
+                InterfaceKey::HystereticDamping => r.hysteretic_damping.as_ref().map(|v| v.span()),
+                InterfaceKey::SlipMoment => r.friction_moment.as_ref().map(|v| v.span()),
+            }
+        };
+        let from_fit = self.slip_from_fit(r, f, law.takes.contains(&InterfaceKey::SlipMoment), law.name)?;
+        for &k in law.requires {
+            if given(k).is_none() && !(k == InterfaceKey::SlipMoment && from_fit.is_some()) {
+                let or_fit = if k == InterfaceKey::SlipMoment { " (or fit = \"FILE\" for the slip moment of an interference fit)" } else { "" };
+                return self.err(f.span(), format!("a {} interface needs {}{or_fit}", law.name, k.name()));
+            }
+        }
+        for k in InterfaceKey::ALL {
+            if let Some(span) = given(k).filter(|_| !law.takes.contains(&k)) {
+                let takers: Vec<&str> = crate::model::law::INTERFACE_LAWS.iter().filter(|l| l.takes.contains(&k)).map(|l| l.name).collect();
+                return self.err(span, format!("{} does not belong to model = \"{}\" (it is a key of {})", k.name(), law.name, takers.join(", ")));
+            }
+        }
+        let fl = self.f();
+        let slip_moment = match (from_fit, &r.friction_moment) {
+            (Some(_), Some(v)) => return self.err(v.span(), "give friction_moment or fit, not both"),
+            (Some(s), None) => Some(s),
+            (None, v) => v.as_ref().map(|v| fl.nonneg(v, "friction_moment", Q::MomentStiffness).map(SlipMoment::Constant)).transpose()?,
+        };
+        let opt = |v: &Option<S<f64>>, key: &str, q: Q| v.as_ref().map(|v| fl.nonneg(v, key, q)).transpose();
+        let params = InterfaceParams {
+            moment_stiffness: opt(&r.moment_stiffness, "moment_stiffness", Q::MomentStiffness)?,
+            moment_damping: opt(&r.moment_damping, "moment_damping", Q::MomentDamping)?,
+            hysteretic_damping: opt(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?,
+            slip_moment,
+            translational_stiffness: fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?,
+            translational_damping: fl.opt_nonneg(&r.translational_damping, "translational_damping", Q::Damping)?,
+        };
+        let built = (law.build)(&params).map_err(|e| self.map.error(e.key.and_then(given).unwrap_or(f.span()).start, e.message))?;
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Interface, n)?;
+        Ok(Connection::new_shared(&name, ConnectionKind::Interface, i, j, built))
+    }
+
+    /// A rigid tie between two stations.
+    pub(super) fn read_tie(&mut self, t: &S<TieIn>) -> Result<(), InputError> {
+        let st = &t.get_ref().stations;
+        let (i, j) = self.station_pair(st, true)?;
+        let r = self.b.tie(i, j).map(|_| ());
+        self.placed(st.span(), r)
+    }
+}
+
+/// Split a coefficient key in the dissertation's style, like `axay`, into axis indices (x, y, ax, ay).
+fn split_axes(key: &str) -> Option<(usize, usize)> {
+    for (a, na) in AXES.iter().enumerate() {
+        if let Some(b) = key.strip_prefix(na).and_then(|rest| AXES.iter().position(|nb| *nb == rest)) {
+            return Some((a, b));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_keys() {
+        assert_eq!(split_axes("xx"), Some((0, 0)));
+        assert_eq!(split_axes("axay"), Some((2, 3)));
+        assert_eq!(split_axes("ayx"), Some((3, 0)));
+        assert_eq!(split_axes("xay"), Some((0, 3)));
+        assert_eq!(split_axes("az"), None);
+    }
+}
