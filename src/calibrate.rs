@@ -3,7 +3,7 @@
 //! the experimental values" (ch. VIII).
 //!
 //! For a target threshold Ω*, the interface's moment damping C is found by bracketing and
-//! bisection in log C of `Ω_th(C) − Ω*`, where Ω_th is [`crate::threshold::threshold`] (a
+//! bisection in log C of `Ω_th(C) − Ω*`, where Ω_th is [`crate::analysis::threshold::threshold`] (a
 //! stable model counts as Ω_th = +∞). More friction lowers the threshold, down to a floor near
 //! the first forward critical speed: as C grows, the interface locks and the rotor whirls
 //! without slipping, so a target below that floor is unreachable and is reported as such.

@@ -4,7 +4,7 @@
 //! The instability measure `u(Ω) = max_k Re λ_k / |λ_k| = −min_k ζ_k` over every finite,
 //! non-rigid eigenvalue (oscillatory or real) is continuous in speed, and the threshold is its
 //! first zero crossing. The range is scanned on a grid (eigenvalues only), the first interval
-//! where `u` passes [`STABILITY_TOL`] is bracketed, and the crossing is found by the Illinois
+//! where `u` passes [`modes::STABILITY_TOL`] is bracketed, and the crossing is found by the Illinois
 //! (modified regula falsi) method to 10⁻³ rpm ([`crate::root::illinois`]). The bracket is the
 //! verdict's, made with each root's round-off allowance ([`modes::zeta_tolerance`]); the root is
 //! that of `max_k (−ζ_k) = 0` without it, whenever the bracket's ends hold without it too (the
@@ -13,24 +13,13 @@
 //! threshold. Taking the max over all modes at each speed gives the same first crossing as
 //! following the least-stable mode by tracking, without the risk of a tracking swap.
 //!
-//! **Fast path.** On a model of more than 80 coordinates without hysteretic terms, the scan and
-//! the root finding follow only the [`TRACKED`] modes of smallest |λ| (the sparse solver; the
-//! scan carries them from one speed to the next by mode following where that pays,
-//! `tracked_scan`), and
-//! the full spectrum (the dense solver) is checked where a mode outside that set could change
-//! the answer: at both ends of the range, every [`FULL_CHECK_EVERY`]-th scan speed, both ends of
-//! the bracket and just below the root found. If any full check disagrees in sign with the
-//! tracked margin (an untracked mode is unstable there, or the tracked set missed the
-//! least-stable root), the search is redone on the full spectrum at every scan speed, so the
-//! answer is the full-spectrum one wherever the checks can see. The root is refined with the
-//! round-off allowance of the full solve at the bracket, so both paths cross zero at the same
-//! speed (to the 10⁻³ rpm of the root finder). The reported mode comes from the tracked modes'
-//! solve just above the root (the root is a zero of their margin); when the range is stable, the
-//! least-stable mode at its end is the full check's least-stable eigenvalue there, its shape by
-//! inverse iteration on the sparse matrices (a dense solve with every vector only if that fails
-//! its residual check). Above [`FULL_CHECK_LIMIT`] coordinates the full
-//! checks (dense solves) are not made: the threshold is the tracked modes', and its warnings say
-//! so.
+//! **Fast path** (theory manual §5.6). On a model of more than 80 coordinates without
+//! whirl-dependent terms the scan follows only the [`TRACKED`] modes of smallest |λ| (mode
+//! following, [`crate::solver::follow::Sweep`]), and the full spectrum is checked where a mode
+//! outside that set could change the answer: the ends of the range, every
+//! [`FULL_CHECK_EVERY`]-th scan speed, the bracket and just below the root. Any disagreement in
+//! sign sends the search to the full spectrum at every speed. Above [`FULL_CHECK_LIMIT`]
+//! coordinates no full checks are made, and the warnings say so.
 
 use serde::Serialize;
 
