@@ -9,14 +9,16 @@
 //! | assembly at a speed (and whirl frequency), rigid ties eliminated exactly | [`assembly`] |
 //! | the eigen-solve: state form with exact condensation, dense and partial solvers | [`solver`] |
 //! | analyses: modes, Campbell, threshold, critical-speed map, free-free, parallel sweeps | [`analysis`] |
+//! | the one parallel loop (speeds, cases, a speed's mode clusters) | [`parallel`] |
 //! | interference fits of rotating rings | [`fit`] |
 //! | calibration of interface coefficients to a measured threshold | [`calibrate`] |
 //! | parametric studies | [`study`] |
 //! | tables and SVG plots, in the model's units | [`output`] |
 //!
-//! A new bearing or friction law is a file in [`model::law`] (one impl of
-//! [`model::law::ConnectionLaw`]) plus its section in [`io::model_file`]; a new analysis is a
-//! module in [`analysis`]; a new output format is a module in [`output`].
+//! A new interface (friction) law is a file in [`model::law`] (one impl of
+//! [`model::law::ConnectionLaw`] and its [`model::law::InterfaceLaw`]) plus its line in
+//! [`model::law::INTERFACE_LAWS`]; a new analysis is a module in [`analysis`]; a new output
+//! format is a module in [`output`].
 //!
 //! ```
 //! // the threshold speed of instability of a shipped example, from its file
@@ -41,6 +43,7 @@ pub mod fit;
 pub mod io;
 pub mod model;
 pub mod output;
+pub mod parallel;
 pub mod progress;
 pub mod root;
 pub mod solver;

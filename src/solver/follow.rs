@@ -251,15 +251,7 @@ pub fn follow(mats: &SparseMatrices, band: &Band, branches: &[Branch]) -> Option
     // outweighs a thread's start by far); the order of the results is the clusters'
     let cores = super::cores().min(clusters.len());
     let found: Vec<Option<Vec<Pair>>> = if cores > 1 && band.factor_cost() >= PARALLEL_FROM {
-        let per = clusters.len().div_ceil(cores);
-        std::thread::scope(|s| {
-            let handles: Vec<_> = clusters.chunks(per).skip(1).map(|cs| s.spawn(move || run(cs))).collect();
-            let mut all = run(&clusters[..per]);
-            for h in handles {
-                all.extend(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
-            }
-            all
-        })
+        crate::parallel::map(&clusters, cores, |members| follow_cluster(mats, band, &norm, branches, members))
     } else {
         run(&clusters)
     };
