@@ -80,36 +80,7 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
     if raw.ring.len() < 2 {
         return Err(map.whole(format!("a fit needs at least two [[ring]] (from the inside out), found {}", raw.ring.len())));
     }
-    let mut rings = Vec::new();
-    for (k, r) in raw.ring.iter().enumerate() {
-        let x = r.get_ref();
-        let ri = b.nonneg(&x.inner_radius, "inner_radius", Q::Length)?;
-        let ro = b.positive(&x.outer_radius, "outer_radius", Q::Length)?;
-        if ri >= ro {
-            return b.err(x.inner_radius.span(), "inner_radius must be smaller than outer_radius");
-        }
-        if ri == 0.0 && k > 0 {
-            return b.err(x.inner_radius.span(), "only the innermost ring may be solid (inner_radius = 0); rings go from the inside out");
-        }
-        let e = b.positive(&x.e, "e", Q::Stress)?;
-        let nu = b.poisson(&x.nu)?;
-        let rho = b.density(&x.density, &x.weight_density, r.span(), "a ring", false)?;
-        let yield_stress = b.positive(&x.yield_stress, "yield", Q::Stress)?;
-        let length = match &x.length {
-            Some(l) => Some(b.positive(l, "length", Q::Length)?),
-            None => None,
-        };
-        rings.push(Ring {
-            name: x.name.clone().unwrap_or_else(|| format!("ring {}", k + 1)),
-            inner_radius: ri,
-            outer_radius: ro,
-            e,
-            nu,
-            rho,
-            yield_stress,
-            length,
-        });
-    }
+    let rings = raw.ring.iter().enumerate().map(|(k, r)| read_ring(&b, k, r)).collect::<Result<Vec<Ring>, InputError>>()?;
     if raw.interface.len() != rings.len() - 1 {
         return Err(map.whole(format!(
             "{} rings need {} [[interface]] tables (one between each pair, inside out), found {}",
@@ -118,60 +89,84 @@ pub fn parse_fit(path: &Path, text: &str) -> Result<(FitModel, UnitSystem, Strin
             raw.interface.len()
         )));
     }
-    let mut interfaces = Vec::new();
-    for (k, f) in raw.interface.iter().enumerate() {
-        let x = f.get_ref();
-        let (ro, ri) = (rings[k].outer_radius, rings[k + 1].inner_radius);
-        if (ro - ri).abs() > 1e-3 * ro {
-            let l = b.units.to_si(Q::Length);
-            return b.err(
-                raw.ring[k + 1].get_ref().inner_radius.span(),
-                format!(
-                    "ring {} (inner_radius {}) does not touch ring {} (outer_radius {}): nominal radii must agree within 0.1 %; give the fit as interference",
-                    k + 2,
-                    ri / l,
-                    k + 1,
-                    ro / l
-                ),
-            );
-        }
-        let delta = match (&x.interference, &x.tapered_sleeve) {
-            (Some(d), None) => {
-                if *d.get_ref() < 0.0 {
-                    return b
-                        .err(d.span(), format!("interference = {}: a radial interference must be zero or positive (a clearance is not a fit)", d.get_ref()));
-                }
-                b.nonneg(d, "interference", Q::Length)?
-            }
-            (None, Some(t)) => {
-                let t = t.get_ref();
-                let taper = b.positive(&t.taper, "taper", Q::Ratio)?;
-                let (sd, dd) = (b.positive(&t.s, "s", Q::Length)?, b.positive(&t.d, "d", Q::Length)?);
-                let d = crate::fit::tapered_sleeve(taper, sd, dd);
-                if !(d >= 0.0) {
-                    return b
-                        .err(t.d.span(), format!("the tapered-sleeve fit (T/2)(S − D) = {} is negative; D must not exceed S", d / b.units.to_si(Q::Length)));
-                }
-                d
-            }
-            (Some(d), Some(_)) => return b.err(d.span(), "give either interference or tapered_sleeve, not both"),
-            (None, None) => return b.err(f.span(), "an interface needs interference (radial) or tapered_sleeve = { taper, s, d }"),
-        };
-        let friction = match &x.friction {
-            Some(m) => {
-                let v = *m.get_ref();
-                if !(v >= 0.0 && v.is_finite()) {
-                    return b.err(m.span(), format!("friction = {v}: a friction coefficient must be zero or positive"));
-                }
-                Some(v)
-            }
-            None => None,
-        };
-        let contact_length = match &x.contact_length {
-            Some(l) => Some(b.positive(l, "contact_length", Q::Length)?),
-            None => None,
-        };
-        interfaces.push(FitInterface { interference: delta, friction, contact_length });
-    }
+    let interfaces =
+        raw.interface.iter().enumerate().map(|(k, f)| read_interface(&b, &raw, &rings, k, f)).collect::<Result<Vec<FitInterface>, InputError>>()?;
     Ok((FitModel { rings, interfaces, plane }, b.units, raw.title.unwrap_or_default()))
+}
+
+/// Ring `k` (0-based, from the inside out) of a fit file, SI.
+fn read_ring(b: &Fields, k: usize, r: &S<RingIn>) -> Result<Ring, InputError> {
+    let x = r.get_ref();
+    let ri = b.nonneg(&x.inner_radius, "inner_radius", Q::Length)?;
+    let ro = b.positive(&x.outer_radius, "outer_radius", Q::Length)?;
+    if ri >= ro {
+        return b.err(x.inner_radius.span(), "inner_radius must be smaller than outer_radius");
+    }
+    if ri == 0.0 && k > 0 {
+        return b.err(x.inner_radius.span(), "only the innermost ring may be solid (inner_radius = 0); rings go from the inside out");
+    }
+    let e = b.positive(&x.e, "e", Q::Stress)?;
+    let nu = b.poisson(&x.nu)?;
+    let rho = b.density(&x.density, &x.weight_density, r.span(), "a ring", false)?;
+    let yield_stress = b.positive(&x.yield_stress, "yield", Q::Stress)?;
+    let length = match &x.length {
+        Some(l) => Some(b.positive(l, "length", Q::Length)?),
+        None => None,
+    };
+    Ok(Ring { name: x.name.clone().unwrap_or_else(|| format!("ring {}", k + 1)), inner_radius: ri, outer_radius: ro, e, nu, rho, yield_stress, length })
+}
+
+/// Interface `k` (between rings k and k + 1) of a fit file, SI: its interference (radial, or
+/// from a tapered sleeve), friction coefficient and contact length.
+fn read_interface(b: &Fields, raw: &FitFileIn, rings: &[Ring], k: usize, f: &S<FitInterfaceIn>) -> Result<FitInterface, InputError> {
+    let x = f.get_ref();
+    let (ro, ri) = (rings[k].outer_radius, rings[k + 1].inner_radius);
+    if (ro - ri).abs() > 1e-3 * ro {
+        let l = b.units.to_si(Q::Length);
+        return b.err(
+            raw.ring[k + 1].get_ref().inner_radius.span(),
+            format!(
+                "ring {} (inner_radius {}) does not touch ring {} (outer_radius {}): nominal radii must agree within 0.1 %; give the fit as interference",
+                k + 2,
+                ri / l,
+                k + 1,
+                ro / l
+            ),
+        );
+    }
+    let delta = match (&x.interference, &x.tapered_sleeve) {
+        (Some(d), None) => {
+            if *d.get_ref() < 0.0 {
+                return b.err(d.span(), format!("interference = {}: a radial interference must be zero or positive (a clearance is not a fit)", d.get_ref()));
+            }
+            b.nonneg(d, "interference", Q::Length)?
+        }
+        (None, Some(t)) => {
+            let t = t.get_ref();
+            let taper = b.positive(&t.taper, "taper", Q::Ratio)?;
+            let (sd, dd) = (b.positive(&t.s, "s", Q::Length)?, b.positive(&t.d, "d", Q::Length)?);
+            let d = crate::fit::tapered_sleeve(taper, sd, dd);
+            if !(d >= 0.0) {
+                return b.err(t.d.span(), format!("the tapered-sleeve fit (T/2)(S − D) = {} is negative; D must not exceed S", d / b.units.to_si(Q::Length)));
+            }
+            d
+        }
+        (Some(d), Some(_)) => return b.err(d.span(), "give either interference or tapered_sleeve, not both"),
+        (None, None) => return b.err(f.span(), "an interface needs interference (radial) or tapered_sleeve = { taper, s, d }"),
+    };
+    let friction = match &x.friction {
+        Some(m) => {
+            let v = *m.get_ref();
+            if !(v >= 0.0 && v.is_finite()) {
+                return b.err(m.span(), format!("friction = {v}: a friction coefficient must be zero or positive"));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+    let contact_length = match &x.contact_length {
+        Some(l) => Some(b.positive(l, "contact_length", Q::Length)?),
+        None => None,
+    };
+    Ok(FitInterface { interference: delta, friction, contact_length })
 }
