@@ -77,3 +77,17 @@ fn jafri_threshold_acceptance_command() {
     let w = t["warnings"].as_array().unwrap();
     assert!(w.iter().any(|x| x.as_str().unwrap().contains("held at its last value")), "{w:?}");
 }
+
+/// The README's model in brief is a whole model a newcomer can copy: it loads, places its disk
+/// by axial position on the hub, defaults `kyy` to `kxx`, and has a threshold below 10 000 rpm.
+#[test]
+fn the_readme_model_loads_and_runs() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let start = readme.find("```toml\nunits = ").expect("the README's model block") + "```toml\n".len();
+    let text = &readme[start..start + readme[start..].find("```").unwrap()];
+    let m = common::parse(text);
+    assert_eq!(m.disks[0].station, 15, "the disk at z on the hub");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 10000.0)).unwrap();
+    assert!(t.threshold_rpm.is_some_and(|r| r > 1000.0), "{:?}", t.threshold_rpm);
+}
