@@ -19,7 +19,10 @@
 //! the true maximum (Brent's method on the response itself, so the peak does not depend on the
 //! grid), and `AF = N_c / (N_2 − N_1)` with N_1 < N_c < N_2 the speeds where the amplitude is the
 //! peak's `1/√2`, each refined as a root of the response; a peak whose half-power level is not
-//! crossed within the grid on both sides has no factor. With an operating speed
+//! crossed within the grid on both sides has no factor. A peak is found where the grid has a
+//! local maximum: two peaks closer than about two grid steps show as one (on the single-disk
+//! rotor the 3151 and 3439 rpm peaks part from a 100 rpm step on, not at 250 rpm), so the grid's
+//! step must be below the spacing of the criticals it is to separate. With an operating speed
 //! range, the **separation margin** of each peak is its distance from the nearest edge of the
 //! range, in percent of that edge (API 684 §2.6.2), and the margin API 684 asks for a peak of
 //! that AF: none below AF 2.5, else `17 (1 − 1/(AF − 1.5))` % below the minimum operating
