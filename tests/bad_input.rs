@@ -213,3 +213,18 @@ fn repeated_modes_at_rest_have_no_whirl_direction() {
     let running = common::modes_at(&m, 3000.0);
     assert!(running.modes.iter().all(|md| md.whirl == Whirl::Forward || md.whirl == Whirl::Backward));
 }
+
+/// A bearing to ground may be placed by the axial position of its station: `z = 0.0` and
+/// `z = 1.5` are Example 5.9.1's stations 1 and 7 (the same model); both forms at once, or
+/// neither, are refused.
+#[test]
+fn a_bearing_is_placed_by_its_axial_position() {
+    let by_z = BASE.replacen("stations = [1, 0]", "z = 0.0", 1).replacen("stations = [7, 0]", "z = 1.5", 1);
+    assert_eq!(common::abs_lambda(&common::parse(&by_z), 3000.0), common::abs_lambda(&common::parse(BASE), 3000.0));
+    bad("stations = [7, 0]", "stations = [7, 0]\nz = 1.5", "stations = [7, 0]", "not both");
+    let none = BASE.replacen("stations = [7, 0]\n", "", 1);
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &none).unwrap_err().to_string();
+    let line = none.lines().position(|l| l.contains("name = \"right\"")).unwrap(); // the [[bearing]] line before it
+    assert!(e.starts_with(&format!("model.toml:{line}:")) && e.contains("a bearing needs stations = [i, j]"), "{e}");
+    bad("stations = [7, 0]", "z = 1.4", "z = 1.4", "no station at z = 1.4; the nearest is station 7 at z = 1.5");
+}

@@ -57,7 +57,11 @@ pub(super) struct BearingIn {
     name: Option<S<String>>,
     /// deprecated: `name`
     id: Option<S<String>>,
-    stations: S<Vec<i64>>,
+    stations: Option<S<Vec<i64>>>,
+    /// the axial position of the station held to ground, instead of `stations`
+    z: Option<S<f64>>,
+    /// the shaft whose station at `z` is meant
+    shaft: Option<S<String>>,
     speeds_rpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
     kxx: Option<S<Coef>>,
@@ -188,7 +192,21 @@ impl Reader<'_> {
 
     pub(super) fn build_bearing(&mut self, b: &S<BearingIn>, n: usize) -> Result<Connection, InputError> {
         let r = b.get_ref();
-        let (i, j) = self.station_pair(&r.stations, false)?;
+        let (i, j) = match (&r.stations, &r.z) {
+            (Some(st), None) => {
+                if let Some(sh) = &r.shaft {
+                    return self.err(sh.span(), "shaft goes with z (which shaft's station at that position); with stations = [i, j] leave it out");
+                }
+                self.station_pair(st, false)?
+            }
+            (None, Some(_)) => (self.place(b.span(), "a bearing", &None, &r.z, &r.shaft)?, 0),
+            (Some(st), Some(_)) => {
+                return self.err(st.span(), "give a bearing's stations = [i, j] or z = the axial position of the station it holds to ground, not both");
+            }
+            (None, None) => {
+                return self.err(b.span(), "a bearing needs stations = [i, j] (j = 0: ground), or z = the axial position of the station it holds to ground");
+            }
+        };
         let sp = self.speeds(&r.speeds_rpm)?;
         let mut law = Tabulated::default();
         let entries = [
