@@ -131,3 +131,25 @@ fn response_peaks_are_refined_between_grid_speeds() {
     let grid_top = r.probes[0].major_axis.iter().copied().fold(0.0, f64::max);
     assert!(grid_top < 0.4 * pk.major_axis);
 }
+
+/// Whatever the grid, the same peaks: on a 1000 rpm grid the single-disk rotor's two criticals
+/// (3151 and 3439 rpm, 290 rpm apart) fall between the same grid speeds, and the search near the
+/// Campbell diagram's 1X crossings finds the one the grid hides; both peaks, their half-power
+/// points and factors equal those from the 100 rpm grid (1e-6).
+#[test]
+fn a_coarse_grid_finds_the_same_peaks() {
+    use whirl::analysis::response::{Unbalance, response};
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let u = [Unbalance { station: 7, magnitude: 0.13887 * whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::Unbalance), phase: 0.0 }];
+    let grid = |step: f64| -> Vec<f64> { (0..=(15000.0 / step) as usize).map(|k| k as f64 * step).collect() };
+    let near = |r: &whirl::analysis::response::Response, at: f64| r.peaks.iter().find(|p| (p.speed_rpm - at).abs() < 50.0).cloned().expect("a peak there");
+    let fine = response(&sys, &u, &grid(100.0), &[7], None).unwrap();
+    let coarse = response(&sys, &u, &grid(1000.0), &[7], None).unwrap();
+    for at in [3151.0, 3439.0] {
+        let (a, b) = (near(&fine, at), near(&coarse, at));
+        common::assert_rel(b.speed_rpm, a.speed_rpm, 1e-6, "peak speed");
+        common::assert_rel(b.major_axis, a.major_axis, 1e-6, "peak amplitude");
+        common::assert_rel(b.amplification_factor.unwrap(), a.amplification_factor.unwrap(), 1e-6, "amplification factor");
+    }
+}

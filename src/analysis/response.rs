@@ -18,11 +18,12 @@
 //! maximum of a probe's major axis on the speed grid is refined between its grid neighbours to
 //! the true maximum (Brent's method on the response itself, so the peak does not depend on the
 //! grid), and `AF = N_c / (N_2 − N_1)` with N_1 < N_c < N_2 the speeds where the amplitude is the
-//! peak's `1/√2`, each refined as a root of the response; a peak whose half-power level is not
-//! crossed within the grid on both sides has no factor. A peak is found where the grid has a
-//! local maximum: two peaks closer than about two grid steps show as one (on the single-disk
-//! rotor the 3151 and 3439 rpm peaks part from a 100 rpm step on, not at 250 rpm), so the grid's
-//! step must be below the spacing of the criticals it is to separate. With an operating speed
+//! peak's `1/√2`, each the nearest root of the response on its side (found by steps doubling
+//! from 0.1 % of N_c, then refined); a peak whose half-power level is not crossed within the
+//! grid's range on both sides has no factor. Two criticals closer than about two grid steps show
+//! as one grid maximum: on a shaft turning at the reference speed the response is also searched
+//! near each damped 1X crossing of the Campbell diagram on the same grid that no peak already
+//! stands for, so that a coarse grid finds the same peaks as a fine one. With an operating speed
 //! range, the **separation margin** of each peak is its distance from the nearest edge of the
 //! range, in percent of that edge (API 684 §2.6.2), and the margin API 684 asks for a peak of
 //! that AF: none below AF 2.5, else `17 (1 − 1/(AF − 1.5))` % below the minimum operating
@@ -204,12 +205,30 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
         .collect();
     // each grid peak refined between its grid neighbours (module docs), in parallel
     let found: Vec<(usize, &ProbeResponse)> = probes_out.iter().flat_map(|p| grid_maxima(&p.major_axis).into_iter().map(move |k| (k, p))).collect();
-    let peaks = crate::analysis::sweep::par_map(&found, |&(k, p)| {
+    let mut peaks = crate::analysis::sweep::par_map(&found, |&(k, p)| {
         let major = |rpm: f64| one(rpm).map(|sh| major_axis(&sh[p.station - 1]));
         refine_peak(p.station, speeds, &p.major_axis, k, major, operating)
     })
     .into_iter()
     .collect::<crate::Result<Vec<Peak>>>()?;
+    let mut warnings = warnings;
+    if ratio == 1.0 {
+        match crate::analysis::campbell::campbell(sys, speeds, 8, Default::default()) {
+            Ok(c) => {
+                let crossings: Vec<f64> = c.critical_speeds.iter().map(|x| x.speed_rpm).filter(|&x| x > lo && x < hi).collect();
+                let hidden = crate::analysis::sweep::par_map(&probes_out, |p| {
+                    let major = |rpm: f64| one(rpm).map(|sh| major_axis(&sh[p.station - 1]));
+                    let known: Vec<f64> = peaks.iter().filter(|pk| pk.station == p.station).map(|pk| pk.speed_rpm).collect();
+                    hidden_peaks(p, speeds, &crossings, &known, major, operating)
+                });
+                for h in hidden {
+                    peaks.extend(h?);
+                }
+                peaks.sort_by(|a, b| a.station.cmp(&b.station).then(a.speed_rpm.total_cmp(&b.speed_rpm)));
+            }
+            Err(e) => warnings.push(format!("peaks between grid speeds near the critical speeds were not searched: {e}")),
+        }
+    }
     Ok(Response { speeds_rpm: speeds.to_vec(), amplitude: "zero-to-peak, m", probes: probes_out, peaks, warnings, shapes })
 }
 
@@ -238,28 +257,75 @@ pub fn refine_peak(
     speeds: &[f64],
     amp: &[f64],
     k: usize,
+    major: impl FnMut(f64) -> crate::Result<f64>,
+    operating: Option<(f64, f64)>,
+) -> crate::Result<Peak> {
+    refine_between(station, speeds, (speeds[k - 1], (speeds[k], amp[k]), speeds[k + 1]), major, operating)
+}
+
+/// The peaks of one probe that its grid does not show: two criticals closer than about two grid
+/// steps show as one grid maximum. Near each damped 1X crossing of the Campbell diagram
+/// (`crossings`, rpm) that no peak of the probe (`known`, rpm) lies within 2 % of, the response
+/// is sampled at ±0.5 % and ±1 %; a maximum among the samples inside them is refined as
+/// [`refine_peak`] refines a grid maximum.
+fn hidden_peaks(
+    p: &ProbeResponse,
+    speeds: &[f64],
+    crossings: &[f64],
+    known: &[f64],
+    mut major: impl FnMut(f64) -> crate::Result<f64>,
+    operating: Option<(f64, f64)>,
+) -> crate::Result<Vec<Peak>> {
+    let mut out: Vec<Peak> = Vec::new();
+    for &x in crossings {
+        if known.iter().chain(out.iter().map(|pk| &pk.speed_rpm)).any(|&s| (s - x).abs() <= 0.02 * x) {
+            continue;
+        }
+        let at: Vec<f64> = [-0.01, -0.005, 0.0, 0.005, 0.01].iter().map(|f| x * (1.0 + f)).collect();
+        let amp = at.iter().map(|&s| major(s)).collect::<crate::Result<Vec<f64>>>()?;
+        let best = (0..at.len()).max_by(|&a, &b| amp[a].total_cmp(&amp[b])).unwrap_or(0);
+        if best == 0 || best == at.len() - 1 {
+            continue;
+        }
+        out.push(refine_between(p.station, speeds, (at[best - 1], (at[best], amp[best]), at[best + 1]), &mut major, operating)?);
+    }
+    Ok(out)
+}
+
+/// The peak of `major(rpm)` inside the bracket `(a, (b, major(b)), c)`, `major(b)` at least
+/// the ends', with its half-power points within the grid `speeds` and its margins (module docs).
+fn refine_between(
+    station: usize,
+    speeds: &[f64],
+    bracket: (f64, (f64, f64), f64),
     mut major: impl FnMut(f64) -> crate::Result<f64>,
     operating: Option<(f64, f64)>,
 ) -> crate::Result<Peak> {
-    let ((nc, top), _) = crate::root::maximize(&mut major, speeds[k - 1], (speeds[k], amp[k]), speeds[k + 1], REFINE_TOL, 200)?;
+    let ((nc, top), _) = crate::root::maximize(&mut major, bracket.0, bracket.1, bracket.2, REFINE_TOL, 200)?;
     let half = top / std::f64::consts::SQRT_2;
-    // the nearest grid speed below the half-power level on one side, then the crossing between
-    // it and the last grid speed (or the peak) above the level
-    let mut side = |grid: &mut dyn Iterator<Item = usize>| -> crate::Result<Option<f64>> {
+    // on each side, steps out from the peak doubling from 0.1 % of its speed until the response
+    // is below the half-power level (not past the grid's ends), then the crossing between that
+    // speed and the last one above the level: the nearest crossing, whatever the grid
+    let (first, last) = (speeds[0], speeds[speeds.len() - 1]);
+    let mut side = |dir: f64| -> crate::Result<Option<f64>> {
         let mut above = (nc, top - half);
-        for j in grid {
-            let lo = (speeds[j], amp[j] - half);
-            if lo.1 < 0.0 {
-                let ((a, b), _) = crate::root::illinois(|x| major(x).map(|m| m - half), lo, above, |a, b| (a - b).abs() <= REFINE_TOL * nc, 200)?;
+        let mut h = 1e-3 * nc.max(1.0);
+        loop {
+            let x = (nc + dir * h).clamp(first, last);
+            let fx = major(x)? - half;
+            if fx < 0.0 {
+                let ((a, b), _) = crate::root::illinois(|x| major(x).map(|m| m - half), (x, fx), above, |a, b| (a - b).abs() <= REFINE_TOL * nc, 200)?;
                 return Ok(Some(0.5 * (a + b)));
             }
-            above = lo;
+            if x == first || x == last {
+                return Ok(None);
+            }
+            above = (x, fx);
+            h *= 2.0;
         }
-        Ok(None)
     };
-    let below = speeds.iter().rposition(|&s| s < nc).unwrap_or(0);
-    let n1 = side(&mut (0..=below).rev().filter(|&j| speeds[j] < nc))?;
-    let n2 = side(&mut (below + 1..speeds.len()).filter(|&j| speeds[j] > nc))?;
+    let n1 = side(-1.0)?;
+    let n2 = side(1.0)?;
     let (af, hp) = match (n1, n2) {
         (Some(a), Some(b)) if b > a => (Some(nc / (b - a)), Some([a, b])),
         _ => (None, None),
