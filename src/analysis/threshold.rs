@@ -579,30 +579,29 @@ fn refine_root(sys: &System, set: &ThresholdSettings, scan: &mut Scan, kb: usize
         return Ok(Some(a));
     }
     let (fast, opt, bracket_scale) = (scan.fast, set.modal, scan.bracket_scale);
-    let margin = |x: f64, against: Against| {
-        if fast {
-            tracked_instability(sys, x, opt, against)
-        } else {
-            let sp = modes::eigenvalues(sys, x, opt)?;
-            Ok(margin_of(sys, x, opt, sp, against))
-        }
-        .map(|r| r.0)
+    let spectrum = |x: f64| if fast { modes::lowest_spectrum(sys, x, opt, TRACKED) } else { modes::eigenvalues(sys, x, opt) };
+    let margin = |x: f64, against: Against| spectrum(x).map(|sp| margin_of(sys, x, opt, sp, against).0);
+    // at each end of the bracket, one solve gives the margin with the allowance (of the full
+    // solve's scale on the checked fast path) and the one without it
+    let ends = |x: f64| -> crate::Result<(f64, f64)> {
+        let sp = spectrum(x)?;
+        Ok((margin_of(sys, x, opt, sp.clone(), Against::Allowance(bracket_scale)).0, margin_of(sys, x, opt, sp, Against::Zero).0))
     };
-    // on the checked fast path the bracket's ends are re-evaluated with the full solve's
-    // allowance (unchecked, the scan's values already are the tracked margins)
-    let rescaled = fast && bracket_scale.is_some();
-    let (fa, fb) = if rescaled { (margin(a, Against::Allowance(bracket_scale))?, margin(b, Against::Allowance(bracket_scale))?) } else { (fa, fb) };
-    if rescaled {
-        scan.evaluations += 2;
-        if !(fa < 0.0 && fb > 0.0) {
+    let ((ra, za), (rb, zb)) = (ends(a)?, ends(b)?);
+    scan.evaluations += 2;
+    // on the checked fast path the bracket must hold on the full solve's allowance (unchecked,
+    // and off the fast path, the scan's values already are the margins the search uses)
+    let (fa, fb) = if fast && bracket_scale.is_some() {
+        if !(ra < 0.0 && rb > 0.0) {
             return Ok(None);
         }
-    }
+        (ra, rb)
+    } else {
+        (fa, fb)
+    };
     // the verdict's bracket holds beyond the allowance; the root is that of ζ = 0 when the
     // bracket holds without it too (it does unless the lower end is within the allowance of
     // ζ = 0, where the allowance's own root is the best the eigenvalues can tell)
-    let (za, zb) = (margin(a, Against::Zero)?, margin(b, Against::Zero)?);
-    scan.evaluations += 2;
     let against = if za < 0.0 && zb > 0.0 { Against::Zero } else { Against::Allowance(bracket_scale) };
     let (fa, fb) = if let Against::Zero = against { (za, zb) } else { (fa, fb) };
     let ((a, b), n) = crate::root::illinois(|x| margin(x, against), (a, fa), (b, fb), |a, b| (b - a).abs() < 1e-3, 200)?;
