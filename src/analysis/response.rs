@@ -156,7 +156,7 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
     model.check_stations("probe", probes)?;
     let probes: Vec<usize> = if probes.is_empty() { (1..=n_st).collect() } else { probes.to_vec() };
     let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
-    let warnings = model.check_range(lo, hi)?;
+    let mut warnings = model.check_range(lo, hi)?;
     let n = sys.n;
     let one = |rpm: f64| -> crate::Result<Vec<[f64; 4]>> {
         let w = ratio * rpm_to_rad(rpm);
@@ -205,21 +205,18 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
         .collect();
     // each grid peak refined between its grid neighbours (module docs), in parallel
     let found: Vec<(usize, &ProbeResponse)> = probes_out.iter().flat_map(|p| grid_maxima(&p.major_axis).into_iter().map(move |k| (k, p))).collect();
-    let mut peaks = crate::analysis::sweep::par_map(&found, |&(k, p)| {
-        let major = |rpm: f64| one(rpm).map(|sh| major_axis(&sh[p.station - 1]));
-        refine_peak(p.station, speeds, &p.major_axis, k, major, operating)
-    })
-    .into_iter()
-    .collect::<crate::Result<Vec<Peak>>>()?;
-    let mut warnings = warnings;
+    // a probe's major axis at any speed
+    let major_of = |station: usize| move |rpm: f64| one(rpm).map(|sh| major_axis(&sh[station - 1]));
+    let mut peaks = crate::analysis::sweep::par_map(&found, |&(k, p)| refine_peak(p.station, speeds, &p.major_axis, k, major_of(p.station), operating))
+        .into_iter()
+        .collect::<crate::Result<Vec<Peak>>>()?;
     if ratio == 1.0 {
         match crate::analysis::campbell::campbell(sys, speeds, 8, Default::default()) {
             Ok(c) => {
                 let crossings: Vec<f64> = c.critical_speeds.iter().map(|x| x.speed_rpm).filter(|&x| x > lo && x < hi).collect();
                 let hidden = crate::analysis::sweep::par_map(&probes_out, |p| {
-                    let major = |rpm: f64| one(rpm).map(|sh| major_axis(&sh[p.station - 1]));
                     let known: Vec<f64> = peaks.iter().filter(|pk| pk.station == p.station).map(|pk| pk.speed_rpm).collect();
-                    hidden_peaks(p, speeds, &crossings, &known, major, operating)
+                    hidden_peaks(p, speeds, &crossings, &known, major_of(p.station), operating)
                 });
                 for h in hidden {
                     peaks.extend(h?);
@@ -249,9 +246,8 @@ const REFINE_TOL: f64 = 1e-8;
 
 /// The peak of one probe's major axis at its grid maximum `k` (module docs), refined between
 /// grid speeds: the maximum of `major(rpm)` on `[speeds[k−1], speeds[k+1]]` by Brent's method
-/// ([`crate::root::maximize`]), then each half-power speed as the root of `major = peak/√2`
-/// ([`crate::root::illinois`]) between the peak and the nearest grid speed on that side whose
-/// amplitude is below it; no factor when a side has none on the grid.
+/// ([`crate::root::maximize`]), then each half-power speed as the nearest root of
+/// `major = peak/√2` on its side ([`crate::root::illinois`]; [`refine_between`]).
 pub fn refine_peak(
     station: usize,
     speeds: &[f64],
