@@ -14,11 +14,12 @@
 //!
 //! **Continuity.** Along one mode `μ = Ω²` grows with the bearing stiffness k, and at most in
 //! proportion: `dμ/dk = qᴴ B q / qᴴ (M − iG) q ≤ μ/k` with `K = K_s + k B`, `K_s ≥ 0` (a forward
-//! mode has `qᴴ (M − iG) q > 0`). A step from k₀ to k₁ over which a followed line falls, or rises
-//! by more than `√(k₁/k₀)`, has matched the line to another mode: where two modes veer, their
-//! shapes trade places within a step. Such a step is halved (in log k) until the lines keep the
-//! bound or the step is down to [`MIN_STEP`], where the line's identity is lost and the result's
-//! warnings say at which stiffness; the map then has the extra stiffness points.
+//! mode has `qᴴ (M − iG) q > 0`). A line's continuation is matched only within that bound, and a
+//! step from k₀ to k₁ over which a followed line falls, or finds no continuation at most
+//! `√(k₁/k₀)` above it, has lost its mode: where two modes veer, their shapes trade places
+//! within a step. Such a step is halved (in log k) until every line keeps the bound or the step
+//! is down to [`MIN_STEP`], where the line's identity is lost and the result's warnings say at
+//! which stiffness; the map then has the extra stiffness points.
 
 use std::sync::Arc;
 
@@ -189,15 +190,15 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
                 let all = at(k1)?;
                 let bound = (k1 / k0).sqrt() * (1.0 + 1e-6);
                 let (row, next) = follow_lines(&prev, &all, n_modes, bound);
-                let jumped: Vec<usize> =
-                    (0..row.len()).filter(|&l| row[l].is_some_and(|r| r > bound * prev[l].rpm || r < (1.0 - 1e-6) * prev[l].rpm)).collect();
-                if jumped.is_empty() || k1 / k0 <= 1.0 + MIN_STEP {
-                    for l in jumped {
+                // (a continuation above the bound is no match: such a line has none)
+                let broken: Vec<usize> = (0..row.len()).filter(|&l| row[l].is_none_or(|r| r < (1.0 - 1e-6) * prev[l].rpm)).collect();
+                if broken.is_empty() || k1 / k0 <= 1.0 + MIN_STEP {
+                    for l in broken {
+                        let to = row[l].map_or("no critical within the bound".to_string(), |r| format!("{r:.1} rpm"));
                         out.warnings.push(format!(
-                            "forward line {} jumps from {:.1} to {:.1} rpm between {:.4e} and {:.4e} N/m: its mode could not be followed there",
+                            "forward line {} goes from {:.1} rpm to {to} between {:.4e} and {:.4e} N/m: its mode could not be followed there",
                             l + 1,
                             prev[l].rpm,
-                            row[l].unwrap_or(f64::NAN),
                             k0,
                             k1
                         ));
@@ -229,16 +230,12 @@ fn follow_lines(prev: &[Critical], all: &[Critical], n_modes: usize, window: f64
     let got = crate::analysis::modes::match_by_mac(
         &prev.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
         &cands.iter().map(|c| (&c.shape[..], c.rpm)).collect::<Vec<_>>(),
-        Some(window.min(CONTINUATION)),
+        Some(window),
     );
     let row = got.iter().map(|g| g.map(|(b, _)| cands[b].rpm)).collect();
     let next = prev.iter().zip(&got).map(|(p, g)| g.map_or_else(|| p.clone(), |(b, _)| cands[b].clone())).collect();
     (row, next)
 }
-
-/// The largest factor by which a followed critical speed may change from one stiffness to the
-/// next (the sweep's steps change a bearing-dominated critical by √(k ratio) at most).
-const CONTINUATION: f64 = 2.0;
 
 /// A bearing's kxx and kyy over its table speeds (0 and 20 000 rpm for constants).
 fn bearing_curve(c: &crate::model::Connection) -> BearingCurve {
