@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::{Reader, S, num, renamed};
+use super::{Reader, S, renamed};
 use crate::error::InputError;
 use crate::model::DiskSpec;
 use crate::units::{G0, Quantity as Q};
@@ -33,55 +33,6 @@ impl Reader<'_> {
     fn disk_station(&self, d: &S<DiskIn>) -> Result<usize, InputError> {
         let r = d.get_ref();
         self.place(d.span(), "a disk", &r.station, &r.z, &r.shaft)
-    }
-
-    /// The station of `what` (a disk, a bearing held to ground) from `station = N` or from
-    /// `z = …`, the station at that axial position (on the shaft named by `shaft` where several
-    /// shafts have one there); `whole` is the table's place in the file.
-    pub(super) fn place(
-        &self,
-        whole: std::ops::Range<usize>,
-        what: &str,
-        station: &Option<S<i64>>,
-        z: &Option<S<f64>>,
-        shaft: &Option<S<String>>,
-    ) -> Result<usize, InputError> {
-        match (station, z) {
-            (Some(s), None) => {
-                if let Some(sh) = shaft {
-                    return self.err(sh.span(), "shaft goes with z (which shaft's station at that position); with station = N leave it out");
-                }
-                self.station(*s.get_ref(), s.span(), false)
-            }
-            (None, Some(z)) => {
-                let zv = self.f().finite(z, "z", Q::Length)?;
-                let name = shaft.as_ref().map(|s| s.get_ref().as_str());
-                if let Some(sh) = shaft
-                    && self.b.nearest_station(0.0, name).is_none()
-                {
-                    return self.err(sh.span(), format!("no shaft named '{}' (shafts are named by their `name` key)", sh.get_ref()));
-                }
-                let length = self.b.nearest_station(f64::INFINITY, None).map_or(1.0, |(_, z)| z.abs()).max(1e-3);
-                let at = self.b.stations_at(zv, 1e-6 * length, name);
-                let lf = self.units.to_si(Q::Length);
-                match at.as_slice() {
-                    [(s, _)] => Ok(*s),
-                    [] => {
-                        let near =
-                            self.b.nearest_station(zv, name).map_or(String::new(), |(s, sz)| format!("; the nearest is station {s} at z = {}", num(sz / lf)));
-                        self.err(z.span(), format!("no station at z = {}{near} (`whirl geometry MODEL` lists them)", num(zv / lf)))
-                    }
-                    many => {
-                        let list: Vec<String> = many.iter().map(|(s, name)| format!("{s} (shaft '{name}')")).collect();
-                        self.err(z.span(), format!("z = {} is station {}; add shaft = \"NAME\" or give station = N", num(zv / lf), list.join(" and ")))
-                    }
-                }
-            }
-            (Some(s), Some(_)) => self.err(s.span(), format!("give {what}'s place either as station = N or as z = axial position, not both")),
-            (None, None) => {
-                self.err(whole, format!("{what} needs its place: station = N, or z = its axial position (`whirl geometry MODEL` lists the stations)"))
-            }
-        }
     }
 
     pub(super) fn read_disk(&mut self, d: &S<DiskIn>) -> Result<(), InputError> {
