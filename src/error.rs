@@ -42,6 +42,8 @@ pub enum SingularPart {
     /// the dynamic stiffness `K − w²M + iwC` of a forced response (an undamped resonance hit
     /// exactly, or a floating part)
     DynamicStiffness,
+    /// the static stiffness K (a static load on a part that nothing holds)
+    Stiffness,
 }
 
 /// Errors of building a model or running an analysis.
@@ -199,6 +201,7 @@ impl fmt::Display for Error {
                 ),
                 SingularPart::MasslessDamping => write!(f, "the damping among massless, damped coordinates is singular (C_dd){}", at(speed_rpm)),
                 SingularPart::Mass => write!(f, "the mass matrix is not positive definite{}", at(speed_rpm)),
+                SingularPart::Stiffness => write!(f, "the stiffness matrix is singular{}: a static load on a part that nothing holds", at(speed_rpm)),
                 SingularPart::DynamicStiffness => write!(
                     f,
                     "the dynamic stiffness K − w²M + iwC is singular{}: an undamped resonance hit exactly, or a part with nothing to hold it; add damping or move the speed",

@@ -277,6 +277,12 @@ struct SimulateArgs {
     /// the generalized-α method's spectral radius at infinite frequency (1: no numerical damping)
     #[arg(long, default_value_t = 0.8)]
     rho_inf: f64,
+    /// auto: exact for a linear model at constant speed, else generalized-alpha
+    #[arg(long, value_enum, default_value = "auto")]
+    method: cli::args::MethodArg,
+    /// the step control's band, Hz: its error is measured on the modes below it (default 1/(20 dt))
+    #[arg(long)]
+    band: Option<f64>,
     /// stations to record, S1,S2,… (default: the disks)
     #[arg(long)]
     probes: Option<String>,

@@ -143,3 +143,147 @@ fn worked_example_whirls_through_its_fit_and_not_when_held() {
     // held, what is left below 1X is the critical's transient ringing down (ζ ≈ 0.002)
     assert!(held_amp < 0.1 * whirl_amp, "held, no self-excited whirl");
 }
+
+/// The times of the upward zero crossings of `x` (linear interpolation between samples).
+fn upward_crossings(t: &[f64], x: &[f64]) -> Vec<f64> {
+    (1..x.len()).filter(|&k| x[k - 1] < 0.0 && x[k] >= 0.0).map(|k| t[k - 1] + (t[k] - t[k - 1]) * x[k - 1] / (x[k - 1] - x[k])).collect()
+}
+
+/// A free decay from the Jeffcott rotor's translational mode shape (the disk displaced in x)
+/// decays at that mode's eigenvalue `λ = −ζω_n + iω_n√(1 − ζ²)`, `ω_n² = k/M`, `ζ = c/(2Mω_n)`:
+/// the frequency of the zero crossings within 1e-3 and the decay rate of the peaks within 1e-2,
+/// by both methods (the exact one and generalized-α with its default step control).
+#[test]
+fn a_free_decay_decays_at_the_modes_eigenvalue_by_both_methods() {
+    let k = 192.0 * ei() / L.powi(3);
+    let wn = (k / M).sqrt();
+    let zeta = C / (2.0 * M * wn);
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let sys = whirl::assembly::System::new(&rotor()).unwrap();
+    let period = 2.0 * PI / wd;
+    for method in [whirl::analysis::simulate::Method::Exact, whirl::analysis::simulate::Method::GeneralizedAlpha] {
+        let set = whirl::analysis::simulate::SimulationSettings {
+            initial: vec![whirl::analysis::simulate::Initial { station: 2, dof: 0, value: 1e-4, velocity: false }],
+            tolerance: Some(1e-6),
+            method,
+            ..whirl::analysis::simulate::SimulationSettings::new(3000.0, 8.0 * period, period / 100.0)
+        };
+        let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+        assert_eq!(s.method, method);
+        let x = &s.probes[0].x;
+        let up = upward_crossings(&s.time, x);
+        let f = (up.len() - 1) as f64 / (up[up.len() - 1] - up[0]);
+        common::assert_rel(2.0 * PI * f, wd, 1e-3, &format!("{method:?}: damped frequency"));
+        // the peaks: the largest |x| between successive crossings, their log against time
+        let peaks: Vec<(f64, f64)> = up
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (s.time.partition_point(|&t| t < w[0]), s.time.partition_point(|&t| t < w[1]));
+                let k = (a..b).max_by(|&i, &j| x[i].total_cmp(&x[j])).unwrap();
+                (s.time[k], x[k].ln())
+            })
+            .collect();
+        let rate = -(peaks[peaks.len() - 1].1 - peaks[0].1) / (peaks[peaks.len() - 1].0 - peaks[0].0);
+        common::assert_rel(rate, zeta * wn, 1e-2, &format!("{method:?}: decay rate"));
+    }
+}
+
+/// The steady unbalance response in time equals `whirl response` at the same speed within 1 %,
+/// by both methods, on the seed's single-disk rotor (linear: Table 1's viscous interface) at
+/// 2000 rpm: the largest x and y over the last tenth of 4 s (the transient has decayed) against
+/// the response's amplitudes at the disk's fit station.
+#[test]
+fn the_steady_unbalance_response_in_time_equals_the_frequency_response() {
+    let path = common::root().join("examples/jafri/single_disk_loose.toml");
+    let model = whirl::io::model_file::load(&path).unwrap();
+    let sys = whirl::assembly::System::new(&model).unwrap();
+    let u = whirl::analysis::simulate::Unbalance { station: 15, magnitude: 1e-4, phase: 0.3 };
+    let rpm = 2000.0;
+    let r = whirl::analysis::response::response(&sys, &[u], &[rpm], &[6], None).unwrap();
+    let (ax, ay) = (r.probes[0].x_amplitude[0], r.probes[0].y_amplitude[0]);
+    for method in [whirl::analysis::simulate::Method::Exact, whirl::analysis::simulate::Method::GeneralizedAlpha] {
+        let set = whirl::analysis::simulate::SimulationSettings {
+            unbalance: vec![u],
+            probes: vec![6],
+            tolerance: Some(1e-6),
+            method,
+            ..whirl::analysis::simulate::SimulationSettings::new(rpm, 4.0, 1e-4)
+        };
+        let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+        let from = 9 * s.time.len() / 10;
+        let peak = |v: &[f64]| v[from..].iter().fold(0.0f64, |a, &x| a.max(x.abs()));
+        common::assert_rel(peak(&s.probes[0].x), ax, 1e-2, &format!("{method:?}: x amplitude"));
+        common::assert_rel(peak(&s.probes[0].y), ay, 1e-2, &format!("{method:?}: y amplitude"));
+    }
+}
+
+/// The seed's single-disk rotor with its fit as a Coulomb joint (slip moment from the fit,
+/// `examples/friction/seed_single_disk_fit.toml`), at 6000 rpm with an unbalance on the disk:
+/// the step control on the resolved band (default, modes below 500 Hz) against the same run
+/// measuring its error on every mode (band above the model's highest mode), and against a run
+/// with a 4× smaller dt and a 100× tighter tolerance: the disk's fit-station response over the
+/// last half of 0.05 s within 0.5 % of its amplitude. The resolved band takes far fewer steps.
+#[test]
+fn the_step_control_on_the_resolved_band_converges_to_the_whole_model() {
+    let path = common::root().join("examples/friction/seed_single_disk_fit.toml");
+    let sys = whirl::assembly::System::new(&whirl::io::model_file::load(&path).unwrap()).unwrap();
+    let run = |band: Option<f64>, dt: f64, tol: f64| {
+        let set = whirl::analysis::simulate::SimulationSettings {
+            unbalance: vec![whirl::analysis::simulate::Unbalance { station: 15, magnitude: 7.06e-4, phase: 0.0 }],
+            tolerance: Some(tol),
+            band_hz: band,
+            ..whirl::analysis::simulate::SimulationSettings::new(6000.0, 0.05, dt)
+        };
+        whirl::analysis::simulate::simulate(&sys, &set).unwrap()
+    };
+    let banded = run(None, 1e-4, 1e-6);
+    assert_eq!(banded.method, whirl::analysis::simulate::Method::GeneralizedAlpha);
+    let band = banded.resolved_band.as_ref().expect("a resolved band");
+    assert!(band.cutoff_hz == 500.0 && band.modes < band.of, "{band:?}");
+    let whole = run(Some(1e7), 1e-4, 1e-6);
+    assert!(whole.resolved_band.is_none(), "every mode below 10 MHz: the whole estimate counts");
+    let fine = run(None, 2.5e-5, 1e-8);
+    let x = |s: &whirl::analysis::simulate::Simulation| s.probes[0].x.clone();
+    let (xb, xw, xf) = (x(&banded), x(&whole), x(&fine));
+    assert_eq!(xb.len(), xw.len());
+    let h = xb.len() / 2;
+    let amp = xw[h..].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let diff = |a: &[f64], b: &[f64]| a[h..].iter().zip(&b[h..]).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / amp;
+    println!("steps: banded {} whole {} fine {}", banded.steps, whole.steps, fine.steps);
+    assert!(diff(&xb, &xw) < 5e-3, "banded vs whole model: {}", diff(&xb, &xw));
+    // the fine run samples every 2.5e-5 s: compare at the banded run's sample times
+    let xf4: Vec<f64> = xf.iter().step_by(4).copied().collect();
+    assert_eq!(xf4.len(), xb.len());
+    assert!(diff(&xb, &xf4) < 5e-3, "banded vs fine: {}", diff(&xb, &xf4));
+    assert!(banded.steps * 5 < whole.steps, "the resolved band takes fewer steps: {} vs {}", banded.steps, whole.steps);
+}
+
+/// Friswell et al. (2010) Example 5.9.1 at 4000 rpm from rest with an unbalance on its first
+/// disk (undamped: the transient never decays): the exact method against generalized-α with a
+/// step 20× smaller than the sample interval and a tight tolerance, over 0.2 s, within 1e-3 of
+/// the amplitude — two independent computations of one response.
+#[test]
+fn the_exact_method_agrees_with_a_fine_generalized_alpha_run() {
+    let path = common::root().join("examples/friswell_5_9_1.toml");
+    let sys = whirl::assembly::System::new(&whirl::io::model_file::load(&path).unwrap()).unwrap();
+    let base = whirl::analysis::simulate::SimulationSettings {
+        unbalance: vec![whirl::analysis::simulate::Unbalance { station: 3, magnitude: 1e-4, phase: 0.0 }],
+        ..whirl::analysis::simulate::SimulationSettings::new(4000.0, 0.2, 1e-4)
+    };
+    let exact = whirl::analysis::simulate::simulate(&sys, &base).unwrap();
+    assert_eq!(exact.method, whirl::analysis::simulate::Method::Exact);
+    let set = whirl::analysis::simulate::SimulationSettings {
+        method: whirl::analysis::simulate::Method::GeneralizedAlpha,
+        rho_inf: 1.0,
+        tolerance: Some(1e-9),
+        band_hz: Some(1e7),
+        ..base.clone()
+    };
+    let stepped = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+    for k in 0..2 {
+        let (a, b) = (&exact.probes[k].x, &stepped.probes[k].x);
+        let amp = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let d = a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        assert!(d < 1e-3 * amp, "station {}: {d:e} of {amp:e}", exact.probes[k].station);
+    }
+}

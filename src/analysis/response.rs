@@ -157,26 +157,11 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
     let probes: Vec<usize> = if probes.is_empty() { (1..=n_st).collect() } else { probes.to_vec() };
     let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
     let mut warnings = model.check_range(lo, hi)?;
-    let n = sys.n;
     let one = |rpm: f64| -> crate::Result<Vec<[f64; 4]>> {
         let w = ratio * rpm_to_rad(rpm);
         let mats = sys.at_whirl(rpm, Default::default(), w);
-        let a = Mat::<c64>::from_fn(n, n, |i, j| c64::new(mats.k[(i, j)] - w * w * mats.m[(i, j)], w * mats.c[(i, j)]));
-        // the load: Pᵀ f per unbalance, built from its real and imaginary parts
-        let (mut fr, mut fi) = (vec![0.0; n], vec![0.0; n]);
-        for u in unbalance {
-            let me = u.magnitude * w * w;
-            let (s, c) = u.phase.sin_cos();
-            // F_x = me (cos ψ + i sin ψ), F_y = −i F_x = me (sin ψ − i cos ψ)
-            sys.add_connection_force(&mut fr, u.station, 0, &[me * c, me * s, 0.0, 0.0]);
-            sys.add_connection_force(&mut fi, u.station, 0, &[me * s, -me * c, 0.0, 0.0]);
-        }
-        let lu = a.partial_piv_lu();
-        let q = lu.solve(&Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fr[i], fi[i])));
-        if (0..n).any(|i| !(q[(i, 0)].re.is_finite() && q[(i, 0)].im.is_finite())) {
-            return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: Some(rpm) });
-        }
-        let (re, im): (Vec<f64>, Vec<f64>) = (0..n).map(|i| (q[(i, 0)].re, q[(i, 0)].im)).unzip();
+        let (re, im) = forced(sys, &mats, w, unbalance)
+            .map_err(|_| crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: Some(rpm) })?;
         Ok((1..=n_st)
             .map(|s| {
                 let (a, b) = (sys.relative(&re, s, 0), sys.relative(&im, s, 0));
@@ -227,6 +212,29 @@ pub fn response(sys: &System, unbalance: &[Unbalance], speeds: &[f64], probes: &
         }
     }
     Ok(Response { speeds_rpm: speeds.to_vec(), amplitude: "zero-to-peak, m", probes: probes_out, peaks, warnings, shapes })
+}
+
+/// The steady response `q = Re(Q e^{iωt})` (reduced, real and imaginary parts of Q) to the
+/// unbalances turning at ω (rad/s, all on shafts turning at ω): `(K − ω²M + iωC) Q = F` with
+/// `F_x = m e ω² e^{iψ}`, `F_y = −i F_x` at each unbalance's station (Friswell et al. 2010,
+/// §6.2). A singular dynamic stiffness (ω on an undamped natural frequency) is an error.
+pub fn forced(sys: &System, mats: &crate::assembly::Matrices, w: f64, unbalance: &[Unbalance]) -> crate::Result<(Vec<f64>, Vec<f64>)> {
+    let n = sys.n;
+    let a = Mat::<c64>::from_fn(n, n, |i, j| c64::new(mats.k[(i, j)] - w * w * mats.m[(i, j)], w * mats.c[(i, j)]));
+    // the load: Pᵀ f per unbalance, built from its real and imaginary parts
+    let (mut fr, mut fi) = (vec![0.0; n], vec![0.0; n]);
+    for u in unbalance {
+        let me = u.magnitude * w * w;
+        let (s, c) = u.phase.sin_cos();
+        // F_x = me (cos ψ + i sin ψ), F_y = −i F_x = me (sin ψ − i cos ψ)
+        sys.add_connection_force(&mut fr, u.station, 0, &[me * c, me * s, 0.0, 0.0]);
+        sys.add_connection_force(&mut fi, u.station, 0, &[me * s, -me * c, 0.0, 0.0]);
+    }
+    let q = a.partial_piv_lu().solve(&Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fr[i], fi[i])));
+    if (0..n).any(|i| !(q[(i, 0)].re.is_finite() && q[(i, 0)].im.is_finite())) {
+        return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: None });
+    }
+    Ok((0..n).map(|i| (q[(i, 0)].re, q[(i, 0)].im)).unzip())
 }
 
 /// The semi-major axis of a station's orbit `[x_re, x_im, y_re, y_im]`.

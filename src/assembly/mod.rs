@@ -378,7 +378,7 @@ impl System {
 
     /// Add a connection's physical block `A` over `(x, y, θx, θy)` between stations i and j to a
     /// reduced matrix (a tangent in time integration): `+A` on (i,i) and (j,j), `−A` across.
-    pub fn add_connection_block(&self, mat: &mut Mat<f64>, i: usize, j: usize, a: &Block) {
+    pub fn add_connection_block(&self, mat: &mut impl Accumulate, i: usize, j: usize, a: &Block) {
         self.add_connection(mat, i, j, &phys_to_int(a));
     }
 

@@ -155,6 +155,22 @@ impl SparseMatrix {
         }
     }
 
+    /// `y += Σ_k a_k X_k x_k` over three matrices of one pattern in one pass over it (the
+    /// balance `a M q̈ + b C q̇ + c K q` of a time step).
+    pub fn mul_add_three(terms: [(f64, &SparseMatrix, &[f64]); 3], y: &mut [f64]) {
+        let [(a0, m0, x0), (a1, m1, x1), (a2, m2, x2)] = terms;
+        let p = &m0.pattern;
+        assert!(Arc::ptr_eq(p, &m1.pattern) && Arc::ptr_eq(p, &m2.pattern), "matrices of one pattern");
+        let (v0, v1, v2) = (&m0.values[..], &m1.values[..], &m2.values[..]);
+        for j in 0..p.n {
+            let (b0, b1, b2) = (a0 * x0[j], a1 * x1[j], a2 * x2[j]);
+            let range = p.col_ptr[j]..p.col_ptr[j + 1];
+            for ((&i, (&e0, &e1)), &e2) in p.row_idx[range.clone()].iter().zip(v0[range.clone()].iter().zip(&v1[range.clone()])).zip(&v2[range]) {
+                y[i] += e0 * b0 + e1 * b1 + e2 * b2;
+            }
+        }
+    }
+
     /// The matrix as faer's sparse view (for its sparse factorizations).
     pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
         SparseColMatRef::new(self.pattern.symbolic(), &self.values)

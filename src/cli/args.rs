@@ -127,3 +127,25 @@ pub fn pair(s: &str, bad: impl Fn() -> Error) -> Result<(f64, f64), Error> {
     let (a, b) = s.split_once(':').ok_or_else(&bad)?;
     Ok((a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?))
 }
+
+/// `--method` of `simulate`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum MethodArg {
+    /// exact for a linear model at constant speed, generalized-alpha otherwise
+    Auto,
+    /// the exact response of a linear model at constant speed
+    Exact,
+    /// the generalized-alpha rule with its step control
+    GeneralizedAlpha,
+}
+
+impl From<MethodArg> for whirl::analysis::simulate::Method {
+    fn from(m: MethodArg) -> Self {
+        use whirl::analysis::simulate::Method;
+        match m {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Exact => Method::Exact,
+            MethodArg::GeneralizedAlpha => Method::GeneralizedAlpha,
+        }
+    }
+}

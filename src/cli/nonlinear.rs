@@ -48,6 +48,11 @@ pub fn simulate(a: SimulateArgs) -> Result<(), Error> {
     if !(0.0..1.0).contains(&a.tolerance) {
         return Err(arg_err("--tolerance", whirl::io::num(a.tolerance), "must be 0 (fixed steps) or a relative error per step below 1"));
     }
+    if let Some(b) = a.band
+        && !(b > 0.0 && b.is_finite())
+    {
+        return Err(arg_err("--band", whirl::io::num(b), "must be a finite cutoff frequency > 0 Hz"));
+    }
     let m = load(&a.model)?;
     let unbalance = unbalances(&a.unbalance, &m)?;
     let probes = station_list("--probes", a.probes.as_deref(), &m)?;
@@ -61,6 +66,8 @@ pub fn simulate(a: SimulateArgs) -> Result<(), Error> {
         gravity: a.gravity,
         probes,
         rho_inf: a.rho_inf,
+        method: a.method.into(),
+        band_hz: a.band,
         ..SimulationSettings::new(speed, a.duration, a.dt)
     };
     let s = whirl::analysis::simulate::simulate(&sys, &set)?;

@@ -9,6 +9,7 @@
 
 pub mod band;
 pub mod dense;
+pub mod expm;
 pub mod follow;
 pub mod hqr;
 pub mod sparse;

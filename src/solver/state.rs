@@ -67,6 +67,8 @@ pub struct StateForm {
     /// statically condensed coordinates and `q_s = R (q_m, q_d)`
     si: Vec<usize>,
     recover: Option<Mat<f64>>,
+    /// the velocity scale of the state (module docs of [`state_form`])
+    w0: f64,
 }
 
 /// Build the state matrix (exact condensation of massless coordinates, module docs).
@@ -144,7 +146,7 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
         a.submatrix_mut(2 * nm, nm, nd, nm).copy_from(&(dv * faer::Scale(w0)));
         a.submatrix_mut(2 * nm, 2 * nm, nd, nd).copy_from(&dd);
     }
-    Ok(StateForm { a, n, nm, nd, ri, si, recover })
+    Ok(StateForm { a, n, nm, nd, ri, si, recover, w0 })
 }
 
 impl StateForm {
@@ -153,6 +155,23 @@ impl StateForm {
     /// about `ε ‖A‖` of A).
     pub fn norm(&self) -> f64 {
         (0..self.a.nrows()).map(|i| (0..self.a.ncols()).map(|j| self.a[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    }
+
+    /// The state `x = (q_m, q̇_m / w0, q_d)` of reduced displacements `q` and velocities `v`; the
+    /// condensed coordinates and the damped massless ones' velocities follow from the others
+    /// and are not read.
+    pub fn state_of(&self, q: &[f64], v: &[f64]) -> Vec<f64> {
+        let (nm, nd) = (self.nm, self.nd);
+        let mut x = vec![0.0; 2 * nm + nd];
+        for (p, &g) in self.ri.iter().enumerate() {
+            if p < nm {
+                x[p] = q[g];
+                x[nm + p] = v[g] / self.w0;
+            } else {
+                x[nm + p] = q[g];
+            }
+        }
+        x
     }
 
     /// Reduced coordinates (re, im) of the state vector given entry by entry by `x`.
