@@ -165,3 +165,17 @@ fn hessenberg_test_matrix(n: usize) -> faer::Mat<f64> {
     }
     h
 }
+
+/// `simulate`, 0.1 s from rest with an unbalance on the first disk: Friswell 5.9.1 at 4000 rpm
+/// (linear: the exact method) and the seed's single-disk rotor with its fit as a Coulomb joint at
+/// 6000 rpm (generalized-α with the default step control).
+#[divan::bench(args = [("examples/friswell_5_9_1.toml", 3, 4000.0), ("examples/friction/seed_single_disk_fit.toml", 15, 6000.0)], sample_count = 5)]
+fn simulate_0_1_s(b: divan::Bencher, (path, station, rpm): (&str, usize, f64)) {
+    let sys = system(path);
+    let set = whirl::analysis::simulate::SimulationSettings {
+        unbalance: vec![whirl::analysis::simulate::Unbalance { station, magnitude: 1e-4, phase: 0.0 }],
+        tolerance: Some(1e-6),
+        ..whirl::analysis::simulate::SimulationSettings::new(rpm, 0.1, 1e-4)
+    };
+    b.bench(|| whirl::analysis::simulate::simulate(&sys, &set).unwrap());
+}

@@ -12,7 +12,7 @@ use whirl::solver;
 
 /// Every shipped model file (the fit and study files are other formats), with the amplitude its
 /// friction laws are linearized at (a Coulomb joint has no small-amplitude linearization).
-const EXAMPLES: [(&str, Option<f64>); 11] = [
+const EXAMPLES: [(&str, Option<f64>); 13] = [
     ("examples/friswell_5_9_1.toml", None),
     ("examples/friswell_5_9_2.toml", None),
     ("examples/friswell_5_9_5.toml", None),
@@ -24,6 +24,8 @@ const EXAMPLES: [(&str, Option<f64>); 11] = [
     ("examples/jafri/vance_ying.toml", None),
     ("examples/friction/coulomb_tilting_disk.toml", Some(1e-4)),
     ("examples/friction/runup_through_fit.toml", Some(1e-4)),
+    ("examples/friction/seed_single_disk_fit.toml", Some(1e-4)),
+    ("examples/friction/seed_two_disk_fit.toml", Some(1e-4)),
 ];
 
 /// The list above is every model file under examples/ (so a new example is not left out).
