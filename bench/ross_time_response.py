@@ -11,7 +11,8 @@ samples); whirl takes its exact method (a linear model at constant speed).
 whirl is timed as a whole process (start-up, parsing, JSON output included), ROSS as the
 `run_time_response` call alone on a freshly built rotor; the two alternate, one call each per
 round, whirl one second after ROSS returns (ROSS's BLAS threads busy-wait for a while after a
-call); the median of the rounds is reported with the largest difference of the two x and y
+call) and right after an untimed `whirl --version`, so that it starts on a CPU as awake as the
+one ROSS's call found (the first process after an idle second takes 10-40 ms longer); the median of the rounds is reported with the largest difference of the two x and y
 traces of both disks, relative to the largest amplitude of each.
 
 Set-up (Python >= 3.12):  pip install ross-rotordynamics==3.1.0
@@ -61,6 +62,7 @@ def main():
         dt, resp = ross_run(rs)
         t_ross.append(dt)
         time.sleep(1.0)
+        subprocess.run([args.whirl, "--version"], capture_output=True, check=True)
         t0 = time.perf_counter()
         out = subprocess.run(cmd, capture_output=True, check=True)
         t_whirl.append(time.perf_counter() - t0)

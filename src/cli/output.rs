@@ -62,15 +62,26 @@ pub fn print_out(text: &str) -> Result<(), Error> {
     }
 }
 
+/// Print `v` as JSON to stdout as it is serialized (a closed pipe as in [`print_out`]).
+pub fn print_json<T: Serialize>(v: &T) -> Result<(), Error> {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match whirl::output::json::to_writer(&mut out, v).map_err(std::io::Error::from).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(Error::Io { path: "standard output".into(), source: e }),
+    }
+}
+
 pub fn to_json<T: Serialize>(v: &T) -> Result<String, Error> {
-    serde_json::to_string_pretty(v).map(|s| s + "\n").map_err(|e| Error::Serialize { what: "JSON output", message: e.to_string() })
+    whirl::output::json::to_string(v).map_err(|e| Error::Serialize { what: "JSON output", message: e.to_string() })
 }
 
 /// JSON (SI values, speeds in rpm, frequencies in Hz and cpm) or the text table.
 pub fn emit<T: Serialize>(json: bool, model_path: &Path, units: whirl::units::UnitSystem, result: &T, table: impl FnOnce() -> String) -> Result<(), Error> {
     if json {
         let env = Envelope { whirl_version: env!("CARGO_PKG_VERSION"), model: model_path.display().to_string(), units, result };
-        print_out(&to_json(&env)?)
+        print_json(&env)
     } else {
         print_out(&table())
     }

@@ -8,7 +8,7 @@ use whirl::output::svg as plot;
 use whirl::study::{CaseResult, Study};
 
 use super::args::count_arg;
-use super::output::{print_out, to_json};
+use super::output::{print_json, print_out, to_json};
 use crate::StudyArgs;
 
 pub fn study(a: StudyArgs) -> Result<(), Error> {
@@ -27,7 +27,7 @@ pub fn study(a: StudyArgs) -> Result<(), Error> {
     let rs = whirl::study::run(&st, jobs, &progress);
     let md = whirl::output::study::markdown(&rs);
     if json {
-        print_out(&to_json(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs }))?)?;
+        print_json(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs }))?;
     } else {
         print_out(&md)?;
     }

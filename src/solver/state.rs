@@ -111,8 +111,8 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
     // the blocks of A have similar size; this balances the matrix and keeps the round-off of
     // repeated eigenvalues near 1e-12 instead of 1e-9. Eigenvalues are unchanged; the
     // eigenvectors' q part is untouched.
+    let mk = llt.solve(&kmm);
     let w0 = {
-        let mk = llt.solve(&kmm);
         let s: f64 = (0..nm).map(|i| mk[(i, i)].abs()).sum::<f64>() / nm as f64;
         if s > 0.0 && s.is_finite() { s.sqrt() } else { 1.0 }
     };
@@ -120,7 +120,7 @@ pub fn state_form(mats: &Matrices) -> crate::Result<StateForm> {
         a[(i, nm + i)] = w0;
     }
     if nd == 0 {
-        let ak = -llt.solve(&kmm) * faer::Scale(1.0 / w0);
+        let ak = -mk * faer::Scale(1.0 / w0);
         let ac = -llt.solve(&cmm);
         a.submatrix_mut(nm, 0, nm, nm).copy_from(&ak);
         a.submatrix_mut(nm, nm, nm, nm).copy_from(&ac);

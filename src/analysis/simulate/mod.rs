@@ -329,7 +329,7 @@ fn integrate(
     let (mut work, mut work1) = (vec![0.0; nl], vec![0.0; nl]);
     let mut x0 = rec.values(&ga.now.q);
     let mut d0 = rec.values(&ga.now.v);
-    rec.push(x0.clone(), work.clone());
+    rec.push(&x0, &work);
     let mut e = vec![0.0; sys.n];
     let task = crate::progress::Task::start("simulate", 1000);
     while set.duration - t > 1e-12 * set.duration {
