@@ -1,6 +1,7 @@
-//! A complex band LU of `T(s) = s²M + sC + K` over the model's sparse pattern: the kernel of the
-//! mode following of [`super::follow`], which factors `T(σ)` once per followed mode and
-//! speed.
+//! A band LU of `T(s) = s²M + sC + K` over the model's sparse pattern, complex or real: the
+//! kernel of the mode following of [`super::follow`], which factors `T(σ)` once per followed
+//! mode and speed at a complex σ, and of the time steps of [`crate::analysis::simulate`], whose
+//! matrix `aM + bC + cK` is real.
 //!
 //! A rotor's coordinates couple only to their neighbours along the shafts, so in a good order
 //! its matrices are banded: a single shaft numbered node by node has lower and upper bandwidth
@@ -19,7 +20,7 @@
 //! With lower bandwidth `kl` and upper `ku`, each interchange can widen the upper band up to
 //! `kl + ku`; the last column each row can reach is kept, so that the rows no interchange has
 //! touched are eliminated over their own width, and the cost lies between `n·kl·ku` and
-//! `n·kl·(kl + ku)` complex multiply–adds — for a 108-coordinate rotor about 10⁴, against the
+//! `n·kl·(kl + ku)` multiply–adds — for a 108-coordinate rotor about 10⁴, against the
 //! general sparse LU's symbolic bookkeeping. Threshold pivoting interchanges fewer rows than
 //! partial pivoting, so less of the band widens and the factorization is cheaper; the followed
 //! modes still reach the backward error of [`super::follow`], which is what judges the solves
@@ -27,12 +28,13 @@
 //! columns left of the diagonal; the multipliers of each step are kept apart, and a solve
 //! replays the interchanges and eliminations in order.
 //! The elimination and the substitution run compiled for AVX2 and FMA where the processor has
-//! them (`avx2_fma`, a run-time check), plain otherwise. The inner loops take two complex
-//! entries a step (`axpy`, `dot`), which the compiler then keeps in 256-bit registers; the
-//! entries stay interleaved (real, imaginary), which suits rows this short better than
-//! separate real and imaginary arrays.
+//! them (`avx2_fma`, a run-time check), plain otherwise. The complex inner loops take two
+//! entries a step ([`Entry::axpy`], [`Entry::dot`]), which the compiler then keeps in 256-bit
+//! registers; the entries stay interleaved (real, imaginary), which suits rows this short better
+//! than separate real and imaginary arrays. The real ones run over four partial sums.
 
 use faer::c64;
+use std::ops::{Div, Mul, Sub, SubAssign};
 
 #[cfg(target_arch = "x86_64")]
 use super::avx2_fma;
@@ -53,14 +55,130 @@ pub struct Band {
     reach: Vec<usize>,
 }
 
+/// A scalar of the band LU: complex (`T(s)` at a complex s) or real (a time step's matrix).
+pub trait Entry: Copy + PartialEq + Mul<Output = Self> + Div<Output = Self> + Sub<Output = Self> + SubAssign + std::fmt::Debug {
+    /// 0
+    const ZERO: Self;
+    /// 1
+    const ONE: Self;
+    /// `s² m + s c + k`
+    fn combine(s: Self, m: f64, c: f64, k: f64) -> Self;
+    /// `|x|²`
+    fn norm_sqr(self) -> f64;
+    /// whether every part is finite
+    fn is_finite(self) -> bool;
+    /// `x −= f y` over the length of `x` (y at least as long)
+    fn axpy(x: &mut [Self], f: Self, y: &[Self]);
+    /// `Σ a_i b_i` (no conjugate) over the length of `a` (b at least as long)
+    fn dot(a: &[Self], b: &[Self]) -> Self;
+}
+
+impl Entry for c64 {
+    const ZERO: c64 = c64::new(0.0, 0.0);
+    const ONE: c64 = c64::new(1.0, 0.0);
+
+    #[inline(always)]
+    fn combine(s: c64, m: f64, c: f64, k: f64) -> c64 {
+        let s2 = s * s;
+        c64::new(s2.re * m + s.re * c + k, s2.im * m + s.im * c)
+    }
+
+    #[inline(always)]
+    fn norm_sqr(self) -> f64 {
+        c64::norm_sqr(&self)
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        self.re.is_finite() && self.im.is_finite()
+    }
+
+    /// Two entries a step, so that the 256-bit vector units take both at once (one at a time,
+    /// the compiler keeps each complex product in a 128-bit register).
+    #[inline(always)]
+    fn axpy(x: &mut [c64], f: c64, y: &[c64]) {
+        let (a, b) = (f.re, f.im);
+        let y = &y[..x.len()];
+        let mut xs = x.chunks_exact_mut(2);
+        let mut ys = y.chunks_exact(2);
+        for (x, y) in (&mut xs).zip(&mut ys) {
+            let (y0, y1) = (y[0], y[1]);
+            x[0] = c64::new(x[0].re - (a * y0.re - b * y0.im), x[0].im - (a * y0.im + b * y0.re));
+            x[1] = c64::new(x[1].re - (a * y1.re - b * y1.im), x[1].im - (a * y1.im + b * y1.re));
+        }
+        for (x, &y) in xs.into_remainder().iter_mut().zip(ys.remainder()) {
+            *x -= f * y;
+        }
+    }
+
+    /// Two entries a step as in `axpy`, into two partial sums.
+    #[inline(always)]
+    fn dot(a: &[c64], b: &[c64]) -> c64 {
+        let b = &b[..a.len()];
+        let (mut s0, mut s1) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+        let mut av = a.chunks_exact(2);
+        let mut bv = b.chunks_exact(2);
+        for (a, b) in (&mut av).zip(&mut bv) {
+            s0 = c64::new(s0.re + (a[0].re * b[0].re - a[0].im * b[0].im), s0.im + (a[0].re * b[0].im + a[0].im * b[0].re));
+            s1 = c64::new(s1.re + (a[1].re * b[1].re - a[1].im * b[1].im), s1.im + (a[1].re * b[1].im + a[1].im * b[1].re));
+        }
+        for (&a, &b) in av.remainder().iter().zip(bv.remainder()) {
+            s0 += a * b;
+        }
+        s0 + s1
+    }
+}
+
+impl Entry for f64 {
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+
+    #[inline(always)]
+    fn combine(s: f64, m: f64, c: f64, k: f64) -> f64 {
+        s * s * m + s * c + k
+    }
+
+    #[inline(always)]
+    fn norm_sqr(self) -> f64 {
+        self * self
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
+
+    #[inline(always)]
+    fn axpy(x: &mut [f64], f: f64, y: &[f64]) {
+        for (x, y) in x.iter_mut().zip(y) {
+            *x -= f * y;
+        }
+    }
+
+    /// Four partial sums (which the compiler vectorizes; one running sum it may not reorder).
+    #[inline(always)]
+    fn dot(a: &[f64], b: &[f64]) -> f64 {
+        let b = &b[..a.len()];
+        let mut s = [0.0; 4];
+        let (av, bv) = (a.chunks_exact(4), b.chunks_exact(4));
+        let tail: f64 = av.remainder().iter().zip(bv.remainder()).map(|(a, b)| a * b).sum();
+        for (a, b) in av.zip(bv) {
+            for l in 0..4 {
+                s[l] += a[l] * b[l];
+            }
+        }
+        (s[0] + s[1]) + (s[2] + s[3]) + tail
+    }
+}
+
 /// A factored `T(s)` ([`Band::factor`]).
 #[derive(Debug)]
-pub struct BandLu<'a> {
+pub struct BandLu<'a, T: Entry = c64> {
     band: &'a Band,
     /// rows of U, each of width `w = 2 kl + ku + 1`, entry (i, j) at `i·w + j − i + kl`
-    u: Vec<c64>,
+    u: Vec<T>,
     /// the multipliers of step j, rows j + 1 … j + kl, at `j·kl + (i − j − 1)`
-    l: Vec<c64>,
+    l: Vec<T>,
     /// the row swapped with row j at step j
     pivot: Vec<usize>,
     /// the last column of each row of U that can be nonzero
@@ -107,19 +225,18 @@ impl Band {
 
     /// Factor `T(s) = s²M + sC + K` from the value arrays of M, C and K over the pattern;
     /// `None` when a pivot is exactly zero (T(s) singular) or not finite.
-    pub fn factor(&self, m: &[f64], c: &[f64], k: &[f64], s: c64) -> Option<BandLu<'_>> {
+    /// (s complex for a complex factorization, real for a real one).
+    pub fn factor<T: Entry>(&self, m: &[f64], c: &[f64], k: &[f64], s: T) -> Option<BandLu<'_, T>> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         if m.len() != self.slot.len() || c.len() != self.slot.len() || k.len() != self.slot.len() {
             return None;
         }
         let w = 2 * kl + ku + 1;
-        let zero = c64::new(0.0, 0.0);
-        let mut u = vec![zero; n * w];
-        let s2 = s * s;
+        let mut u = vec![T::ZERO; n * w];
         for (((&at, &m), &c), &k) in self.slot.iter().zip(m).zip(c).zip(k) {
-            u[at] = c64::new(s2.re * m + s.re * c + k, s2.im * m + s.im * c);
+            u[at] = T::combine(s, m, c, k);
         }
-        let mut l = vec![zero; n * kl];
+        let mut l = vec![T::ZERO; n * kl];
         let mut pivot = vec![0; n];
         let mut reach = self.reach.clone();
         if !eliminate_fast(&mut u, &mut l, &mut pivot, &mut reach, n, kl, ku) {
@@ -130,13 +247,13 @@ impl Band {
 }
 
 /// [`eliminate`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
-fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+fn eliminate_fast<T: Entry>(u: &mut [T], l: &mut [T], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // (an `unsafe fn`: a safe function with a target feature needs Rust 1.86, the crate
         // promises 1.85; the caller must have checked the features)
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn wide(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+        unsafe fn wide<T: Entry>(u: &mut [T], l: &mut [T], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
             eliminate(u, l, pivot, reach, n, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
@@ -146,12 +263,12 @@ fn eliminate_fast(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut
 }
 
 /// [`substitute`] for AVX2 and FMA where [`avx2_fma`], plain otherwise.
-fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
+fn substitute_fast<T: Entry>(x: &mut [T], l: &[T], u: &[T], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // (an `unsafe fn` for Rust 1.85, as in `eliminate_fast`)
         #[target_feature(enable = "avx2,fma")]
-        unsafe fn wide(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
+        unsafe fn wide<T: Entry>(x: &mut [T], l: &[T], u: &[T], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
             substitute(x, l, u, pivot, reach, kl, ku)
         }
         // SAFETY: the processor has AVX2 and FMA (`avx2_fma`), all `wide` requires beyond safe Rust
@@ -164,9 +281,8 @@ fn substitute_fast(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: 
 /// [`BandLu`] in place, its multipliers into `l`, its interchanges into `pivot` and each row's
 /// last reachable column into `reach` (module docs); false at a zero or non-finite pivot.
 #[inline(always)]
-fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
+fn eliminate<T: Entry>(u: &mut [T], l: &mut [T], pivot: &mut [usize], reach: &mut [usize], n: usize, kl: usize, ku: usize) -> bool {
     let w = 2 * kl + ku + 1;
-    let zero = c64::new(0.0, 0.0);
     for j in 0..n {
         let last = (j + kl).min(n - 1);
         // column j of rows j … last sits at i·w + j − i + kl: a stride of w − 1
@@ -196,10 +312,10 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usi
         let right = reach[j];
         let len = right - j + 1;
         let d = u[col(j)];
-        if !(d.norm_sqr() > 0.0 && d.re.is_finite() && d.im.is_finite()) {
+        if !(d.norm_sqr() > 0.0 && d.is_finite()) {
             return false;
         }
-        let inv = c64::new(1.0, 0.0) / d;
+        let inv = T::ONE / d;
         let (head, tail) = u.split_at_mut(col(j) + len);
         let pivot_row = &head[col(j) + 1..];
         for (t, f_out) in (j + 1..=last).zip(l[j * kl..].iter_mut()) {
@@ -208,10 +324,10 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usi
             let at = col(t) - (col(j) + len);
             let f = tail[at] * inv;
             *f_out = f;
-            if f == zero {
+            if f == T::ZERO {
                 continue;
             }
-            axpy(&mut tail[at + 1..at + len], f, pivot_row);
+            T::axpy(&mut tail[at + 1..at + len], f, pivot_row);
             reach[t] = reach[t].max(right);
         }
     }
@@ -222,49 +338,12 @@ fn eliminate(u: &mut [c64], l: &mut [c64], pivot: &mut [usize], reach: &mut [usi
 /// modulus is at least this fraction of the largest below it (module docs).
 const THRESHOLD: f64 = 0.1;
 
-/// `x −= f y` over the length of `x` (y at least as long), two entries a step so that the
-/// 256-bit vector units take both at once (one at a time, the compiler keeps each complex
-/// product in a 128-bit register).
-#[inline(always)]
-fn axpy(x: &mut [c64], f: c64, y: &[c64]) {
-    let (a, b) = (f.re, f.im);
-    let y = &y[..x.len()];
-    let mut xs = x.chunks_exact_mut(2);
-    let mut ys = y.chunks_exact(2);
-    for (x, y) in (&mut xs).zip(&mut ys) {
-        let (y0, y1) = (y[0], y[1]);
-        x[0] = c64::new(x[0].re - (a * y0.re - b * y0.im), x[0].im - (a * y0.im + b * y0.re));
-        x[1] = c64::new(x[1].re - (a * y1.re - b * y1.im), x[1].im - (a * y1.im + b * y1.re));
-    }
-    for (x, &y) in xs.into_remainder().iter_mut().zip(ys.remainder()) {
-        *x -= f * y;
-    }
-}
-
-/// `Σ a_i b_i` (no conjugate) over the length of `a` (b at least as long), two entries a step
-/// as in [`axpy`], into two partial sums.
-#[inline(always)]
-fn dot(a: &[c64], b: &[c64]) -> c64 {
-    let b = &b[..a.len()];
-    let (mut s0, mut s1) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-    let mut av = a.chunks_exact(2);
-    let mut bv = b.chunks_exact(2);
-    for (a, b) in (&mut av).zip(&mut bv) {
-        s0 = c64::new(s0.re + (a[0].re * b[0].re - a[0].im * b[0].im), s0.im + (a[0].re * b[0].im + a[0].im * b[0].re));
-        s1 = c64::new(s1.re + (a[1].re * b[1].re - a[1].im * b[1].im), s1.im + (a[1].re * b[1].im + a[1].im * b[1].re));
-    }
-    for (&a, &b) in av.remainder().iter().zip(bv.remainder()) {
-        s0 += a * b;
-    }
-    s0 + s1
-}
-
-impl BandLu<'_> {
+impl<T: Entry> BandLu<'_, T> {
     /// Solve `T(s) x = b` in place (b and x in the model's coordinate order).
-    pub fn solve_in_place(&self, b: &mut [c64]) {
+    pub fn solve_in_place(&self, b: &mut [T]) {
         let band = self.band;
         let (n, kl, ku) = (band.n, band.kl, band.ku);
-        let mut x = vec![c64::new(0.0, 0.0); n];
+        let mut x = vec![T::ZERO; n];
         for (&o, &v) in band.order.iter().zip(b.iter()) {
             x[o] = v;
         }
@@ -278,7 +357,7 @@ impl BandLu<'_> {
 /// The interchanges and eliminations of a [`BandLu`] replayed on `x` (in band order), then the
 /// back substitution with U.
 #[inline(always)]
-fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
+fn substitute<T: Entry>(x: &mut [T], l: &[T], u: &[T], pivot: &[usize], reach: &[usize], kl: usize, ku: usize) {
     let n = x.len();
     let w = 2 * kl + ku + 1;
     for j in 0..n {
@@ -288,12 +367,12 @@ fn substitute(x: &mut [c64], l: &[c64], u: &[c64], pivot: &[usize], reach: &[usi
         }
         let xj = x[j];
         let last = (j + kl).min(n - 1);
-        axpy(&mut x[j + 1..=last], xj, &l[j * kl..]);
+        T::axpy(&mut x[j + 1..=last], xj, &l[j * kl..]);
     }
     for j in (0..n).rev() {
         let right = reach[j];
         let row = &u[j * w + kl..j * w + kl + (right - j) + 1];
-        x[j] = (x[j] - dot(&row[1..], &x[j + 1..=right])) / row[0];
+        x[j] = (x[j] - T::dot(&row[1..], &x[j + 1..=right])) / row[0];
     }
 }
 

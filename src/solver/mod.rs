@@ -12,6 +12,7 @@ pub mod dense;
 pub mod expm;
 pub mod follow;
 pub mod hqr;
+pub mod small;
 pub mod sparse;
 pub mod state;
 

@@ -12,10 +12,10 @@
 //! joints' coordinates ([`super::joints`]) by the Sherman–Morrison–Woodbury identity,
 //! `(J0 + U B Uᵀ)⁻¹ r = y − S (I + B Uᵀ S)⁻¹ B Uᵀ y` with `y = J0⁻¹ r`, `S = J0⁻¹ U`. Each Newton
 //! step is halved until the residual's norm falls (the regularized Coulomb law saturates a few ε
-//! from stick, where a full step overshoots). Without friction the balance is linear in
-//! `q_{n+1}` and one solve is exact.
-
-use faer::c64;
+//! from stick, where a full step overshoots). The iterates' residuals are carried in the
+//! low-rank form of [`GeneralizedAlpha::attempt`], so that a step costs one product with the
+//! matrices and one back-substitution however many Newton iterations it takes. Without friction
+//! the balance is linear in `q_{n+1}` and one solve is exact.
 
 use super::joints::Joints;
 use super::loads::{Loads, Profile};
@@ -43,12 +43,27 @@ const KEPT_FACTORIZATIONS: usize = 8;
 
 /// `J0` factored for one step size and speed, with `S = J0⁻¹ U` by columns.
 struct Factored<'b> {
-    lu: BandLu<'b>,
+    lu: BandLu<'b, f64>,
     s: Vec<f64>,
     /// `Uᵀ S`, `nr × nr` by columns
     s_idx: Vec<f64>,
     h: f64,
     rpm: f64,
+}
+
+/// The work arrays of the Woodbury correction over the joints' `nr` coordinates: `Uᵀ y`, the
+/// capacitance matrix `I + B Uᵀ S` (by columns), z and `Uᵀ δ`.
+struct Capacitance {
+    uy: Vec<f64>,
+    capacitance: Vec<f64>,
+    z: Vec<f64>,
+    ud: Vec<f64>,
+}
+
+impl Capacitance {
+    fn new(nr: usize) -> Capacitance {
+        Capacitance { uy: vec![0.0; nr], capacitance: vec![0.0; nr * nr], z: vec![0.0; nr], ud: vec![0.0; nr] }
+    }
 }
 
 /// The state at the start of a step, or at the end of a trial step.
@@ -83,13 +98,16 @@ pub(super) struct GeneralizedAlpha<'a> {
     /// the accepted state and the trial step's end state
     pub now: State,
     pub trial: State,
-    // work arrays
-    start: Vec<f64>,
+    // work arrays: the residual, the three mixed states of the balance, J0⁻¹ r0, the Newton
+    // step, B and B Uᵀ δ
     r: Vec<f64>,
-    r_try: Vec<f64>,
+    mix: [Vec<f64>; 3],
+    y0: Vec<f64>,
     dq: Vec<f64>,
+    b: Vec<f64>,
+    bud: Vec<f64>,
+    small: Capacitance,
     q_try: Vec<f64>,
-    cbuf: Vec<c64>,
     kt: Vec<f64>,
     ct: Vec<f64>,
 }
@@ -127,12 +145,14 @@ impl<'a> GeneralizedAlpha<'a> {
             factored: Vec::new(),
             trial: zero.clone(),
             now: zero,
-            start: vec![0.0; n],
             r: vec![0.0; n],
-            r_try: vec![0.0; n],
+            mix: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            y0: vec![0.0; n],
             dq: vec![0.0; n],
+            b: vec![0.0; kt.len()],
+            bud: vec![0.0; joints.idx.len()],
+            small: Capacitance::new(joints.idx.len()),
             q_try: vec![0.0; n],
-            cbuf: vec![c64::new(0.0, 0.0); n],
             kt,
             ct,
         };
@@ -211,7 +231,7 @@ impl<'a> GeneralizedAlpha<'a> {
         let (c0, c1) = (1.0 / (beta * h * h), gamma / (beta * h));
         let scaled = |x: &crate::assembly::SparseMatrix, a: f64| x.values().iter().map(|v| a * v).collect::<Vec<f64>>();
         let (m, c, k) = (scaled(&self.mats.m, (1.0 - am) * c0), scaled(&self.mats.c, (1.0 - af) * c1), scaled(&self.mats.k, 1.0 - af));
-        let lu = self.band.factor(&m, &c, &k, c64::new(1.0, 0.0)).ok_or_else(|| crate::Error::NoResult {
+        let lu = self.band.factor(&m, &c, &k, 1.0).ok_or_else(|| crate::Error::NoResult {
             analysis: "simulate",
             why: format!("the step matrix is singular at {:.1} rpm (a part of the model that nothing holds)", self.mats_rpm),
         })?;
@@ -219,12 +239,9 @@ impl<'a> GeneralizedAlpha<'a> {
         let idx = &self.joints.idx;
         let mut s = vec![0.0; n * idx.len()];
         for (col, &r) in idx.iter().enumerate() {
-            let mut e = vec![c64::new(0.0, 0.0); n];
-            e[r] = c64::new(1.0, 0.0);
-            lu.solve_in_place(&mut e);
-            for (i, x) in e.iter().enumerate() {
-                s[col * n + i] = x.re;
-            }
+            let column = &mut s[col * n..(col + 1) * n];
+            column[r] = 1.0;
+            lu.solve_in_place(column);
         }
         if self.factored.len() == KEPT_FACTORIZATIONS {
             self.factored.remove(0);
@@ -245,75 +262,115 @@ impl<'a> GeneralizedAlpha<'a> {
         }
     }
 
-    /// The residual of the balance at `q1` (end of a step h to t1) into `out`, the trial's
-    /// v, a, g, power and slider states set from it (tangents added to kt, ct when asked); its norm.
-    fn residual(&mut self, h: f64, t1: f64, q1: &[f64], out_is_try: bool, tangents: bool) -> f64 {
-        let Params { am, af, .. } = self.p;
-        let (mut tr, mut tv) = (std::mem::take(&mut self.trial.a), std::mem::take(&mut self.trial.v));
-        self.newmark(h, q1, &mut tr, &mut tv);
-        self.trial.a = tr;
-        self.trial.v = tv;
+    /// The trial's v and a by Newmark from `q1`, and its friction forces, slider states and
+    /// power at `q1` (tangents added to kt, ct when asked).
+    fn trial_at(&mut self, h: f64, t1: f64, q1: &[f64], tangents: bool) {
+        let (mut a1, mut v1) = (std::mem::take(&mut self.trial.a), std::mem::take(&mut self.trial.v));
+        self.newmark(h, q1, &mut a1, &mut v1);
+        (self.trial.a, self.trial.v) = (a1, v1);
         let t = &mut self.trial;
         t.g.iter_mut().for_each(|x| *x = 0.0);
         let tan = if tangents { Some((&mut self.kt[..], &mut self.ct[..])) } else { None };
         self.joints.eval(q1, &t.v, t1, &self.now.sliders, &mut t.sliders, &mut t.g, &mut t.power, tan);
-        let out = if out_is_try { &mut self.r_try } else { &mut self.r };
-        // r = −[(1 − α_m) M a1 + (1 − α_f)(g1 + C v1 + K q1 − f1) + start]
-        for (o, (s, (g, f))) in out.iter_mut().zip(self.start.iter().zip(t.g.iter().zip(&t.f))) {
-            *o = -(s + (1.0 - af) * (g - f));
-        }
-        let m = &self.mats;
-        crate::assembly::SparseMatrix::mul_add_three([(-(1.0 - am), &m.m, &t.a), (-(1.0 - af), &m.c, &t.v), (-(1.0 - af), &m.k, q1)], out);
-        out.iter().map(|x| x * x).sum::<f64>().sqrt()
     }
 
-    /// `dq = (J0 + U B Uᵀ)⁻¹ r` with the tangents in kt, ct (module docs).
-    fn newton_step(&mut self, h: f64) {
+    /// The residual of the balance at the trial state (end of the step, [`GeneralizedAlpha::trial_at`])
+    /// into `self.r`, in one pass over the matrices' pattern:
+    /// `r = −[M ((1 − α_m) a₁ + α_m a_n) + C ((1 − α_f) v₁ + α_f v_n) + K ((1 − α_f) q₁ + α_f q_n)
+    /// + (1 − α_f)(g₁ − f₁) + α_f (g_n − f_n)]`.
+    fn residual(&mut self, q1: &[f64]) {
+        let Params { am, af, .. } = self.p;
+        let (s, t) = (&self.now, &self.trial);
+        let [ma, cv, kq] = &mut self.mix;
+        for i in 0..q1.len() {
+            self.r[i] = -((1.0 - af) * (t.g[i] - t.f[i]) + af * (s.g[i] - s.f[i]));
+            ma[i] = (1.0 - am) * t.a[i] + am * s.a[i];
+            cv[i] = (1.0 - af) * t.v[i] + af * s.v[i];
+            kq[i] = (1.0 - af) * q1[i] + af * s.q[i];
+        }
+        let m = &self.mats;
+        crate::assembly::SparseMatrix::mul_add_three([(-1.0, &m.m, ma), (-1.0, &m.c, cv), (-1.0, &m.k, kq)], &mut self.r);
+    }
+
+    /// `y0 = J0⁻¹ r` by the band LU of the current step size.
+    fn solve_linear(&mut self) {
+        let fac = self.factored.last().expect("factored before the step");
+        self.y0.copy_from_slice(&self.r);
+        fac.lu.solve_in_place(&mut self.y0);
+    }
+
+    /// The Newton step `δ = (J0 + U B Uᵀ)⁻¹ (ρ r0 + U w)` into `self.dq`, with the tangents in
+    /// kt, ct: `J0⁻¹` of the residual is `y = ρ y0 + S w`, and by the Woodbury identity
+    /// `δ = y − S z`, `(I + B Uᵀ S) z = B Uᵀ y` (module docs). Also `B Uᵀ δ` into `self.bud`,
+    /// what the step leaves of the linear balance on the joints' coordinates.
+    fn newton_step(&mut self, h: f64, rho: f64, w: &[f64]) {
         let n = self.sys.n;
         let fac = self.factored.last().expect("factored before the step");
-        for (c, &x) in self.cbuf.iter_mut().zip(&self.r) {
-            *c = c64::new(x, 0.0);
-        }
-        fac.lu.solve_in_place(&mut self.cbuf);
-        for (d, c) in self.dq.iter_mut().zip(&self.cbuf) {
-            *d = c.re;
-        }
         let idx = &self.joints.idx;
         let nr = idx.len();
-        if nr == 0 {
-            return;
-        }
         let Params { af, gamma, beta, .. } = self.p;
         let c1 = gamma / (beta * h);
-        // B = (1 − α_f)(K_t + c1 C_t); the small system (I + B Uᵀ S) z = B Uᵀ y
-        let b: Vec<f64> = self.kt.iter().zip(&self.ct).map(|(k, c)| (1.0 - af) * (k + c1 * c)).collect();
-        let mut by = vec![0.0; nr];
-        let mut small = vec![0.0; nr * nr];
+        // B = (1 − α_f)(K_t + c1 C_t), nr × nr by columns
+        for (b, (k, c)) in self.b.iter_mut().zip(self.kt.iter().zip(&self.ct)) {
+            *b = (1.0 - af) * (k + c1 * c);
+        }
+        let us = &fac.s_idx;
+        // Uᵀ y
+        let uy = &mut self.small.uy;
+        for a in 0..nr {
+            uy[a] = rho * self.y0[idx[a]] + (0..nr).map(|c| us[a + nr * c] * w[c]).sum::<f64>();
+        }
+        // I + B Uᵀ S and B Uᵀ y, over B's nonzero entries (a slipping joint's are few)
+        let Capacitance { uy, capacitance: cap, z, ud } = &mut self.small;
+        cap.iter_mut().enumerate().for_each(|(k, x)| *x = f64::from(u8::from(k % nr == k / nr)));
+        z.iter_mut().for_each(|x| *x = 0.0);
         for e in 0..nr {
-            let ye = self.dq[idx[e]];
             for a in 0..nr {
-                let bae = b[a + nr * e];
-                if bae == 0.0 {
-                    continue;
-                }
-                by[a] += bae * ye;
-                for c in 0..nr {
-                    small[a + nr * c] += bae * fac.s_idx[e + nr * c];
+                let bae = self.b[a + nr * e];
+                if bae != 0.0 {
+                    z[a] += bae * uy[e];
+                    for c in 0..nr {
+                        cap[a + nr * c] += bae * us[e + nr * c];
+                    }
                 }
             }
         }
-        let small = faer::Mat::<f64>::from_fn(nr, nr, |a, c| small[a + nr * c] + f64::from(u8::from(a == c)));
-        let z = faer::linalg::solvers::Solve::solve(&small.partial_piv_lu(), &faer::Mat::<f64>::from_fn(nr, 1, |a, _| by[a]));
+        if !crate::solver::small::solve_in_place(cap, z) {
+            // a singular capacitance matrix: the step with J0 alone (B = 0, so that the
+            // residual's update below stays exact; Newton's method converges more slowly, or the
+            // step is rejected)
+            z.iter_mut().for_each(|x| *x = 0.0);
+            self.b.iter_mut().for_each(|x| *x = 0.0);
+        }
+        // δ = ρ y0 + S (w − z)
+        for (d, y) in self.dq.iter_mut().zip(&self.y0) {
+            *d = rho * y;
+        }
         for c in 0..nr {
-            let zc = z[(c, 0)];
+            let x = w[c] - z[c];
             for (d, s) in self.dq.iter_mut().zip(&fac.s[c * n..(c + 1) * n]) {
-                *d -= s * zc;
+                *d += s * x;
             }
+        }
+        // B Uᵀ δ with Uᵀ δ = Uᵀ y − Uᵀ S z
+        for a in 0..nr {
+            ud[a] = uy[a] - (0..nr).map(|c| us[a + nr * c] * z[c]).sum::<f64>();
+        }
+        for a in 0..nr {
+            self.bud[a] = (0..nr).map(|e| self.b[a + nr * e] * ud[e]).sum();
         }
     }
 
     /// Try a step of size h from t: `Ok(true)` when Newton's method converged (the trial state
     /// is then the end of the step), `Ok(false)` when it did not.
+    ///
+    /// The balance's linear part is affine in `q₁` with the Jacobian `−J0`, so after the
+    /// predictor's residual `r0` and `y0 = J0⁻¹ r0` every Newton iterate's residual has the form
+    /// `ρ r0 + U w`: a step `λδ` with `(J0 + U B Uᵀ) δ = r` leaves
+    /// `r' = (1 − λ) r + λ U B Uᵀ δ − (1 − α_f) U (g' − g)` (the friction forces live on the
+    /// joints' coordinates). An iteration then costs the joints' forces and a few products with
+    /// `S`, not a product with the matrices and a back-substitution; its residual's norm is
+    /// `‖ρ r0 + U w‖² = ρ² ‖r0‖² + 2ρ w·Uᵀr0 + ‖w‖²`.
     pub fn attempt(&mut self, t: f64, h: f64) -> crate::Result<bool> {
         let n = self.sys.n;
         let t1 = t + h;
@@ -323,34 +380,38 @@ impl<'a> GeneralizedAlpha<'a> {
             self.mats_rpm = rpm1;
         }
         self.factor(h)?;
-        let Params { am, af, .. } = self.p;
-        // the start-of-step part: α_m M a_n + α_f (C v_n + K q_n + g_n − f_n)
-        let s = &self.now;
-        for i in 0..n {
-            self.start[i] = af * (s.g[i] - s.f[i]);
-        }
-        let m = &self.mats;
-        crate::assembly::SparseMatrix::mul_add_three([(am, &m.m, &s.a), (af, &m.c, &s.v), (af, &m.k, &s.q)], &mut self.start);
         let mut f1 = std::mem::take(&mut self.trial.f);
         self.loads.at(t1, &mut f1);
         self.trial.f = f1;
+        let s = &self.now;
         let mut q1: Vec<f64> = (0..n).map(|i| s.q[i] + h * s.v[i] + 0.5 * h * h * s.a[i]).collect();
         let friction = !self.joints.idx.is_empty();
         self.clear_tangents();
-        let mut norm = self.residual(h, t1, &q1, false, friction);
-        let mut previous;
-        for _ in 0..50 {
-            self.newton_step(h);
-            self.clear_tangents();
-            if !friction {
-                for (q, d) in q1.iter_mut().zip(&self.dq) {
-                    *q += d;
-                }
-                let (mut a1, mut v1) = (std::mem::take(&mut self.trial.a), std::mem::take(&mut self.trial.v));
-                self.newmark(h, &q1, &mut a1, &mut v1);
-                (self.trial.a, self.trial.v, self.trial.q) = (a1, v1, q1);
-                return Ok(self.trial.q.iter().all(|x| x.is_finite()));
+        self.trial_at(h, t1, &q1, friction);
+        self.residual(&q1);
+        self.solve_linear();
+        if !friction {
+            for (q, d) in q1.iter_mut().zip(&self.y0) {
+                *q += d;
             }
+            let (mut a1, mut v1) = (std::mem::take(&mut self.trial.a), std::mem::take(&mut self.trial.v));
+            self.newmark(h, &q1, &mut a1, &mut v1);
+            (self.trial.a, self.trial.v, self.trial.q) = (a1, v1, q1);
+            return Ok(self.trial.q.iter().all(|x| x.is_finite()));
+        }
+        let idx = &self.joints.idx;
+        let nr = idx.len();
+        let r0_idx: Vec<f64> = idx.iter().map(|&i| self.r[i]).collect();
+        let r0_norm2 = self.r.iter().map(|x| x * x).sum::<f64>();
+        let norm_of = |rho: f64, w: &[f64]| (rho * rho * r0_norm2 + (0..nr).map(|a| w[a] * (2.0 * rho * r0_idx[a] + w[a])).sum::<f64>()).max(0.0).sqrt();
+        let (mut rho, mut w, mut w_try) = (1.0, vec![0.0; nr], vec![0.0; nr]);
+        let mut g_idx: Vec<f64> = idx.iter().map(|&i| self.trial.g[i]).collect();
+        let mut norm = r0_norm2.sqrt();
+        let mut previous;
+        let af = self.p.af;
+        for _ in 0..50 {
+            self.newton_step(h, rho, &w);
+            self.clear_tangents();
             // backtracking on the residual's norm
             let mut lambda = 1.0;
             let mut q_try = std::mem::take(&mut self.q_try);
@@ -358,7 +419,11 @@ impl<'a> GeneralizedAlpha<'a> {
                 for i in 0..n {
                     q_try[i] = q1[i] + lambda * self.dq[i];
                 }
-                let n_try = self.residual(h, t1, &q_try, true, true);
+                self.trial_at(h, t1, &q_try, true);
+                for a in 0..nr {
+                    w_try[a] = (1.0 - lambda) * w[a] + lambda * self.bud[a] - (1.0 - af) * (self.trial.g[self.joints.idx[a]] - g_idx[a]);
+                }
+                let n_try = norm_of((1.0 - lambda) * rho, &w_try);
                 if n_try <= (1.0 - 1e-4 * lambda) * norm || lambda < 1e-3 || !n_try.is_finite() {
                     (previous, norm) = (norm, n_try);
                     break;
@@ -366,7 +431,11 @@ impl<'a> GeneralizedAlpha<'a> {
                 self.clear_tangents();
                 lambda *= 0.5;
             }
-            std::mem::swap(&mut self.r, &mut self.r_try);
+            rho *= 1.0 - lambda;
+            std::mem::swap(&mut w, &mut w_try);
+            for (g, &i) in g_idx.iter_mut().zip(&self.joints.idx) {
+                *g = self.trial.g[i];
+            }
             let (mut change, mut size) = (0.0f64, 0.0f64);
             for i in 0..n {
                 change = change.max((q_try[i] - q1[i]).abs());
@@ -382,7 +451,7 @@ impl<'a> GeneralizedAlpha<'a> {
             // about `change · |r_new|/|r_old|` for Newton's method, would be below 1e-12 of them
             let next = if lambda == 1.0 { change * norm / previous.max(1e-300) } else { f64::INFINITY };
             if change <= 1e-10 * size.max(1e-300) || next <= 1e-12 * size || change == 0.0 || norm == 0.0 {
-                // the trial's v, a, g, sliders and power are those of q1 (the last residual)
+                // the trial's v, a, g, sliders and power are those of q1 (the last evaluation)
                 self.trial.q = q1;
                 self.clear_tangents();
                 return Ok(true);

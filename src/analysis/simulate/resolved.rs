@@ -68,11 +68,15 @@ impl ResolvedBand {
 
     /// The largest entry of the projection `Φ_r Φ_rᵀ M e` of a reduced vector `e`.
     pub fn norm(&self, e: &[f64]) -> f64 {
-        let r = self.phi.ncols();
-        let mut eta = vec![0.0; r];
-        for (k, c) in eta.iter_mut().enumerate() {
-            *c = self.massive.iter().enumerate().map(|(i, &g)| self.mphi[(i, k)] * e[g]).sum();
+        let em: Vec<f64> = self.massive.iter().map(|&g| e[g]).collect();
+        let mut p = vec![0.0; em.len()];
+        for k in 0..self.phi.ncols() {
+            let eta: f64 =
+                self.mphi.col(k).try_as_col_major().expect("an owned matrix's column is contiguous").as_slice().iter().zip(&em).map(|(a, b)| a * b).sum();
+            for (p, f) in p.iter_mut().zip(self.phi.col(k).try_as_col_major().expect("an owned matrix's column is contiguous").as_slice()) {
+                *p += f * eta;
+            }
         }
-        (0..self.massive.len()).map(|i| (0..r).map(|k| self.phi[(i, k)] * eta[k]).sum::<f64>().abs()).fold(0.0, f64::max)
+        p.iter().fold(0.0, |m, x| m.max(x.abs()))
     }
 }

@@ -53,6 +53,6 @@ impl Reader<'_> {
         let Some(length) = fm.interfaces[k].contact_length else {
             return self.err(file.span(), format!("the fit file's interface {} needs contact_length (the axial length L of 4 μ p L R²)", k + 1));
         };
-        Ok(Some(SlipMoment::Fit { fit: std::sync::Arc::new(fm), interface: k, mu, length }))
+        Ok(Some(SlipMoment::Fit { fit: std::sync::Arc::new(fm), interface: k, mu, length, last: Default::default() }))
     }
 }
