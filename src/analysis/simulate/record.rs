@@ -16,9 +16,10 @@ pub(super) struct Recorder<'a> {
     /// the traced connections (stations i, j) and their names
     traced: Vec<(usize, usize, String)>,
     probes: Vec<usize>,
-    /// the sample interval and the number of intervals
+    /// the sample interval, the number of intervals and the duration they span
     pub ds: f64,
     pub samples: usize,
+    duration: f64,
     /// the next sample's index
     next: usize,
     /// the recorded values at each sample written so far, row after row ([`Recorder::width`]
@@ -60,6 +61,7 @@ impl<'a> Recorder<'a> {
             probes,
             ds: duration / samples as f64,
             samples,
+            duration,
             next: 0,
             rows: Vec::with_capacity(width * (samples + 1)),
             work_rows: Vec::new(),
@@ -97,9 +99,10 @@ impl<'a> Recorder<'a> {
         self.next > self.samples
     }
 
-    /// The time of the next sample.
+    /// The time of the next sample, `k T / N` (rather than `k Δs`: a whole number of
+    /// hundredths of a second prints as such, not with the round-off of `k` products).
     pub fn next_time(&self) -> f64 {
-        self.next as f64 * self.ds
+        self.next as f64 * self.duration / self.samples as f64
     }
 
     /// Write the next sample: its values ([`Recorder::width`] of them) and the work done so far
