@@ -56,7 +56,7 @@ fn solve_full(b: divan::Bencher, path: &str) {
 }
 
 /// Every eigenvalue, no vectors, of the state matrix at 8000 rpm: whirl's path (faer's Hessenberg
-/// reduction and `solver::hqr`, up to `solver::dense::HQR_UP_TO` states) …
+/// reduction and `solver::hqr`, up to `SolverParams::hqr_up_to` states) …
 #[divan::bench(args = MODELS, sample_count = 20)]
 fn eigenvalues_whirl(b: divan::Bencher, path: &str) {
     let a = state_matrix(path);

@@ -4,7 +4,7 @@
 //! tracked mode's frequency crosses the 1X line.
 //!
 //! Tracking: the `n_modes` lowest modes at the first speed are followed. In a sweep of at least
-//! [`FROM_SPEEDS`] speeds on a model without hysteretic terms where following pays
+//! [`SolverParams::follow_from_speeds`](crate::solver::SolverParams::follow_from_speeds) speeds on a model without hysteretic terms where following pays
 //! ([`Sweep::new`]: a narrow band) each tracked mode is carried from
 //! one speed to the next by inverse iteration ([`crate::solver::follow`]) from its eigenvalue
 //! extrapolated from the last three speeds and its last eigenvector: the mode at the next speed
@@ -24,7 +24,8 @@ use faer::c64;
 use crate::analysis::modes::{self, ModalOptions, ModalResult, Mode, Whirl, mac};
 use crate::analysis::sweep::{par_map_with, sweep};
 use crate::assembly::System;
-use crate::solver::follow::{FROM_SPEEDS, Followed, Follower, Sweep};
+use crate::solver::SolverParams;
+use crate::solver::follow::{Followed, Follower, Sweep};
 
 /// One mode followed across the speeds.
 #[derive(Clone, Debug, Serialize)]
@@ -100,11 +101,11 @@ pub fn campbell(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions)
     // tracking needs the lowest 2n + 4 modes as candidates, no more; on a model that takes the
     // sparse solver (more than 80 coordinates), whose cost grows with the square of the modes
     // asked for, the lowest n + max(6, n/2)
-    let candidates = if sys.n > crate::solver::DENSE_UP_TO { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
+    let candidates = if sys.n > SolverParams::DEFAULT.dense_up_to { n_modes + (n_modes / 2).max(6) } else { 2 * n_modes + 4 };
     let opt = ModalOptions { lowest: Some(opt.lowest.unwrap_or(candidates).max(candidates)), ..opt };
     // following pays over many close speeds; a short sweep solves each afresh, in parallel
     if !sys.whirl_dependent()
-        && speeds.len() >= FROM_SPEEDS
+        && speeds.len() >= SolverParams::DEFAULT.follow_from_speeds
         && let Some(sweep) = Sweep::new(sys.m.pattern())
     {
         return followed(sys, speeds, n_modes, opt, &sweep, warnings);
@@ -148,7 +149,7 @@ fn followed(sys: &System, speeds: &[f64], n_modes: usize, opt: ModalOptions, swe
     let task = crate::progress::Task::start("campbell", speeds.len());
     let cores = crate::solver::cores();
     // (each segment long enough to follow)
-    let segments = if sweep.parallel_within_a_speed() { 1 } else { cores.min(speeds.len() / FROM_SPEEDS).max(1) };
+    let segments = if sweep.parallel_within_a_speed() { 1 } else { cores.min(speeds.len() / SolverParams::DEFAULT.follow_from_speeds).max(1) };
     if segments > 1 {
         let parts: Vec<&[f64]> = speeds.chunks(speeds.len().div_ceil(segments)).collect();
         let parts = par_map_with(&parts, segments, |part| follow_segment(sys, part, n_modes, opt, sweep, &task));

@@ -292,10 +292,10 @@ pub fn eigenvalues(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<S
 }
 
 /// Whether the lowest modes of `sys` come from the sparse solver when only they are asked for:
-/// more than [`solver::DENSE_UP_TO`] coordinates and no hysteretic terms (whose per-mode
+/// more than [`SolverParams::dense_up_to`](solver::SolverParams::dense_up_to) coordinates and no hysteretic terms (whose per-mode
 /// iteration solves the whole pencil).
 pub fn sparse_path(sys: &System) -> bool {
-    sys.n > solver::DENSE_UP_TO && !sys.whirl_dependent()
+    sys.n > solver::SolverParams::DEFAULT.dense_up_to && !sys.whirl_dependent()
 }
 
 /// The eigenvalues of the `k` modes of smallest |λ| at `rpm` (the sparse solver,

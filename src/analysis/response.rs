@@ -255,7 +255,7 @@ const REFINE_TOL: f64 = 1e-8;
 /// The peak of one probe's major axis at its grid maximum `k` (module docs), refined between
 /// grid speeds: the maximum of `major(rpm)` on `[speeds[k−1], speeds[k+1]]` by Brent's method
 /// ([`crate::root::maximize`]), then each half-power speed as the nearest root of
-/// `major = peak/√2` on its side ([`crate::root::illinois`]; [`refine_between`]).
+/// `major = peak/√2` on its side ([`crate::root::illinois`]; `refine_between`).
 pub fn refine_peak(
     station: usize,
     speeds: &[f64],

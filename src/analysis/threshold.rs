@@ -211,14 +211,16 @@ type FullCheck = (f64, modes::Spectrum);
 /// [`TRACKED`] roots of smallest |λ| of that full spectrum (a fresh solve otherwise), so that
 /// the followed set stays the lowest modes. A fresh solve also wherever following fails.
 ///
-/// A short scan ([`crate::solver::follow::FROM_SPEEDS`]), a model with rigid-body
+/// A short scan ([`SolverParams::follow_from_speeds`](crate::solver::SolverParams::follow_from_speeds)), a model with rigid-body
 /// modes, one where following does not pay ([`Sweep::new`]), and one large enough for the
 /// sweep to share a speed's clusters among the cores ([`Sweep::parallel_within_a_speed`]) take a
 /// fresh solve at every speed, in parallel over the speeds, and no full checks (on a large model
 /// the fresh solves in parallel are the faster of the two: docs/benchmarks.md).
 fn tracked_scan(sys: &System, speeds: &[f64], opt: ModalOptions, check: bool) -> crate::Result<Vec<Scanned>> {
     let sweep = match Sweep::new(sys.m.pattern()) {
-        Some(sw) if speeds.len() >= crate::solver::follow::FROM_SPEEDS && sys.rigid_body_modes() == 0 && !sw.parallel_within_a_speed() => sw,
+        Some(sw) if speeds.len() >= crate::solver::SolverParams::DEFAULT.follow_from_speeds && sys.rigid_body_modes() == 0 && !sw.parallel_within_a_speed() => {
+            sw
+        }
         _ => {
             return par_map(speeds, |&r| tracked_instability(sys, r, opt, Against::Allowance(None)).map(|tracked| Scanned { tracked, full: None }))
                 .into_iter()

@@ -26,12 +26,6 @@ use crate::model::beam::beam_matrices;
 use crate::model::law::{Block, LinearContext, slip_rate};
 use crate::units::rpm_to_rad;
 
-/// The most reduced coordinates of a model whose every eigenvalue is asked for (the dense
-/// solver: its state matrix of 2n states and work arrays take about 50 n² bytes, 1.8 GB at this
-/// size). The lowest modes of a larger model come from the sparse solver
-/// ([`crate::solver::sparse`]), which has no such limit.
-pub const MAX_COORDINATES: usize = 6000;
-
 /// The most reduced coordinates a model may have at all: its sparse matrices and the sparse
 /// solver's work take about 10 kB a coordinate (2 GB at this size).
 pub const MAX_MODEL_COORDINATES: usize = 200_000;

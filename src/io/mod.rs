@@ -1,6 +1,6 @@
 //! Input and output files: the model file ([`model_file`]), fit files ([`fit_file`]), study
 //! files ([`study_file`]), speed ranges of the command line and study files ([`speeds`]),
-//! source positions for errors ([`source`]) and safe writes of results ([`write`]).
+//! source positions for errors ([`source`]) and safe writes of results ([`mod@write`]).
 
 pub mod fit_file;
 pub mod model_file;

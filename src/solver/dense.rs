@@ -1,7 +1,7 @@
 //! The dense eigen-solve of a real state matrix, through faer's `evd_real` with the library's own
 //! choices: sequential (a sweep already runs one solve per core) and the unblocked Francis
 //! double-shift QR iteration for the Schur form; eigenvalues alone of a matrix of up to
-//! [`HQR_UP_TO`] rows by faer's Hessenberg reduction and whirl's own QR ([`super::hqr`]).
+//! [`SolverParams::hqr_up_to`](super::params::SolverParams::hqr_up_to) rows by faer's Hessenberg reduction and whirl's own QR ([`super::hqr`]).
 //!
 //! Why unblocked: faer's blocked multishift QR with aggressive early deflation never returns on
 //! some matrices with exactly repeated eigenvalues (an isotropic rotor at exactly 0 rpm loops in
@@ -21,18 +21,10 @@ fn params() -> Spec<EvdParams, f64> {
     EvdParams { schur, ..auto }.into()
 }
 
-/// State matrices of up to this many rows take [`eigenvalues_by_hqr`] when only eigenvalues
-/// are asked for: faer's Hessenberg reduction and then [`super::hqr`], which is faster than
-/// faer's unblocked evd because its QR iteration works on the active block only, where faer's
-/// computes the whole Schur form (`cargo bench --bench analyses -- eigenvalues`). The bound is
-/// the largest state matrix this was checked on (a 250-element shaft); larger ones keep faer's
-/// solver.
-pub const HQR_UP_TO: usize = 2008;
-
 /// Every eigenvalue of `a` and, with `vectors`, the right eigenvectors (columns), complex.
 pub fn eigen(a: &Mat<f64>, vectors: bool) -> crate::Result<(Vec<c64>, Option<Mat<c64>>)> {
     let n = a.nrows();
-    if !vectors && n <= HQR_UP_TO {
+    if !vectors && n <= super::SolverParams::DEFAULT.hqr_up_to {
         if let Some(lambda) = eigenvalues_by_hqr(a) {
             return Ok((lambda, None));
         }

@@ -58,27 +58,14 @@ pub const BACKWARD_ERROR: f64 = 1e-15;
 /// [`BACKWARD_ERROR`] (module docs).
 pub const STALLED: f64 = 1e-13;
 
-/// The band LU cost ([`Band::factor_cost`], complex multiply–adds) from which [`follow`]
-/// shares a speed's clusters among the cores: from there a factorization outweighs the cost of
-/// starting a thread several times over.
-pub const PARALLEL_FROM: usize = 50_000;
-
-/// The largest `kl (kl + ku)` (the band LU's multiply–adds per coordinate at most, [`Band`]) of
-/// a model whose sweeps follow their modes: up to it a followed speed costs less than a fresh
-/// partial solve. The bound takes in the shipped models' bands — one shaft (bandwidth 7, cost
-/// 98), the single-disk rotor (bandwidth 15 after reordering, cost 450) and the two-disk rotor
-/// (bandwidth 23, cost 1058), which gains too under the band LU's threshold pivoting
-/// (docs/theory.md §5.6).
-pub const FOLLOW_BAND_COST: usize = 1100;
-
-/// Whether following the modes of a model with this band pays ([`FOLLOW_BAND_COST`]), whatever
+/// Whether following the modes of a model with this band pays ([`SolverParams::follow_band_cost`](super::SolverParams::follow_band_cost)), whatever
 /// its size: the band LU's cost grows linearly with the coordinates, so on large models too
 /// following is faster and holds less memory than fresh restarted solves (docs/benchmarks.md),
 /// and its pairs meet a backward error of 1e-15 ([`BACKWARD_ERROR`]) where the fresh ones meet
 /// the sparse solver's guard of 1e-7.
 pub fn pays(band: &Band) -> bool {
     let (kl, ku) = band.bandwidths();
-    kl * (kl + ku) <= FOLLOW_BAND_COST
+    kl * (kl + ku) <= super::SolverParams::DEFAULT.follow_band_cost
 }
 
 /// An eigenvalue and its eigenvector over the model's coordinates.
@@ -143,10 +130,6 @@ impl Followed {
     }
 }
 
-/// The fewest speeds of a sweep that follows its modes (a shorter one, like the three speeds
-/// of a quick look, solves each afresh in parallel).
-pub const FROM_SPEEDS: usize = 8;
-
 /// What a followed sweep does at each of its speeds: the caller's side of [`Sweep::run`] (the
 /// Campbell diagram tracks modes by it, the threshold scan its margins). The sweep follows the
 /// set of pairs from one speed to the next and asks [`Follower::followed`] to accept it, or
@@ -185,10 +168,10 @@ impl Sweep {
         pays(&band).then_some(Sweep { band })
     }
 
-    /// Whether one speed's clusters are shared among the cores ([`PARALLEL_FROM`]): then a sweep
+    /// Whether one speed's clusters are shared among the cores ([`SolverParams::parallel_from`](super::SolverParams::parallel_from)): then a sweep
     /// is followed in one piece, not in a segment of speeds per core.
     pub fn parallel_within_a_speed(&self) -> bool {
-        self.band.factor_cost() >= PARALLEL_FROM
+        self.band.factor_cost() >= super::SolverParams::DEFAULT.parallel_from
     }
 
     /// Follow `follower` over the consecutive `speeds` (the first the `first`-th of the whole
@@ -250,7 +233,7 @@ pub fn follow(mats: &SparseMatrices, band: &Band, branches: &[Branch]) -> Option
     // on a large model the clusters are shared among the cores (a cluster's factorization then
     // outweighs a thread's start by far); the order of the results is the clusters'
     let cores = super::cores().min(clusters.len());
-    let found: Vec<Option<Vec<Pair>>> = if cores > 1 && band.factor_cost() >= PARALLEL_FROM {
+    let found: Vec<Option<Vec<Pair>>> = if cores > 1 && band.factor_cost() >= super::SolverParams::DEFAULT.parallel_from {
         crate::parallel::map(&clusters, cores, |members| follow_cluster(mats, band, &norm, branches, members))
     } else {
         run(&clusters)

@@ -15,7 +15,7 @@
 //! Hessenberg matrices of shift-invert Arnoldi runs, the more so the smaller they are (`cargo
 //! bench --bench analyses -- hessenberg_qr`); faer's stays the dense reference solver, and this
 //! one is used only where it pays: the sparse solver's Ritz values and the dense
-//! eigenvalues-only solve of up to [`super::dense::HQR_UP_TO`] states, after faer's Hessenberg
+//! eigenvalues-only solve of up to [`super::params::SolverParams::hqr_up_to`] states, after faer's Hessenberg
 //! reduction (docs/theory.md §5.6). The iteration runs compiled for AVX2 and FMA where the
 //! processor has them (`avx2_fma`), its row updates over zipped slices so that they vectorize.
 

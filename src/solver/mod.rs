@@ -12,13 +12,15 @@ pub mod dense;
 pub mod expm;
 pub mod follow;
 pub mod hqr;
+pub mod params;
 pub mod small;
 pub mod sparse;
 pub mod state;
 
 use faer::prelude::*;
 
-use crate::assembly::{MAX_COORDINATES, Matrices, SparseMatrices};
+use crate::assembly::{Matrices, SparseMatrices};
+pub use params::SolverParams;
 pub use state::{StateForm, condense, state_form};
 
 /// Whether the processor has AVX2 and FMA (checked once at run time, as faer's kernels do):
@@ -68,7 +70,7 @@ pub struct Eigensolution {
 }
 
 /// Solve the eigenproblem. With `vectors = false` only eigenvalues are computed (cheaper).
-/// Every eigenvalue of a model of more than [`MAX_COORDINATES`] coordinates is refused (the
+/// Every eigenvalue of a model of more than [`SolverParams::max_dense_coordinates`] coordinates is refused (the
 /// memory it would take is named).
 pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
     check_dense(mats.m.nrows())?;
@@ -77,12 +79,13 @@ pub fn solve(mats: &Matrices, vectors: bool) -> crate::Result<Eigensolution> {
 
 /// Whether a model of `n` reduced coordinates is small enough for the dense solver.
 pub fn check_dense(n: usize) -> crate::Result<()> {
-    if n > MAX_COORDINATES {
+    let max = SolverParams::DEFAULT.max_dense_coordinates;
+    if n > max {
         return Err(crate::Error::InvalidModel {
             item: "model".into(),
             problem: format!(
                 "it has {n} degrees of freedom after ties; every eigenvalue (the dense solver, used by this analysis) is available up to \
-                 {MAX_COORDINATES} (its state matrix alone would need {:.1} GB); the lowest modes of any size come from the sparse solver \
+                 {max} (its state matrix alone would need {:.1} GB); the lowest modes of any size come from the sparse solver \
                  (`whirl campbell`, `whirl modes --count`)",
                 (2.0 * n as f64).powi(2) * 8.0 * 6.0 / 1e9
             ),
@@ -162,10 +165,6 @@ mod tests {
     }
 }
 
-/// Models of at most this many coordinates take the dense solver even when only their lowest
-/// modes are asked for (it costs about a millisecond there, and is the reference).
-pub const DENSE_UP_TO: usize = 80;
-
 /// The `k` eigenpairs (Im λ ≥ 0) of smallest |λ|, by the sparse shift-invert solver
 /// ([`sparse`]), whose converged count and residuals are checked: when they fail, or the model
 /// is small (80 coordinates or fewer), the dense solver gives every pair instead. Returns more
@@ -176,11 +175,11 @@ pub fn solve_lowest(mats: &SparseMatrices, k: usize) -> crate::Result<Eigensolut
     let n = mats.k.n();
     // k pairs are 2k eigenvalues; a few more cover real (overdamped) roots among them
     let count = 2 * k + 4;
-    if n <= DENSE_UP_TO || count >= n {
+    if n <= SolverParams::DEFAULT.dense_up_to || count >= n {
         return solve(&mats.to_dense(), true);
     }
     let Some((lambda, q)) = sparse::lowest(mats, k) else {
-        if n <= MAX_COORDINATES {
+        if n <= SolverParams::DEFAULT.max_dense_coordinates {
             return solve(&mats.to_dense(), true);
         }
         return Err(crate::Error::EigenSolver {

@@ -1,5 +1,5 @@
 //! The lowest eigenpairs of `(λ² M + λ C + K) q = 0` straight from the sparse matrices, by
-//! shift-invert: an Arnoldi run ([`arnoldi`]; faer's restarted Krylov–Schur `partial_eigen` if
+//! shift-invert: an Arnoldi run (`arnoldi`; faer's restarted Krylov–Schur `partial_eigen` if
 //! it does not converge) on the operator `S = (A − σB)⁻¹ B` of the first-order pencil, whose
 //! eigenvalues `θ = 1/(λ − σ)` of largest |θ| are the λ nearest the shift σ — the partial solve
 //! ROSS gets from ARPACK, without ever forming a dense matrix.
@@ -137,7 +137,7 @@ fn factor(mats: &SparseMatrices, symbolic: &SymbolicLu<usize>, sigma: f64) -> Op
 
 /// The eigenvalues nearest zero and their eigenvectors over the coordinates q (columns): at
 /// least the `pairs` lowest complex pairs (with both members), at most `2 pairs + 4` eigenvalues
-/// (the spare ones cover real roots among them), cut where |λ| jumps most (see [`converged`]);
+/// (the spare ones cover real roots among them), cut where |λ| jumps most (see `converged`);
 /// `None` when the solve did not converge to verified pairs.
 pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>)> {
     let n = mats.k.n();
@@ -157,8 +157,8 @@ pub fn lowest(mats: &SparseMatrices, pairs: usize) -> Option<(Vec<c64>, Mat<c64>
     let most = (2 * pairs + 4).min(ns);
     for widen in [1, 2] {
         // a small model whose doubled Arnoldi space would be half its states or more goes to
-        // the dense solver at once (see ARNOLDI_UP_TO)
-        if widen == 2 && n <= ARNOLDI_UP_TO && 2 * arnoldi_space(most, widen) >= ns {
+        // the dense solver at once (see SolverParams::arnoldi_up_to)
+        if widen == 2 && n <= super::SolverParams::DEFAULT.arnoldi_up_to && 2 * arnoldi_space(most, widen) >= ns {
             break;
         }
         let Some((mut theta, mut vecs)) = krylov(&op, pairs, most, widen, 0) else { continue };
@@ -242,23 +242,8 @@ fn near_repeated(theta: &[c64]) -> bool {
     theta.iter().enumerate().any(|(i, a)| theta[i + 1..].iter().any(|b| (a - b).norm() <= 1e-5 * a.norm() && (a - b.conj()).norm() > 1e-5 * a.norm()))
 }
 
-/// Models of up to this many coordinates take [`arnoldi`] and not the restarted Krylov–Schur:
-/// on models of a few hundred coordinates the single Arnoldi run is faster (each restart costs
-/// a Schur decomposition of the projected matrix); on thousands the Gram–Schmidt against every
-/// vector of an unrestarted space can dominate instead, so the restarted method is kept there
-/// (docs/theory.md §5.6).
-///
-/// Where the Arnoldi run fails on these models, the restarted method is not tried: the dense
-/// solver follows (at most a few seconds here), after a second Arnoldi run with twice the space
-/// only where that space stays under half the states. The case is an accumulation of roots
-/// inside the wanted set — rotating (internal) damping β puts a root near −1/β + iΩ (Ω the
-/// spin) for every shaft mode far above 1/β rad/s — which no Krylov space of that size
-/// resolves, so the restarted method would only spend all its restarts before the dense solver
-/// took over anyway.
-pub const ARNOLDI_UP_TO: usize = 600;
-
 /// The eigenvalues of S of largest |θ| and their vectors, from the `which`-th deterministic
-/// start vector: on a model of at most [`ARNOLDI_UP_TO`] coordinates [`arnoldi`] first (at
+/// start vector: on a model of at most [`SolverParams::arnoldi_up_to`](super::SolverParams::arnoldi_up_to) coordinates [`arnoldi`] first (at
 /// least `pairs` complex pairs, at most `count` values, cut at a gap: [`converged`]), and faer's
 /// restarted Krylov–Schur (`count` values) above or when that does not converge within its
 /// largest space; `None` when neither does.
@@ -272,8 +257,8 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
         (seed % 10_000) as f64 / 10_000.0 - 0.5
     });
     v0 /= v0.norm_l2();
-    if op.n <= ARNOLDI_UP_TO {
-        // (no restarted run after it: see ARNOLDI_UP_TO)
+    if op.n <= super::SolverParams::DEFAULT.arnoldi_up_to {
+        // (no restarted run after it: see SolverParams::arnoldi_up_to)
         return arnoldi(op, pairs, count, widen, v0.as_ref());
     }
     let params = PartialEigenParams {
@@ -283,8 +268,8 @@ fn krylov(op: &ShiftInvert<'_>, pairs: usize, count: usize, widen: usize, which:
         max_dim: (3 * count * widen / 2 + 20).min(ns),
         // where the dense solver can take over (it does when this fails) it does so sooner:
         // converging runs take about ten restarts, while an accumulation of roots (see
-        // ARNOLDI_UP_TO) runs to the limit, so a low limit cuts the wasted restarts short
-        max_restarts: if op.n <= crate::assembly::MAX_COORDINATES { 100 } else { 1000 },
+        // SolverParams::arnoldi_up_to) runs to the limit, so a low limit cuts the wasted restarts short
+        max_restarts: if op.n <= super::SolverParams::DEFAULT.max_dense_coordinates { 100 } else { 1000 },
         ..Default::default()
     };
     let par = Par::Seq;

@@ -6,16 +6,16 @@
 //! without the friction connections, each of which adds its force and tangent from its law's
 //! time-domain contract ([`crate::model::law::ConnectionLaw::force`]) with the shaft's angle
 //! `φ(t) = ∫ Ω dt` for its rotating frame and its internal state (a slider). The loads are in
-//! [`loads`]. Two methods:
+//! `loads`. Two methods:
 //! - [`Method::Exact`], for a linear model at constant speed: the forced response to gravity
 //!   and the unbalances solved in the frequency domain, plus the free transient from the initial
-//!   state by the state-transition matrix `e^{A Δt}` ([`exact`]); exact at the samples.
+//!   state by the state-transition matrix `e^{A Δt}` (`exact`); exact at the samples.
 //! - [`Method::GeneralizedAlpha`], for everything else: the generalized-α rule with Newton's
-//!   method on the friction coordinates and a step control on the resolved band ([`alpha`],
-//!   [`resolved`]).
+//!   method on the friction coordinates and a step control on the resolved band (`alpha`,
+//!   `resolved`).
 //!
 //! Samples are written on a uniform grid of at most [`MAX_SAMPLES`] points, so that memory does
-//! not grow with the duration; the steady state is read from them ([`steady`]).
+//! not grow with the duration; the steady state is read from them (`steady`).
 
 mod alpha;
 mod exact;
