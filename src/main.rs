@@ -429,9 +429,8 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    // whirl's parallelism is over speeds and cases (`analysis::sweep`), and its solvers call faer
-    // sequentially; faer's default would start a thread pool at its first sparse LU (the model
-    // check), whose idle threads spin beside the sweep's on a small machine
+    // whirl's parallelism is over speeds and cases (`whirl::parallel`); faer's high-level calls
+    // (which read faer's global setting) run sequentially inside them
     faer::set_global_parallelism(faer::Par::Seq);
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

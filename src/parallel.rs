@@ -1,40 +1,52 @@
-//! The library's one parallel loop, over speeds, cases and a speed's mode clusters alike.
+//! The library's one parallel loop, over speeds, cases and a speed's mode clusters alike, on
+//! rayon's work-stealing pool (the pool faer itself uses).
 //!
-//! A sweep runs one eigen-solve per item on every core. faer's own threads inside those solves
-//! would only compete with the loop's (a solve in a nested pool is slower than the same solve
-//! run sequentially), so while the loop runs several workers it sets faer to sequential and
-//! restores the caller's setting afterwards. A single solve outside a loop uses whatever the
-//! caller set.
+//! whirl's numerical kernels pass faer's parallelism explicitly (`Par::Seq`: a speed's solve is
+//! too small to gain from splitting, and whirl's parallelism is over the items). faer's
+//! high-level calls (a dense LU, an SVD) read faer's global setting, which whirl never changes;
+//! the command line sets it once, at its start, to sequential. A caller who leaves it parallel
+//! gets faer's tasks nested in the same pool as the loop's, which work-stealing shares among the
+//! cores instead of starting more threads than there are cores.
 
-/// `f` over `items` with at most `workers` threads, in order. Items are handed out one at a time
-/// from a shared counter, so items of unequal cost (study cases, clusters of modes) balance as
-/// well as equal ones. A worker's panic is re-raised in the caller's thread.
+use rayon::prelude::*;
+
+/// `f` over `items` with at most `workers` threads, in order. Every item is a task of its own,
+/// so items of unequal cost (study cases, clusters of modes) balance as well as equal ones. A
+/// loop inside a loop runs in the outer loop's pool. A worker's panic is re-raised in the
+/// caller's thread.
 pub fn map<T: Sync, R: Send>(items: &[T], workers: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
     let threads = workers.max(1).min(items.len());
     if threads <= 1 {
         return items.iter().map(f).collect();
     }
-    let before = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let (f, next) = (&f, &next);
-    let mut out: Vec<(usize, R)> = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                s.spawn(move || {
-                    let mut mine = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(item) = items.get(i) else { break };
-                        mine.push((i, f(item)));
-                    }
-                    mine
-                })
-            })
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
-    });
-    faer::set_global_parallelism(before);
-    out.sort_by_key(|(i, _)| *i);
-    out.into_iter().map(|(_, r)| r).collect()
+    let run = || items.par_iter().with_max_len(1).map(&f).collect();
+    // inside a pool, or asked for the whole global pool: the current pool
+    if rayon::current_thread_index().is_some() || threads >= rayon::current_num_threads() {
+        return run();
+    }
+    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(pool) => pool.install(run),
+        // no thread could be started: the global pool
+        Err(_) => run(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::map;
+
+    #[test]
+    fn keeps_the_order_and_nests() {
+        let items: Vec<usize> = (0..100).collect();
+        let out = map(&items, 2, |&i| map(&[i, i + 1], 2, |&j| j * j).iter().sum::<usize>());
+        let want: Vec<usize> = items.iter().map(|&i| i * i + (i + 1) * (i + 1)).collect();
+        assert_eq!(out, want);
+        assert_eq!(map(&items[..1], 4, |&i| i + 1), vec![1]);
+    }
+
+    #[test]
+    fn re_raises_a_panic() {
+        let r = std::panic::catch_unwind(|| map(&[1, 2, 3], 2, |&i| if i == 2 { panic!("two") } else { i }));
+        assert!(r.is_err());
+    }
 }
