@@ -10,6 +10,7 @@
 //! With a target frequency as well, the moment stiffness K is found by the secant method in
 //! log K on the unstable mode's frequency, calibrating C at every K.
 
+use crate::error::CalibrationFailure;
 use serde::Serialize;
 
 use crate::analysis::modes::Whirl;
@@ -132,20 +133,10 @@ impl Evaluator<'_> {
                     self.eval_upto(c, k, None)?;
                     let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
                     return Err(crate::Error::Calibration {
-                        message: if best.is_finite() {
-                            format!(
-                                "no moment damping up to {:.4e} N·m·s/rad reaches a threshold of {target} rpm: the lowest threshold found is {best:.0} rpm. \
-                             More friction locks the interface instead of destabilising it; the floor lies near the first forward critical \
-                             speed, and external damping (bearings, foundation) raises it",
-                                self.s.c_max
-                            )
-                        } else {
-                            format!(
-                                "the model stays stable up to {:.0} rpm for every moment damping up to {:.4e} N·m·s/rad: the interface cannot \
-                             destabilise it within the range (external damping too high, or the interface's relative rotation too small \
-                             in the unstable mode); widen --range or check the model",
-                                self.s.range.1, self.s.c_max
-                            )
+                        target_rpm: target,
+                        failure: match best.is_finite() {
+                            true => CalibrationFailure::FloorAboveTarget { lowest_rpm: best, max_damping: c_max },
+                            false => CalibrationFailure::StableThroughout { range_rpm: self.s.range, max_damping: c_max },
                         },
                     });
                 }
@@ -162,12 +153,8 @@ impl Evaluator<'_> {
             loop {
                 if c <= c_min {
                     return Err(crate::Error::Calibration {
-                        message: format!(
-                            "even a moment damping of {:.4e} N·m·s/rad gives a threshold of {:.0} rpm, below the target {target} rpm; \
-                             the instability is not caused by this interface alone",
-                            self.s.c_min,
-                            r.0.unwrap_or(f64::NAN)
-                        ),
+                        target_rpm: target,
+                        failure: CalibrationFailure::BelowTargetAtMinimum { threshold_rpm: r.0.unwrap_or(f64::NAN), min_damping: c_min },
                     });
                 }
                 c = (c / 4.0).max(c_min);
@@ -323,11 +310,13 @@ impl Evaluator<'_> {
             let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
             let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
             return Err(crate::Error::Calibration {
-                message: format!(
-                    "frequency target {fstar} cpm not reached (within 1 %): with the threshold held at {target_rpm} rpm, moment stiffness from {klo:.3e} to {khi:.3e} N·m/rad \
-                     moves the unstable mode only between {lo:.1} and {hi:.1} cpm (closest {:.1} cpm); the frequency is set by the rest of the model, not by this interface",
-                    out.3.unwrap_or(f64::NAN)
-                ),
+                target_rpm,
+                failure: CalibrationFailure::FrequencyOutOfReach {
+                    target_cpm: fstar,
+                    stiffness_range: (klo, khi),
+                    frequency_range_cpm: (lo, hi),
+                    closest_cpm: out.3.unwrap_or(f64::NAN),
+                },
             });
         }
         Ok(out)

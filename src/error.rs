@@ -46,6 +46,69 @@ pub enum SingularPart {
     Stiffness,
 }
 
+/// Why a calibration of moment damping cannot reach its target threshold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CalibrationFailure {
+    /// more damping lowers the threshold only down to a floor above the target (it then locks
+    /// the interface instead of destabilising it)
+    FloorAboveTarget {
+        /// the lowest threshold found
+        lowest_rpm: f64,
+        /// the largest moment damping tried, N·m·s/rad
+        max_damping: f64,
+    },
+    /// the model stays stable over the whole range for every damping tried
+    StableThroughout {
+        /// the range searched
+        range_rpm: (f64, f64),
+        /// the largest moment damping tried, N·m·s/rad
+        max_damping: f64,
+    },
+    /// even the smallest damping allowed gives a threshold below the target
+    BelowTargetAtMinimum {
+        /// the threshold at that damping
+        threshold_rpm: f64,
+        /// the smallest moment damping allowed, N·m·s/rad
+        min_damping: f64,
+    },
+    /// with the threshold held at its target, no moment stiffness tried brings the unstable
+    /// mode's frequency within 1 % of its target
+    FrequencyOutOfReach {
+        /// the frequency asked for, cpm
+        target_cpm: f64,
+        /// the moment stiffnesses tried, N·m/rad
+        stiffness_range: (f64, f64),
+        /// the frequencies they gave, cpm
+        frequency_range_cpm: (f64, f64),
+        /// the closest frequency, cpm
+        closest_cpm: f64,
+    },
+}
+
+/// Why a time integration stopped before its end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SimulationFailure {
+    /// the step limit (1e7 steps, accepted and rejected) was reached
+    TooManySteps {
+        /// the steps taken
+        steps: usize,
+    },
+    /// Newton's method did not converge in a step even at the smallest step
+    NewtonDiverged {
+        /// the step tried last, s
+        step_s: f64,
+    },
+    /// the response overflowed (an unstable linear model run far past its growth)
+    Overflow,
+    /// the step matrix of generalized-α is singular (a part of the model nothing holds)
+    SingularStepMatrix {
+        /// the speed of the matrices
+        speed_rpm: f64,
+    },
+    /// the initial acceleration is not finite (a singular mass matrix)
+    InitialAcceleration,
+}
+
 /// Errors of building a model or running an analysis.
 #[derive(Debug)]
 pub enum Error {
@@ -123,8 +186,17 @@ pub enum Error {
     },
     /// calibration could not meet its target
     Calibration {
-        /// how close it came and why
-        message: String,
+        /// the threshold speed asked for
+        target_rpm: f64,
+        /// how close it came and why not
+        failure: CalibrationFailure,
+    },
+    /// a time integration that stopped before its end
+    Simulation {
+        /// the time reached, s
+        time_s: f64,
+        /// why it stopped
+        failure: SimulationFailure,
     },
     /// an analysis that ran but has no answer to give (e.g. no elastic mode)
     NoResult {
@@ -212,7 +284,43 @@ impl fmt::Display for Error {
             Error::EigenSolver { speed_rpm, detail } => write!(f, "the eigen-solver failed{}: {detail}", at(speed_rpm)),
             Error::UnknownConnection { key, valid } => write!(f, "no connection '{key}'; the model's connections are: {}", valid.join(", ")),
             Error::WrongConnection { connection, problem } => write!(f, "connection '{connection}': {problem}"),
-            Error::Calibration { message } => write!(f, "{message}"),
+            Error::Simulation { time_s, failure } => match *failure {
+                SimulationFailure::TooManySteps { steps } => {
+                    write!(f, "simulate: {steps} steps before t = {time_s:.6} s (the limit is 1e7); loosen the tolerance")
+                }
+                SimulationFailure::NewtonDiverged { step_s } => {
+                    write!(f, "simulate: Newton's method did not converge in the step from t = {time_s:.6} s even at dt = {step_s:.3e} s")
+                }
+                SimulationFailure::Overflow => write!(f, "simulate: the free response overflowed at t = {time_s:.6} s"),
+                SimulationFailure::SingularStepMatrix { speed_rpm } => {
+                    write!(f, "simulate: the step matrix is singular at {speed_rpm:.1} rpm (a part of the model that nothing holds)")
+                }
+                SimulationFailure::InitialAcceleration => write!(f, "simulate: the initial acceleration is not finite (a singular mass matrix)"),
+            },
+            Error::Calibration { target_rpm, failure } => match *failure {
+                CalibrationFailure::FloorAboveTarget { lowest_rpm, max_damping } => write!(
+                    f,
+                    "no moment damping up to {max_damping:.4e} N·m·s/rad reaches a threshold of {target_rpm} rpm: the lowest threshold found is {lowest_rpm:.0} rpm. \
+                     More friction locks the interface instead of destabilising it; the floor lies near the first forward critical \
+                     speed, and external damping (bearings, foundation) raises it"
+                ),
+                CalibrationFailure::StableThroughout { range_rpm: (_, hi), max_damping } => write!(
+                    f,
+                    "the model stays stable up to {hi:.0} rpm for every moment damping up to {max_damping:.4e} N·m·s/rad: the interface cannot \
+                     destabilise it within the range (external damping too high, or the interface's relative rotation too small \
+                     in the unstable mode); widen --range or check the model"
+                ),
+                CalibrationFailure::BelowTargetAtMinimum { threshold_rpm, min_damping } => write!(
+                    f,
+                    "even a moment damping of {min_damping:.4e} N·m·s/rad gives a threshold of {threshold_rpm:.0} rpm, below the target {target_rpm} rpm; \
+                     the instability is not caused by this interface alone"
+                ),
+                CalibrationFailure::FrequencyOutOfReach { target_cpm, stiffness_range: (klo, khi), frequency_range_cpm: (lo, hi), closest_cpm } => write!(
+                    f,
+                    "frequency target {target_cpm} cpm not reached (within 1 %): with the threshold held at {target_rpm} rpm, moment stiffness from {klo:.3e} to {khi:.3e} N·m/rad \
+                     moves the unstable mode only between {lo:.1} and {hi:.1} cpm (closest {closest_cpm:.1} cpm); the frequency is set by the rest of the model, not by this interface"
+                ),
+            },
             Error::NoResult { analysis, why } => write!(f, "{analysis}: {why}"),
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
             Error::Serialize { what, message } => write!(f, "{what}: {message}"),

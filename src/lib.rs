@@ -50,5 +50,5 @@ pub mod solver;
 pub mod study;
 pub mod units;
 
-pub use error::{Error, InputError, Result};
+pub use error::{CalibrationFailure, Error, InputError, Result, SimulationFailure};
 pub use model::Model;

@@ -151,6 +151,19 @@ fn scaled(a: &Block, f: f64) -> Block {
 }
 
 impl System {
+    /// Assemble a model that must not float: [`System::new`], then the rigid-body check
+    /// ([`unconstrained_mode`]; [`crate::Error::Unconstrained`] names the shaft, station and
+    /// direction that nothing holds). The model-file reader applies it to every model it reads.
+    pub fn checked(model: &Model) -> crate::Result<System> {
+        let sys = System::new(model)?;
+        match unconstrained_mode(&sys) {
+            Some(r) => {
+                Err(crate::Error::Unconstrained { shaft: r.shaft, shaft_name: model.shafts[r.shaft].name.clone(), station: r.station, direction: r.direction })
+            }
+            None => Ok(sys),
+        }
+    }
+
     /// Assemble the constant parts of a model.
     pub fn new(model: &Model) -> crate::Result<System> {
         let reduction = Reduction::new(model);

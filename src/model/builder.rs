@@ -36,7 +36,7 @@
 //! let wn = (k / m).sqrt();
 //! let expected_rpm = wn * (1.0 + c_e / (beta * k)) * 30.0 / std::f64::consts::PI;
 //!
-//! let sys = whirl::assembly::System::new(&model).unwrap();
+//! let sys = whirl::assembly::System::checked(&model).unwrap();
 //! let t = threshold(&sys, &ThresholdSettings::new(0.0, 2.0 * expected_rpm)).unwrap();
 //! let got = t.threshold_rpm.unwrap();
 //! assert!((got - expected_rpm).abs() < 1e-4 * expected_rpm, "{got} vs {expected_rpm}");
@@ -351,17 +351,13 @@ impl ModelBuilder {
         Ok(self)
     }
 
-    /// The finished model, after the checks every analysis relies on: at least one shaft with
-    /// elements, a free degree of freedom, and no rigid-body mode left unconstrained
-    /// ([`crate::assembly::unconstrained_mode`]).
+    /// The finished model, after the model-level check (at least one shaft with elements). That
+    /// nothing floats needs the assembled stiffness: [`crate::assembly::System::checked`], which
+    /// the model-file reader applies.
     pub fn build(self) -> crate::Result<Model> {
         let m = self.model;
         if m.elements.is_empty() {
             return Err(invalid("model", "it has no shaft with elements"));
-        }
-        let sys = crate::assembly::System::new(&m)?;
-        if let Some(r) = crate::assembly::unconstrained_mode(&sys) {
-            return Err(Error::Unconstrained { shaft: r.shaft, shaft_name: m.shafts[r.shaft].name.clone(), station: r.station, direction: r.direction });
         }
         Ok(m)
     }

@@ -20,6 +20,7 @@
 use super::joints::Joints;
 use super::loads::{Loads, Profile};
 use crate::assembly::{SparseMatrices, System};
+use crate::error::SimulationFailure;
 use crate::solver::band::{Band, BandLu};
 
 /// The generalized-α parameters from ρ∞ (module docs).
@@ -195,11 +196,7 @@ impl<'a> GeneralizedAlpha<'a> {
         for (i, &m) in massive.iter().enumerate() {
             s.a[m] = acc[(i, 0)];
         }
-        if s.a.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(crate::Error::NoResult { analysis: "simulate", why: "the initial acceleration is not finite (a singular mass matrix)".into() })
-        }
+        if s.a.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(crate::Error::Simulation { time_s: 0.0, failure: SimulationFailure::InitialAcceleration }) }
     }
 
     /// The local error estimate of the trial step of size h, `(β − 1/6) h² (a_{n+1} − a_n)`
@@ -218,7 +215,7 @@ impl<'a> GeneralizedAlpha<'a> {
 
     /// Factor `J0` for step size h at the matrices' speed, unless it is among the kept ones;
     /// the one for h is put last.
-    fn factor(&mut self, h: f64) -> crate::Result<()> {
+    fn factor(&mut self, t: f64, h: f64) -> crate::Result<()> {
         if self.factored.first().is_some_and(|f| f.rpm != self.mats_rpm) {
             self.factored.clear();
         }
@@ -231,10 +228,10 @@ impl<'a> GeneralizedAlpha<'a> {
         let (c0, c1) = (1.0 / (beta * h * h), gamma / (beta * h));
         let scaled = |x: &crate::assembly::SparseMatrix, a: f64| x.values().iter().map(|v| a * v).collect::<Vec<f64>>();
         let (m, c, k) = (scaled(&self.mats.m, (1.0 - am) * c0), scaled(&self.mats.c, (1.0 - af) * c1), scaled(&self.mats.k, 1.0 - af));
-        let lu = self.band.factor(&m, &c, &k, 1.0).ok_or_else(|| crate::Error::NoResult {
-            analysis: "simulate",
-            why: format!("the step matrix is singular at {:.1} rpm (a part of the model that nothing holds)", self.mats_rpm),
-        })?;
+        let lu = self
+            .band
+            .factor(&m, &c, &k, 1.0)
+            .ok_or(crate::Error::Simulation { time_s: t, failure: SimulationFailure::SingularStepMatrix { speed_rpm: self.mats_rpm } })?;
         let n = self.sys.n;
         let idx = &self.joints.idx;
         let mut s = vec![0.0; n * idx.len()];
@@ -379,7 +376,7 @@ impl<'a> GeneralizedAlpha<'a> {
             self.mats = self.sys.sparse_at(rpm1, Default::default());
             self.mats_rpm = rpm1;
         }
-        self.factor(h)?;
+        self.factor(t, h)?;
         let mut f1 = std::mem::take(&mut self.trial.f);
         self.loads.at(t1, &mut f1);
         self.trial.f = f1;

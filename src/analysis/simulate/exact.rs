@@ -251,7 +251,7 @@ pub(super) fn run(sys: &System, loads: &Loads, rpm: f64, q0: &[f64], v0: &[f64],
         }
         transient.add_to(&mut values);
         if !values.iter().all(|v| v.is_finite()) {
-            return Err(crate::Error::NoResult { analysis: "simulate", why: format!("the free response overflowed at t = {t:.6} s") });
+            return Err(crate::Error::Simulation { time_s: t, failure: crate::error::SimulationFailure::Overflow });
         }
         rec.push(&values, &[]);
         task.set(rec.time.len());

@@ -28,6 +28,7 @@ mod steady;
 use serde::Serialize;
 
 use crate::assembly::System;
+use crate::error::SimulationFailure;
 
 /// The speed change, rpm, after which a run-up re-assembles its speed-dependent matrices.
 pub const SPEED_UPDATE_RPM: f64 = 0.5;
@@ -335,7 +336,7 @@ fn integrate(
     while set.duration - t > 1e-12 * set.duration {
         task.set((1000.0 * t / set.duration) as usize);
         if out.steps + out.rejected_steps >= 10_000_000 {
-            return Err(crate::Error::NoResult { analysis: "simulate", why: format!("more than 1e7 steps before t = {t:.6} s; loosen the tolerance") });
+            return Err(crate::Error::Simulation { time_s: t, failure: SimulationFailure::TooManySteps { steps: out.steps + out.rejected_steps } });
         }
         let h_step = h.min(set.duration - t);
         if !ga.attempt(t, h_step)? {
@@ -344,10 +345,7 @@ fn integrate(
                 out.rejected_steps += 1;
                 continue;
             }
-            return Err(crate::Error::NoResult {
-                analysis: "simulate",
-                why: format!("Newton's method did not converge in the step to t = {:.6} s even at dt = {h_step:.3e} s", t + h_step),
-            });
+            return Err(crate::Error::Simulation { time_s: t, failure: SimulationFailure::NewtonDiverged { step_s: h_step } });
         }
         let mut ratio = 0.0;
         if let Some(tol) = set.tolerance {

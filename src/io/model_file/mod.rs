@@ -83,10 +83,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Model, InputError> {
     let mut r = Reader { map: &map, units, materials: Vec::new(), b: ModelBuilder::new(raw.title.as_deref().unwrap_or("")) };
     r.b.units(units);
     r.read(&raw)?;
-    r.b.build().map_err(|e| match e {
-        crate::Error::Unconstrained { shaft, .. } => map.error(shaft_spans.get(shaft).copied().unwrap_or(0), e.to_string()),
-        e => map.whole(e.to_string()),
-    })
+    let model = r.b.build().map_err(|e| map.whole(e.to_string()))?;
+    match crate::assembly::System::checked(&model) {
+        Ok(_) => Ok(model),
+        Err(e @ crate::Error::Unconstrained { shaft, .. }) => Err(map.error(shaft_spans.get(shaft).copied().unwrap_or(0), e.to_string())),
+        Err(e) => Err(map.whole(e.to_string())),
+    }
 }
 
 /// `units = "si" | "us"` of a model, fit or study file.
