@@ -46,7 +46,7 @@ enum Cmd {
     Calibrate(CalibrateArgs),
     /// Parametric study: first critical and threshold for every case of a study file
     Study(StudyArgs),
-    /// Limit cycle of a friction (coulomb or stick-slip) interface by its describing function:
+    /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
     /// the steady whirl amplitude and frequency at one speed
     LimitCycle(LimitCycleArgs),
     /// Time integration with the nonlinear (friction) interface laws at constant speed: the

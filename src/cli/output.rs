@@ -65,11 +65,33 @@ pub fn print_out(text: &str) -> Result<(), Error> {
 /// Print `v` as JSON to stdout as it is serialized (a closed pipe as in [`print_out`]).
 pub fn print_json<T: Serialize>(v: &T) -> Result<(), Error> {
     use std::io::Write;
-    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-    match whirl::output::json::to_writer(&mut out, v).map_err(std::io::Error::from).and_then(|_| out.flush()) {
+    let written = block_stdout().and_then(|out| {
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, out);
+        whirl::output::json::to_writer(&mut out, v).map_err(std::io::Error::from)?;
+        out.flush()
+    });
+    match written {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
         Err(e) => Err(Error::Io { path: "standard output".into(), source: e }),
+    }
+}
+
+/// Standard output for writing in large blocks: on Unix a duplicate of its descriptor, since
+/// stdout's own line buffer would search every block for its last newline and copy the rest;
+/// elsewhere stdout itself.
+fn block_stdout() -> std::io::Result<Box<dyn std::io::Write>> {
+    use std::io::Write;
+    let stdout = std::io::stdout();
+    stdout.lock().flush()?;
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd;
+        Ok(Box::new(std::fs::File::from(stdout.as_fd().try_clone_to_owned()?)))
+    }
+    #[cfg(not(unix))]
+    {
+        Ok(Box::new(stdout))
     }
 }
 

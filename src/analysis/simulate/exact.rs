@@ -91,19 +91,61 @@ enum Transient {
     Matrix { phi: Mat<f64>, out: Mat<f64>, x: Mat<f64>, next: Mat<f64> },
 }
 
-/// The modal coordinates of [`Transient::Modal`], real and imaginary parts apart so that the
-/// per-sample products run over contiguous arrays.
+/// The modal coordinates of [`Transient::Modal`], real and imaginary parts apart. The recorded
+/// values are formed for [`BLOCK`] samples at a time, `Re(G Z) = [Re G, −Im G] [Re Z; Im Z]`,
+/// one real matrix product (faer's kernels) instead of a dot product per value and sample.
 struct Modes {
     lambda: Vec<c64>,
     /// `μ_j = e^{λ_j Δt}` and `z_j(0)`
     mu: (Vec<f64>, Vec<f64>),
     start: Vec<c64>,
-    /// `z_j(t_k)`
+    /// `z_j(t_k)` of the next sample to go into a block
     z: (Vec<f64>, Vec<f64>),
-    /// `g_j` by recorded value (rows of `g.0.len() / modes` entries)
-    g: (Vec<f64>, Vec<f64>),
+    /// `[Re G, −Im G]`, a row per recorded value
+    g: Mat<f64>,
+    /// `[Re Z; Im Z]` of a block's samples, a column each
+    zb: Mat<f64>,
+    /// the block's values, a column per sample
+    yb: Mat<f64>,
+    /// the current sample's column in the block (`BLOCK`: the block is used up)
+    col: usize,
     ds: f64,
     k: usize,
+}
+
+/// Samples per block of [`Modes`].
+const BLOCK: usize = 64;
+
+impl Modes {
+    /// Fill the next block: the modal coordinates of its samples, then their values.
+    fn refill(&mut self) {
+        let m = self.lambda.len();
+        for b in 0..BLOCK {
+            let col = self.zb.col_mut(b).try_as_col_major_mut().expect("a column of a matrix is contiguous").as_slice_mut();
+            col[..m].copy_from_slice(&self.z.0);
+            col[m..].copy_from_slice(&self.z.1);
+            self.step();
+        }
+        faer::linalg::matmul::matmul(self.yb.as_mut(), faer::Accum::Replace, self.g.as_ref(), self.zb.as_ref(), 1.0, faer::Par::Seq);
+        self.col = 0;
+    }
+
+    /// `z_j ← μ_j z_j`, re-anchored every [`REANCHOR`] samples.
+    fn step(&mut self) {
+        self.k += 1;
+        let (zr, zi) = (&mut self.z.0, &mut self.z.1);
+        if self.k % REANCHOR == 0 {
+            let t = self.k as f64 * self.ds;
+            for (j, (s, l)) in self.start.iter().zip(&self.lambda).enumerate() {
+                let zj = s * (l * t).exp();
+                (zr[j], zi[j]) = (zj.re, zj.im);
+            }
+        } else {
+            for (((a, b), c), d) in zr.iter_mut().zip(zi.iter_mut()).zip(&self.mu.0).zip(&self.mu.1) {
+                (*a, *b) = (*a * c - *b * d, *a * d + *b * c);
+            }
+        }
+    }
 }
 
 /// The number of samples per state coordinate above which [`Transient`] takes the modal form:
@@ -151,23 +193,26 @@ impl Transient {
         }
         let kept: Vec<usize> = (0..ns).filter(|&j| lambda[j].im >= 0.0).collect();
         let (v, lambda_all) = (&v, &lambda);
-        let g: Vec<c64> = (0..out.nrows())
-            .flat_map(|r| kept.iter().map(move |&j| (0..ns).map(|i| v[(i, j)] * out[(r, i)]).sum::<c64>() * if lambda_all[j].im > 0.0 { 2.0 } else { 1.0 }))
-            .collect();
+        let m = kept.len();
+        let gj = |r: usize, j: usize| (0..ns).map(|i| v[(i, j)] * out[(r, i)]).sum::<c64>() * if lambda_all[j].im > 0.0 { 2.0 } else { 1.0 };
+        let g = Mat::<f64>::from_fn(out.nrows(), 2 * m, |r, c| if c < m { gj(r, kept[c]).re } else { -gj(r, kept[c - m]).im });
         let start: Vec<c64> = kept.iter().map(|&j| (0..ns).map(|i| w[(j, i)] * x0[i]).sum()).collect();
         let lambda: Vec<c64> = kept.iter().map(|&j| lambda[j]).collect();
         let parts = |x: &[c64]| (x.iter().map(|c| c.re).collect(), x.iter().map(|c| c.im).collect());
         let mu: Vec<c64> = lambda.iter().map(|l| (l * ds).exp()).collect();
-        Ok(Some(Transient::Modal(Modes { mu: parts(&mu), z: parts(&start), g: parts(&g), lambda, start, ds, k: 0 })))
+        let (zb, yb) = (Mat::zeros(2 * m, BLOCK), Mat::zeros(out.nrows(), BLOCK));
+        Ok(Some(Transient::Modal(Modes { mu: parts(&mu), z: parts(&start), g, zb, yb, col: BLOCK, lambda, start, ds, k: 0 })))
     }
 
     /// Add the current sample's transient values to `values`.
     fn add_to(&mut self, values: &mut [f64]) {
         match self {
             Transient::Modal(m) => {
-                let n = m.lambda.len();
-                for ((v, gr), gi) in values.iter_mut().zip(m.g.0.chunks_exact(n)).zip(m.g.1.chunks_exact(n)) {
-                    *v += re_dot((gr, gi), (&m.z.0, &m.z.1));
+                if m.col == BLOCK {
+                    m.refill();
+                }
+                for (r, v) in values.iter_mut().enumerate() {
+                    *v += m.yb[(r, m.col)];
                 }
             }
             Transient::Matrix { out, x, next, .. } => {
@@ -184,19 +229,11 @@ impl Transient {
     fn advance(&mut self) {
         match self {
             Transient::Modal(m) => {
-                m.k += 1;
-                let (zr, zi) = (&mut m.z.0, &mut m.z.1);
-                if m.k % REANCHOR == 0 {
-                    let t = m.k as f64 * m.ds;
-                    for (j, (s, l)) in m.start.iter().zip(&m.lambda).enumerate() {
-                        let zj = s * (l * t).exp();
-                        (zr[j], zi[j]) = (zj.re, zj.im);
-                    }
-                } else {
-                    for (((a, b), c), d) in zr.iter_mut().zip(zi.iter_mut()).zip(&m.mu.0).zip(&m.mu.1) {
-                        (*a, *b) = (*a * c - *b * d, *a * d + *b * c);
-                    }
+                if m.col == BLOCK {
+                    // a sample passed without its values: the block's coordinates move on
+                    m.refill();
                 }
+                m.col += 1;
             }
             Transient::Matrix { phi, x, next, .. } => {
                 faer::linalg::matmul::matmul(next.as_mut(), faer::Accum::Replace, phi.as_ref(), x.as_ref(), 1.0, faer::Par::Seq);
@@ -204,20 +241,6 @@ impl Transient {
             }
         }
     }
-}
-
-/// `Re Σ_j g_j z_j` of complex vectors given by parts, in four partial sums (which the compiler
-/// vectorizes; one running sum it may not reorder).
-fn re_dot(g: (&[f64], &[f64]), z: (&[f64], &[f64])) -> f64 {
-    let mut s = [0.0; 4];
-    let (gr, gi, zr, zi) = (g.0.chunks_exact(4), g.1.chunks_exact(4), z.0.chunks_exact(4), z.1.chunks_exact(4));
-    let tail: f64 = gr.remainder().iter().zip(gi.remainder()).zip(zr.remainder().iter().zip(zi.remainder())).map(|((a, b), (c, d))| a * c - b * d).sum();
-    for ((a, b), (c, d)) in gr.zip(gi).zip(zr.zip(zi)) {
-        for l in 0..4 {
-            s[l] += a[l] * c[l] - b[l] * d[l];
-        }
-    }
-    (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
 /// The samples of the exact response at `rpm` from `(q0, v0)` into `rec` (module docs).
