@@ -8,7 +8,20 @@
 //! gets faer's tasks nested in the same pool as the loop's, which work-stealing shares among the
 //! cores instead of starting more threads than there are cores.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
+
+static OWN_POOLS: AtomicBool = AtomicBool::new(false);
+
+/// From now on every loop runs in a pool of its own, started and ended with it, instead of
+/// rayon's global pool, whose threads live on between loops. For hosts that fork (Python's
+/// `multiprocessing` on Linux): a child forked while a pool's threads exist inherits the pool
+/// without its threads, and its first loop would wait for them forever; without threads left
+/// between loops, a fork between two calls is safe. Costs a thread start per loop.
+pub fn use_own_pools() {
+    OWN_POOLS.store(true, Ordering::Relaxed);
+}
 
 /// `f` over `items` with at most `workers` threads, in order. Every item is a task of its own,
 /// so items of unequal cost (study cases, clusters of modes) balance as well as equal ones. A
@@ -21,13 +34,14 @@ pub fn map<T: Sync, R: Send>(items: &[T], workers: usize, f: impl Fn(&T) -> R + 
     }
     let run = || items.par_iter().with_max_len(1).map(&f).collect();
     // inside a pool, or asked for the whole global pool: the current pool
-    if rayon::current_thread_index().is_some() || threads >= rayon::current_num_threads() {
+    let own = OWN_POOLS.load(Ordering::Relaxed);
+    if rayon::current_thread_index().is_some() || (!own && threads >= rayon::current_num_threads()) {
         return run();
     }
     match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(pool) => pool.install(run),
-        // no thread could be started: the global pool
-        Err(_) => run(),
+        // no thread could be started: in this thread
+        Err(_) => items.iter().map(f).collect(),
     }
 }
 

@@ -39,6 +39,21 @@ struct CaseIn {
     set: toml::Table,
 }
 
+/// The model text `text` (named `path` in errors) with each `(dotted path, value)` of `changes`
+/// put in place, in order, as a study case's `set` does ([`crate::study`]: values in the model
+/// file's own units), and the model it makes. An error names the change, or the place in the
+/// changed model that is invalid.
+pub fn changed(path: &Path, text: &str, changes: &[(String, Value)]) -> Result<(String, crate::Model), InputError> {
+    let whole = |message: String| InputError { file: path.to_path_buf(), line: 0, col: 0, message };
+    let mut doc: Value = toml::from_str(text).map_err(|e| whole(e.to_string()))?;
+    for (k, v) in changes {
+        set_path(&mut doc, k, v.clone()).map_err(|e| whole(format!("set \"{k}\": {e}")))?;
+    }
+    let t = toml::to_string(&doc).map_err(|e| whole(e.to_string()))?;
+    let model = super::model_file::parse(&PathBuf::from(format!("{} (changed)", path.display())), &t)?;
+    Ok((t, model))
+}
+
 /// Put `value` at the dotted `path` of `doc`.
 fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
     let parts: Vec<&str> = path.split('.').collect();

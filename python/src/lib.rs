@@ -1,0 +1,246 @@
+//! The extension module `whirl._whirl`: a thin layer over the whirl library for the Python
+//! package `whirl` (python/whirl), which wraps its results in classes with `to_frame()` and
+//! `plot()`.
+//!
+//! Every analysis returns its result as the command line's JSON would have it (the same keys,
+//! SI units, speeds in rpm), converted to Python objects: a list of numbers becomes a NumPy
+//! `float64` array (`nan` where the JSON has `null`), a list of integers an `int64` array,
+//! `null` elsewhere `None`. The analyses run with the GIL released.
+
+use std::path::{Path, PathBuf};
+
+use numpy::IntoPyArray;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
+use serde_json::Value;
+
+use whirl::analysis::modes::{self, ModalOptions};
+use whirl::analysis::{campbell, threshold};
+use whirl::assembly::System;
+
+create_exception!(
+    _whirl,
+    WhirlError,
+    PyValueError,
+    "A whirl error: bad input (a model file's line and field, an argument) or an analysis that cannot be done as asked."
+);
+
+/// A whirl error as a Python exception carrying whirl's message.
+fn py_err(e: impl std::fmt::Display) -> PyErr {
+    WhirlError::new_err(e.to_string())
+}
+
+/// A model: its source text (for pickling and changes), the name it is known by, and the
+/// validated model.
+#[pyclass(module = "whirl._whirl", name = "Model", frozen)]
+struct PyModel {
+    text: String,
+    path: PathBuf,
+    model: whirl::Model,
+}
+
+impl PyModel {
+    fn parse(text: String, path: PathBuf) -> PyResult<PyModel> {
+        let model = whirl::io::model_file::parse(&path, &text).map_err(py_err)?;
+        Ok(PyModel { text, path, model })
+    }
+
+    fn system(&self) -> PyResult<System> {
+        System::new(&self.model).map_err(py_err)
+    }
+}
+
+/// A speed the analyses accept: finite, from 0 to 1e7 rpm.
+fn speed(name: &str, v: f64) -> PyResult<f64> {
+    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(py_err(format!("{name} = {v}: must be a speed from 0 to 1e7 rpm"))) }
+}
+
+/// A TOML value from a Python value (bool, int, float, str, list, dict).
+fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if let Ok(i) = v.cast::<PyInt>() {
+        return Ok(toml::Value::Integer(i.extract()?));
+    }
+    if let Ok(f) = v.cast::<PyFloat>() {
+        return Ok(toml::Value::Float(f.value()));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.extract::<String>()?));
+    }
+    if let Ok(l) = v.cast::<PyList>() {
+        return Ok(toml::Value::Array(l.iter().map(|x| toml_value(&x)).collect::<PyResult<_>>()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            t.insert(k.extract::<String>()?, toml_value(&x)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    // NumPy scalars and other numbers
+    if let Ok(f) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    Err(PyTypeError::new_err(format!("a change's value must be a bool, int, float, str, list or dict, not {}", v.get_type().name()?)))
+}
+
+/// A JSON value as Python objects (module docs).
+fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) => match n.as_i64() {
+            Some(i) => i.into_pyobject(py)?.into_any(),
+            None => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(a) if !a.is_empty() && a.iter().all(|x| x.is_number()) && a.iter().all(|x| x.is_i64()) => {
+            a.iter().filter_map(Value::as_i64).collect::<Vec<i64>>().into_pyarray(py).into_any()
+        }
+        Value::Array(a) if a.iter().any(Value::is_number) && a.iter().all(|x| x.is_number() || x.is_null()) => {
+            a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect::<Vec<f64>>().into_pyarray(py).into_any()
+        }
+        Value::Array(a) => PyList::new(py, a.iter().map(|x| to_py(py, x)).collect::<PyResult<Vec<_>>>()?)?.into_any(),
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// Run `f` with the GIL released, its result as Python objects.
+fn run<'py, T: serde::Serialize + Send>(py: Python<'py>, f: impl FnOnce() -> whirl::Result<T> + Send) -> PyResult<Bound<'py, PyAny>> {
+    let value = py.detach(|| f().map_err(|e| e.to_string()).and_then(|r| serde_json::to_value(&r).map_err(|e| e.to_string()))).map_err(py_err)?;
+    to_py(py, &value)
+}
+
+#[pymethods]
+impl PyModel {
+    /// The model of a TOML model file's text; `path` names it in error messages.
+    #[staticmethod]
+    #[pyo3(signature = (text, path = "<string>".to_string()))]
+    fn from_toml(text: String, path: String) -> PyResult<PyModel> {
+        PyModel::parse(text, PathBuf::from(path))
+    }
+
+    /// The model's TOML text.
+    #[getter]
+    fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The file the model was read from (or the name given to `from_toml`).
+    #[getter]
+    fn path(&self) -> String {
+        self.path.display().to_string()
+    }
+
+    /// The model's title.
+    #[getter]
+    fn title(&self) -> &str {
+        &self.model.title
+    }
+
+    /// `"si"` or `"us"`: the units of the model file (and of the values of `changed`).
+    #[getter]
+    fn units(&self) -> &'static str {
+        match self.model.units {
+            whirl::units::UnitSystem::Si => "si",
+            whirl::units::UnitSystem::Us => "us",
+        }
+    }
+
+    /// The number of stations.
+    #[getter]
+    fn n_stations(&self) -> usize {
+        self.model.n_stations()
+    }
+
+    /// A new model with the changes `{dotted.path: value}` applied in order.
+    fn changed(&self, changes: &Bound<'_, PyDict>) -> PyResult<PyModel> {
+        let list = changes.iter().map(|(k, v)| Ok((k.extract::<String>()?, toml_value(&v)?))).collect::<PyResult<Vec<_>>>()?;
+        let (text, model) = whirl::io::study_file::changed(&self.path, &self.text, &list).map_err(py_err)?;
+        Ok(PyModel { text, path: self.path.clone(), model })
+    }
+
+    /// Pickling: the model is rebuilt from its text.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
+        let me = slf.get();
+        Ok((slf.get_type().getattr("from_toml")?, (me.text.clone(), me.path.display().to_string())))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Model({:?}, {} stations, {} units)",
+            if self.model.title.is_empty() { self.path.display().to_string() } else { self.model.title.clone() },
+            self.model.n_stations(),
+            self.units()
+        )
+    }
+
+    /// Modes at `speed_rpm`: the `n` lowest (all when `None`).
+    #[pyo3(signature = (speed_rpm, n = None))]
+    fn modes<'py>(&self, py: Python<'py>, speed_rpm: f64, n: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        if n == Some(0) {
+            return Err(py_err("n = 0: ask for at least one mode"));
+        }
+        let sys = self.system()?;
+        run(py, || {
+            let lowest = if modes::sparse_path(&sys) { n } else { None };
+            let mut r = modes::analyze(&sys, rpm, ModalOptions { lowest, ..Default::default() })?;
+            if let Some(n) = n {
+                r.modes.truncate(n);
+            }
+            Ok(r)
+        })
+    }
+
+    /// The Campbell diagram over `speeds_rpm` (increasing), `modes` modes followed.
+    #[pyo3(signature = (speeds_rpm, modes = 6))]
+    fn campbell<'py>(&self, py: Python<'py>, speeds_rpm: Vec<f64>, modes: usize) -> PyResult<Bound<'py, PyAny>> {
+        for &s in &speeds_rpm {
+            speed("speeds_rpm", s)?;
+        }
+        if !(1..=1000).contains(&modes) {
+            return Err(py_err(format!("modes = {modes}: must be from 1 to 1000")));
+        }
+        let sys = self.system()?;
+        run(py, || campbell::campbell(&sys, &speeds_rpm, modes, ModalOptions::default()))
+    }
+
+    /// The threshold speed of instability in `[lo_rpm, hi_rpm]`, scanned every `step` rpm.
+    #[pyo3(signature = (lo_rpm, hi_rpm, step = 100.0))]
+    fn threshold<'py>(&self, py: Python<'py>, lo_rpm: f64, hi_rpm: f64, step: f64) -> PyResult<Bound<'py, PyAny>> {
+        let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);
+        let sys = self.system()?;
+        run(py, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
+    }
+}
+
+/// The model of a model file.
+#[pyfunction]
+fn load(path: PathBuf) -> PyResult<PyModel> {
+    let text = whirl::io::read_text(Path::new(&path), "model file").map_err(py_err)?;
+    PyModel::parse(text, path)
+}
+
+#[pymodule]
+fn _whirl(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // whirl's parallelism is over speeds and cases; faer's calls run sequentially inside it. No
+    // thread outlives a call, so that a process forked between calls (multiprocessing) works.
+    faer::set_global_parallelism(faer::Par::Seq);
+    whirl::parallel::use_own_pools();
+    m.add_class::<PyModel>()?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add("WhirlError", m.py().get_type::<WhirlError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

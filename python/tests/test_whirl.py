@@ -1,0 +1,163 @@
+"""Tests of the Python package against closed-form solutions and the command line.
+
+Run from the repository root after `pip install .`: `python -m pytest python/tests`.
+"""
+
+import json
+import math
+import os
+import pickle
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import whirl
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+EXAMPLE = os.path.join(ROOT, "examples", "friswell_5_9_1.toml")
+
+# A Jeffcott rotor: a massless clamped-clamped shaft (two Euler-Bernoulli elements of 0.5 m,
+# 40 mm diameter, E = 200 GPa) with a 20 kg point mass at mid-span, rotating (material) damping
+# C_r = beta K_e and a non-rotating damper c_e at the mass. Its threshold speed is
+# w_n (1 + c_e / (beta k)) with k = 192 EI / L^3 (Friswell et al. 2010, §5.8; Jafri 2007 eq. 2.6).
+JEFFCOTT = """
+units = "si"
+[[material]]
+name = "steel"
+density = 0.0
+e = 2.0e11
+nu = 0.3
+[[shaft]]
+name = "rotor"
+beam = "euler-bernoulli"
+rotating_damping = {beta}
+  [[shaft.element]]
+  length = 0.5
+  od = 0.04
+  material = "steel"
+  repeat = 2
+[[disk]]
+station = 2
+mass = 20.0
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[bearing]]
+name = "damper"
+stations = [2, 0]
+kxx = 0.0
+cxx = {ce}
+"""
+
+
+def jeffcott(beta=2e-4, ce=150.0):
+    return whirl.Model.from_toml(JEFFCOTT.format(beta=beta, ce=ce), "jeffcott.toml")
+
+
+def jeffcott_exact(beta=2e-4, ce=150.0):
+    ei = 2.0e11 * math.pi * 0.04**4 / 64.0
+    k = 192.0 * ei / 1.0**3
+    wn = math.sqrt(k / 20.0)
+    return wn, (wn * (1.0 + ce / (beta * k)) * 30.0 / math.pi if beta > 0 else math.inf)
+
+
+def test_threshold_of_the_jeffcott_rotor_is_the_closed_form():
+    for beta, ce in [(2e-4, 150.0), (5e-4, 60.0)]:
+        _, want = jeffcott_exact(beta, ce)
+        t = jeffcott(beta, ce).threshold(0.0, 2.0 * want)
+        assert t.threshold_rpm == pytest.approx(want, rel=1e-4)
+        assert t.unstable_mode["whirl"] == "forward"
+
+
+def test_modes_of_the_jeffcott_rotor_are_the_closed_form():
+    wn, _ = jeffcott_exact(beta=0.0, ce=0.0)
+    m = jeffcott(beta=0.0, ce=0.0).modes(0.0, n=2)
+    assert m.frequency_hz.dtype == np.float64
+    assert m.frequency_hz == pytest.approx([wn / (2 * math.pi)] * 2, rel=1e-9)
+    assert m.damping_ratio == pytest.approx([0.0, 0.0], abs=1e-9)
+
+
+def test_campbell_shapes_and_critical_speed():
+    wn, _ = jeffcott_exact(beta=0.0, ce=0.0)
+    speeds = np.linspace(0.0, 6000.0, 61)
+    c = jeffcott(beta=0.0, ce=0.0).campbell(speeds, modes=2)
+    assert c.speeds_rpm.shape == (61,)
+    assert c.frequency_hz.shape == (2, 61) and c.damping_ratio.shape == (2, 61) and c.log_dec.shape == (2, 61)
+    # a point mass has no gyroscopic moment: both whirls stay at w_n at every speed
+    assert np.allclose(c.frequency_hz, wn / (2 * math.pi), rtol=1e-9)
+    # the two whirls of an isotropic pair without gyroscopics cannot be told apart: the
+    # critical speeds are those of both lines, forward or not
+    crit = [cs["speed_rpm"] for cs in c.critical_speeds]
+    assert crit and crit == pytest.approx([wn * 30 / math.pi] * len(crit), rel=1e-6)
+
+
+def test_results_equal_the_command_line_json():
+    exe = os.path.join(ROOT, "target", "release", "whirl")
+    if not os.path.exists(exe):
+        exe = shutil.which("whirl")
+    if exe is None:
+        pytest.skip("the whirl command is not built")
+    cli = json.loads(subprocess.run([exe, "campbell", EXAMPLE, "--speeds", "0:4000:100", "--modes", "6", "--json"],
+                                    capture_output=True, check=True).stdout)
+    c = whirl.load(EXAMPLE).campbell(range(0, 4001, 100), modes=6)
+    assert np.array_equal(c.frequency_hz, np.array([m["frequency_hz"] for m in cli["modes"]]))
+    assert np.array_equal(c.log_dec, np.array([m["log_dec"] for m in cli["modes"]]))
+    assert c.whirl == [m["whirl"] for m in cli["modes"]]
+
+
+def test_changed_equals_the_edited_file_and_pickles():
+    base = jeffcott()
+    changed = base.changed({"bearing.0.cxx": 60.0, "shaft.0.rotating_damping": 5e-4})
+    edited = jeffcott(beta=5e-4, ce=60.0)
+    assert changed.threshold(0, 20000).threshold_rpm == edited.threshold(0, 20000).threshold_rpm
+    assert base.threshold(0, 20000).threshold_rpm != changed.threshold(0, 20000).threshold_rpm
+    again = pickle.loads(pickle.dumps(changed))
+    assert again.threshold(0, 20000).threshold_rpm == changed.threshold(0, 20000).threshold_rpm
+    assert again.text == changed.text
+
+
+def test_errors_name_the_place_and_what_is_valid():
+    with pytest.raises(whirl.WhirlError, match=r"bad\.toml:3:1: unknown field `foo`"):
+        whirl.Model.from_toml('units = "si"\n[[shaft]]\nfoo = 1\n', "bad.toml")
+    with pytest.raises(whirl.WhirlError, match="no key 'nothing'"):
+        jeffcott().changed({"bearing.0.nothing.x": 1.0})
+    with pytest.raises(whirl.WhirlError, match="must be a speed"):
+        jeffcott().modes(float("nan"))
+    with pytest.raises(whirl.WhirlError, match="step"):
+        jeffcott().threshold(0, 1000, step=float("inf"))
+    with pytest.raises(whirl.WhirlError):
+        whirl.load(os.path.join(ROOT, "no-such-model.toml"))
+
+
+def test_to_frame_and_plot():
+    c = whirl.load(EXAMPLE).campbell(range(0, 4001, 500), modes=4)
+    pd = pytest.importorskip("pandas")
+    f = c.to_frame()
+    assert isinstance(f, pd.DataFrame) and len(f) == 4 * 9
+    assert f["frequency_hz"].to_numpy() == pytest.approx(c.frequency_hz.ravel())
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    fig = c.plot()
+    assert len(fig.axes[0].lines) == 4 + 1
+
+
+def _threshold_rpm(model):
+    return model.threshold(0.0, 20000.0).threshold_rpm
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="fork is a Unix start method")
+def test_models_go_to_forked_workers_after_an_analysis_in_the_parent():
+    import multiprocessing
+
+    base = jeffcott()
+    base.campbell(np.linspace(0.0, 6000.0, 61), modes=2)  # a parallel sweep in the parent first
+    cases = [base.changed({"bearing.0.cxx": c}) for c in (60.0, 150.0)]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        got = pool.map_async(_threshold_rpm, cases).get(timeout=60)
+    assert got == [_threshold_rpm(m) for m in cases]
+    assert got[0] == pytest.approx(jeffcott_exact(2e-4, 60.0)[1], rel=1e-4)
