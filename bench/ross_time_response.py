@@ -8,7 +8,9 @@ with an unbalance of 1e-4 kg·m at phase 0 on the first disk (station 3, ROSS no
 integrates its state space with `scipy.signal.lsim` (the input interpolated linearly between
 samples); whirl takes its exact method (a linear model at constant speed).
 
-whirl is timed as a whole process (start-up, parsing, JSON output included), ROSS as the
+whirl is timed as a whole process (start-up, parsing, JSON output included) and, when the whirl
+Python package is installed (`pip install .`), as the `Model.simulate` call alone in this
+process on a freshly loaded model (its result converted to NumPy arrays included); ROSS as the
 `run_time_response` call alone on a freshly built rotor; the two alternate, one call each per
 round, whirl one second after ROSS returns (ROSS's BLAS threads busy-wait for a while after a
 call) and right after an untimed `whirl --version`, so that it starts on a CPU as awake as the
@@ -57,7 +59,11 @@ def main():
     model = os.path.join(ROOT, "examples", "friswell_5_9_1.toml")
     cmd = [args.whirl, "simulate", model, "--speed", str(RPM), "--duration", str(DURATION), "--dt", str(DT),
            "--unbalance", f"3:{ME}:0", "--probes", "3,5", "--json"]
-    t_ross, t_whirl = [], []
+    try:
+        import whirl as wp  # the Python package (pip install .), timed in this process as ROSS is
+    except ImportError:
+        wp = None
+    t_ross, t_whirl, t_inproc = [], [], []
     for _ in range(args.repeat):
         dt, resp = ross_run(rs)
         t_ross.append(dt)
@@ -66,6 +72,12 @@ def main():
         t0 = time.perf_counter()
         out = subprocess.run(cmd, capture_output=True, check=True)
         t_whirl.append(time.perf_counter() - t0)
+        if wp is not None:
+            time.sleep(1.0)
+            m = wp.load(model)
+            t0 = time.perf_counter()
+            inproc = m.simulate(RPM, DURATION, DT, unbalance=[(3, ME, 0.0)], probes=[3, 5])
+            t_inproc.append(time.perf_counter() - t0)
     sim = json.loads(out.stdout)
     y = resp.yout
     worst = 0.0
@@ -77,6 +89,12 @@ def main():
     r, w = np.median(t_ross), np.median(t_whirl)
     print(f"Friswell 5.9.1, 1 s at 4000 rpm, 10 001 samples: ROSS run_time_response {r:.4f} s, "
           f"whirl simulate ({sim['method']}) {w:.4f} s, ratio {r / w:.1f}x, largest difference {worst:.2e}")
+    if t_inproc:
+        same = max(float(np.max(np.abs(np.asarray(inproc.probe(st)[k]) - np.asarray(sim["probes"][i][k]))))
+                   for i, st in enumerate([3, 5]) for k in ("x", "y"))
+        p = np.median(t_inproc)
+        print(f"  in this process (the whirl Python package, Model.simulate): {p:.4f} s, ratio {r / p:.1f}x, "
+              f"largest difference from the command's output {same:.1e} m")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,9 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 use serde_json::Value;
 
 use whirl::analysis::modes::{self, ModalOptions};
-use whirl::analysis::{campbell, threshold};
+use whirl::analysis::response::Unbalance;
+use whirl::analysis::simulate::{Initial, Method, SimulationSettings};
+use whirl::analysis::{campbell, response, threshold};
 use whirl::assembly::System;
 
 create_exception!(
@@ -42,6 +44,26 @@ struct PyModel {
 }
 
 impl PyModel {
+    /// Unbalances from `(station, magnitude kg·m, phase deg)`.
+    fn unbalances(&self, list: &[(usize, f64, f64)]) -> PyResult<Vec<Unbalance>> {
+        list.iter()
+            .map(|&(station, magnitude, deg)| {
+                let u = Unbalance { station, magnitude, phase: deg.to_radians() };
+                u.check(self.model.n_stations()).map_err(py_err)?;
+                Ok(u)
+            })
+            .collect()
+    }
+
+    /// Stations 1..=n.
+    fn stations(&self, name: &str, list: Vec<usize>) -> PyResult<Vec<usize>> {
+        let n = self.model.n_stations();
+        match list.iter().find(|&&s| !(1..=n).contains(&s)) {
+            Some(s) => Err(py_err(format!("{name}: station {s} does not exist; the model has stations 1 to {n}"))),
+            None => Ok(list),
+        }
+    }
+
     fn parse(text: String, path: PathBuf) -> PyResult<PyModel> {
         let model = whirl::io::model_file::parse(&path, &text).map_err(py_err)?;
         Ok(PyModel { text, path, model })
@@ -222,6 +244,88 @@ impl PyModel {
         let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);
         let sys = self.system()?;
         run(py, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
+    }
+
+    /// The unbalance response over `speeds_rpm`: unbalances `(station, kg·m, deg)`, at the
+    /// `probes` stations (all when empty), with the API 684 margins against `operating_rpm`
+    /// `(min, max)` when given.
+    #[pyo3(signature = (unbalance, speeds_rpm, probes = vec![], operating_rpm = None))]
+    fn response<'py>(
+        &self,
+        py: Python<'py>,
+        unbalance: Vec<(usize, f64, f64)>,
+        speeds_rpm: Vec<f64>,
+        probes: Vec<usize>,
+        operating_rpm: Option<(f64, f64)>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let unbalance = self.unbalances(&unbalance)?;
+        let probes = self.stations("probes", probes)?;
+        for &s in &speeds_rpm {
+            speed("speeds_rpm", s)?;
+        }
+        let sys = self.system()?;
+        run(py, || response::response(&sys, &unbalance, &speeds_rpm, &probes, operating_rpm))
+    }
+
+    /// A time history (theory manual §4.7): `duration` s from `speed_rpm` (to `end_rpm` in a
+    /// run-up or coast-down), samples every `dt` s, the step controlled to `tolerance` (0:
+    /// fixed steps). `initial`: `(station, dof, value)` with dof 0 x, 1 y, 2 θx, 3 θy (m, rad);
+    /// `initial_velocity` likewise (m/s, rad/s); `method`: "auto", "exact" or
+    /// "generalized-alpha".
+    #[pyo3(signature = (speed_rpm, duration, dt = 1e-4, *, end_rpm = None, unbalance = vec![], initial = vec![], initial_velocity = vec![], probes = vec![], gravity = false, tolerance = 1e-6, method = "auto", rho_inf = 0.8, band_hz = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        speed_rpm: f64,
+        duration: f64,
+        dt: f64,
+        end_rpm: Option<f64>,
+        unbalance: Vec<(usize, f64, f64)>,
+        initial: Vec<(usize, usize, f64)>,
+        initial_velocity: Vec<(usize, usize, f64)>,
+        probes: Vec<usize>,
+        gravity: bool,
+        tolerance: f64,
+        method: &str,
+        rho_inf: f64,
+        band_hz: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let end_rpm = end_rpm.map(|e| speed("end_rpm", e)).transpose()?;
+        let method = match method {
+            "auto" => Method::Auto,
+            "exact" => Method::Exact,
+            "generalized-alpha" => Method::GeneralizedAlpha,
+            o => return Err(py_err(format!("method = {o:?}: valid values are \"auto\", \"exact\" and \"generalized-alpha\""))),
+        };
+        if !(0.0..1.0).contains(&tolerance) {
+            return Err(py_err(format!("tolerance = {tolerance}: must be 0 (fixed steps) or a relative error per step below 1")));
+        }
+        let mut ics = Vec::new();
+        for (list, velocity) in [(&initial, false), (&initial_velocity, true)] {
+            for &(station, dof, value) in list {
+                self.stations("initial", vec![station])?;
+                if dof > 3 || !value.is_finite() {
+                    return Err(py_err(format!("initial ({station}, {dof}, {value}): dof must be 0 x, 1 y, 2 θx or 3 θy and the value finite")));
+                }
+                ics.push(Initial { station, dof, value, velocity });
+            }
+        }
+        let set = SimulationSettings {
+            end_rpm,
+            tolerance: (tolerance > 0.0).then_some(tolerance),
+            initial: ics,
+            unbalance: self.unbalances(&unbalance)?,
+            gravity,
+            probes: self.stations("probes", probes)?,
+            rho_inf,
+            method,
+            band_hz,
+            ..SimulationSettings::new(rpm, duration, dt)
+        };
+        let sys = self.system()?;
+        run(py, || whirl::analysis::simulate::simulate(&sys, &set))
     }
 }
 

@@ -161,3 +161,87 @@ def test_models_go_to_forked_workers_after_an_analysis_in_the_parent():
         got = pool.map_async(_threshold_rpm, cases).get(timeout=60)
     assert got == [_threshold_rpm(m) for m in cases]
     assert got[0] == pytest.approx(jeffcott_exact(2e-4, 60.0)[1], rel=1e-4)
+
+
+def test_unbalance_response_of_the_jeffcott_rotor_is_the_closed_form():
+    # X = U w^2 / sqrt((k - m w^2)^2 + (c w)^2) for an unbalance U (kg·m) at the mass
+    ce, u = 150.0, 1e-4
+    wn, _ = jeffcott_exact(beta=0.0, ce=0.0)
+    k, m = 20.0 * wn**2, 20.0
+    speeds = np.array([500.0, 4000.0, wn * 30 / math.pi, 9000.0])
+    r = jeffcott(beta=0.0, ce=ce).response([(2, u, 0.0)], speeds, probes=[2])
+    w = speeds * math.pi / 30
+    want = u * w**2 / np.sqrt((k - m * w**2) ** 2 + (ce * w) ** 2)
+    p = r.probe(2)
+    assert r.speeds_rpm == pytest.approx(speeds)
+    assert p["x_amplitude"] == pytest.approx(want, rel=1e-9)
+    assert p["major_axis"] == pytest.approx(want, rel=1e-9)
+
+
+def test_free_decay_in_time_is_the_closed_form():
+    # x(t) = x0 e^{-z wn t} (cos wd t + z / sqrt(1 - z^2) sin wd t) from x(0) = x0 at rest
+    ce, x0 = 150.0, 1e-5
+    wn, _ = jeffcott_exact(beta=0.0, ce=0.0)
+    z = ce / (2.0 * math.sqrt(20.0 * wn**2 * 20.0))
+    wd = wn * math.sqrt(1 - z * z)
+    s = jeffcott(beta=0.0, ce=ce).simulate(0.0, 0.2, 1e-4, initial=[(2, 0, x0)], probes=[2], method="exact")
+    assert s.method == "exact" and s.time.shape == (2001,)
+    want = x0 * np.exp(-z * wn * s.time) * (np.cos(wd * s.time) + z / math.sqrt(1 - z * z) * np.sin(wd * s.time))
+    assert np.max(np.abs(s.probe(2)["x"] - want)) < 1e-9 * x0
+    # generalized-alpha: its period error (w h)^2 / 12 = 2e-4 at h = 1e-4 s, accumulated over the
+    # 15.6 cycles, lags the phase by up to 0.02 rad (an error of 9e-3 x0 at the decayed
+    # amplitude, at fixed steps); the step control keeps it below half that
+    g = jeffcott(beta=0.0, ce=ce).simulate(0.0, 0.2, 1e-4, initial=[(2, 0, x0)], probes=[2], method="generalized-alpha")
+    assert g.method == "generalized-alpha"
+    assert np.max(np.abs(g.probe(2)["x"] - want)) < 5e-3 * x0
+    with pytest.raises(whirl.WhirlError, match="method"):
+        jeffcott().simulate(0.0, 0.1, method="rk4")
+    with pytest.raises(whirl.WhirlError, match="station 9"):
+        jeffcott().simulate(0.0, 0.1, probes=[9])
+
+
+class _Uniform:
+    """A frozen distribution with scipy.stats' rvs interface (scipy itself is not needed)."""
+
+    def __init__(self, lo, hi):
+        self.lo, self.hi = lo, hi
+
+    def rvs(self, size, random_state):
+        return random_state.uniform(self.lo, self.hi, size)
+
+
+def _jeffcott_study(n, **kw):
+    params = {"bearing.0.cxx": _Uniform(40.0, 200.0), "shaft.0.rotating_damping": np.linspace(1e-4, 5e-4, n)}
+    return whirl.monte_carlo(jeffcott(), params, n, range=(0.0, 40000.0), step=500.0, seed=7, **kw)
+
+
+def test_monte_carlo_is_the_closed_form_and_repeatable():
+    mc = _jeffcott_study(16)
+    beta, ce = mc.samples["shaft.0.rotating_damping"], mc.samples["bearing.0.cxx"]
+    want = np.array([jeffcott_exact(b, c)[1] for b, c in zip(beta, ce)])
+    assert mc.errors == [None] * 16
+    assert mc.threshold_rpm == pytest.approx(want, rel=1e-4)
+    again = _jeffcott_study(16, workers=1)
+    assert np.array_equal(again.threshold_rpm, mc.threshold_rpm)
+    assert np.array_equal(again.samples["bearing.0.cxx"], mc.samples["bearing.0.cxx"])
+    # the threshold grows with c_e / beta: both parameters matter, with opposite signs
+    inf = dict(mc.influence())
+    assert inf["bearing.0.cxx"] > 0 > inf["shaft.0.rotating_damping"]
+    assert mc.probability_unstable_below(np.inf) == 1.0 and mc.probability_unstable_below(0.0) == 0.0
+    assert mc.percentiles([0, 100]) == pytest.approx([want.min(), want.max()], rel=1e-4)
+
+
+def test_a_failed_sample_is_reported_in_its_row():
+    mc = whirl.monte_carlo(jeffcott(), {"bearing.0.cxx": [60.0, -1e30, 150.0]}, 3, range=(0.0, 40000.0), seed=1)
+    assert mc.errors[0] is None and mc.errors[2] is None and "cxx" in mc.errors[1]
+    assert np.isnan(mc.threshold_rpm[1]) and not np.isnan(mc.threshold_rpm[0])
+
+
+def test_monte_carlo_on_a_dask_cluster_equals_the_local_run():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            remote = _jeffcott_study(64, client=client)
+    local = _jeffcott_study(64)
+    assert remote.errors == [None] * 64
+    assert np.array_equal(remote.threshold_rpm, local.threshold_rpm)

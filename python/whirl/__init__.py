@@ -23,7 +23,7 @@ import numpy as np
 from . import _whirl
 from ._whirl import WhirlError
 
-__all__ = ["Model", "load", "WhirlError", "Modes", "Campbell", "Threshold", "__version__"]
+__all__ = ["Model", "load", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
 __version__ = _whirl.__version__
 
 
@@ -148,6 +148,82 @@ class Threshold(Result):
         return pd.DataFrame([row])
 
 
+class Response(Result):
+    """An unbalance response: ``speeds_rpm`` (n,), per probe station (``probes``, a list of
+    records) ``x_amplitude``, ``y_amplitude`` (zero-to-peak, m), ``x_phase_deg``,
+    ``y_phase_deg``, ``major_axis``, ``minor_axis`` (arrays over the speeds), and the refined
+    ``peaks`` with their amplification factors and API 684 margins."""
+
+    def __init__(self, raw):
+        super().__init__(raw)
+        self.speeds_rpm = np.asarray(raw["speeds_rpm"], dtype=float)
+
+    def probe(self, station: int) -> Mapping[str, Any]:
+        """The record of one probe station."""
+        for p in self.raw["probes"]:
+            if p["station"] == station:
+                return p
+        raise KeyError(f"station {station} is not a probe of this response; probes: {[p['station'] for p in self.raw['probes']]}")
+
+    def to_frame(self):
+        """One row per speed and probe station."""
+        pd = _pandas()
+        keys = ("x_amplitude", "x_phase_deg", "y_amplitude", "y_phase_deg", "major_axis", "minor_axis")
+        frames = [pd.DataFrame({"speed_rpm": self.speeds_rpm, "station": p["station"], **{k: np.asarray(p[k], dtype=float) for k in keys}})
+                  for p in self.raw["probes"]]
+        return pd.concat(frames, ignore_index=True)
+
+    def plot(self, ax=None):
+        """The major axis of the orbit against speed at every probe; returns the figure."""
+        plt = _pyplot()
+        fig, ax = (ax.figure, ax) if ax is not None else plt.subplots()
+        for p in self.raw["probes"]:
+            ax.semilogy(self.speeds_rpm, np.asarray(p["major_axis"], dtype=float), label=f"station {p['station']}")
+        ax.set_xlabel("speed (rpm)")
+        ax.set_ylabel("major axis, zero-to-peak (m)")
+        ax.set_title("unbalance response")
+        ax.legend(fontsize="small")
+        return fig
+
+
+class Simulation(Result):
+    """A time history: ``time`` (s), ``speed`` (rpm), per probe (``probes``) ``x`` and ``y``
+    (m), the friction interfaces' relative tilt (``interface_tilt``), and the method and step
+    statistics in ``raw``."""
+
+    def __init__(self, raw):
+        super().__init__(raw)
+        self.time = np.asarray(raw["time"], dtype=float)
+
+    def probe(self, station: int) -> Mapping[str, Any]:
+        """The record of one probe station."""
+        for p in self.raw["probes"]:
+            if p["station"] == station:
+                return p
+        raise KeyError(f"station {station} is not a probe of this run; probes: {[p['station'] for p in self.raw['probes']]}")
+
+    def to_frame(self):
+        """One column per probe coordinate, indexed by time."""
+        pd = _pandas()
+        cols = {"speed_rpm": np.asarray(self.raw["speed"], dtype=float)}
+        for p in self.raw["probes"]:
+            cols[f"x{p['station']}"] = np.asarray(p["x"], dtype=float)
+            cols[f"y{p['station']}"] = np.asarray(p["y"], dtype=float)
+        return pd.DataFrame(cols, index=pd.Index(self.time, name="time_s"))
+
+    def plot(self, ax=None):
+        """x of every probe against time; returns the figure."""
+        plt = _pyplot()
+        fig, ax = (ax.figure, ax) if ax is not None else plt.subplots()
+        for p in self.raw["probes"]:
+            ax.plot(self.time, np.asarray(p["x"], dtype=float), label=f"x, station {p['station']}")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("displacement (m)")
+        ax.set_title(f"simulation ({self.raw.get('method')})")
+        ax.legend(fontsize="small")
+        return fig
+
+
 class Model:
     """A rotor model read from a whirl model file.
 
@@ -199,6 +275,28 @@ class Model:
         """The threshold speed of instability in ``[lo_rpm, hi_rpm]``, scanned every ``step`` rpm."""
         return Threshold(self._m.threshold(float(lo_rpm), float(hi_rpm), float(step)))
 
+    def response(self, unbalance, speeds_rpm: Iterable[float], probes: Iterable[int] = (), operating_rpm=None) -> Response:
+        """The unbalance response: ``unbalance`` a list of ``(station, kg·m, phase deg)``, at the
+        ``probes`` stations (all when empty); API 684 margins against ``operating_rpm = (min, max)``."""
+        ub = [(int(s), float(m), float(p)) for s, m, p in unbalance]
+        op = None if operating_rpm is None else (float(operating_rpm[0]), float(operating_rpm[1]))
+        return Response(self._m.response(ub, [float(s) for s in speeds_rpm], [int(p) for p in probes], op))
+
+    def simulate(self, speed_rpm: float, duration: float, dt: float = 1e-4, *, end_rpm: Optional[float] = None,
+                 unbalance=(), initial=(), initial_velocity=(), probes: Iterable[int] = (), gravity: bool = False,
+                 tolerance: float = 1e-6, method: str = "auto", rho_inf: float = 0.8, band_hz: Optional[float] = None) -> Simulation:
+        """A time history of ``duration`` s from ``speed_rpm`` (to ``end_rpm`` for a run-up or
+        coast-down), sampled every ``dt`` s. ``unbalance``: ``(station, kg·m, deg)``; ``initial`` and
+        ``initial_velocity``: ``(station, dof, value)``, dof 0 x, 1 y, 2 θx, 3 θy; ``method``:
+        ``"auto"``, ``"exact"`` or ``"generalized-alpha"``; ``tolerance`` 0 for fixed steps."""
+        return Simulation(self._m.simulate(
+            float(speed_rpm), float(duration), float(dt), end_rpm=None if end_rpm is None else float(end_rpm),
+            unbalance=[(int(s), float(m), float(p)) for s, m, p in unbalance],
+            initial=[(int(s), int(d), float(v)) for s, d, v in initial],
+            initial_velocity=[(int(s), int(d), float(v)) for s, d, v in initial_velocity],
+            probes=[int(p) for p in probes], gravity=bool(gravity), tolerance=float(tolerance), method=str(method),
+            rho_inf=float(rho_inf), band_hz=None if band_hz is None else float(band_hz)))
+
     def __getstate__(self):
         return (self._m.text, self._m.path)
 
@@ -212,3 +310,6 @@ class Model:
 def load(path) -> Model:
     """The model of a whirl model file (TOML)."""
     return Model(_whirl.load(str(path)))
+
+
+from .study import MonteCarlo, monte_carlo  # noqa: E402  (after Model, which it uses)
