@@ -261,7 +261,7 @@ impl fmt::Display for Error {
             Error::OutsideTable { speed_rpm, connection, kind, coefficient, range_rpm: (lo, hi) } => write!(
                 f,
                 "speed {speed_rpm} rpm is outside the table of {coefficient} of {} '{connection}' ({lo}..{hi} rpm); \
-                 extend the table or set extrapolate = \"hold\" on that connection",
+                 extend the table or set extrapolate = \"hold\" (or \"linear\") on that connection",
                 kind
             ),
             Error::Singular { part, speed_rpm } => match part {

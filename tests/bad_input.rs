@@ -228,3 +228,13 @@ fn a_bearing_is_placed_by_its_axial_position() {
     assert!(e.starts_with(&format!("model.toml:{line}:")) && e.contains("a bearing needs stations = [i, j]"), "{e}");
     bad("stations = [7, 0]", "z = 1.4", "z = 1.4", "no station at z = 1.4; the nearest is station 7 at z = 1.5");
 }
+
+#[test]
+fn unknown_interpolation() {
+    bad(
+        "stations = [1, 0]\n",
+        "stations = [1, 0]\ninterpolation = \"cubic\"\n",
+        "interpolation = \"cubic\"",
+        "valid values are \"linear\" (default) and \"pchip\"",
+    );
+}

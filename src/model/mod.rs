@@ -16,7 +16,7 @@ pub mod table;
 pub use beam::{BeamTheory, Material, Section};
 pub use builder::{DiskSpec, ElementSpec, LayerSpec, ModelBuilder, ShaftSpec};
 pub use connection::{AXES, Connection, ConnectionKind};
-pub use table::{Extrapolation, SpeedTable};
+pub use table::{Extrapolation, Interpolation, SpeedTable};
 
 use crate::units::UnitSystem;
 use table::Coverage;
@@ -173,13 +173,11 @@ impl Model {
                             range_rpm: (lo, hi),
                         });
                     }
-                    Extrapolation::Hold => {
-                        let w = format!(
-                            "{} '{}': {coef} held at its {} value outside {lo}..{hi} rpm",
-                            c.kind.as_str(),
-                            c.name,
-                            if cov == Coverage::Below { "first" } else { "last" }
-                        );
+                    Extrapolation::Hold | Extrapolation::Linear => {
+                        let end = if cov == Coverage::Below { "first" } else { "last" };
+                        let how =
+                            if c.extrapolation == Extrapolation::Hold { format!("held at its {end} value") } else { format!("extended along its {end} slope") };
+                        let w = format!("{} '{}': {coef} {how} outside {lo}..{hi} rpm", c.kind.as_str(), c.name);
                         if !warnings.contains(&w) {
                             warnings.push(w);
                         }

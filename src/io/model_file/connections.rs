@@ -10,7 +10,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use super::{Reader, S, in_range, out_of_range, renamed};
 use crate::error::InputError;
 use crate::model::law::{SlipMoment, Tabulated};
-use crate::model::{AXES, Connection, ConnectionKind, Extrapolation, SpeedTable};
+use crate::model::{AXES, Connection, ConnectionKind, Extrapolation, Interpolation, SpeedTable};
 use crate::units::Quantity as Q;
 
 /// A coefficient in a file: one number, or one number per entry of `speeds_rpm`.
@@ -64,6 +64,7 @@ pub(super) struct BearingIn {
     shaft: Option<S<String>>,
     speeds_rpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
+    interpolation: Option<S<String>>,
     kxx: Option<S<Coef>>,
     kxy: Option<S<Coef>>,
     kyx: Option<S<Coef>>,
@@ -99,6 +100,7 @@ pub(super) struct GeneralIn {
     stations: S<Vec<i64>>,
     speeds_rpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
+    interpolation: Option<S<String>>,
     k: Option<S<BTreeMap<String, S<Coef>>>>,
     c: Option<S<BTreeMap<String, S<Coef>>>>,
 }
@@ -138,9 +140,24 @@ impl Reader<'_> {
             Some(s) => match s.get_ref().as_str() {
                 "error" => Ok(Extrapolation::Error),
                 "hold" => Ok(Extrapolation::Hold),
-                o => self.err(s.span(), format!("extrapolate = \"{o}\": valid values are \"error\" (default) and \"hold\"")),
+                "linear" => Ok(Extrapolation::Linear),
+                o => self.err(s.span(), format!("extrapolate = \"{o}\": valid values are \"error\" (default), \"hold\" and \"linear\"")),
             },
         }
+    }
+
+    /// A table's interpolation and whether it extends its end slopes, from the connection's
+    /// `interpolation` and `extrapolate`.
+    fn table_shape(&self, interpolation: &Option<S<String>>, extrapolate: &Option<S<String>>) -> Result<(Interpolation, bool), InputError> {
+        let i = match interpolation {
+            None => Interpolation::Linear,
+            Some(s) => match s.get_ref().as_str() {
+                "linear" => Interpolation::Linear,
+                "pchip" => Interpolation::Pchip,
+                o => return self.err(s.span(), format!("interpolation = \"{o}\": valid values are \"linear\" (default) and \"pchip\"")),
+            },
+        };
+        Ok((i, self.extrapolation(extrapolate)? == Extrapolation::Linear))
     }
 
     fn speeds(&self, v: &Option<S<Vec<f64>>>) -> Result<Option<Vec<f64>>, InputError> {
@@ -160,7 +177,7 @@ impl Reader<'_> {
         Ok(Some(x.clone()))
     }
 
-    fn table(&self, c: &S<Coef>, name: &str, speeds: &Option<Vec<f64>>, q: Q) -> Result<SpeedTable, InputError> {
+    fn table(&self, c: &S<Coef>, name: &str, speeds: &Option<Vec<f64>>, shape: (Interpolation, bool), q: Q) -> Result<SpeedTable, InputError> {
         let f = self.units.to_si(q);
         match c.get_ref() {
             Coef::Scalar(v) => {
@@ -179,7 +196,7 @@ impl Reader<'_> {
                 if let Some(v) = vals.iter().find(|v| !in_range(*v * f)) {
                     return self.err(c.span(), out_of_range(name, *v));
                 }
-                Ok(SpeedTable::Table { speeds_rpm: sp.clone(), values: vals.iter().map(|v| v * f).collect() })
+                Ok(SpeedTable::table(sp.clone(), vals.iter().map(|v| v * f).collect(), shape.0, shape.1))
             }
         }
     }
@@ -208,6 +225,7 @@ impl Reader<'_> {
             }
         };
         let sp = self.speeds(&r.speeds_rpm)?;
+        let shape = self.table_shape(&r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
         let entries = [
             (&r.kxx, "kxx", 0, 0, true),
@@ -221,7 +239,7 @@ impl Reader<'_> {
         ];
         for (v, name, a, bb, is_k) in entries {
             if let Some(v) = v {
-                let t = self.table(v, name, &sp, if is_k { Q::Stiffness } else { Q::Damping })?;
+                let t = self.table(v, name, &sp, shape, if is_k { Q::Stiffness } else { Q::Damping })?;
                 if is_k { law.k[a][bb] = Some(t) } else { law.c[a][bb] = Some(t) }
             }
         }
@@ -266,6 +284,7 @@ impl Reader<'_> {
         let r = g.get_ref();
         let (i, j) = self.station_pair(&r.stations, false)?;
         let sp = self.speeds(&r.speeds_rpm)?;
+        let shape = self.table_shape(&r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
         for (tab, is_k) in [(&r.k, true), (&r.c, false)] {
             let Some(tab) = tab else { continue };
@@ -285,7 +304,7 @@ impl Reader<'_> {
                     (_, _, false) => Q::CouplingDamping,
                 };
                 let name = format!("{}.{key}", if is_k { "k" } else { "c" });
-                let t = self.table(v, &name, &sp, q)?;
+                let t = self.table(v, &name, &sp, shape, q)?;
                 if is_k { law.k[a][b] = Some(t) } else { law.c[a][b] = Some(t) }
             }
         }

@@ -1,0 +1,37 @@
+#!/usr/bin/env python3
+"""Write the ROSS reference data of python/tests/test_ross.py (run with ROSS 3.1.0 installed).
+
+For ROSS's `rotor_example()` and `compressor_example()` it saves the rotor as ROSS does
+(`Rotor.save`, TOML) to python/tests/ross_data/NAME.toml and records in python/tests/ross_data/NAME.json
+ROSS's damped natural frequencies `wd` (rad/s, `run_campbell`, 12 lowest, lateral, axial and
+torsional together) at a few speeds inside and outside the coefficient tables. The tests then
+load the saved rotors with `whirl.load_ross` (no ROSS needed) and compare.
+
+Set-up (Python >= 3.12):  pip install ross-rotordynamics==3.1.0
+Run from the repository root:  python bench/ross_reference.py
+"""
+import json
+import os
+
+import numpy as np
+import ross as rs
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(os.path.dirname(HERE), "python", "tests", "ross_data")
+SPEEDS_RAD = [0.0, 300.0, 600.0, 900.0, 1200.0]
+
+
+def main():
+    os.makedirs(OUT, exist_ok=True)
+    for name, build in [("rotor_example", rs.rotor_example), ("compressor_example", rs.compressor_example)]:
+        rotor = build()
+        rotor.save(os.path.join(OUT, f"{name}.toml"))
+        camp = rotor.run_campbell(np.array(SPEEDS_RAD), frequencies=12)
+        ref = {"ross_version": rs.__version__, "speeds_rad": SPEEDS_RAD, "wd": np.asarray(camp.wd).tolist()}
+        with open(os.path.join(OUT, f"{name}.json"), "w") as f:
+            json.dump(ref, f, indent=1)
+        print(name, "written")
+
+
+if __name__ == "__main__":
+    main()

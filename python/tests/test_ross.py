@@ -1,0 +1,73 @@
+"""ROSS rotors in whirl: ROSS's own example rotors, saved by ROSS 3.1.0 (`Rotor.save`) in
+python/tests/ross_data/, read by `whirl.load_ross` without ROSS, against the damped natural
+frequencies ROSS computed for them (python/tests/ross_data/*.json, written by
+bench/ross_reference.py: `run_campbell` at speeds inside and outside the compressor's bearing and
+seal tables, which ROSS interpolates by PCHIP and extends along the end slopes).
+"""
+
+import copy
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+import whirl
+from whirl.ross import RossImportError, _read, ross_to_toml
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ross_data")
+
+
+def worst_difference(model, name, n_modes=6):
+    """The largest relative distance from a whirl frequency to the nearest of ROSS's at the same
+    speed (ROSS's list also holds its axial and torsional modes)."""
+    with open(os.path.join(DATA, f"{name}.json")) as f:
+        ref = json.load(f)
+    speeds_rpm = np.array(ref["speeds_rad"]) * 30.0 / math.pi
+    wd = np.asarray(ref["wd"])
+    c = model.campbell(speeds_rpm, modes=n_modes)
+    assert not np.isnan(c.frequency_hz).any()
+    return max(float(np.min(np.abs(wd[i] - w)) / w) for i in range(len(speeds_rpm)) for w in c.frequency_hz[:, i] * 2 * math.pi)
+
+
+@pytest.mark.parametrize("name", ["rotor_example", "compressor_example"])
+def test_ross_examples_have_ross_frequencies(name):
+    m = whirl.load_ross(os.path.join(DATA, f"{name}.toml"))
+    assert worst_difference(m, name) < 1e-6
+
+
+def test_json_and_toml_saves_are_the_same_model(tmp_path):
+    data = _read(os.path.join(DATA, "compressor_example.toml"))
+    p = tmp_path / "compressor_example.json"
+    p.write_text(json.dumps(data))
+    a = whirl.load_ross(os.path.join(DATA, "compressor_example.toml"), title="compressor")
+    b = whirl.load_ross(p, title="compressor")
+    assert a.text == b.text
+
+
+def test_what_whirl_cannot_express_is_refused_by_name():
+    base = _read(os.path.join(DATA, "compressor_example.toml"))
+
+    def refused(edit, match):
+        d = copy.deepcopy(base)
+        edit(d)
+        with pytest.raises(RossImportError, match=match):
+            ross_to_toml(d)
+
+    bearing = next(k for k in base if k.startswith("BearingElement_"))
+    shaft = next(k for k in base if k.startswith("ShaftElement_"))
+    refused(lambda d: d[bearing].update(mxx=[1.0] * len(d[bearing]["kxx"])), f"{bearing}: mxx")
+    refused(lambda d: d[bearing].update(frequency=[1.0, 2.0]), f"{bearing}: .*whirl frequency")
+    refused(lambda d: d[shaft].update(axial_force=1e3), f"{shaft}: axial_force")
+    refused(lambda d: d[shaft].update(gyroscopic=False), f"{shaft}: gyroscopic")
+    refused(lambda d: d["parameters"].update(alpha=0.1), "alpha")
+    refused(lambda d: d.update({"MagneticBearingElement_x": {"n": 3}}), "MagneticBearingElement_x")
+    refused(lambda d: d[bearing].update(n_link=500), f"{bearing}: node 500")
+
+
+def test_from_a_live_ross_rotor():
+    rs = pytest.importorskip("ross")
+    rotor = rs.compressor_example()
+    m = whirl.from_ross(rotor)
+    assert worst_difference(m, "compressor_example") < 1e-6
