@@ -4,8 +4,10 @@
 For ROSS's `rotor_example()` and `compressor_example()` it saves the rotor as ROSS does
 (`Rotor.save`, TOML) to python/tests/ross_data/NAME.toml and records in python/tests/ross_data/NAME.json
 ROSS's damped natural frequencies `wd` (rad/s, `run_campbell`, 12 lowest, lateral, axial and
-torsional together) at a few speeds inside and outside the coefficient tables. The tests then
-load the saved rotors with `whirl.load_ross` (no ROSS needed) and compare.
+torsional together) at a few speeds inside and outside the coefficient tables, and its
+unbalance response (`run_unbalance_response`: 1e-4 kg·m at 30° on the first disk's node, the
+complex x and y amplitudes at every disk node over 12 speeds). The tests then load the saved
+rotors with `whirl.load_ross` (no ROSS needed) and compare.
 
 Set-up (Python >= 3.12):  pip install ross-rotordynamics==3.1.0
 Run from the repository root:  python bench/ross_reference.py
@@ -28,6 +30,13 @@ def main():
         rotor.save(os.path.join(OUT, f"{name}.toml"))
         camp = rotor.run_campbell(np.array(SPEEDS_RAD), frequencies=12)
         ref = {"ross_version": rs.__version__, "speeds_rad": SPEEDS_RAD, "wd": np.asarray(camp.wd).tolist()}
+        nodes = sorted(int(d.n) for d in rotor.disk_elements)
+        speeds = np.linspace(50.0, 1300.0, 12)
+        resp = rotor.run_unbalance_response(node=[nodes[0]], unbalance_magnitude=[1e-4], unbalance_phase=[np.pi / 6], speed_range=speeds)
+        dof = rotor.number_dof
+        ref["unbalance"] = {"node": nodes[0], "magnitude": 1e-4, "phase_deg": 30.0, "speeds_rad": speeds.tolist(), "probes": {
+            str(n): {c: {"re": resp.forced_resp[dof * n + k].real.tolist(), "im": resp.forced_resp[dof * n + k].imag.tolist()} for k, c in enumerate("xy")}
+            for n in nodes}}
         with open(os.path.join(OUT, f"{name}.json"), "w") as f:
             json.dump(ref, f, indent=1)
         print(name, "written")

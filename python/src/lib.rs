@@ -16,10 +16,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 use serde_json::Value;
 
+use whirl::analysis::limit_cycle::LimitCycleSettings;
 use whirl::analysis::modes::{self, ModalOptions};
 use whirl::analysis::response::Unbalance;
 use whirl::analysis::simulate::{Initial, Method, SimulationSettings};
-use whirl::analysis::{campbell, response, threshold};
+use whirl::analysis::{campbell, critical_map, free_free, limit_cycle, response, threshold};
 use whirl::assembly::System;
 
 create_exception!(
@@ -244,6 +245,53 @@ impl PyModel {
         let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);
         let sys = self.system()?;
         run(py, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
+    }
+
+    /// The free-free modes at `speed_rpm` (ground connections and non-rotating shafts removed),
+    /// the `n` lowest (all when `None`).
+    #[pyo3(signature = (speed_rpm = 0.0, n = None))]
+    fn free_free<'py>(&self, py: Python<'py>, speed_rpm: f64, n: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let model = self.model.clone();
+        run(py, move || {
+            let mut r = free_free::free_free(&model, rpm, ModalOptions::default())?;
+            if let Some(n) = n {
+                r.modes.truncate(n);
+            }
+            Ok(r)
+        })
+    }
+
+    /// The undamped critical-speed map: the `modes` lowest critical speeds against the stiffness
+    /// of the `bearings` (names; all the model's bearings when empty), swept from `k_lo` to
+    /// `k_hi` N/m (default: 1e-2 to 1e2 times the mean bearing kxx) at `points` stiffnesses.
+    #[pyo3(signature = (bearings = vec![], k_lo = None, k_hi = None, points = 25, modes = 4))]
+    fn critical_map<'py>(
+        &self,
+        py: Python<'py>,
+        bearings: Vec<String>,
+        k_lo: Option<f64>,
+        k_hi: Option<f64>,
+        points: usize,
+        modes: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (dlo, dhi) = critical_map::default_range(&self.model);
+        let (lo, hi) = (k_lo.unwrap_or(dlo), k_hi.unwrap_or(dhi));
+        let model = self.model.clone();
+        run(py, move || critical_map::critical_map(&model, &bearings, lo, hi, points, modes))
+    }
+
+    /// The limit cycle of the model's friction interface at `speed_rpm` by its describing
+    /// function, searched over relative tilt amplitudes `amplitudes_rad = (low, high)`.
+    #[pyo3(signature = (speed_rpm, amplitudes_rad = (1e-9, 0.1)))]
+    fn limit_cycle<'py>(&self, py: Python<'py>, speed_rpm: f64, amplitudes_rad: (f64, f64)) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let (lo, hi) = amplitudes_rad;
+        if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+            return Err(py_err(format!("amplitudes_rad = ({lo}, {hi}): need 0 < low < high, finite")));
+        }
+        let sys = self.system()?;
+        run(py, || limit_cycle::limit_cycle(&sys, &LimitCycleSettings { a_range: (lo, hi), ..LimitCycleSettings::new(rpm) }))
     }
 
     /// The unbalance response over `speeds_rpm`: unbalances `(station, kg·m, deg)`, at the

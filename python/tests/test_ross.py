@@ -71,3 +71,19 @@ def test_from_a_live_ross_rotor():
     rotor = rs.compressor_example()
     m = whirl.from_ross(rotor)
     assert worst_difference(m, "compressor_example") < 1e-6
+
+
+@pytest.mark.parametrize("name", ["rotor_example", "compressor_example"])
+def test_ross_examples_have_ross_unbalance_response(name):
+    with open(os.path.join(DATA, f"{name}.json")) as f:
+        ub = json.load(f)["unbalance"]
+    m = whirl.load_ross(os.path.join(DATA, f"{name}.toml"))
+    speeds_rpm = np.array(ub["speeds_rad"]) * 30.0 / math.pi
+    stations = [int(n) + 1 for n in ub["probes"]]
+    r = m.response([(ub["node"] + 1, ub["magnitude"], ub["phase_deg"])], speeds_rpm, probes=stations)
+    for n, want in ub["probes"].items():
+        p = r.probe(int(n) + 1)
+        for c in "xy":
+            got = np.asarray(p[f"{c}_amplitude"]) * np.exp(1j * np.radians(np.asarray(p[f"{c}_phase_deg"])))
+            ross = np.asarray(want[c]["re"]) + 1j * np.asarray(want[c]["im"])
+            assert np.max(np.abs(got - ross) / np.abs(ross)) < 1e-6, (n, c)

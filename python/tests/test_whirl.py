@@ -245,3 +245,60 @@ def test_monte_carlo_on_a_dask_cluster_equals_the_local_run():
     local = _jeffcott_study(64)
     assert remote.errors == [None] * 64
     assert np.array_equal(remote.threshold_rpm, local.threshold_rpm)
+
+
+def _same(py, cli, path="result"):
+    """Every field of the command line's JSON equals the Python result's (null as None or NaN)."""
+    if isinstance(cli, dict):
+        assert isinstance(py, dict), path
+        for k, v in cli.items():
+            if k in ("whirl_version", "model", "units"):
+                continue
+            assert k in py, f"{path}.{k} missing from the Python result"
+            _same(py[k], v, f"{path}.{k}")
+    elif isinstance(cli, list) and (isinstance(py, np.ndarray)):
+        want = np.array([math.nan if x is None else x for x in cli], dtype=py.dtype if py.dtype.kind == "i" else float)
+        assert py.shape == want.shape and np.array_equal(py, want, equal_nan=True), path
+    elif isinstance(cli, list):
+        assert isinstance(py, list) and len(py) == len(cli), path
+        for i, (a, b) in enumerate(zip(py, cli)):
+            _same(a, b, f"{path}[{i}]")
+    elif cli is None:
+        assert py is None or (isinstance(py, float) and math.isnan(py)), path
+    else:
+        assert py == cli, f"{path}: {py!r} against {cli!r}"
+
+
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle"])
+def test_every_result_equals_the_command_line_json(case):
+    exe = os.path.join(ROOT, "target", "release", "whirl")
+    if not os.path.exists(exe):
+        pytest.skip("the whirl command is not built")
+    jeff = os.path.join(ROOT, "examples", "jafri", "single_disk_tight.toml")
+    m, j = whirl.load(EXAMPLE), whirl.load(jeff)
+    coulomb = os.path.join(ROOT, "examples", "friction", "coulomb_tilting_disk.toml")
+    runs = {
+        "free_free": (m.free_free(0.0, n=4), ["free-free", EXAMPLE, "--modes", "4"]),
+        "critical_map": (m.critical_map(points=9, modes=3), ["critical-map", EXAMPLE, "--points", "9", "--modes", "3"]),
+        "limit_cycle": (whirl.load(coulomb).limit_cycle(12000.0), ["limit-cycle", coulomb, "--speed", "12000"]),
+        "modes": (m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
+        "threshold": (j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),
+        "response": (m.response([(3, 1e-4, 30.0)], np.arange(0.0, 4001.0, 200.0), probes=[3, 5]),
+                     ["response", EXAMPLE, "--unbalance", "3:1e-4:30", "--speeds", "0:4000:200", "--probes", "3,5"]),
+        "simulate": (m.simulate(4000.0, 0.05, 1e-4, unbalance=[(3, 1e-4, 0.0)], probes=[3, 5]),
+                     ["simulate", EXAMPLE, "--speed", "4000", "--duration", "0.05", "--dt", "1e-4", "--unbalance", "3:1e-4:0", "--probes", "3,5"]),
+    }
+    py, args = runs[case]
+    if args is None:
+        # the changed model as a file, through the command line
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "changed.toml")
+            with open(p, "w") as f:
+                f.write(j.changed({"interface.0.moment_damping": 1e5}).text)
+            cli = json.loads(subprocess.run([exe, "threshold", p, "--range", "0:15000", "--step", "250", "--json"],
+                                            capture_output=True, check=True).stdout)
+    else:
+        cli = json.loads(subprocess.run([exe, *args, "--json"], capture_output=True, check=True).stdout)
+    _same(py.raw, cli)

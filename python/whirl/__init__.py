@@ -275,6 +275,23 @@ class Model:
         """The threshold speed of instability in ``[lo_rpm, hi_rpm]``, scanned every ``step`` rpm."""
         return Threshold(self._m.threshold(float(lo_rpm), float(hi_rpm), float(step)))
 
+    def free_free(self, speed_rpm: float = 0.0, n: Optional[int] = None) -> Modes:
+        """The free-free modes (ground connections and non-rotating shafts removed)."""
+        return Modes(self._m.free_free(float(speed_rpm), n))
+
+    def critical_map(self, bearings: Iterable[str] = (), k_lo: Optional[float] = None, k_hi: Optional[float] = None,
+                     points: int = 25, modes: int = 4) -> Result:
+        """Undamped critical speeds against the stiffness of ``bearings`` (N/m; all bearings when empty)."""
+        return Result(self._m.critical_map([str(b) for b in bearings], k_lo, k_hi, int(points), int(modes)))
+
+    def limit_cycle(self, speed_rpm: float, amplitudes_rad=(1e-9, 0.1)) -> Result:
+        """The friction interface's limit cycle at ``speed_rpm`` by its describing function."""
+        raw = self._m.limit_cycle(float(speed_rpm), (float(amplitudes_rad[0]), float(amplitudes_rad[1])))
+        lc = raw.get("limit_cycle")
+        # as the command line has them: the cycle's frequency and amplitudes at the top
+        raw = {"frequency_hz": None if lc is None else lc["frequency_hz"], "interfaces": [] if lc is None else lc["interfaces"], **raw}
+        return Result(raw)
+
     def response(self, unbalance, speeds_rpm: Iterable[float], probes: Iterable[int] = (), operating_rpm=None) -> Response:
         """The unbalance response: ``unbalance`` a list of ``(station, kg·m, phase deg)``, at the
         ``probes`` stations (all when empty); API 684 margins against ``operating_rpm = (min, max)``."""
