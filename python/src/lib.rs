@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 use serde_json::Value;
 
+use whirl::analysis::level1::{Stage, StageKind};
 use whirl::analysis::limit_cycle::LimitCycleSettings;
 use whirl::analysis::modes::{self, ModalOptions};
 use whirl::analysis::response::Unbalance;
@@ -138,6 +139,54 @@ fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
     })
 }
 
+/// A progress callback `callback(task, done, total)`, called at most every 0.1 s (and at the
+/// end) from the analysis's threads; the first exception it raises is kept and raised after the
+/// analysis.
+struct Progress {
+    callback: Py<PyAny>,
+    last: std::sync::Mutex<f64>,
+    raised: std::sync::Mutex<Option<PyErr>>,
+}
+
+impl whirl::progress::Reporter for Progress {
+    fn report(&self, task: &str, done: usize, total: usize, elapsed: f64) {
+        {
+            let Ok(mut last) = self.last.lock() else { return };
+            if done < total && elapsed - *last < 0.1 {
+                return;
+            }
+            *last = elapsed;
+        }
+        Python::attach(|py| {
+            if let Err(e) = self.callback.call1(py, (task, done, total))
+                && let Ok(mut r) = self.raised.lock()
+                && r.is_none()
+            {
+                *r = Some(e);
+            }
+        });
+    }
+
+    fn finish(&self, _task: &str) {}
+}
+
+/// Run `f` with the GIL released, reporting to `progress` (a callable) when given.
+fn run_reporting<'py, T: serde::Serialize + Send>(
+    py: Python<'py>,
+    progress: Option<Py<PyAny>>,
+    f: impl FnOnce() -> whirl::Result<T> + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let Some(callback) = progress else { return run(py, f) };
+    let reporter = std::sync::Arc::new(Progress { callback, last: std::sync::Mutex::new(f64::NEG_INFINITY), raised: std::sync::Mutex::new(None) });
+    whirl::progress::set_reporter(Some(reporter.clone()));
+    let out = run(py, f);
+    whirl::progress::set_reporter(None);
+    if let Some(e) = reporter.raised.lock().ok().and_then(|mut r| r.take()) {
+        return Err(e);
+    }
+    out
+}
+
 /// Run `f` with the GIL released, its result as Python objects.
 fn run<'py, T: serde::Serialize + Send>(py: Python<'py>, f: impl FnOnce() -> whirl::Result<T> + Send) -> PyResult<Bound<'py, PyAny>> {
     let value = py.detach(|| f().map_err(|e| e.to_string()).and_then(|r| serde_json::to_value(&r).map_err(|e| e.to_string()))).map_err(py_err)?;
@@ -227,8 +276,8 @@ impl PyModel {
     }
 
     /// The Campbell diagram over `speeds_rpm` (increasing), `modes` modes followed.
-    #[pyo3(signature = (speeds_rpm, modes = 6))]
-    fn campbell<'py>(&self, py: Python<'py>, speeds_rpm: Vec<f64>, modes: usize) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (speeds_rpm, modes = 6, progress = None))]
+    fn campbell<'py>(&self, py: Python<'py>, speeds_rpm: Vec<f64>, modes: usize, progress: Option<Py<PyAny>>) -> PyResult<Bound<'py, PyAny>> {
         for &s in &speeds_rpm {
             speed("speeds_rpm", s)?;
         }
@@ -236,15 +285,15 @@ impl PyModel {
             return Err(py_err(format!("modes = {modes}: must be from 1 to 1000")));
         }
         let sys = self.system()?;
-        run(py, || campbell::campbell(&sys, &speeds_rpm, modes, ModalOptions::default()))
+        run_reporting(py, progress, || campbell::campbell(&sys, &speeds_rpm, modes, ModalOptions::default()))
     }
 
     /// The threshold speed of instability in `[lo_rpm, hi_rpm]`, scanned every `step` rpm.
-    #[pyo3(signature = (lo_rpm, hi_rpm, step = 100.0))]
-    fn threshold<'py>(&self, py: Python<'py>, lo_rpm: f64, hi_rpm: f64, step: f64) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (lo_rpm, hi_rpm, step = 100.0, progress = None))]
+    fn threshold<'py>(&self, py: Python<'py>, lo_rpm: f64, hi_rpm: f64, step: f64, progress: Option<Py<PyAny>>) -> PyResult<Bound<'py, PyAny>> {
         let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);
         let sys = self.system()?;
-        run(py, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
+        run_reporting(py, progress, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
     }
 
     /// The free-free modes at `speed_rpm` (ground connections and non-rotating shafts removed),
@@ -294,6 +343,32 @@ impl PyModel {
         run(py, || limit_cycle::limit_cycle(&sys, &LimitCycleSettings { a_range: (lo, hi), ..LimitCycleSettings::new(rpm) }))
     }
 
+    /// The API 617 Level I screen at `speed_rpm` (the maximum continuous speed) for `stages`
+    /// `(station, power W, diameter m, height m, density ratio, "centrifugal" | "axial")`.
+    fn level1<'py>(&self, py: Python<'py>, speed_rpm: f64, stages: Vec<(usize, f64, f64, f64, f64, String)>) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let n = self.model.n_stations();
+        let stages = stages
+            .into_iter()
+            .map(|(station, power, diameter, height, density_ratio, kind)| {
+                let kind = match kind.as_str() {
+                    "centrifugal" => StageKind::Centrifugal,
+                    "axial" => StageKind::Axial,
+                    o => return Err(py_err(format!("stage kind {o:?}: valid values are \"centrifugal\" and \"axial\""))),
+                };
+                if !(1..=n).contains(&station) {
+                    return Err(py_err(format!("stage at station {station}: the model has stations 1 to {n}")));
+                }
+                if ![power, diameter, height, density_ratio].iter().all(|v| v.is_finite() && *v > 0.0) {
+                    return Err(py_err(format!("stage at station {station}: power, diameter, height and density ratio must be positive and finite")));
+                }
+                Ok(Stage { station, power, diameter, height, density_ratio, kind })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let model = self.model.clone();
+        run(py, move || whirl::analysis::level1::level1(&model, rpm, &stages))
+    }
+
     /// The unbalance response over `speeds_rpm`: unbalances `(station, kg·m, deg)`, at the
     /// `probes` stations (all when empty), with the API 684 margins against `operating_rpm`
     /// `(min, max)` when given.
@@ -320,7 +395,7 @@ impl PyModel {
     /// fixed steps). `initial`: `(station, dof, value)` with dof 0 x, 1 y, 2 θx, 3 θy (m, rad);
     /// `initial_velocity` likewise (m/s, rad/s); `method`: "auto", "exact" or
     /// "generalized-alpha".
-    #[pyo3(signature = (speed_rpm, duration, dt = 1e-4, *, end_rpm = None, unbalance = vec![], initial = vec![], initial_velocity = vec![], probes = vec![], gravity = false, tolerance = 1e-6, method = "auto", rho_inf = 0.8, band_hz = None))]
+    #[pyo3(signature = (speed_rpm, duration, dt = 1e-4, *, end_rpm = None, unbalance = vec![], initial = vec![], initial_velocity = vec![], probes = vec![], gravity = false, tolerance = 1e-6, method = "auto", rho_inf = 0.8, band_hz = None, progress = None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -338,6 +413,7 @@ impl PyModel {
         method: &str,
         rho_inf: f64,
         band_hz: Option<f64>,
+        progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let rpm = speed("speed_rpm", speed_rpm)?;
         let end_rpm = end_rpm.map(|e| speed("end_rpm", e)).transpose()?;
@@ -373,8 +449,24 @@ impl PyModel {
             ..SimulationSettings::new(rpm, duration, dt)
         };
         let sys = self.system()?;
-        run(py, || whirl::analysis::simulate::simulate(&sys, &set))
+        run_reporting(py, progress, || whirl::analysis::simulate::simulate(&sys, &set))
     }
+}
+
+/// The interference fits of a fit file over `speeds_rpm` (SI results): pressure, contact loss,
+/// stresses, and the interference that gives `fit_target` m of it at rest when given.
+#[pyfunction]
+#[pyo3(signature = (path, speeds_rpm, fit_target = None, stress_rpm = 0.0))]
+fn fit<'py>(py: Python<'py>, path: PathBuf, speeds_rpm: Vec<f64>, fit_target: Option<f64>, stress_rpm: f64) -> PyResult<Bound<'py, PyAny>> {
+    let (fm, _, _) = whirl::io::fit_file::load_fit(&path).map_err(py_err)?;
+    for &s in &speeds_rpm {
+        speed("speeds_rpm", s)?;
+    }
+    let stress_rpm = speed("stress_rpm", stress_rpm)?;
+    if let Some(t) = fit_target.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(py_err(format!("fit_target = {t}: must be a finite interference ≥ 0 m")));
+    }
+    run(py, move || whirl::fit::report(&fm, &speeds_rpm, fit_target, stress_rpm))
 }
 
 /// The model of a model file.
@@ -392,6 +484,7 @@ fn _whirl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     whirl::parallel::use_own_pools();
     m.add_class::<PyModel>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add("WhirlError", m.py().get_type::<WhirlError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -269,7 +269,7 @@ def _same(py, cli, path="result"):
         assert py == cli, f"{path}: {py!r} against {cli!r}"
 
 
-@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle"])
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit"])
 def test_every_result_equals_the_command_line_json(case):
     exe = os.path.join(ROOT, "target", "release", "whirl")
     if not os.path.exists(exe):
@@ -277,18 +277,22 @@ def test_every_result_equals_the_command_line_json(case):
     jeff = os.path.join(ROOT, "examples", "jafri", "single_disk_tight.toml")
     m, j = whirl.load(EXAMPLE), whirl.load(jeff)
     coulomb = os.path.join(ROOT, "examples", "friction", "coulomb_tilting_disk.toml")
+    fit_file = os.path.join(ROOT, "examples", "fit", "single_disk_loose.toml")
     runs = {
-        "free_free": (m.free_free(0.0, n=4), ["free-free", EXAMPLE, "--modes", "4"]),
-        "critical_map": (m.critical_map(points=9, modes=3), ["critical-map", EXAMPLE, "--points", "9", "--modes", "3"]),
-        "limit_cycle": (whirl.load(coulomb).limit_cycle(12000.0), ["limit-cycle", coulomb, "--speed", "12000"]),
-        "modes": (m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
-        "threshold": (j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),
-        "response": (m.response([(3, 1e-4, 30.0)], np.arange(0.0, 4001.0, 200.0), probes=[3, 5]),
+        "level1": (lambda: m.level1(4000.0, [(3, 1.5e6, 0.3, 0.02, 1.4, "centrifugal")]), ["level1", EXAMPLE, "--speed", "4000", "--stage", "3:1500:0.3:0.02:1.4"]),
+        "fit": (lambda: whirl.fit(fit_file, np.arange(0.0, 15001.0, 1000.0)), ["fit", fit_file, "--speeds", "0:15000:1000"]),
+        "free_free": (lambda: m.free_free(0.0, n=4), ["free-free", EXAMPLE, "--modes", "4"]),
+        "critical_map": (lambda: m.critical_map(points=9, modes=3), ["critical-map", EXAMPLE, "--points", "9", "--modes", "3"]),
+        "limit_cycle": (lambda: whirl.load(coulomb).limit_cycle(12000.0), ["limit-cycle", coulomb, "--speed", "12000"]),
+        "modes": (lambda: m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
+        "threshold": (lambda: j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),
+        "response": (lambda: m.response([(3, 1e-4, 30.0)], np.arange(0.0, 4001.0, 200.0), probes=[3, 5]),
                      ["response", EXAMPLE, "--unbalance", "3:1e-4:30", "--speeds", "0:4000:200", "--probes", "3,5"]),
-        "simulate": (m.simulate(4000.0, 0.05, 1e-4, unbalance=[(3, 1e-4, 0.0)], probes=[3, 5]),
+        "simulate": (lambda: m.simulate(4000.0, 0.05, 1e-4, unbalance=[(3, 1e-4, 0.0)], probes=[3, 5]),
                      ["simulate", EXAMPLE, "--speed", "4000", "--duration", "0.05", "--dt", "1e-4", "--unbalance", "3:1e-4:0", "--probes", "3,5"]),
     }
-    py, args = runs[case]
+    make, args = runs[case]
+    py = make()
     if args is None:
         # the changed model as a file, through the command line
         import tempfile
@@ -302,3 +306,15 @@ def test_every_result_equals_the_command_line_json(case):
     else:
         cli = json.loads(subprocess.run([exe, *args, "--json"], capture_output=True, check=True).stdout)
     _same(py.raw, cli)
+
+
+def test_progress_is_reported_and_its_exceptions_raised():
+    calls = []
+    t = jeffcott().threshold(0.0, 20000.0, progress=lambda task, done, total: calls.append((task, done, total)))
+    assert t.threshold_rpm is not None and calls and calls[-1][1] == calls[-1][2]
+
+    def fails(task, done, total):
+        raise KeyboardInterrupt("stop") if False else RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        jeffcott().campbell(np.linspace(0.0, 6000.0, 61), modes=2, progress=fails)

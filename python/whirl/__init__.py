@@ -23,7 +23,7 @@ import numpy as np
 from . import _whirl
 from ._whirl import WhirlError
 
-__all__ = ["Model", "load", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
+__all__ = ["Model", "load", "fit", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
 __version__ = _whirl.__version__
 
 
@@ -267,13 +267,21 @@ class Model:
         """The modes at ``speed_rpm``, the ``n`` lowest (all when ``None``)."""
         return Modes(self._m.modes(float(speed_rpm), n))
 
-    def campbell(self, speeds_rpm: Iterable[float], modes: int = 6) -> Campbell:
-        """The Campbell diagram over increasing ``speeds_rpm``, ``modes`` modes followed."""
-        return Campbell(self._m.campbell([float(s) for s in np.asarray(list(speeds_rpm), dtype=float)], int(modes)))
+    def campbell(self, speeds_rpm: Iterable[float], modes: int = 6, progress=None) -> Campbell:
+        """The Campbell diagram over increasing ``speeds_rpm``, ``modes`` modes followed.
+        ``progress``: a callable ``(task, done, total)``, called at most every 0.1 s."""
+        return Campbell(self._m.campbell([float(s) for s in np.asarray(list(speeds_rpm), dtype=float)], int(modes), progress))
 
-    def threshold(self, lo_rpm: float, hi_rpm: float, step: float = 100.0) -> Threshold:
-        """The threshold speed of instability in ``[lo_rpm, hi_rpm]``, scanned every ``step`` rpm."""
-        return Threshold(self._m.threshold(float(lo_rpm), float(hi_rpm), float(step)))
+    def threshold(self, lo_rpm: float, hi_rpm: float, step: float = 100.0, progress=None) -> Threshold:
+        """The threshold speed of instability in ``[lo_rpm, hi_rpm]``, scanned every ``step`` rpm.
+        ``progress``: a callable ``(task, done, total)``, called at most every 0.1 s."""
+        return Threshold(self._m.threshold(float(lo_rpm), float(hi_rpm), float(step), progress))
+
+    def level1(self, speed_rpm: float, stages) -> Result:
+        """The API 617 Level I screen at ``speed_rpm`` for ``stages``, each
+        ``(station, power W, diameter m, height m, density ratio, "centrifugal" | "axial")``."""
+        st = [(int(a), float(p), float(d), float(h), float(r), str(k)) for a, p, d, h, r, k in stages]
+        return Result(self._m.level1(float(speed_rpm), st))
 
     def free_free(self, speed_rpm: float = 0.0, n: Optional[int] = None) -> Modes:
         """The free-free modes (ground connections and non-rotating shafts removed)."""
@@ -301,7 +309,8 @@ class Model:
 
     def simulate(self, speed_rpm: float, duration: float, dt: float = 1e-4, *, end_rpm: Optional[float] = None,
                  unbalance=(), initial=(), initial_velocity=(), probes: Iterable[int] = (), gravity: bool = False,
-                 tolerance: float = 1e-6, method: str = "auto", rho_inf: float = 0.8, band_hz: Optional[float] = None) -> Simulation:
+                 tolerance: float = 1e-6, method: str = "auto", rho_inf: float = 0.8, band_hz: Optional[float] = None,
+                 progress=None) -> Simulation:
         """A time history of ``duration`` s from ``speed_rpm`` (to ``end_rpm`` for a run-up or
         coast-down), sampled every ``dt`` s. ``unbalance``: ``(station, kg·m, deg)``; ``initial`` and
         ``initial_velocity``: ``(station, dof, value)``, dof 0 x, 1 y, 2 θx, 3 θy; ``method``:
@@ -312,7 +321,7 @@ class Model:
             initial=[(int(s), int(d), float(v)) for s, d, v in initial],
             initial_velocity=[(int(s), int(d), float(v)) for s, d, v in initial_velocity],
             probes=[int(p) for p in probes], gravity=bool(gravity), tolerance=float(tolerance), method=str(method),
-            rho_inf=float(rho_inf), band_hz=None if band_hz is None else float(band_hz)))
+            rho_inf=float(rho_inf), band_hz=None if band_hz is None else float(band_hz), progress=progress))
 
     def __getstate__(self):
         return (self._m.text, self._m.path)
@@ -322,6 +331,12 @@ class Model:
 
     def __repr__(self) -> str:
         return repr(self._m)
+
+
+def fit(path, speeds_rpm: Iterable[float] = range(0, 15001, 1000), fit_target: Optional[float] = None, stress_rpm: float = 0.0) -> Result:
+    """The interference fits of a fit file (TOML) over ``speeds_rpm``: pressure, contact loss and
+    stresses (SI), and the interference giving ``fit_target`` m at rest when given."""
+    return Result(_whirl.fit(str(path), [float(s) for s in speeds_rpm], fit_target, float(stress_rpm)))
 
 
 def load(path) -> Model:
