@@ -157,6 +157,10 @@ impl Model {
     pub fn check_speed(&self, rpm: f64) -> crate::Result<Vec<String>> {
         let mut warnings = Vec::new();
         for c in &self.connections {
+            let spin = crate::units::rpm_to_rad(rpm) * self.shafts[self.shaft_of_station(c.i)].spin_ratio;
+            if let Err(problem) = c.law.check(spin) {
+                return Err(crate::Error::WrongConnection { connection: c.name.clone(), problem: format!("at {rpm} rpm: {problem}") });
+            }
             for (coef, t) in c.law.tables() {
                 let cov = t.coverage(rpm);
                 if cov == Coverage::Inside {

@@ -65,6 +65,8 @@ pub(super) struct BearingIn {
     speeds_rpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
     interpolation: Option<S<String>>,
+    /// a plain journal bearing computed from its geometry, instead of coefficients
+    journal: Option<S<JournalIn>>,
     kxx: Option<S<Coef>>,
     kxy: Option<S<Coef>>,
     kyx: Option<S<Coef>>,
@@ -73,6 +75,20 @@ pub(super) struct BearingIn {
     cxy: Option<S<Coef>>,
     cyx: Option<S<Coef>>,
     cyy: Option<S<Coef>>,
+}
+
+/// `[bearing.journal]`: a plain journal bearing from its geometry ([`crate::model::law::ShortJournal`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct JournalIn {
+    model: Option<S<String>>,
+    diameter: S<f64>,
+    length: S<f64>,
+    radial_clearance: S<f64>,
+    /// dynamic viscosity: Pa·s, or reyn (lbf·s/in², a stress times seconds) in US units
+    viscosity: S<f64>,
+    load: S<f64>,
+    load_angle_deg: Option<S<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -224,6 +240,10 @@ impl Reader<'_> {
                 return self.err(b.span(), "a bearing needs stations = [i, j] (j = 0: ground), or z = the axial position of the station it holds to ground");
             }
         };
+        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Bearing, n)?;
+        if let Some(jn) = &r.journal {
+            return self.journal_bearing(r, jn, &name, i, j);
+        }
         let sp = self.speeds(&r.speeds_rpm)?;
         let shape = self.table_shape(&r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
@@ -252,10 +272,43 @@ impl Reader<'_> {
                 _ => {}
             }
         }
-        let name = self.conn_name(&r.name, &r.id, ConnectionKind::Bearing, n)?;
         let mut c = Connection::new(&name, ConnectionKind::Bearing, i, j, law);
         c.extrapolation = self.extrapolation(&r.extrapolate)?;
         Ok(c)
+    }
+
+    /// A `[[bearing]]` with a `[bearing.journal]` table: no coefficients of its own.
+    fn journal_bearing(&self, r: &BearingIn, jn: &S<JournalIn>, name: &str, i: usize, j: usize) -> Result<Connection, InputError> {
+        let given = [&r.kxx, &r.kxy, &r.kyx, &r.kyy, &r.cxx, &r.cxy, &r.cyx, &r.cyy].iter().any(|c| c.is_some());
+        if given || r.speeds_rpm.is_some() || r.interpolation.is_some() || r.extrapolate.is_some() {
+            return self.err(jn.span(), "a bearing with a [bearing.journal] table computes its coefficients at every speed; leave out kxx … cyy, speeds_rpm, interpolation and extrapolate");
+        }
+        let jr = jn.get_ref();
+        match jr.model.as_ref().map(|m| m.get_ref().as_str()) {
+            None | Some("short") => {}
+            Some("finite") => {
+                return self.err(jr.model.as_ref().unwrap().span(), "model = \"finite\" (the Reynolds equation on the whole film) is not available yet; use model = \"short\" (the short-bearing theory, for L/D up to about 0.5)");
+            }
+            Some(o) => return self.err(jr.model.as_ref().unwrap().span(), format!("model = \"{o}\": valid values are \"short\"")),
+        }
+        let f = self.f();
+        let diameter = f.positive(&jr.diameter, "diameter", Q::Length)?;
+        let length = f.positive(&jr.length, "length", Q::Length)?;
+        let clearance = f.positive(&jr.radial_clearance, "radial_clearance", Q::Length)?;
+        if clearance >= 0.05 * diameter {
+            return self.err(
+                jr.radial_clearance.span(),
+                "radial_clearance must be a small fraction of the diameter (below 5 %; journal bearings run at 0.05 % to 0.3 %)",
+            );
+        }
+        let viscosity = f.positive(&jr.viscosity, "viscosity", Q::Stress)?;
+        let load = f.positive(&jr.load, "load", Q::Force)?;
+        let angle = match &jr.load_angle_deg {
+            Some(a) if a.get_ref().is_finite() => a.get_ref().to_radians(),
+            Some(a) => return self.err(a.span(), "load_angle_deg must be finite (degrees from x towards y; −90 is downward)"),
+            None => -std::f64::consts::FRAC_PI_2,
+        };
+        Ok(Connection::new(name, ConnectionKind::Bearing, i, j, crate::model::law::ShortJournal::new(diameter, length, clearance, viscosity, load, angle)))
     }
 
     pub(super) fn build_support(&mut self, s: &S<SupportIn>, n: usize) -> Result<Connection, InputError> {

@@ -27,6 +27,7 @@ use super::table::SpeedTable;
 
 mod coulomb;
 mod hysteretic;
+mod journal;
 mod slip_moment;
 mod stick_slip;
 mod tabulated;
@@ -34,6 +35,7 @@ mod viscous;
 
 pub use coulomb::CoulombInterface;
 pub use hysteretic::{HystereticInterface, slip_rate};
+pub use journal::{JournalState, ShortJournal};
 pub use slip_moment::SlipMoment;
 pub use stick_slip::StickSlipInterface;
 pub use tabulated::Tabulated;
@@ -192,6 +194,13 @@ pub trait ConnectionLaw: Debug + Send + Sync {
     /// check of a speed range against the tables' extrapolation policy.
     fn tables(&self) -> Vec<(String, &SpeedTable)> {
         Vec::new()
+    }
+
+    /// Whether the law can be evaluated with its journal (station i's shaft) turning at `spin`
+    /// rad/s, and if not why (a fluid-film bearing has no equilibrium at rest); the default
+    /// has no such limit.
+    fn check(&self, _spin: f64) -> Result<(), String> {
+        Ok(())
     }
 
     /// Whether the law depends on the amplitude of the motion (friction), so that a linear

@@ -1,0 +1,80 @@
+//! Plain journal bearings from their geometry in the analyses: the oil-whip threshold of a rigid
+//! symmetric rotor on two short bearings against its closed-form stability boundary.
+//!
+//! A rigid rotor of mass M on two equal bearings, each carrying W = M g / 2, whirls in
+//! translation as `(M/2) q̈ + C q̇ + K q = 0` per bearing. With the bearing's K and C at the speed
+//! (the short-bearing film at its equilibrium), the system is on the edge of stability when
+//! `M/2 = K_eq / ν²` (Lund; Childs 1993, §3; Friswell et al. 2010, §5.5):
+//! `K_eq = (kxx cyy + kyy cxx − kxy cyx − kyx cxy)/(cxx + cyy)`,
+//! `ν² = ((K_eq − kxx)(K_eq − kyy) − kxy kyx)/(cxx cyy − cxy cyx)`, ν the whirl frequency there.
+//! Solved here by bisection on the speed with the bearing law's own coefficients, independently
+//! of whirl's eigen-solver and threshold search.
+
+use whirl::analysis::threshold::{ThresholdSettings, threshold};
+use whirl::assembly::System;
+use whirl::model::law::ShortJournal;
+
+const MASS: f64 = 50.0;
+const G: f64 = 9.80665;
+
+fn model_text() -> String {
+    let w = MASS * G / 2.0;
+    let bearing = |st: usize| {
+        format!(
+            "[[bearing]]\nname = \"b{st}\"\nstations = [{st}, 0]\n[bearing.journal]\nmodel = \"short\"\ndiameter = 0.05\nlength = 0.02\nradial_clearance = 5e-5\nviscosity = 0.02\nload = {w}\n"
+        )
+    };
+    // a massless, nearly rigid shaft (E = 1e18 Pa: its flexibility moves the threshold by 1e-8) carrying the rotor's mass at mid-span
+    format!(
+        "units = \"si\"\n[[material]]\nname = \"rigid\"\ndensity = 0.0\ne = 1e18\nnu = 0.3\n[[shaft]]\nname = \"rotor\"\n  [[shaft.element]]\n  length = 0.2\n  od = 0.05\n  material = \"rigid\"\n  repeat = 2\n[[disk]]\nstation = 2\nmass = {MASS}\n{}\n{}",
+        bearing(1),
+        bearing(3)
+    )
+}
+
+/// `M/2 − K_eq/ν²` at journal speed ω: negative below the threshold (stable), positive above.
+fn margin(b: &ShortJournal, omega: f64) -> f64 {
+    let s = b.state(omega).unwrap();
+    let (k, c) = (s.k, s.c);
+    let keq = (k[0][0] * c[1][1] + k[1][1] * c[0][0] - k[0][1] * c[1][0] - k[1][0] * c[0][1]) / (c[0][0] + c[1][1]);
+    let nu2 = ((keq - k[0][0]) * (keq - k[1][1]) - k[0][1] * k[1][0]) / (c[0][0] * c[1][1] - c[0][1] * c[1][0]);
+    MASS / 2.0 - keq / nu2
+}
+
+#[test]
+fn oil_whip_threshold_of_a_rigid_rotor_is_the_closed_form() {
+    let b = ShortJournal::new(0.05, 0.02, 5e-5, 0.02, MASS * G / 2.0, -std::f64::consts::FRAC_PI_2);
+    // bracket and bisect the closed-form boundary
+    let (mut lo, mut hi) = (50.0, 5000.0);
+    assert!(margin(&b, lo) < 0.0 && margin(&b, hi) > 0.0, "the boundary lies in the bracket");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if margin(&b, mid) < 0.0 { lo = mid } else { hi = mid }
+    }
+    let want_rpm = 0.5 * (lo + hi) * 30.0 / std::f64::consts::PI;
+    let m = whirl::io::model_file::parse(std::path::Path::new("rigid_rotor.toml"), &model_text()).unwrap();
+    let sys = System::new(&m).unwrap();
+    let t = threshold(&sys, &ThresholdSettings { step: 100.0, ..ThresholdSettings::new(500.0, 40000.0) }).unwrap();
+    let got = t.threshold_rpm.expect("the rotor whips within the range");
+    eprintln!("oil whip: whirl {got:.4} rpm, closed form {want_rpm:.4} rpm");
+    assert!((got - want_rpm).abs() < 1e-7 * want_rpm, "threshold {got} rpm against the closed form {want_rpm} rpm");
+    // the whip is a forward whirl near half the threshold speed (short bearings: ν/Ω below 0.5)
+    let um = t.unstable_mode.unwrap();
+    let ratio = um.frequency_cpm / got;
+    assert!(um.whirl == whirl::analysis::modes::Whirl::Forward && ratio > 0.3 && ratio < 0.55, "whirl ratio {ratio}");
+}
+
+#[test]
+fn a_journal_bearing_at_rest_is_refused_by_name() {
+    let m = whirl::io::model_file::parse(std::path::Path::new("rigid_rotor.toml"), &model_text()).unwrap();
+    let sys = System::new(&m).unwrap();
+    let e = whirl::analysis::modes::analyze(&sys, 0.0, Default::default()).unwrap_err().to_string();
+    assert!(e.contains("b1") && e.contains("at 0 rpm") && e.contains("at rest"), "{e}");
+}
+
+#[test]
+fn a_journal_table_with_coefficients_is_refused() {
+    let text = model_text().replacen("name = \"b1\"\n", "name = \"b1\"\nkxx = 1e6\n", 1);
+    let e = whirl::io::model_file::parse(std::path::Path::new("rigid_rotor.toml"), &text).unwrap_err().to_string();
+    assert!(e.contains("leave out kxx"), "{e}");
+}
