@@ -63,6 +63,9 @@ enum Cmd {
     Report(ReportArgs),
     /// Station table and a geometry plot of the model
     Geometry(GeometryArgs),
+    /// A journal bearing computed from its geometry versus speed: eccentricity, attitude,
+    /// Sommerfeld number, minimum film, peak pressure and its eight coefficients
+    Bearing(BearingArgs),
 }
 
 #[derive(Args)]
@@ -395,6 +398,19 @@ struct GeometryArgs {
     json: bool,
 }
 
+#[derive(Args)]
+struct BearingArgs {
+    model: PathBuf,
+    /// the bearing (its name or i-j)
+    #[arg(long)]
+    name: String,
+    /// speeds START:STOP:STEP, rpm (above 0: a journal bearing carries nothing at rest)
+    #[arg(long, default_value = "1000:10000:1000")]
+    speeds: String,
+    #[arg(long)]
+    json: bool,
+}
+
 fn run(cli: Cli) -> Result<(), Error> {
     use std::io::IsTerminal;
     if !cli.quiet && std::io::stderr().is_terminal() {
@@ -416,6 +432,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Level1(a) => stability::level1(a),
         Cmd::Report(a) => overview::report(a),
         Cmd::Geometry(a) => overview::geometry(a),
+        Cmd::Bearing(a) => overview::bearing(a),
     }
 }
 

@@ -32,17 +32,26 @@ fn every_example_runs_campbell_and_threshold() {
     assert!(ex.len() >= 6, "examples found: {ex:?}");
     for p in ex {
         let f = p.to_str().unwrap();
-        let c = run_json(&["campbell", f, "--speeds", "0:12000:1000", "--modes", "6", "--json"]);
-        assert_eq!(c["speeds_rpm"].as_array().unwrap().len(), 13, "{f}");
+        // journal bearings carry nothing at rest: their rotors' sweeps start at 1000 rpm
+        let journal = p.to_string_lossy().contains("/bearings/");
+        let (lo, n) = if journal { (1000.0, 12) } else { (0.0, 13) };
+        let c = run_json(&["campbell", f, "--speeds", &format!("{lo}:12000:1000"), "--modes", "6", "--json"]);
+        assert_eq!(c["speeds_rpm"].as_array().unwrap().len(), n, "{f}");
         let m0 = &c["modes"][0];
         for key in ["frequency_cpm", "log_dec", "whirl"] {
-            assert_eq!(m0[key].as_array().unwrap().len(), 13, "{f}: modes[0].{key}");
+            assert_eq!(m0[key].as_array().unwrap().len(), n, "{f}: modes[0].{key}");
         }
         assert!(c["critical_speeds_rpm"].is_array(), "{f}");
-        let t = run_json(&["threshold", f, "--range", "0:15000", "--step", "500", "--json"]);
+        if journal {
+            let b = run_json(&["bearing", f, "--name", "left", "--speeds", "1000:12000:1000", "--json"]);
+            for key in ["eccentricity", "attitude_deg", "sommerfeld", "min_film", "peak_pressure", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"] {
+                assert_eq!(b[key].as_array().unwrap().len(), 12, "{f}: bearing {key}");
+            }
+        }
+        let t = run_json(&["threshold", f, "--range", &format!("{lo}:15000"), "--step", "500", "--json"]);
         // the command line gives what the library gives
         let sys = whirl::assembly::System::new(&whirl::io::model_file::load(&p).unwrap()).unwrap();
-        let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0) };
+        let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(lo, 15000.0) };
         let lib = whirl::analysis::threshold::threshold(&sys, &set).unwrap();
         match lib.threshold_rpm {
             Some(at) => {

@@ -78,3 +78,20 @@ fn a_journal_table_with_coefficients_is_refused() {
     let e = whirl::io::model_file::parse(std::path::Path::new("rigid_rotor.toml"), &text).unwrap_err().to_string();
     assert!(e.contains("leave out kxx"), "{e}");
 }
+
+#[test]
+fn the_bearing_sweep_is_the_law_and_names_what_it_refuses() {
+    let m = whirl::io::model_file::parse(std::path::Path::new("rigid_rotor.toml"), &model_text()).unwrap();
+    let b = ShortJournal::new(0.05, 0.02, 5e-5, 0.02, MASS * G / 2.0, -std::f64::consts::FRAC_PI_2);
+    let sw = whirl::analysis::bearing::bearing_sweep(&m, "b1", &[2000.0, 8000.0]).unwrap();
+    for (k, rpm) in [2000.0f64, 8000.0].iter().enumerate() {
+        let s = b.state(rpm * std::f64::consts::PI / 30.0).unwrap();
+        assert_eq!((sw.eccentricity[k], sw.kxy[k], sw.cyy[k]), (s.eccentricity, s.k[0][1], s.c[1][1]));
+    }
+    // ε falls as the speed rises; the attitude grows towards 90°
+    assert!(sw.eccentricity[1] < sw.eccentricity[0] && sw.attitude_deg[1] > sw.attitude_deg[0] && sw.attitude_deg[1] < 90.0);
+    let e = whirl::analysis::bearing::bearing_sweep(&m, "nothing", &[2000.0]).unwrap_err().to_string();
+    assert!(e.contains("nothing"), "{e}");
+    let e = whirl::analysis::bearing::bearing_sweep(&m, "b1", &[0.0]).unwrap_err().to_string();
+    assert!(e.contains("b1") && e.contains("at rest"), "{e}");
+}

@@ -296,6 +296,16 @@ impl PyModel {
         run_reporting(py, progress, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
     }
 
+    /// A journal bearing computed from its geometry (`name`, or `i-j`) at `speeds_rpm`:
+    /// eccentricity, attitude, journal locus, Sommerfeld number, film, coefficients.
+    fn bearing<'py>(&self, py: Python<'py>, name: String, speeds_rpm: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+        for &s in &speeds_rpm {
+            speed("speeds_rpm", s)?;
+        }
+        let model = self.model.clone();
+        run(py, move || whirl::analysis::bearing::bearing_sweep(&model, &name, &speeds_rpm))
+    }
+
     /// The free-free modes at `speed_rpm` (ground connections and non-rotating shafts removed),
     /// the `n` lowest (all when `None`).
     #[pyo3(signature = (speed_rpm = 0.0, n = None))]

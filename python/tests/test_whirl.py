@@ -269,7 +269,7 @@ def _same(py, cli, path="result"):
         assert py == cli, f"{path}: {py!r} against {cli!r}"
 
 
-@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit"])
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing"])
 def test_every_result_equals_the_command_line_json(case):
     exe = os.path.join(ROOT, "target", "release", "whirl")
     if not os.path.exists(exe):
@@ -278,7 +278,9 @@ def test_every_result_equals_the_command_line_json(case):
     m, j = whirl.load(EXAMPLE), whirl.load(jeff)
     coulomb = os.path.join(ROOT, "examples", "friction", "coulomb_tilting_disk.toml")
     fit_file = os.path.join(ROOT, "examples", "fit", "single_disk_loose.toml")
+    journal = os.path.join(ROOT, "examples", "bearings", "rigid_rotor_short_bearings.toml")
     runs = {
+        "bearing": (lambda: whirl.load(journal).bearing("left", np.arange(1000.0, 20001.0, 1000.0)), ["bearing", journal, "--name", "left", "--speeds", "1000:20000:1000"]),
         "level1": (lambda: m.level1(4000.0, [(3, 1.5e6, 0.3, 0.02, 1.4, "centrifugal")]), ["level1", EXAMPLE, "--speed", "4000", "--stage", "3:1500:0.3:0.02:1.4"]),
         "fit": (lambda: whirl.fit(fit_file, np.arange(0.0, 15001.0, 1000.0)), ["fit", fit_file, "--speeds", "0:15000:1000"]),
         "free_free": (lambda: m.free_free(0.0, n=4), ["free-free", EXAMPLE, "--modes", "4"]),

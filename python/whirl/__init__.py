@@ -283,6 +283,12 @@ class Model:
         st = [(int(a), float(p), float(d), float(h), float(r), str(k)) for a, p, d, h, r, k in stages]
         return Result(self._m.level1(float(speed_rpm), st))
 
+    def bearing(self, name: str, speeds_rpm: Iterable[float]) -> Result:
+        """A journal bearing computed from its geometry versus speed: ``eccentricity``,
+        ``attitude_deg``, ``x``, ``y`` (the locus), ``sommerfeld``, ``min_film``,
+        ``peak_pressure`` and ``kxx`` … ``cyy`` (SI), arrays over ``speeds_rpm``."""
+        return Result(self._m.bearing(str(name), [float(s) for s in speeds_rpm]))
+
     def free_free(self, speed_rpm: float = 0.0, n: Optional[int] = None) -> Modes:
         """The free-free modes (ground connections and non-rotating shafts removed)."""
         return Modes(self._m.free_free(float(speed_rpm), n))

@@ -4,6 +4,7 @@
 //! modes ([`free_free`]), limit cycles of friction interfaces ([`limit_cycle`]); [`sweep`] runs speeds in parallel. Each returns a result struct in SI
 //! (speeds in rpm, frequencies in Hz and cpm) that [`crate::output`] shows in the model's units.
 
+pub mod bearing;
 pub mod campbell;
 pub mod critical_map;
 pub mod deflection;

@@ -9,7 +9,7 @@ use whirl::output::{svg as plot, table as report};
 
 use super::args::{grid, unbalances};
 use super::output::{emit, load, svg_out};
-use crate::{GeometryArgs, ReportArgs};
+use crate::{BearingArgs, GeometryArgs, ReportArgs};
 
 pub fn report(a: ReportArgs) -> Result<(), Error> {
     let ReportArgs { model, out, speeds, unbalance, fit } = a;
@@ -29,6 +29,14 @@ pub fn report(a: ReportArgs) -> Result<(), Error> {
     write_atomic(&path, &page)?;
     eprintln!("wrote {}", path.display());
     Ok(())
+}
+
+pub fn bearing(a: BearingArgs) -> Result<(), Error> {
+    let BearingArgs { model, name, speeds, json } = a;
+    let sp = grid(&speeds)?;
+    let m = load(&model)?;
+    let b = whirl::analysis::bearing::bearing_sweep(&m, &name, &sp)?;
+    emit(json, &model, m.units, &b, || report::bearing_table(&b, m.units))
 }
 
 pub fn geometry(a: GeometryArgs) -> Result<(), Error> {

@@ -472,3 +472,38 @@ pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::uni
     }
     o
 }
+
+/// A fluid-film bearing versus speed ([`crate::analysis::bearing::BearingSweep`]), in the model's
+/// units.
+pub fn bearing_table(b: &crate::analysis::bearing::BearingSweep, u: UnitSystem) -> String {
+    let mut o = String::new();
+    let (l, k, c) = (u.label(Quantity::Length), u.label(Quantity::Stiffness), u.label(Quantity::Damping));
+    let _ = writeln!(o, "bearing '{}': film equilibrium and coefficients (K in {k}, C in {c}, film in {l})", b.bearing);
+    let _ = writeln!(
+        o,
+        "{:>9} {:>7} {:>8} {:>9} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+        "rpm", "ε", "att deg", "S", "min film", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"
+    );
+    for i in 0..b.speeds_rpm.len() {
+        let kk = |v: &[f64]| u.from_si(Quantity::Stiffness, v[i]);
+        let cc = |v: &[f64]| u.from_si(Quantity::Damping, v[i]);
+        let _ = writeln!(
+            o,
+            "{:>9.1} {:>7.4} {:>8.2} {:>9.4} {:>10.3e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e}",
+            b.speeds_rpm[i],
+            b.eccentricity[i],
+            b.attitude_deg[i],
+            b.sommerfeld[i],
+            u.from_si(Quantity::Length, b.min_film[i]),
+            kk(&b.kxx),
+            kk(&b.kxy),
+            kk(&b.kyx),
+            kk(&b.kyy),
+            cc(&b.cxx),
+            cc(&b.cxy),
+            cc(&b.cyx),
+            cc(&b.cyy)
+        );
+    }
+    o
+}

@@ -275,6 +275,10 @@ impl ConnectionLaw for ShortJournal {
     fn check(&self, spin: f64) -> Result<(), String> {
         self.state(spin).map(|_| ())
     }
+
+    fn film_state(&self, spin: f64) -> Option<Result<JournalState, String>> {
+        Some(self.state(spin))
+    }
 }
 
 #[cfg(test)]

@@ -203,6 +203,13 @@ pub trait ConnectionLaw: Debug + Send + Sync {
         Ok(())
     }
 
+    /// The fluid film's state at journal speed `spin` (rad/s) for a law computed from a
+    /// bearing's geometry (eccentricity, attitude, coefficients), or why there is none; `None`
+    /// for a law without a film.
+    fn film_state(&self, _spin: f64) -> Option<Result<JournalState, String>> {
+        None
+    }
+
     /// Whether the law depends on the amplitude of the motion (friction), so that a linear
     /// analysis needs an amplitude ([`LinearContext::amplitude`]) to linearize it.
     fn amplitude_dependent(&self) -> bool {
