@@ -409,6 +409,9 @@ struct BearingArgs {
     speeds: String,
     #[arg(long)]
     json: bool,
+    /// the coefficients and the journal locus
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 fn run(cli: Cli) -> Result<(), Error> {

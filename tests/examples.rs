@@ -47,6 +47,12 @@ fn every_example_runs_campbell_and_threshold() {
             for key in ["eccentricity", "attitude_deg", "sommerfeld", "min_film", "peak_pressure", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"] {
                 assert_eq!(b[key].as_array().unwrap().len(), 12, "{f}: bearing {key}");
             }
+            let dir = common::Scratch::new("bearing-svg");
+            let svg = dir.join("bearing.svg");
+            let out = common::whirl(&["bearing", f, "--name", "left", "--speeds", "1000:12000:1000", "--svg", svg.to_str().unwrap()]);
+            assert!(out.status.success(), "{}", common::stderr(&out));
+            let text = std::fs::read_to_string(&svg).unwrap();
+            assert!(text.starts_with("<svg") && text.contains("journal locus") && text.contains("kxy"), "{f}: bearing svg");
         }
         let t = run_json(&["threshold", f, "--range", &format!("{lo}:15000"), "--step", "500", "--json"]);
         // the command line gives what the library gives

@@ -11,6 +11,8 @@ use crate::Model;
 pub struct BearingSweep {
     /// the bearing's name
     pub bearing: String,
+    /// its radial clearance, m
+    pub radial_clearance: f64,
     /// the speeds, rpm
     pub speeds_rpm: Vec<f64>,
     /// eccentricity ratio ε
@@ -54,6 +56,7 @@ pub fn bearing_sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Re
     let spin_ratio = model.shafts[model.shaft_of_station(c.i)].spin_ratio;
     let mut out = BearingSweep {
         bearing: c.name.clone(),
+        radial_clearance: f64::NAN,
         speeds_rpm: speeds_rpm.to_vec(),
         eccentricity: Vec::new(),
         attitude_deg: Vec::new(),
@@ -83,6 +86,8 @@ pub fn bearing_sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Re
             Some(Err(problem)) => return Err(crate::Error::WrongConnection { connection: c.name.clone(), problem: format!("at {rpm} rpm: {problem}") }),
             Some(Ok(s)) => s,
         };
+        // c = h_min / (1 − ε), as the film defines them
+        out.radial_clearance = s.min_film / (1.0 - s.eccentricity);
         out.eccentricity.push(s.eccentricity);
         out.attitude_deg.push(s.attitude.to_degrees());
         out.x.push(s.position[0]);

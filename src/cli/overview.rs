@@ -32,11 +32,13 @@ pub fn report(a: ReportArgs) -> Result<(), Error> {
 }
 
 pub fn bearing(a: BearingArgs) -> Result<(), Error> {
-    let BearingArgs { model, name, speeds, json } = a;
+    let BearingArgs { model, name, speeds, json, svg } = a;
     let sp = grid(&speeds)?;
     let m = load(&model)?;
     let b = whirl::analysis::bearing::bearing_sweep(&m, &name, &sp)?;
-    emit(json, &model, m.units, &b, || report::bearing_table(&b, m.units))
+    emit(json, &model, m.units, &b, || report::bearing_table(&b, m.units))?;
+    let title = if m.title.is_empty() { model.display().to_string() } else { m.title.clone() };
+    svg_out(&svg, || plot::bearing_svg(&b, m.units, &title))
 }
 
 pub fn geometry(a: GeometryArgs) -> Result<(), Error> {

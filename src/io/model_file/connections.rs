@@ -285,7 +285,10 @@ impl Reader<'_> {
         }
         let jr = jn.get_ref();
         match jr.model.as_ref().map(|m| m.get_ref().as_str()) {
-            None | Some("short") => {}
+            Some("short") => {}
+            None => {
+                return self.err(jn.span(), "a [bearing.journal] table needs model = \"short\" (the short-bearing theory, for L/D up to about 0.5; the finite-length solution of the Reynolds equation is not available yet)");
+            }
             Some("finite") => {
                 return self.err(jr.model.as_ref().unwrap().span(), "model = \"finite\" (the Reynolds equation on the whole film) is not available yet; use model = \"short\" (the short-bearing theory, for L/D up to about 0.5)");
             }

@@ -8,6 +8,7 @@
 //! orbits, deflected shape), `time` (simulation traces and orbits, spectra, waterfall), `fit`
 //! (fit versus speed, stresses, yield, fits compared), `model` (geometry) and `study`.
 
+mod bearing;
 mod fit;
 mod modal;
 mod model;
@@ -19,6 +20,7 @@ use std::fmt::Write as _;
 
 use crate::analysis::modes::Whirl;
 
+pub use bearing::bearing_svg;
 pub use fit::{fit_compare_svg, fit_stress_svg, fit_svg, fit_yield_svg};
 pub use modal::{campbell_svg, critical_map_svg, level1_svg, mode_shape_svg, stability_svg};
 pub use model::geometry_svg;

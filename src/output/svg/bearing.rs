@@ -1,0 +1,62 @@
+//! A journal bearing versus speed: its coefficients and the journal's locus.
+
+use super::{Chart, PALETTE, grid};
+use crate::analysis::bearing::BearingSweep;
+use crate::units::{Quantity, UnitSystem};
+
+/// `lo..hi` of the values, widened when flat.
+fn span(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).abs().max(hi.abs().max(lo.abs()) * 1e-3).max(1e-300);
+    (lo - pad, hi + pad)
+}
+
+/// One chart of four coefficients against speed.
+fn coefficients(b: &BearingSweep, title: &str, ylabel: &str, rows: [(&str, &[f64]); 4], f: impl Fn(f64) -> f64) -> Chart {
+    let (lo, hi) = (b.speeds_rpm.first().copied().unwrap_or(0.0), b.speeds_rpm.last().copied().unwrap_or(1.0));
+    let hi = if hi > lo { hi } else { lo + 1.0 };
+    let y = span(rows.iter().flat_map(|(_, v)| v.iter().map(|x| f(*x))));
+    let mut c = Chart::new(title, "speed (rpm)", ylabel, (lo, hi), y, false);
+    for (k, (name, v)) in rows.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = b.speeds_rpm.iter().zip(v.iter()).map(|(s, x)| (*s, f(*x))).collect();
+        c.svg.polyline(&c.clip(&pts), PALETTE[k], 1.6, None);
+        c.svg.text(c.px(hi) - 8.0, c.py(y.1) + 18.0 + 16.0 * k as f64, name, 12.0, "end", PALETTE[k]);
+    }
+    c
+}
+
+/// The bearing's stiffness and damping against speed and the journal's locus in its clearance
+/// (x/c, y/c), in the model's units.
+pub fn bearing_svg(b: &BearingSweep, u: UnitSystem, title: &str) -> String {
+    let clearance = b.radial_clearance;
+    let ks = coefficients(
+        b,
+        &format!("{title}: bearing '{}' stiffness", b.bearing),
+        &format!("stiffness ({})", u.label(Quantity::Stiffness)),
+        [("kxx", &b.kxx), ("kxy", &b.kxy), ("kyx", &b.kyx), ("kyy", &b.kyy)],
+        |x| u.from_si(Quantity::Stiffness, x),
+    );
+    let cs = coefficients(
+        b,
+        "damping",
+        &format!("damping ({})", u.label(Quantity::Damping)),
+        [("cxx", &b.cxx), ("cxy", &b.cxy), ("cyx", &b.cyx), ("cyy", &b.cyy)],
+        |x| u.from_si(Quantity::Damping, x),
+    );
+    let mut locus = Chart::new("journal locus in the clearance (ε = 1 on the circle)", "x / c", "y / c", (-1.1, 1.1), (-1.1, 1.1), false);
+    let circle: Vec<(f64, f64)> = (0..=180).map(|i| (i as f64 * std::f64::consts::PI / 90.0).sin_cos()).map(|(s, c)| (c, s)).collect();
+    locus.svg.polyline(&locus.clip(&circle), "#888888", 1.0, None);
+    let pts: Vec<(f64, f64)> = b.x.iter().zip(&b.y).map(|(x, y)| (x / clearance, y / clearance)).collect();
+    locus.svg.polyline(&locus.clip(&pts), PALETTE[0], 1.6, None);
+    for (k, (p, s)) in pts.iter().zip(&b.speeds_rpm).enumerate() {
+        if k == 0 || k + 1 == pts.len() {
+            let (x, y) = (locus.px(p.0), locus.py(p.1));
+            locus.svg.circle(x, y, 3.0, PALETTE[0], "none");
+            locus.svg.text(x + 6.0, y, &format!("{s:.0} rpm"), 11.0, "start", "black");
+        }
+    }
+    grid(vec![ks, cs, locus], 1)
+}
