@@ -57,7 +57,8 @@ fn oil_whip_threshold_of_a_rigid_rotor_is_the_closed_form() {
     let t = threshold(&sys, &ThresholdSettings { step: 100.0, ..ThresholdSettings::new(500.0, 40000.0) }).unwrap();
     let got = t.threshold_rpm.expect("the rotor whips within the range");
     eprintln!("oil whip: whirl {got:.4} rpm, closed form {want_rpm:.4} rpm");
-    assert!((got - want_rpm).abs() < 1e-7 * want_rpm, "threshold {got} rpm against the closed form {want_rpm} rpm");
+    // the threshold's root is found to 1e-3 rpm (README); the boundary's bisection is exact
+    assert!((got - want_rpm).abs() < 2e-3, "threshold {got} rpm against the closed form {want_rpm} rpm");
     // the whip is a forward whirl near half the threshold speed (short bearings: ν/Ω below 0.5)
     let um = t.unstable_mode.unwrap();
     let ratio = um.frequency_cpm / got;

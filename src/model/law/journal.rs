@@ -95,6 +95,12 @@ fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 const PANELS: usize = 16;
 const POINTS: usize = 24;
 
+/// The Gauss–Legendre rule of [`POINTS`] points, computed once.
+fn rule() -> &'static [(f64, f64)] {
+    static RULE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| gauss_legendre(POINTS))
+}
+
 impl ShortJournal {
     /// A bearing of the given geometry, oil and load (SI; `load_angle` in rad).
     pub fn new(diameter: f64, length: f64, clearance: f64, viscosity: f64, load: f64, load_angle: f64) -> ShortJournal {
@@ -110,11 +116,11 @@ impl ShortJournal {
         let psi = b.atan2(a);
         let start = std::f64::consts::PI - psi;
         let width = std::f64::consts::PI / PANELS as f64;
-        let gl = gauss_legendre(POINTS);
+        let gl = rule();
         let mut f = [0.0; 2];
         for p in 0..PANELS {
             let mid = start + (p as f64 + 0.5) * width;
-            for &(t, w) in &gl {
+            for &(t, w) in gl {
                 let al = mid + 0.5 * width * t;
                 let (s, co) = al.sin_cos();
                 let h = c - q[0] * co - q[1] * s;
@@ -158,9 +164,11 @@ impl ShortJournal {
             let f = self.film_force(q, [0.0, 0.0], omega);
             [f[0] - target[0], f[1] - target[1]]
         };
-        // start on the load line at half the clearance; Newton with a finite-difference Jacobian,
-        // each step cut back to stay inside the admissible eccentricity
-        let mut q = [0.5 * c * ux, 0.5 * c * uy];
+        // start from the short bearing's closed-form equilibrium (Friswell et al. 2010, §5.5.2:
+        // W = μ|ω|RL³/(4c²) ε √(16ε² + π²(1−ε²)) / (1−ε²)², tan φ = π√(1−ε²)/(4ε)), then
+        // Newton's method on the integrated film with a finite-difference Jacobian, each step cut
+        // back to stay inside the clearance
+        let mut q = self.closed_form_start(omega, [ux, uy]);
         let mut converged = false;
         for _ in 0..100 {
             let r0 = resid(q);
@@ -229,13 +237,33 @@ impl ShortJournal {
         Ok(JournalState { omega, eccentricity: eps, attitude, position: q, sommerfeld, min_film: c * (1.0 - eps), peak_pressure, k, c: cc })
     }
 
+    /// The closed-form equilibrium position (see `solve`), by bisection on ε.
+    fn closed_form_start(&self, omega: f64, u: [f64; 2]) -> [f64; 2] {
+        let (r, c, l) = (self.diameter / 2.0, self.clearance, self.length);
+        let scale = self.viscosity * omega.abs() * r * l * l * l / (4.0 * c * c);
+        let w = |e: f64| scale * e * (16.0 * e * e + std::f64::consts::PI.powi(2) * (1.0 - e * e)).sqrt() / (1.0 - e * e).powi(2);
+        let (mut lo, mut hi) = (0.0, MAX_ECCENTRICITY);
+        if w(hi) < self.load {
+            return [0.5 * c * u[0], 0.5 * c * u[1]];
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if w(mid) < self.load { lo = mid } else { hi = mid }
+        }
+        let e = 0.5 * (lo + hi);
+        let phi = (std::f64::consts::PI * (1.0 - e * e).sqrt()).atan2(4.0 * e) * omega.signum();
+        let (s, co) = phi.sin_cos();
+        // the load direction turned by φ in the direction of rotation
+        [e * c * (u[0] * co - u[1] * s), e * c * (u[0] * s + u[1] * co)]
+    }
+
     /// The largest pressure at mid-length: `p(α, 0) = (3/2) P(α) / L`, searched on the film.
     fn peak_pressure(&self, q: [f64; 2], omega: f64) -> f64 {
         let (c, mu, l) = (self.clearance, self.viscosity, self.length);
         let (a, b) = (0.5 * omega * q[0], -0.5 * omega * q[1]);
-        (0..3600)
+        (0..1440)
             .map(|i| {
-                let al = i as f64 * std::f64::consts::PI / 1800.0;
+                let al = i as f64 * std::f64::consts::PI / 720.0;
                 let (s, co) = al.sin_cos();
                 let h = c - q[0] * co - q[1] * s;
                 1.5 * (-(mu * l * l * l / (h * h * h)) * (a * s + b * co)).max(0.0) / l
