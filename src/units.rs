@@ -20,6 +20,16 @@ pub const G0: f64 = 9.806_65;
 /// The avoirdupois ounce (mass), kg.
 pub const OUNCE: f64 = 0.028_349_523_125;
 
+/// A speed an analysis accepts, rpm: finite, from 0 to [`MAX_RPM`]; `name` names it in the
+/// error (the command line's option, the Python argument).
+pub fn speed(name: &str, rpm: f64) -> crate::Result<f64> {
+    if rpm.is_finite() && (0.0..=MAX_RPM).contains(&rpm) {
+        Ok(rpm)
+    } else {
+        Err(crate::Error::invalid(name, crate::error::num(rpm), "must be a speed from 0 to 1e7 rpm"))
+    }
+}
+
 /// rpm → rad/s.
 pub fn rpm_to_rad(rpm: f64) -> f64 {
     rpm * std::f64::consts::PI / 30.0

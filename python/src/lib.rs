@@ -76,9 +76,9 @@ impl PyModel {
     }
 }
 
-/// A speed the analyses accept: finite, from 0 to 1e7 rpm.
+/// A speed the analyses accept ([`whirl::units::speed`]).
 fn speed(name: &str, v: f64) -> PyResult<f64> {
-    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(py_err(format!("{name} = {v}: must be a speed from 0 to 1e7 rpm"))) }
+    whirl::units::speed(name, v).map_err(py_err)
 }
 
 /// A TOML value from a Python value (bool, int, float, str, list, dict).

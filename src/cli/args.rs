@@ -14,7 +14,7 @@ pub fn arg_err(name: &str, value: impl std::fmt::Display, expected: impl Into<St
 
 /// A speed given on the command line: finite and ≥ 0 rpm.
 pub fn speed_arg(name: &str, v: f64) -> Result<f64, Error> {
-    if v.is_finite() && (0.0..=1e7).contains(&v) { Ok(v) } else { Err(arg_err(name, whirl::io::num(v), "must be a speed from 0 to 1e7 rpm")) }
+    whirl::units::speed(name, v)
 }
 
 /// `STATION:DOF=VALUE` with DOF one of x, y, ax, ay, the value in the model's units (length or
