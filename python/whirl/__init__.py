@@ -148,6 +148,14 @@ class Threshold(Result):
         return pd.DataFrame([row])
 
 
+def _probe(raw: Mapping[str, Any], station: int) -> Mapping[str, Any]:
+    """The record of probe `station` in a result's ``probes``."""
+    for p in raw["probes"]:
+        if p["station"] == station:
+            return p
+    raise KeyError(f"station {station} is not a probe of this result; probes: {[p['station'] for p in raw['probes']]}")
+
+
 class Response(Result):
     """An unbalance response: ``speeds_rpm`` (n,), per probe station (``probes``, a list of
     records) ``x_amplitude``, ``y_amplitude`` (zero-to-peak, m), ``x_phase_deg``,
@@ -160,10 +168,7 @@ class Response(Result):
 
     def probe(self, station: int) -> Mapping[str, Any]:
         """The record of one probe station."""
-        for p in self.raw["probes"]:
-            if p["station"] == station:
-                return p
-        raise KeyError(f"station {station} is not a probe of this response; probes: {[p['station'] for p in self.raw['probes']]}")
+        return _probe(self.raw, station)
 
     def to_frame(self):
         """One row per speed and probe station."""
@@ -197,10 +202,7 @@ class Simulation(Result):
 
     def probe(self, station: int) -> Mapping[str, Any]:
         """The record of one probe station."""
-        for p in self.raw["probes"]:
-            if p["station"] == station:
-                return p
-        raise KeyError(f"station {station} is not a probe of this run; probes: {[p['station'] for p in self.raw['probes']]}")
+        return _probe(self.raw, station)
 
     def to_frame(self):
         """One column per probe coordinate, indexed by time."""
