@@ -107,26 +107,33 @@ impl ShortJournal {
         ShortJournal { diameter, length, clearance, viscosity, load, load_angle, cache: Mutex::new(Vec::new()) }
     }
 
+    /// The film pressure integrated over the length, `P(α) = −(μL³/h³) G(α)` where it is
+    /// positive (module docs), at the angle with sine and cosine `(s, co)`, for the journal at
+    /// `q` with `(a, b)` the coefficients of `G = a sin α + b cos α`.
+    fn line_pressure(&self, q: [f64; 2], (a, b): (f64, f64), (s, co): (f64, f64)) -> f64 {
+        let (c, mu, l) = (self.clearance, self.viscosity, self.length);
+        let h = c - q[0] * co - q[1] * s;
+        (-(mu * l * l * l / (h * h * h)) * (a * s + b * co)).max(0.0)
+    }
+
+    /// `(a, b)` of `G(α) = (ω/2) ∂h/∂α + ∂h/∂t = a sin α + b cos α` at `q` moving at `v`.
+    fn squeeze_wedge(q: [f64; 2], v: [f64; 2], omega: f64) -> (f64, f64) {
+        (0.5 * omega * q[0] - v[1], -0.5 * omega * q[1] - v[0])
+    }
+
     /// The film force on the journal at `q = (x, y)` moving at `v = (ẋ, ẏ)`, turning at ω.
     pub fn film_force(&self, q: [f64; 2], v: [f64; 2], omega: f64) -> [f64; 2] {
-        let (r, c, mu, l) = (self.diameter / 2.0, self.clearance, self.viscosity, self.length);
+        let r = self.diameter / 2.0;
         // G(α) = a sin α + b cos α = g sin(α + ψ): negative on (π − ψ, 2π − ψ)
-        let a = 0.5 * omega * q[0] - v[1];
-        let b = -0.5 * omega * q[1] - v[0];
-        let psi = b.atan2(a);
-        let start = std::f64::consts::PI - psi;
+        let (a, b) = Self::squeeze_wedge(q, v, omega);
+        let start = std::f64::consts::PI - b.atan2(a);
         let width = std::f64::consts::PI / PANELS as f64;
-        let gl = rule();
         let mut f = [0.0; 2];
         for p in 0..PANELS {
             let mid = start + (p as f64 + 0.5) * width;
-            for &(t, w) in gl {
-                let al = mid + 0.5 * width * t;
-                let (s, co) = al.sin_cos();
-                let h = c - q[0] * co - q[1] * s;
-                let g = a * s + b * co;
-                let pressure = -(mu * l * l * l / (h * h * h)) * g;
-                let ww = 0.5 * width * w * r * pressure.max(0.0);
+            for &(t, w) in rule() {
+                let (s, co) = (mid + 0.5 * width * t).sin_cos();
+                let ww = 0.5 * width * w * r * self.line_pressure(q, (a, b), (s, co));
                 f[0] -= ww * co;
                 f[1] -= ww * s;
             }
@@ -259,16 +266,8 @@ impl ShortJournal {
 
     /// The largest pressure at mid-length: `p(α, 0) = (3/2) P(α) / L`, searched on the film.
     fn peak_pressure(&self, q: [f64; 2], omega: f64) -> f64 {
-        let (c, mu, l) = (self.clearance, self.viscosity, self.length);
-        let (a, b) = (0.5 * omega * q[0], -0.5 * omega * q[1]);
-        (0..1440)
-            .map(|i| {
-                let al = i as f64 * std::f64::consts::PI / 720.0;
-                let (s, co) = al.sin_cos();
-                let h = c - q[0] * co - q[1] * s;
-                1.5 * (-(mu * l * l * l / (h * h * h)) * (a * s + b * co)).max(0.0) / l
-            })
-            .fold(0.0, f64::max)
+        let ab = Self::squeeze_wedge(q, [0.0; 2], omega);
+        (0..1440).map(|i| 1.5 * self.line_pressure(q, ab, (i as f64 * std::f64::consts::PI / 720.0).sin_cos()) / self.length).fold(0.0, f64::max)
     }
 }
 
