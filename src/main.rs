@@ -44,6 +44,9 @@ enum Cmd {
     /// Calibrate an interface's moment damping (and stiffness) to a measured threshold
     /// (and unstable-mode frequency)
     Calibrate(CalibrateArgs),
+    /// An interface's moment damping from a measured modal damping (a rap test's ζ; App. B
+    /// eq. 1), to first order and exactly, or the most damping the interface can give the mode
+    ModalDamping(ModalDampingArgs),
     /// Parametric study: first critical and threshold for every case of a study file
     Study(StudyArgs),
     /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
@@ -73,6 +76,9 @@ enum Cmd {
     /// A one-degree-of-freedom K, C, M fitted to a measured frequency response (eq. D2): CSV with
     /// a frequency column and real and imaginary (or magnitude and phase) columns
     Frf(FrfArgs),
+    /// A measured run-up or coast-down: the speed from a keyphasor, each probe's 1X amplitude and
+    /// phase versus speed, the waterfall, and where a sub-synchronous whirl starts and stops
+    Runup(RunupArgs),
 }
 
 #[derive(Args)]
@@ -230,6 +236,39 @@ struct CalibrateArgs {
 }
 
 #[derive(Args)]
+struct ModalDampingArgs {
+    model: PathBuf,
+    /// the interface(s): ids, or stations as i-j, comma separated
+    #[arg(long)]
+    connection: String,
+    /// the measured (damped) frequency of the mode, Hz: the model's mode nearest it is the one
+    #[arg(long)]
+    frequency: f64,
+    /// the measured damping ratio (or --log-dec)
+    #[arg(long)]
+    damping_ratio: Option<f64>,
+    /// the measured logarithmic decrement (or --damping-ratio)
+    #[arg(long)]
+    log_dec: Option<f64>,
+    /// the speed of the test, rpm
+    #[arg(long, default_value_t = 0.0)]
+    speed: f64,
+    /// the rotor hung free-free, as in a rap test: ground connections and non-rotating shafts removed
+    #[arg(long)]
+    free_free: bool,
+    /// bounds of the moment damping searched, in the model's units
+    #[arg(long, default_value_t = 1e-2)]
+    c_min: f64,
+    #[arg(long, default_value_t = 1e8)]
+    c_max: f64,
+    #[arg(long)]
+    json: bool,
+    /// the mode's damping ratio against the moment damping, with the measured value, SVG
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Args)]
 struct StudyArgs {
     base: PathBuf,
     study: PathBuf,
@@ -307,6 +346,10 @@ struct SimulateArgs {
     /// waterfall of the first probe's x over the run (for a run-up or coast-down), SVG
     #[arg(long)]
     waterfall_svg: Option<PathBuf>,
+    /// the run as test data, CSV: time, speed (rpm), a keyphasor, and each probe's x and y (µm or
+    /// mils), as `whirl decay` and `whirl runup` read it
+    #[arg(long)]
+    csv: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -452,6 +495,43 @@ struct FrfArgs {
 }
 
 #[derive(Args)]
+struct RunupArgs {
+    /// the test-data file: a header row, `time` (s) first, then the keyphasor and the probes
+    data: PathBuf,
+    /// the once-per-revolution keyphasor signal
+    #[arg(long)]
+    keyphasor: String,
+    /// the probe signals A,B,… (two probes 90° apart, B ahead of A in the direction of rotation,
+    /// also give the whirl's direction)
+    #[arg(long)]
+    probes: String,
+    /// revolutions per 1X point
+    #[arg(long, default_value_t = 4)]
+    revolutions: usize,
+    /// waterfall lines
+    #[arg(long, default_value_t = 60)]
+    lines: usize,
+    /// the spectra's frequency resolution, Hz [default: segments an eighth of the record long]
+    #[arg(long)]
+    resolution: Option<f64>,
+    /// the sub-synchronous band's top, a fraction of the running speed
+    #[arg(long, default_value_t = 0.95)]
+    max_ratio: f64,
+    /// the smallest sub-synchronous amplitude that counts, in the probes' unit
+    #[arg(long, default_value_t = 0.0)]
+    min_amplitude: f64,
+    /// the probes' unit, for the table and the plot (e.g. mils, µm, V)
+    #[arg(long, default_value = "")]
+    unit: String,
+    #[arg(long)]
+    json: bool,
+    /// Bode plot of the probes' 1X and the waterfall of the first probe with the tracked
+    /// sub-synchronous component, SVG
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Args)]
 struct BearingArgs {
     model: PathBuf,
     /// the bearing (its name or i-j)
@@ -491,6 +571,8 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Bearing(a) => overview::bearing(a),
         Cmd::Decay(a) => test_data::decay(a),
         Cmd::Frf(a) => test_data::frf(a),
+        Cmd::Runup(a) => test_data::runup(a),
+        Cmd::ModalDamping(a) => stability::modal_damping(a),
     }
 }
 

@@ -9,11 +9,7 @@ use whirl::analysis::decay::{DecayMode, decay, decay_mode};
 /// plus `noise` times a Gaussian sequence of its own (Box–Muller on a fixed linear congruential
 /// generator, so the test is reproducible).
 fn record(modes: &[(f64, f64, f64)], fs: f64, t_end: f64, noise: f64) -> Vec<f64> {
-    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut uniform = move || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
+    let mut gauss = common::gaussian(0x2545_f491_4f6c_dd1d);
     let n = (t_end * fs) as usize;
     (0..n)
         .map(|i| {
@@ -26,8 +22,7 @@ fn record(modes: &[(f64, f64, f64)], fs: f64, t_end: f64, noise: f64) -> Vec<f64
                     a * (-z * wn * t).exp() * (wd * t).cos()
                 })
                 .sum();
-            let g = (-2.0 * uniform().ln()).sqrt() * (2.0 * std::f64::consts::PI * uniform()).cos();
-            clean + noise * g
+            clean + noise * gauss()
         })
         .collect()
 }

@@ -13,12 +13,7 @@ const M: f64 = 13.6; // kg
 /// The accelerance `−ω²/(K − Mω² + iCω)` at 40–260 Hz, each value multiplied by
 /// `1 + noise (g₁ + i g₂)` with Gaussian g from a fixed generator.
 fn accelerance(noise: f64) -> (Vec<f64>, Vec<c64>) {
-    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut uniform = move || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    let mut gauss = move || (-2.0 * uniform().ln()).sqrt() * (2.0 * std::f64::consts::PI * uniform()).cos();
+    let mut gauss = common::gaussian(0x9e37_79b9_7f4a_7c15);
     let f: Vec<f64> = (0..=110).map(|i| 40.0 + 2.0 * i as f64).collect();
     let h = f
         .iter()

@@ -139,3 +139,46 @@ fn threshold_is_the_root_of_zero_damping_on_the_single_disk_rotor() {
         assert!(below > 0.0 && above < 0.0, "C = {c}: threshold {root} rpm, least ζ {below:e} 1e-3 rpm below, {above:e} above");
     }
 }
+
+/// App. B's rap tests through `whirl modal-damping`: the disk at each of the seven positions
+/// (the study file's changes), the moment damping that gives the measured first free-free mode's
+/// ζ in whirl's model, against the dissertation's from eq. 1 (the table of docs/reproduction.md).
+#[test]
+fn app_b_moment_damping_from_the_measured_modal_damping() {
+    let path = std::path::Path::new("examples/jafri/single_disk_loose.toml");
+    let text = std::fs::read_to_string(common::root().join(path)).unwrap();
+    let study: toml::Value = toml::from_str(&std::fs::read_to_string(common::root().join("examples/studies/single_disk_app_b.toml")).unwrap()).unwrap();
+    let fc = whirl::units::UnitSystem::Us.to_si(whirl::units::Quantity::MomentDamping);
+    // (measured Hz, ζ) (App. B Table B1), and whirl's lower C (lbf·in·s) or, where the
+    // measured ζ is out of reach, the most damping the fit gives the mode (docs/reproduction.md)
+    let cases = [
+        (128.0, 0.016, Ok(19452.0)),
+        (136.0, 0.0138, Ok(22067.0)),
+        (148.0, 0.0086, Ok(26555.0)),
+        (152.0, 0.014, Err(0.0029)),
+        (132.0, 0.0109, Ok(11463.0)),
+        (148.0, 0.041, Err(0.0176)),
+        (152.0, 0.0205, Err(0.0097)),
+    ];
+    for (case, (f, zeta, want)) in study["case"].as_array().unwrap().iter().zip(cases) {
+        let name = case["name"].as_str().unwrap();
+        let changes: Vec<(String, toml::Value)> =
+            case["set"].as_table().unwrap().iter().filter(|(k, _)| !k.contains("moment_damping")).map(|(k, v)| (k.clone(), v.clone())).collect();
+        let (_, m) = whirl::io::study_file::changed(path, &text, &changes).unwrap();
+        let t = whirl::calibrate::modal_damping::ModalTarget {
+            frequency_hz: f,
+            damping_ratio: zeta,
+            speed_rpm: 0.0,
+            free_free: true,
+            c_range: (1e-2 * fc, 1e8 * fc),
+        };
+        let r = whirl::calibrate::modal_damping::modal_damping(&m, "fit", &t).unwrap();
+        match want {
+            Ok(c) => common::assert_rel(r.solutions[0].moment_damping / fc, c, 1e-3, &format!("{name}: the C for the measured ζ")),
+            Err(zmax) => {
+                assert!(r.solutions.is_empty(), "{name}: {r:#?}");
+                assert!((r.max_damping_ratio - zmax).abs() < 1e-4, "{name}: the most damping {} against {zmax}", r.max_damping_ratio);
+            }
+        }
+    }
+}

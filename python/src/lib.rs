@@ -355,6 +355,27 @@ impl PyModel {
         run(py, || limit_cycle::limit_cycle(&sys, &LimitCycleSettings { a_range: (lo, hi), ..LimitCycleSettings::new(rpm) }))
     }
 
+    /// The moment damping (N·m·s/rad) of the interface(s) `connection` that gives the mode nearest
+    /// `frequency_hz` the measured `damping_ratio` (App. B eq. 1, to first order and exactly),
+    /// at `speed_rpm`, hung free-free if asked, searched over `c_range` (N·m·s/rad).
+    #[pyo3(signature = (connection, frequency_hz, damping_ratio, speed_rpm = 0.0, free_free = false, c_range = (1e-3, 1e7)))]
+    #[allow(clippy::too_many_arguments)]
+    fn modal_damping<'py>(
+        &self,
+        py: Python<'py>,
+        connection: String,
+        frequency_hz: f64,
+        damping_ratio: f64,
+        speed_rpm: f64,
+        free_free: bool,
+        c_range: (f64, f64),
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let t = whirl::calibrate::modal_damping::ModalTarget { frequency_hz, damping_ratio, speed_rpm: rpm, free_free, c_range };
+        let model = self.model.clone();
+        run(py, move || whirl::calibrate::modal_damping::modal_damping(&model, &connection, &t))
+    }
+
     /// The API 617 Level I screen at `speed_rpm` (the maximum continuous speed) for `stages`
     /// `(station, power W, diameter m, height m, density ratio, "centrifugal" | "axial")`.
     fn level1<'py>(&self, py: Python<'py>, speed_rpm: f64, stages: Vec<(usize, f64, f64, f64, f64, String)>) -> PyResult<Bound<'py, PyAny>> {
@@ -483,7 +504,6 @@ fn fit<'py>(py: Python<'py>, path: PathBuf, speeds_rpm: Vec<f64>, fit_target: Op
     run(py, move || whirl::fit::report(&fm, &speeds_rpm, fit_target, stress_rpm))
 }
 
-/// The model of a model file.
 /// A mode's damped frequency, damping ratio and log decrement (with 95 % intervals) from the
 /// free decay `signal` sampled every `dt` s, one per band `(lo_hz, hi_hz)` (none: around the
 /// spectrum's largest peak).
@@ -524,6 +544,41 @@ fn frf<'py>(py: Python<'py>, frequency_hz: Vec<f64>, real: Vec<f64>, imag: Optio
     run(py, move || whirl::analysis::frf::fit_frf(kind, &frequency_hz, &data, magnitude_only).map_err(|why| whirl::Error::NoResult { analysis: "frf", why }))
 }
 
+/// A measured run-up or coast-down: `keyphasor` and each of `probes` (name, samples) sampled
+/// every `dt` s from `t0`; the speed, each probe's 1X amplitude and phase lag, the tracked
+/// sub-synchronous component and the intervals of sub-synchronous whirl.
+#[pyfunction]
+#[pyo3(signature = (keyphasor, probes, dt, t0 = 0.0, revolutions = 4, lines = 60, resolution_hz = None, max_ratio = 0.95, min_amplitude = 0.0))]
+#[allow(clippy::too_many_arguments)]
+fn runup<'py>(
+    py: Python<'py>,
+    keyphasor: Vec<f64>,
+    probes: Vec<(String, Vec<f64>)>,
+    dt: f64,
+    t0: f64,
+    revolutions: usize,
+    lines: usize,
+    resolution_hz: Option<f64>,
+    max_ratio: f64,
+    min_amplitude: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    if !(dt > 0.0 && dt.is_finite() && t0.is_finite()) {
+        return Err(py_err(format!("dt = {dt}, t0 = {t0}: the sampling interval must be a positive number of seconds and the start finite")));
+    }
+    if let Some((name, _)) = probes.iter().find(|(_, x)| x.len() != keyphasor.len()) {
+        return Err(py_err(format!("probe {name:?}: it must have one sample per keyphasor sample ({})", keyphasor.len())));
+    }
+    if keyphasor.iter().chain(probes.iter().flat_map(|p| p.1.iter())).any(|v| !v.is_finite()) {
+        return Err(py_err("keyphasor and probes: every sample must be finite".to_string()));
+    }
+    let set = whirl::analysis::runup::RunUpSettings { revolutions, lines, resolution_hz, max_ratio, min_amplitude };
+    run(py, move || {
+        let named: Vec<(&str, &[f64])> = probes.iter().map(|(n, x)| (n.as_str(), x.as_slice())).collect();
+        whirl::analysis::runup::runup(("keyphasor", &keyphasor), &named, t0, dt, &set).map_err(|why| whirl::Error::NoResult { analysis: "runup", why })
+    })
+}
+
+/// The model of a model file.
 #[pyfunction]
 fn load(path: PathBuf) -> PyResult<PyModel> {
     let text = whirl::io::read_text(Path::new(&path), "model file").map_err(py_err)?;
@@ -541,6 +596,7 @@ fn _whirl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(decay, m)?)?;
     m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(runup, m)?)?;
     m.add("WhirlError", m.py().get_type::<WhirlError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -23,7 +23,7 @@ import numpy as np
 from . import _whirl
 from ._whirl import WhirlError
 
-__all__ = ["Model", "load", "fit", "decay", "frf", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
+__all__ = ["Model", "load", "fit", "decay", "frf", "runup", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
 __version__ = _whirl.__version__
 
 
@@ -303,6 +303,16 @@ class Model:
         """Undamped critical speeds against the stiffness of ``bearings`` (N/m; all bearings when empty)."""
         return Result(self._m.critical_map([str(b) for b in bearings], k_lo, k_hi, int(points), int(modes)))
 
+    def modal_damping(self, connection: str, frequency_hz: float, damping_ratio: float, *, speed_rpm: float = 0.0,
+                      free_free: bool = False, c_range=(1e-3, 1e7)) -> Result:
+        """The moment damping (N·m·s/rad) of the interface(s) ``connection`` that gives the mode
+        nearest ``frequency_hz`` a measured ``damping_ratio`` (a rap test; App. B eq. 1):
+        ``first_order`` (eq. 1), ``solutions`` (exact, ascending), ``max_damping_ratio`` and
+        ``max_at`` (the most damping the interface gives the mode), ``curve``, as
+        ``whirl modal-damping --json``."""
+        return Result(self._m.modal_damping(str(connection), float(frequency_hz), float(damping_ratio), float(speed_rpm), bool(free_free),
+                                            (float(c_range[0]), float(c_range[1]))))
+
     def limit_cycle(self, speed_rpm: float, amplitudes_rad=(1e-9, 0.1)) -> Result:
         """The friction interface's limit cycle at ``speed_rpm`` by its describing function."""
         raw = self._m.limit_cycle(float(speed_rpm), (float(amplitudes_rad[0]), float(amplitudes_rad[1])))
@@ -371,6 +381,20 @@ def frf(frequency_hz, response, kind: str = "accelerance") -> Result:
     if np.iscomplexobj(h):
         return Result(_whirl.frf(f, [float(v) for v in h.real], [float(v) for v in h.imag], str(kind)))
     return Result(_whirl.frf(f, [float(v) for v in h], None, str(kind)))
+
+
+def runup(keyphasor, probes, dt: float, *, t0: float = 0.0, revolutions: int = 4, lines: int = 60,
+          resolution_hz: Optional[float] = None, max_ratio: float = 0.95, min_amplitude: float = 0.0) -> Result:
+    """A measured run-up or coast-down, as ``whirl runup`` reads it: ``keyphasor`` (once per
+    revolution) and ``probes`` (a mapping of names to samples; two probes 90° apart, the second
+    ahead in the direction of rotation, also give the whirl's direction) sampled every ``dt`` s
+    from ``t0``. Gives ``speed_range_rpm``, ``synchronous`` (``speed_rpm``, per probe
+    ``amplitude`` and ``phase_lag_deg``, one point per ``revolutions``), ``subsynchronous`` (the
+    component tracked per waterfall line) and ``whirl`` (each interval of sub-synchronous whirl:
+    ``start_rpm``, ``stop_rpm``, ``frequency_hz``, ``growth_per_s``, ``direction``)."""
+    named = [(str(k), [float(v) for v in x]) for k, x in dict(probes).items()]
+    return Result(_whirl.runup([float(v) for v in keyphasor], named, float(dt), float(t0), int(revolutions), int(lines),
+                               None if resolution_hz is None else float(resolution_hz), float(max_ratio), float(min_amplitude)))
 
 
 def load(path) -> Model:

@@ -30,14 +30,20 @@ impl Spectrum {
     /// peak bin and its neighbours (in ln amplitude, exact for the Hann window's Gaussian-like
     /// main lobe to a fraction of a bin).
     pub fn peak(&self, min_hz: f64) -> Option<(f64, f64)> {
+        self.peak_in(min_hz, f64::INFINITY).map(|(f, a, _)| (f, a))
+    }
+
+    /// The largest amplitude between `lo_hz` and `hi_hz` (the spectrum's first and last bins
+    /// excluded): its frequency refined as in [`Spectrum::peak`], its amplitude and its bin.
+    pub fn peak_in(&self, lo_hz: f64, hi_hz: f64) -> Option<(f64, f64, usize)> {
         let k = (1..self.amplitude.len().saturating_sub(1))
-            .filter(|&k| self.frequency_hz[k] >= min_hz)
+            .filter(|&k| self.frequency_hz[k] >= lo_hz && self.frequency_hz[k] <= hi_hz)
             .max_by(|&a, &b| self.amplitude[a].total_cmp(&self.amplitude[b]))?;
         let (a, b, c) = (self.amplitude[k - 1].max(1e-300).ln(), self.amplitude[k].max(1e-300).ln(), self.amplitude[k + 1].max(1e-300).ln());
         let den = a - 2.0 * b + c;
         let shift = if den.abs() > 0.0 { (0.5 * (a - c) / den).clamp(-0.5, 0.5) } else { 0.0 };
         let df = self.frequency_hz[1] - self.frequency_hz[0];
-        Some((self.frequency_hz[k] + shift * df, self.amplitude[k]))
+        Some((self.frequency_hz[k] + shift * df, self.amplitude[k], k))
     }
 }
 
@@ -158,26 +164,59 @@ pub struct WaterfallLine {
     pub spectrum: Spectrum,
 }
 
-/// A waterfall: `lines` spectra of consecutive, overlapping segments of `signal`
-/// (`speed_rpm` at the same samples), each of the power-of-two length at or above twice the
-/// spacing of their starts.
-pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Vec<WaterfallLine> {
-    if lines == 0 || signal.len() < 32 || speed_rpm.len() != signal.len() {
-        return Vec::new();
+/// The segments of a waterfall over `n` samples: their length — `length` rounded up to a power
+/// of two, or by default the power of two at or above twice the spacing of `lines` starts
+/// (segments overlapping by half or more) — and the starts of `lines` segments spread evenly
+/// over the record; `None` below 32 samples or without lines.
+pub fn segments(n: usize, lines: usize, length: Option<usize>) -> Option<(usize, Vec<usize>)> {
+    if lines == 0 || n < 32 {
+        return None;
     }
-    // the power of two at or above twice the hop: segments overlap by half or more
-    let seg = (2 * signal.len() / (lines + 1)).max(16).next_power_of_two();
-    let seg = if seg > signal.len() { seg / 2 } else { seg };
-    let hop = ((signal.len() - seg) / lines.saturating_sub(1).max(1)).max(1);
-    (0..lines)
-        .map(|k| k * hop)
-        .filter(|&s| s + seg <= signal.len())
+    let seg = length.unwrap_or(2 * n / (lines + 1)).max(16).next_power_of_two();
+    let seg = if seg > n { 1usize << (usize::BITS - 1 - n.leading_zeros()) } else { seg };
+    let hop = ((n - seg) / lines.saturating_sub(1).max(1)).max(1);
+    Some((seg, (0..lines).map(|k| k * hop).filter(|&s| s + seg <= n).collect()))
+}
+
+/// A waterfall: `lines` spectra of consecutive, overlapping [`segments`] of `signal`
+/// (`speed_rpm` at the same samples).
+pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Vec<WaterfallLine> {
+    let Some((seg, starts)) = segments(signal.len(), lines, None).filter(|_| speed_rpm.len() == signal.len()) else {
+        return Vec::new();
+    };
+    starts
+        .into_iter()
         .filter_map(|s| {
             let spectrum = amplitude_spectrum(&signal[s..s + seg], dt)?;
             let speed = speed_rpm[s..s + seg].iter().sum::<f64>() / seg as f64;
             Some(WaterfallLine { speed_rpm: speed, spectrum })
         })
         .collect()
+}
+
+/// The full (two-sided) spectrum of a whirl sampled by two probes 90° apart, `z = a + i b`
+/// (`a` along x, `b` along y, the rotation from x to y): with a Hann window over the last
+/// power of two of samples, `forward[k]` is the radius of the circular orbit turning forward at
+/// `k / (N Δt)` Hz and `backward[k]` of the one turning backward (a whirl `R₊ e^{iωt} + R₋
+/// e^{−iωt}` reads R₊ and R₋; its ellipse has semi-axes R₊ ± R₋; Bently & Hatch, *Fundamentals of Rotating Machinery
+/// Diagnostics*, 2002, on the full spectrum).
+/// `None` for fewer than 16 samples or two records of different lengths.
+pub fn full_spectrum(a: &[f64], b: &[f64], dt: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    if a.len() < 16 || a.len() != b.len() || !(dt > 0.0) {
+        return None;
+    }
+    let n = 1usize << (usize::BITS - 1 - a.len().leading_zeros());
+    let (ta, tb) = (&a[a.len() - n..], &b[b.len() - n..]);
+    let (ma, mb) = (ta.iter().sum::<f64>() / n as f64, tb.iter().sum::<f64>() / n as f64);
+    let hann = |k: usize| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos();
+    let mut re: Vec<f64> = ta.iter().enumerate().map(|(k, x)| (x - ma) * hann(k)).collect();
+    let mut im: Vec<f64> = tb.iter().enumerate().map(|(k, y)| (y - mb) * hann(k)).collect();
+    fft(&mut re, &mut im);
+    // the window's coherent gain 1/2 and the N of the sum divided out
+    let scale = 2.0 / n as f64;
+    let forward = (0..=n / 2).map(|k| re[k].hypot(im[k]) * scale).collect();
+    let backward = (0..=n / 2).map(|k| re[(n - k) % n].hypot(im[(n - k) % n]) * scale).collect();
+    Some((forward, backward))
 }
 
 #[cfg(test)]

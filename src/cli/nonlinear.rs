@@ -75,7 +75,12 @@ pub fn simulate(a: SimulateArgs) -> Result<(), Error> {
     let title = title_or(&m, "simulation");
     svg_out(&a.svg, || plot::simulation_svg(&s, m.units, title))?;
     svg_out(&a.spectrum_svg, || plot::spectrum_svg(&s, m.units, title))?;
-    svg_out(&a.waterfall_svg, || plot::waterfall_svg(&s, m.units, title))
+    svg_out(&a.waterfall_svg, || plot::waterfall_svg(&s, m.units, title))?;
+    svg_out(&a.csv, || {
+        let (unit, _) = m.units.vibration();
+        let what = format!("{title}: whirl simulate {}\nspeed in rpm, keyphasor once per revolution, x and y of each probe in {unit}", a.model.display());
+        whirl::io::test_data::to_csv(&whirl::io::test_data::from_simulation(&s, m.units), &what)
+    })
 }
 
 /// The speed at the start, rpm, and at the end of a run-up or coast-down (`--run-up A:B`;

@@ -1,5 +1,6 @@
-//! `threshold`, `calibrate` and `level1`: the speed at which the rotor goes unstable, an
-//! interface calibrated to a measured one, and the API Level I screen.
+//! `threshold`, `calibrate`, `modal-damping` and `level1`: the speed at which the rotor goes
+//! unstable, an interface calibrated to a measured threshold or modal damping, and the API
+//! Level I screen.
 
 use whirl::Error;
 use whirl::analysis::modes::ModalOptions;
@@ -12,7 +13,7 @@ use whirl::units::Quantity;
 
 use super::args::{arg_err, span, speed_arg, stage_arg};
 use super::output::{emit, load, svg_out, title_or};
-use crate::{CalibrateArgs, Level1Args, ThresholdArgs};
+use crate::{CalibrateArgs, Level1Args, ModalDampingArgs, ThresholdArgs};
 
 pub fn threshold(mut a: ThresholdArgs) -> Result<(), Error> {
     match a.amplitude.take() {
@@ -72,6 +73,29 @@ pub fn calibrate(a: CalibrateArgs) -> Result<(), Error> {
     let s = whirl::calibrate::Settings { range: (lo, hi), step, c_min: c_min * fc, c_max: c_max * fc, tol_rpm: 0.5 };
     let c = whirl::calibrate::calibrate(&m, &connection, target_threshold, target_frequency, s)?;
     emit(json, &model, m.units, &c, || report::calibration_table(&c, m.units))
+}
+
+pub fn modal_damping(a: ModalDampingArgs) -> Result<(), Error> {
+    let zeta = match (a.damping_ratio, a.log_dec) {
+        (Some(z), None) => z,
+        // δ = 2πζ/√(1 − ζ²)
+        (None, Some(d)) if d > 0.0 && d.is_finite() => d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt(),
+        (None, Some(d)) => return Err(arg_err("--log-dec", whirl::io::num(d), "must be a measured logarithmic decrement > 0")),
+        _ => return Err(arg_err("--damping-ratio/--log-dec", "both or neither", "give the measured damping as one of them")),
+    };
+    let speed = speed_arg("--speed", a.speed)?;
+    let m = load(&a.model)?;
+    let fc = m.units.to_si(Quantity::MomentDamping);
+    let t = whirl::calibrate::modal_damping::ModalTarget {
+        frequency_hz: a.frequency,
+        damping_ratio: zeta,
+        speed_rpm: speed,
+        free_free: a.free_free,
+        c_range: (a.c_min * fc, a.c_max * fc),
+    };
+    let r = whirl::calibrate::modal_damping::modal_damping(&m, &a.connection, &t)?;
+    emit(a.json, &a.model, m.units, &r, || report::modal_damping_table(&r, m.units))?;
+    svg_out(&a.svg, || plot::modal_damping_svg(&r, m.units, title_or(&m, "modal damping")))
 }
 
 pub fn level1(a: Level1Args) -> Result<(), Error> {

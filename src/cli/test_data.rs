@@ -1,11 +1,12 @@
-//! `decay` and `frf`: measured traces in, a mode's damping or a one-degree-of-freedom model out.
+//! `decay`, `frf` and `runup`: measured traces in; a mode's damping, a one-degree-of-freedom
+//! model, or a run-up's speed, 1X response and sub-synchronous whirl out.
 
 use whirl::Error;
 use whirl::io::test_data;
 use whirl::output::table as report;
 
 use super::output::{emit, svg_out};
-use crate::{DecayArgs, FrfArgs};
+use crate::{DecayArgs, FrfArgs, RunupArgs};
 
 pub fn decay(a: DecayArgs) -> Result<(), Error> {
     let bands = a
@@ -83,4 +84,40 @@ pub fn frf(a: FrfArgs) -> Result<(), Error> {
         (UnitSystem::Us, FrfKind::Receptance) => "in/lbf",
     };
     svg_out(&a.svg, || whirl::output::svg::frf_svg(&fit, &data, 1.0 / to_si, unit, &a.data.display().to_string()))
+}
+
+pub fn runup(a: RunupArgs) -> Result<(), Error> {
+    use whirl::analysis::runup::{RunUpSettings, runup};
+    let traces = test_data::load_traces(&a.data)?;
+    let no_result = |why: String| Error::NoResult { analysis: "runup", why: format!("{}: {why}", a.data.display()) };
+    let dt = traces.sample_interval().map_err(no_result)?;
+    let column = |flag: &str, name: &str| traces.signal(name).map_err(|e| Error::InvalidArgument { name: flag.into(), value: name.into(), expected: e });
+    let keyphasor = column("--keyphasor", &a.keyphasor)?;
+    let probes = a.probes.split(',').map(|n| n.trim()).map(|n| column("--probes", n).map(|x| (n, x))).collect::<Result<Vec<_>, _>>()?;
+    if !(a.max_ratio > 0.0 && a.max_ratio < 1.0) {
+        return Err(Error::InvalidArgument {
+            name: "--max-ratio".into(),
+            value: a.max_ratio.to_string(),
+            expected: "a fraction of the running speed between 0 and 1".into(),
+        });
+    }
+    if !(a.min_amplitude >= 0.0 && a.min_amplitude.is_finite()) {
+        return Err(Error::InvalidArgument { name: "--min-amplitude".into(), value: a.min_amplitude.to_string(), expected: "a finite amplitude ≥ 0".into() });
+    }
+    if let Some(r) = a.resolution
+        && !(r > 0.0 && r.is_finite())
+    {
+        return Err(Error::InvalidArgument { name: "--resolution".into(), value: r.to_string(), expected: "a frequency resolution > 0 Hz".into() });
+    }
+    if a.revolutions == 0 || a.lines < 2 {
+        return Err(Error::InvalidArgument {
+            name: "--revolutions/--lines".into(),
+            value: format!("{}/{}", a.revolutions, a.lines),
+            expected: "at least 1 revolution per point and 2 waterfall lines".into(),
+        });
+    }
+    let set = RunUpSettings { revolutions: a.revolutions, lines: a.lines, resolution_hz: a.resolution, max_ratio: a.max_ratio, min_amplitude: a.min_amplitude };
+    let r = runup((&a.keyphasor, keyphasor), &probes, traces.x[0], dt, &set).map_err(no_result)?;
+    emit(a.json, &a.data, whirl::units::UnitSystem::Si, &r, || report::runup_table(&r, &a.unit))?;
+    svg_out(&a.svg, || whirl::output::svg::runup_svg(&r, &a.unit, &a.data.display().to_string()))
 }

@@ -6,7 +6,9 @@
 use std::path::Path;
 
 use super::source::SourceMap;
+use crate::analysis::simulate::Simulation;
 use crate::error::InputError;
+use crate::units::UnitSystem;
 
 /// What the first column holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -146,6 +148,47 @@ pub fn parse_traces(path: &Path, text: &str) -> Result<Traces, InputError> {
     Ok(Traces { axis, x, names, columns })
 }
 
+/// A simulated run as test data: `time`, `speed` (rpm), `keyphasor`
+/// ([`Simulation::keyphasor`]), then `x<station>` and `y<station>` for every probe in `units`'
+/// vibration unit (µm or mils), the columns `whirl decay` and `whirl runup` read.
+pub fn from_simulation(s: &Simulation, units: UnitSystem) -> Traces {
+    let (_, scale) = units.vibration();
+    let mut names = vec!["speed".to_string(), "keyphasor".to_string()];
+    let mut columns = vec![s.speed.clone(), s.keyphasor()];
+    for p in &s.probes {
+        names.push(format!("x{}", p.station));
+        columns.push(p.x.iter().map(|v| v / scale).collect());
+        names.push(format!("y{}", p.station));
+        columns.push(p.y.iter().map(|v| v / scale).collect());
+    }
+    Traces { axis: Axis::Time, x: s.time.clone(), names, columns }
+}
+
+/// The CSV text of `traces` (the format [`parse_traces`] reads), after `comment`'s lines as
+/// `#` comments; every value written so that it reads back exactly.
+pub fn to_csv(traces: &Traces, comment: &str) -> String {
+    let mut out = String::new();
+    for line in comment.lines() {
+        out.push_str(&format!("# {line}\n"));
+    }
+    out.push_str(match traces.axis {
+        Axis::Time => "time",
+        Axis::Frequency => "frequency",
+    });
+    for n in &traces.names {
+        out.push_str(&format!(",{n}"));
+    }
+    out.push('\n');
+    for (i, x) in traces.x.iter().enumerate() {
+        out.push_str(&format!("{x:e}"));
+        for c in &traces.columns {
+            out.push_str(&format!(",{:e}", c[i]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,5 +219,17 @@ mod tests {
         assert!(parse("speed, a\n1, 2\n").unwrap_err().contains("time (s) or frequency (Hz)"));
         let gap = text.replacen("0.006,", "0.0065,", 1);
         assert!(parse(&gap).unwrap().sample_interval().unwrap_err().contains("not uniformly sampled"));
+    }
+
+    #[test]
+    fn csv_reads_back_exactly() {
+        let t = Traces {
+            axis: Axis::Time,
+            x: (0..9).map(|i| i as f64 * 0.1).collect(),
+            names: vec!["a".into(), "b b".into()],
+            columns: vec![(0..9).map(|i| (i as f64).sin() / 3.0).collect(), (0..9).map(|i| -1e-7 * i as f64).collect()],
+        };
+        let back = parse(&to_csv(&t, "two lines\nof comment")).unwrap();
+        assert_eq!((back.x, back.names, back.columns), (t.x, t.names, t.columns));
     }
 }

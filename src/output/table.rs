@@ -305,6 +305,41 @@ pub fn calibration_table(c: &crate::calibrate::Calibration, u: UnitSystem) -> St
     o
 }
 
+/// An interface's moment damping from a measured modal damping
+/// ([`crate::calibrate::modal_damping::ModalDamping`]), in `u`.
+pub fn modal_damping_table(r: &crate::calibrate::modal_damping::ModalDamping, u: UnitSystem) -> String {
+    let mut o = String::new();
+    let cu = |c: f64| format!("{:.5e} {}", u.from_si(Quantity::MomentDamping, c), u.label(Quantity::MomentDamping));
+    let _ = writeln!(
+        o,
+        "interface '{}' against a measured mode of {:.3} Hz, ζ = {:.5} (log dec {:.5}) at {} rpm{}",
+        r.connection,
+        r.target_frequency_hz,
+        r.target_damping_ratio,
+        crate::analysis::modes::log_dec(r.target_damping_ratio),
+        r.speed_rpm,
+        if r.free_free { ", free-free" } else { "" }
+    );
+    let _ = writeln!(o, "the model's mode: {:.3} Hz, ζ₀ = {:.6} without the interface's damping", r.mode_frequency_hz, r.mode_damping_ratio);
+    let _ = writeln!(o, "sensitivity dζ/dC = {:.5e} per {}", r.sensitivity * u.to_si(Quantity::MomentDamping), u.label(Quantity::MomentDamping));
+    match r.first_order {
+        Some(c) => {
+            let _ = writeln!(o, "eq. 1 (first order): C = {}", cu(c));
+        }
+        None => {
+            let _ = writeln!(o, "eq. 1 (first order): no C (the sensitivity is zero or the mode is already as damped)");
+        }
+    }
+    for s in &r.solutions {
+        let _ = writeln!(o, "exact: C = {} (the mode at {:.3} Hz)", cu(s.moment_damping), s.frequency_hz);
+    }
+    let _ = writeln!(o, "the most damping the interface gives the mode: ζ = {:.5} at C = {}", r.max_damping_ratio, cu(r.max_at));
+    for n in &r.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    o
+}
+
 /// A limit-cycle search: the steady whirl, or why there is none.
 pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String {
     let mut o = String::new();
@@ -594,6 +629,57 @@ pub fn decay_table(d: &crate::analysis::decay::Decay) -> String {
             m.cycles,
             m.fitted_s[0],
             m.fitted_s[1]
+        );
+    }
+    o
+}
+
+/// A measured run-up ([`crate::analysis::runup::RunUp`]): the 1X table (at most about 40
+/// rows) and the sub-synchronous whirls; amplitudes in `unit` (the probes' own).
+pub fn runup_table(r: &crate::analysis::runup::RunUp, unit: &str) -> String {
+    let mut o = String::new();
+    let unit = if unit.is_empty() { "the probes' unit".to_string() } else { unit.to_string() };
+    let _ = writeln!(
+        o,
+        "run-up read from keyphasor '{}': {} events, {:.0} to {:.0} rpm, samples every {:.4e} s",
+        r.keyphasor, r.events, r.speed_range_rpm[0], r.speed_range_rpm[1], r.sample_interval
+    );
+    let sy = &r.synchronous;
+    let _ = writeln!(o, "1X every {} revolutions (amplitude 0-pk in {unit}; phase lag from the keyphasor, deg)", sy.revolutions_per_point);
+    let mut head = format!("{:>9}", "rpm");
+    for p in &r.probes {
+        head.push_str(&format!(" {:>12} {:>7}", p, "lag"));
+    }
+    let _ = writeln!(o, "{head}");
+    let every = sy.speed_rpm.len().div_ceil(40).max(1);
+    for i in (0..sy.speed_rpm.len()).step_by(every) {
+        let mut row = format!("{:>9.1}", sy.speed_rpm[i]);
+        for p in 0..r.probes.len() {
+            row.push_str(&format!(" {:>12.5} {:>7.1}", sy.amplitude[p][i], sy.phase_lag_deg[p][i]));
+        }
+        let _ = writeln!(o, "{row}");
+    }
+    if r.whirl.is_empty() {
+        let _ = writeln!(
+            o,
+            "no sub-synchronous whirl: in no two consecutive waterfall lines (of {}) does a sub-synchronous peak stand {} times over its band's median",
+            r.subsynchronous.speed_rpm.len(),
+            crate::analysis::runup::PEAK_OVER_FLOOR
+        );
+    }
+    for w in &r.whirl {
+        let start = if w.from_record_start { "before the record's start".to_string() } else { format!("{:.0} rpm ({:.3} s)", w.start_rpm, w.start_s) };
+        let stop = if w.to_record_end { "past the record's end".to_string() } else { format!("{:.0} rpm ({:.3} s)", w.stop_rpm, w.stop_s) };
+        let dir = w.direction.map(|d| format!(", {d:?}").to_lowercase()).unwrap_or_default();
+        let _ = writeln!(
+            o,
+            "sub-synchronous whirl from {start} to {stop}: {:.2} Hz ({:.0} cpm; {:.2} to {:.2} Hz), up to {:.5} {unit} 0-pk{dir}, {} lines",
+            w.frequency_hz,
+            60.0 * w.frequency_hz,
+            w.frequency_range_hz[0],
+            w.frequency_range_hz[1],
+            w.peak_amplitude,
+            w.lines
         );
     }
     o

@@ -107,6 +107,17 @@ pub fn abs_lambda(m: &Model, rpm: f64) -> Vec<f64> {
     v
 }
 
+/// A reproducible sequence of standard Gaussian numbers from `seed` (Box–Muller on a fixed
+/// linear congruential generator), for test signals with noise.
+pub fn gaussian(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    let mut uniform = move || {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    move || (-2.0 * uniform().ln()).sqrt() * (2.0 * std::f64::consts::PI * uniform()).cos()
+}
+
 pub fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
     let r = (got - want).abs() / want.abs();
     assert!(r <= tol, "{what}: got {got}, expected {want} (relative error {r:.2e} > {tol:.0e})");

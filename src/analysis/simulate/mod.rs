@@ -189,6 +189,37 @@ pub struct Simulation {
     pub notes: Vec<String>,
 }
 
+impl Simulation {
+    /// The reference shaft's angle at the sample times, rad: `φ = Ω_a t + α t²/2` over a run-up
+    /// (theory manual §4.7).
+    pub fn shaft_angle(&self) -> Vec<f64> {
+        let duration = self.time.last().copied().unwrap_or(0.0);
+        let profile = loads::Profile::new(self.speed_rpm, self.end_speed_rpm, duration.max(f64::MIN_POSITIVE));
+        self.time.iter().map(|&t| profile.angle(t)).collect()
+    }
+
+    /// A once-per-revolution keyphasor at the sample times: a pulse of height 1 whose rising
+    /// edge climbs linearly over an angle r centred on each multiple of 2π and which falls
+    /// likewise a pulse width w later, so that its mid-level crossing, read by linear
+    /// interpolation between the two samples on the edge, marks φ = 2πk. The edge spans 2.5
+    /// samples at the top speed (at least 0.05 rad), the pulse `w = max(0.3 rad, 2r)`, at most
+    /// half a revolution.
+    pub fn keyphasor(&self) -> Vec<f64> {
+        use std::f64::consts::{PI, TAU};
+        let top = crate::units::rpm_to_rad(self.speed_rpm.abs().max(self.end_speed_rpm.abs()));
+        let r = (2.5 * self.sample_interval * top).clamp(0.05, 0.5 * PI);
+        let w = (2.0 * r).clamp(0.3, PI);
+        self.shaft_angle()
+            .iter()
+            .map(|phi| {
+                // the angle from the nearest multiple of 2π, in [−π, π)
+                let psi = (phi + PI).rem_euclid(TAU) - PI;
+                (0.5 + psi / r).clamp(0.0, 1.0).min((0.5 - (psi - w) / r).clamp(0.0, 1.0))
+            })
+            .collect()
+    }
+}
+
 /// The step control's resolved band of a run.
 #[derive(Clone, Debug, Serialize)]
 pub struct ResolvedBandInfo {

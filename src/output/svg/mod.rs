@@ -28,7 +28,7 @@ pub use modal::{campbell_svg, critical_map_svg, level1_svg, mode_shape_svg, stab
 pub use model::geometry_svg;
 pub use response::{bode_svg, deflected_shape_svg, polar_svg, response_orbits_svg};
 pub use study::study_svg;
-pub use test_data::frf_svg;
+pub use test_data::{frf_svg, modal_damping_svg, runup_svg};
 pub use time::{simulation_svg, spectrum_svg, waterfall_svg};
 
 const FWD: &str = "#1f5fb4";

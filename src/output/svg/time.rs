@@ -133,21 +133,22 @@ pub fn waterfall_svg(s: &crate::analysis::simulate::Simulation, u: crate::units:
     };
     let x: Vec<f64> = p.x.iter().map(|v| v / vf).collect();
     let lines = waterfall(&x, &s.speed, s.sample_interval, 40);
-    let (r0, r1) = (s.speed_rpm.min(s.end_speed_rpm), s.speed_rpm.max(s.end_speed_rpm));
+    waterfall_chart(&lines, &format!("waterfall of station {} x, {}", p.station, speed_text(s)), title, vu, &[]).finish()
+}
+
+/// The waterfall chart of `lines` (amplitudes in `unit`): each spectrum above its mean speed,
+/// the 1X and 2X lines dashed, and `marks` (Hz, rpm) circled.
+pub(super) fn waterfall_chart(lines: &[crate::analysis::spectrum::WaterfallLine], heading: &str, title: &str, unit: &str, marks: &[(f64, f64)]) -> Chart {
+    let (r0, r1) = lines.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), l| (a.min(l.speed_rpm), b.max(l.speed_rpm)));
+    let (r0, r1) = if r0 <= r1 { (r0, r1) } else { (0.0, 1.0) };
     let span = (r1 - r0).max(1.0);
     let fmax = (2.5 * r1).max(1.0);
     let amax = lines.iter().flat_map(|l| l.spectrum.amplitude.iter()).fold(0.0f64, |a, &b| a.max(b)).max(1e-300);
     // the largest peak rises over four line spacings
     let spacing = span / lines.len().max(1) as f64;
     let scale = 4.0 * spacing / amax;
-    let mut c = Chart::new(
-        &format!("waterfall of station {} x, {}", p.station, speed_text(s)),
-        "frequency (cpm)",
-        "speed (rpm); spectrum amplitude above each line",
-        (0.0, fmax),
-        (r0 - spacing, r1 + 5.0 * spacing),
-        false,
-    );
+    let mut c =
+        Chart::new(heading, "frequency (cpm)", "speed (rpm); spectrum amplitude above each line", (0.0, fmax), (r0 - spacing, r1 + 5.0 * spacing), false);
     for (k, rpm) in [(1.0, "1X"), (2.0, "2X")] {
         let top = (r1 + 5.0 * spacing).min(fmax / k);
         let pts = [(k * (r0 - spacing).max(0.0), (r0 - spacing).max(0.0)), (k * top, top)];
@@ -156,11 +157,16 @@ pub fn waterfall_svg(s: &crate::analysis::simulate::Simulation, u: crate::units:
             c.svg.text(c.px(k * r1) + 4.0, c.py(r1) - 4.0, rpm, 12.0, "start", "#555");
         }
     }
-    c.svg.text(c.px(0.0) + 8.0, c.py(r1 + 5.0 * spacing) + 18.0, &format!("{title}; largest peak {amax:.3} {vu} 0-pk"), 12.0, "start", "black");
-    for l in &lines {
+    c.svg.text(c.px(0.0) + 8.0, c.py(r1 + 5.0 * spacing) + 18.0, &format!("{title}; largest peak {amax:.3} {unit} 0-pk"), 12.0, "start", "black");
+    for l in lines {
         let pts: Vec<(f64, f64)> =
             l.spectrum.frequency_hz.iter().zip(&l.spectrum.amplitude).map(|(f, a)| (60.0 * f, l.speed_rpm + scale * a)).filter(|(f, _)| *f <= fmax).collect();
         c.svg.polyline(&c.clip(&pts), FWD, 1.0, None);
     }
-    c.finish()
+    for &(f, rpm) in marks {
+        if 60.0 * f <= fmax {
+            c.svg.circle(c.px(60.0 * f), c.py(rpm), 4.0, "none", PALETTE[1]);
+        }
+    }
+    c
 }

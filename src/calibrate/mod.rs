@@ -9,9 +9,13 @@
 //! without slipping, so a target below that floor is unreachable and is reported as such.
 //! With a target frequency as well, the moment stiffness K is found by the secant method in
 //! log K on the unstable mode's frequency, calibrating C at every K.
+//!
+//! [`modal_damping`] calibrates C to a measured modal damping instead (a rap test's ζ, App. B).
 
 use crate::error::CalibrationFailure;
 use serde::Serialize;
+
+pub mod modal_damping;
 
 use crate::analysis::modes::Whirl;
 use crate::analysis::threshold::{ThresholdSettings, threshold};
