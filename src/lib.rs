@@ -4,15 +4,16 @@
 //!
 //! | step | module |
 //! |---|---|
-//! | model input: model, fit and study files, speed ranges, safe writes | [`io`] |
+//! | model input: model, fit, study and updating files, speed ranges, safe writes | [`io`] |
 //! | the model: shafts of beam elements, disks, connections and their laws, speed tables; built in code with [`model::ModelBuilder`] | [`model`] |
 //! | assembly at a speed (and whirl frequency), rigid ties eliminated exactly | [`assembly`] |
 //! | the eigen-solve: state form with exact condensation, dense and partial solvers | [`solver`] |
 //! | analyses: modes, Campbell, threshold, critical-speed map, free-free, parallel sweeps | [`analysis`] |
 //! | the one parallel loop (speeds, cases, a speed's mode clusters) | [`parallel`] |
 //! | interference fits of rotating rings | [`fit`] |
-//! | calibration of interface coefficients to a measured threshold | [`calibrate`] |
+//! | calibration of interface coefficients to a measured threshold or modal damping | [`calibrate`] |
 //! | parametric studies | [`study`] |
+//! | model updating: parameters and choices fitted to measured values | [`update`] |
 //! | tables and SVG plots, in the model's units | [`output`] |
 //!
 //! A new interface (friction) law is a file in [`model::law`] (one impl of
@@ -49,6 +50,7 @@ pub mod root;
 pub mod solver;
 pub mod study;
 pub mod units;
+pub mod update;
 
 pub use error::{CalibrationFailure, Error, InputError, Result, SimulationFailure};
 pub use model::Model;

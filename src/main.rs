@@ -49,6 +49,10 @@ enum Cmd {
     ModalDamping(ModalDampingArgs),
     /// Parametric study: first critical and threshold for every case of a study file
     Study(StudyArgs),
+    /// Model updating: parameters and discrete choices fitted to measured values (frequencies,
+    /// damping, critical speeds, thresholds) by weighted least squares, with what the data
+    /// cannot determine; the updated model file
+    Update(UpdateArgs),
     /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
     /// the steady whirl amplitude and frequency at one speed
     LimitCycle(LimitCycleArgs),
@@ -266,6 +270,18 @@ struct ModalDampingArgs {
     /// the mode's damping ratio against the moment damping, with the measured value, SVG
     #[arg(long)]
     svg: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct UpdateArgs {
+    model: PathBuf,
+    /// the updating file: [[parameter]], [[choice]] and [[target]] tables
+    update: PathBuf,
+    /// write the updated model here (its comments kept where only values change)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -573,6 +589,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Frf(a) => test_data::frf(a),
         Cmd::Runup(a) => test_data::runup(a),
         Cmd::ModalDamping(a) => stability::modal_damping(a),
+        Cmd::Update(a) => study::update(a),
     }
 }
 

@@ -10,8 +10,10 @@ fn examples() -> Vec<std::path::PathBuf> {
             let p = e.unwrap().path();
             if p.is_dir() {
                 stack.push(p);
-            // fit files and studies are other formats; friction examples need an amplitude (tests/limit_cycle.rs runs them)
-            } else if p.extension().is_some_and(|x| x == "toml") && !["/fit/", "/studies/", "/friction/"].iter().any(|d| p.to_string_lossy().contains(d)) {
+            // fit, study and updating files are other formats; friction examples need an amplitude (tests/limit_cycle.rs runs them)
+            } else if p.extension().is_some_and(|x| x == "toml")
+                && !["/fit/", "/studies/", "/updates/", "/friction/"].iter().any(|d| p.to_string_lossy().contains(d))
+            {
                 out.push(p);
             }
         }

@@ -182,3 +182,23 @@ fn app_b_moment_damping_from_the_measured_modal_damping() {
         }
     }
 }
+
+/// `examples/updates/single_disk_loose.toml`: the loose-fit rotor's interface updated against
+/// the first critical, the threshold and the centre rap test at once (docs/reproduction.md).
+/// About a minute: run by `.ci/run` (`cargo test --release --test reproduction -- --ignored`).
+#[test]
+#[ignore = "about a minute; .ci/run runs it"]
+fn the_seed_update_fits_the_threshold_and_the_rap_tests_damping_with_one_c() {
+    let p = whirl::io::update_file::load(
+        &common::root().join("examples/jafri/single_disk_loose.toml"),
+        &common::root().join("examples/updates/single_disk_loose.toml"),
+    )
+    .unwrap();
+    let r = whirl::update::update(&p).unwrap();
+    assert_eq!(r.choices[0].1, "\"timoshenko\"", "{:?}", r.combinations);
+    common::assert_rel(r.parameters[0].value, 1.49e5, 1e-2, "the interface's C, lbf·in·s");
+    assert!(r.parameters[1].at_bound && r.undetermined.iter().any(|u| u.combination.iter().any(|(n, _)| n.contains("interface K"))), "K undetermined: {r:#?}");
+    let res = |name: &str| r.targets.iter().find(|t| t.name.contains(name)).unwrap().normalized_residual;
+    assert!(res("threshold").abs() < 0.5 && res("zeta").abs() < 0.5, "threshold and rap-test damping met: {:?}", r.targets);
+    assert!(res("critical") > 2.0 && res("free-free first mode (Hz)") > 4.0, "the model is stiffer than the rig: {:?}", r.targets);
+}

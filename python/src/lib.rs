@@ -578,6 +578,14 @@ fn runup<'py>(
     })
 }
 
+/// The model file `model` updated by the updating file `update` (`whirl update`): the fitted
+/// parameters, each target's residual, the correlations and what the data cannot determine.
+#[pyfunction]
+fn update<'py>(py: Python<'py>, model: PathBuf, update: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let problem = whirl::io::update_file::load(&model, &update).map_err(py_err)?;
+    run(py, move || whirl::update::update(&problem))
+}
+
 /// The model of a model file.
 #[pyfunction]
 fn load(path: PathBuf) -> PyResult<PyModel> {
@@ -597,6 +605,7 @@ fn _whirl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(decay, m)?)?;
     m.add_function(wrap_pyfunction!(frf, m)?)?;
     m.add_function(wrap_pyfunction!(runup, m)?)?;
+    m.add_function(wrap_pyfunction!(update, m)?)?;
     m.add("WhirlError", m.py().get_type::<WhirlError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -1,12 +1,44 @@
 """The test-data tools from Python: a free decay, a frequency response and a run-up with known
 answers (the damped oscillator's closed forms, a steady 1X response with a whirl beside it), as
-`whirl decay`, `whirl frf` and `whirl runup` compute them."""
+`whirl decay`, `whirl frf` and `whirl runup` compute them; an interface's moment damping and
+stiffness from a mode, as `whirl modal-damping` and `whirl update` fit them."""
 import math
 
 import numpy as np
 import pytest
 
 import whirl
+
+# a 0.05 kg·m² disk at the middle of a massless clamped 1 m shaft of 20 mm steel, its interface to
+# ground beside the shaft's tilt stiffness 16EI/L
+TILTING_DISK = """
+units = "si"
+[[material]]
+name = "massless"
+density = 0.0
+e = 2e11
+nu = 0.3
+[[shaft]]
+beam = "euler-bernoulli"
+  [[shaft.element]]
+  length = 0.5
+  od = 0.02
+  material = "massless"
+  repeat = 2
+[[disk]]
+station = 2
+mass = 10.0
+it = 0.05
+[[tie]]
+stations = [1, 0]
+[[tie]]
+stations = [3, 0]
+[[interface]]
+name = "fit"
+stations = [2, 0]
+moment_stiffness = 2e4
+moment_damping = 0.0
+"""
 
 
 def test_decay_of_an_exact_damped_sinusoid():
@@ -65,40 +97,32 @@ def test_runup_of_a_steady_response_with_a_whirl():
 
 
 def test_modal_damping_of_an_interface_beside_a_tilting_disk():
-    # a 0.05 kg·m² disk at the middle of a massless clamped 1 m shaft of 20 mm steel, its
-    # interface to ground beside the shaft's tilt stiffness 16EI/L: ζ = C / (2√(k I))
+    # the tilting disk: ζ = C / (2√(k I))
     ei = 2e11 * math.pi * 0.02**4 / 64
     k = 16 * ei + 2e4
-    text = f"""
-units = "si"
-[[material]]
-name = "massless"
-density = 0.0
-e = 2e11
-nu = 0.3
-[[shaft]]
-beam = "euler-bernoulli"
-  [[shaft.element]]
-  length = 0.5
-  od = 0.02
-  material = "massless"
-  repeat = 2
-[[disk]]
-station = 2
-mass = 10.0
-it = 0.05
-[[tie]]
-stations = [1, 0]
-[[tie]]
-stations = [3, 0]
-[[interface]]
-name = "fit"
-stations = [2, 0]
-moment_stiffness = 2e4
-moment_damping = 0.0
-"""
-    m = whirl.Model.from_toml(text)
+    m = whirl.Model.from_toml(TILTING_DISK)
     f = math.sqrt(k / 0.05) / (2 * math.pi)
     r = m.modal_damping("fit", f, 0.02)
     want = 2 * 0.02 * math.sqrt(k * 0.05)
     assert abs(r.solutions[0]["moment_damping"] / want - 1) < 1e-5 and abs(r.first_order / want - 1) < 1e-6
+
+
+def test_update_fits_an_interface_stiffness_back(tmp_path):
+    # the tilting disk's interface stiffness back from its tilt mode's frequency, √(k/I)
+    ei = 2e11 * math.pi * 0.02**4 / 64
+    base = tmp_path / "base.toml"
+    base.write_text(TILTING_DISK.replace("moment_stiffness = 2e4", "moment_stiffness = 5e3"))
+    f = math.sqrt((16 * ei + 2e4) / 0.05) / (2 * math.pi)
+    upd = tmp_path / "update.toml"
+    upd.write_text(f"""
+[[parameter]]
+path = "interface.0.moment_stiffness"
+min = 1e2
+max = 1e6
+[[target]]
+kind = "frequency"
+value = {f!r}
+uncertainty = 1e-3
+""")
+    r = whirl.update(base, upd)
+    assert abs(r.parameters[0]["value"] / 2e4 - 1) < 1e-5 and r.chi2 < 1e-6

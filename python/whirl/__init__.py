@@ -23,7 +23,7 @@ import numpy as np
 from . import _whirl
 from ._whirl import WhirlError
 
-__all__ = ["Model", "load", "fit", "decay", "frf", "runup", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
+__all__ = ["Model", "load", "fit", "decay", "frf", "runup", "update", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
 __version__ = _whirl.__version__
 
 
@@ -395,6 +395,14 @@ def runup(keyphasor, probes, dt: float, *, t0: float = 0.0, revolutions: int = 4
     named = [(str(k), [float(v) for v in x]) for k, x in dict(probes).items()]
     return Result(_whirl.runup([float(v) for v in keyphasor], named, float(dt), float(t0), int(revolutions), int(lines),
                                None if resolution_hz is None else float(resolution_hz), float(max_ratio), float(min_amplitude)))
+
+
+def update(model_path, update_path) -> Result:
+    """The model file ``model_path`` updated to the measured values of the updating file
+    ``update_path``, as ``whirl update --json``: ``parameters`` (fitted ``value`` and ``std`` in
+    the model file's units), ``targets`` (``model``, ``normalized_residual``), ``chi2``,
+    ``correlation``, ``undetermined`` and every combination of the choices tried."""
+    return Result(_whirl.update(str(model_path), str(update_path)))
 
 
 def load(path) -> Model:

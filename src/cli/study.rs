@@ -1,4 +1,5 @@
-//! `study`: a parametric study, every case of a study file run on the base model.
+//! `study` and `update`: every case of a study file run on the base model; the model's
+//! parameters fitted to measured values.
 
 use std::path::Path;
 
@@ -9,7 +10,7 @@ use whirl::study::{CaseResult, Study};
 
 use super::args::count_arg;
 use super::output::{print_json, print_out, to_json};
-use crate::StudyArgs;
+use crate::{StudyArgs, UpdateArgs};
 
 pub fn study(a: StudyArgs) -> Result<(), Error> {
     let StudyArgs { base, study, out, jobs, json } = a;
@@ -55,5 +56,25 @@ fn write_files(dir: &Path, st: &Study, rs: &[CaseResult], md: String) -> Result<
     }
     write_all(&files)?;
     eprintln!("wrote the study's files in {}", dir.display());
+    Ok(())
+}
+
+pub fn update(a: UpdateArgs) -> Result<(), Error> {
+    let problem = whirl::io::update_file::load(&a.model, &a.update)?;
+    let units = whirl::io::model_file::parse(&a.model, &problem.base_text)?.units;
+    let r = whirl::update::update(&problem)?;
+    super::output::emit(a.json, &a.model, units, &r, || whirl::output::table::update_table(&r))?;
+    if let Some(out) = &a.out {
+        let head = format!("# {} updated by whirl update {} (chi2 = {:.4}; docs/model-format.md)\n", a.model.display(), a.update.display(), r.chi2);
+        let text = match whirl::io::study_file::edited(&problem.base_text, &r.changes) {
+            Some(t) => format!("{head}{t}"),
+            None => {
+                eprintln!("note: a change adds a key, so the updated model is written anew, without the base file's comments");
+                format!("{head}{}", whirl::io::study_file::changed(&a.model, &problem.base_text, &r.changes)?.0)
+            }
+        };
+        write_atomic(out, &text)?;
+        eprintln!("wrote {}", out.display());
+    }
     Ok(())
 }

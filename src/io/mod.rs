@@ -9,6 +9,7 @@ pub mod source;
 pub mod speeds;
 pub mod study_file;
 pub mod test_data;
+pub mod update_file;
 pub mod write;
 
 use std::path::Path;

@@ -54,6 +54,41 @@ pub fn changed(path: &Path, text: &str, changes: &[(String, Value)]) -> Result<(
     Ok((t, model))
 }
 
+/// `text` with the value at each dotted path of `changes` replaced where it stands, so that the
+/// file's comments and layout are kept; `None` when a path is not a value already in the text
+/// (a new key or array entry), or two changes overlap — then [`changed`]'s re-written text is the
+/// one to use.
+pub fn edited(text: &str, changes: &[(String, Value)]) -> Option<String> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut edits: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    for (path, value) in changes {
+        let mut parts = path.split('.');
+        let first = parts.next()?;
+        let mut cur = doc.get_ref().iter().find(|(k, _)| k.get_ref().as_ref() == first)?.1;
+        for p in parts {
+            cur = match cur.get_ref() {
+                DeValue::Table(t) => t.iter().find(|(k, _)| k.get_ref().as_ref() == p)?.1,
+                DeValue::Array(a) => a.get(p.parse::<usize>().ok()?)?,
+                _ => return None,
+            };
+        }
+        if matches!(cur.get_ref(), DeValue::Table(_) | DeValue::Array(_)) && !matches!(value, Value::Table(_) | Value::Array(_)) {
+            return None;
+        }
+        edits.push((cur.span(), value.to_string()));
+    }
+    edits.sort_by_key(|e| std::cmp::Reverse(e.0.start));
+    if edits.windows(2).any(|w| w[1].0.end > w[0].0.start) {
+        return None;
+    }
+    let mut out = text.to_string();
+    for (span, v) in edits {
+        out.replace_range(span, &v);
+    }
+    Some(out)
+}
+
 /// Put `value` at the dotted `path` of `doc`.
 fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
     let parts: Vec<&str> = path.split('.').collect();
@@ -144,4 +179,23 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model });
     }
     Ok(Study { analysis, speeds, range, step, cases })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edited_keeps_the_comments_and_reads_as_changed() {
+        let text = "# a model\nunits = \"si\"\n[[shaft]]\n  [[shaft.element]]\n  length = 0.5   # half a metre\n  od = 0.02\n[[interface]]\nstations = [2, 0]\nmoment_damping = 10.0\n";
+        let changes = vec![("shaft.0.element.0.od".to_string(), Value::Float(0.025)), ("interface.0.moment_damping".to_string(), Value::Float(1.5e5))];
+        let e = edited(text, &changes).unwrap();
+        assert!(e.contains("# half a metre") && e.contains("od = 0.025") && e.contains("moment_damping = 150000.0"), "{e}");
+        let mut doc: Value = toml::from_str(text).unwrap();
+        for (k, v) in &changes {
+            set_path(&mut doc, k, v.clone()).unwrap();
+        }
+        assert_eq!(toml::from_str::<Value>(&e).unwrap(), doc, "the same document as the re-written one");
+        assert!(edited(text, &[("interface.0.moment_stiffness".to_string(), Value::Float(1.0))]).is_none(), "a new key");
+    }
 }

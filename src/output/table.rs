@@ -340,6 +340,64 @@ pub fn modal_damping_table(r: &crate::calibrate::modal_damping::ModalDamping, u:
     o
 }
 
+/// A model update ([`crate::update::Update`]): the fitted parameters, the targets, what the data
+/// cannot determine, and every combination of the choices.
+pub fn update_table(r: &crate::update::Update) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "updated: χ² = {:.4} over {} degrees of freedom ({} model evaluations)", r.chi2, r.degrees_of_freedom, r.evaluations);
+    for (name, v) in &r.choices {
+        let _ = writeln!(o, "choice {name} = {v}");
+    }
+    if !r.parameters.is_empty() {
+        let _ = writeln!(o, "{:<40} {:>14} {:>12} {:>25}", "parameter (model file's units)", "value", "± std", "bounds");
+        for p in &r.parameters {
+            let _ = writeln!(
+                o,
+                "{:<40} {:>14.6e} {:>12.3e} {:>12.4e}..{:<12.4e}{}",
+                p.name,
+                p.value,
+                p.std,
+                p.bounds[0],
+                p.bounds[1],
+                if p.at_bound { " at a bound" } else { "" }
+            );
+        }
+    }
+    let _ = writeln!(o, "{:<40} {:>14} {:>14} {:>12} {:>10}", "target", "measured", "model", "± uncert.", "residual");
+    for t in &r.targets {
+        let _ = writeln!(o, "{:<40} {:>14.6} {:>14.6} {:>12.4e} {:>10.3}", t.name, t.measured, t.model, t.uncertainty, t.normalized_residual);
+    }
+    if r.parameters.len() > 1 {
+        let _ = writeln!(o, "correlations:");
+        for (p, row) in r.parameters.iter().zip(&r.correlation) {
+            let _ = writeln!(o, "  {:<38} {}", p.name, row.iter().map(|c| format!("{c:>7.3}")).collect::<Vec<_>>().join(" "));
+        }
+    }
+    for u in &r.undetermined {
+        let _ = writeln!(
+            o,
+            "undetermined (singular value {:.3e}): {}",
+            u.singular_value,
+            u.combination.iter().map(|(n, c)| format!("{c:+.3} {n}")).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if r.combinations.len() > 1 {
+        let _ = writeln!(o, "choices tried:");
+        for c in &r.combinations {
+            let label = c.choices.iter().map(|(n, v)| format!("{n} = {v}")).collect::<Vec<_>>().join(", ");
+            match (c.chi2, &c.error) {
+                (Some(x), _) => {
+                    let _ = writeln!(o, "  {label}: χ² = {x:.4}");
+                }
+                (None, e) => {
+                    let _ = writeln!(o, "  {label}: failed ({})", e.as_deref().unwrap_or("?"));
+                }
+            }
+        }
+    }
+    o
+}
+
 /// A limit-cycle search: the steady whirl, or why there is none.
 pub fn limit_cycle_table(l: &crate::analysis::limit_cycle::LimitCycle) -> String {
     let mut o = String::new();

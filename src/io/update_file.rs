@@ -1,0 +1,202 @@
+//! Reading a model-updating file against its base model (the format is in [`crate::update`]).
+
+// `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::{Spanned, Value};
+
+use super::source::SourceMap;
+use super::speeds::{parse_range, parse_span};
+use crate::error::InputError;
+use crate::update::{Choice, ModeOf, Parameter, Problem, Scale, Search, Target, TargetKind};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UpdateIn {
+    update: Option<Spanned<SettingsIn>>,
+    #[serde(default)]
+    parameter: Vec<Spanned<ParameterIn>>,
+    #[serde(default)]
+    choice: Vec<Spanned<ChoiceIn>>,
+    #[serde(default)]
+    target: Vec<Spanned<TargetIn>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SettingsIn {
+    starts: Option<usize>,
+    max_iterations: Option<usize>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParameterIn {
+    path: String,
+    name: Option<String>,
+    min: f64,
+    max: f64,
+    scale: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ChoiceIn {
+    path: String,
+    name: Option<String>,
+    values: Vec<Value>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetIn {
+    kind: String,
+    name: Option<String>,
+    value: f64,
+    uncertainty: f64,
+    speed_rpm: Option<f64>,
+    near_hz: Option<f64>,
+    free_free: Option<bool>,
+    n: Option<usize>,
+    speeds: Option<String>,
+    range: Option<String>,
+    step: Option<f64>,
+}
+
+/// The value at the dotted `path` of `doc`, if there is one.
+pub fn value_at<'a>(doc: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(doc, |cur, p| match cur {
+        Value::Table(t) => t.get(p),
+        Value::Array(a) => a.get(p.parse::<usize>().ok()?),
+        _ => None,
+    })
+}
+
+/// Read an updating file against its base model.
+pub fn load(base: &Path, file: &Path) -> Result<Problem, InputError> {
+    let base_text = super::read_text(base, "base model")?;
+    super::model_file::parse(base, &base_text)?;
+    let text = super::read_text(file, "updating file")?;
+    parse(base, &base_text, file, &text)
+}
+
+/// Parse an updating file's text against the base model's.
+pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Problem, InputError> {
+    let map = SourceMap::new(file, text);
+    let raw: UpdateIn = toml::from_str(text).map_err(|e| map.error(e.span().map(|s| s.start).unwrap_or(0), e.message().trim().to_string()))?;
+    let doc: Value = toml::from_str(base_text).map_err(|e| InputError { file: base.to_path_buf(), line: 0, col: 0, message: e.to_string() })?;
+    let mut parameters = Vec::new();
+    for p in &raw.parameter {
+        let at = p.span().start;
+        let p = p.get_ref();
+        let err = |m: String| map.error(at, format!("parameter \"{}\": {m}", p.path));
+        if !(p.min.is_finite() && p.max.is_finite() && p.max > p.min) {
+            return Err(err(format!("min = {}, max = {}: the bounds must be finite with min < max", p.min, p.max)));
+        }
+        let scale = match p.scale.as_deref() {
+            Some("log") if p.min > 0.0 => Scale::Log,
+            Some("log") => return Err(err("scale = \"log\" needs min > 0".into())),
+            Some("linear") => Scale::Linear,
+            None if p.min > 0.0 && p.max / p.min >= 100.0 => Scale::Log,
+            None => Scale::Linear,
+            Some(o) => return Err(err(format!("scale = \"{o}\": valid scales are \"log\" and \"linear\""))),
+        };
+        let start = match value_at(&doc, &p.path) {
+            Some(Value::Float(v)) => Some(*v),
+            Some(Value::Integer(v)) => Some(*v as f64),
+            Some(other) => return Err(err(format!("the base model has {other} there, not a number"))),
+            None => None,
+        };
+        parameters.push(Parameter { path: p.path.clone(), name: p.name.clone().unwrap_or_else(|| p.path.clone()), min: p.min, max: p.max, scale, start });
+    }
+    let mut choices = Vec::new();
+    for c in &raw.choice {
+        let at = c.span().start;
+        let c = c.get_ref();
+        if c.values.len() < 2 {
+            return Err(map.error(at, format!("choice \"{}\": give at least two values to choose between", c.path)));
+        }
+        choices.push(Choice { path: c.path.clone(), name: c.name.clone().unwrap_or_else(|| c.path.clone()), values: c.values.clone() });
+    }
+    let combos: usize = choices.iter().map(|c| c.values.len()).product();
+    if combos > 256 {
+        return Err(map.whole(format!("the choices make {combos} combinations; at most 256 are searched")));
+    }
+    let mut targets = Vec::new();
+    for t in &raw.target {
+        let at = t.span().start;
+        let t = t.get_ref();
+        let err = |m: String| map.error(at, format!("target \"{}\": {m}", t.kind));
+        if !(t.value.is_finite() && t.uncertainty > 0.0 && t.uncertainty.is_finite()) {
+            return Err(err(format!("value = {}, uncertainty = {}: a finite value and an uncertainty > 0 are needed", t.value, t.uncertainty)));
+        }
+        let speed = t.speed_rpm.unwrap_or(0.0);
+        if !(speed >= 0.0 && speed.is_finite()) {
+            return Err(err(format!("speed_rpm = {speed}: must be ≥ 0")));
+        }
+        let near = t.near_hz.unwrap_or(t.value);
+        let free_free = t.free_free.unwrap_or(false);
+        let modal = |what: &str| -> Result<(f64, f64, bool), InputError> {
+            if !(near > 0.0 && near.is_finite()) {
+                return Err(err(format!("near_hz = {near}: the {what} target needs the frequency of its mode (near_hz, Hz)")));
+            }
+            Ok((speed, near, free_free))
+        };
+        let range = || -> Result<((f64, f64), f64), InputError> {
+            let r = parse_span(t.range.as_deref().unwrap_or("0:15000")).map_err(&err)?;
+            let step = t.step.unwrap_or(100.0);
+            if !(step > 0.0) || (r.1 - r.0) / step > 100_000.0 {
+                return Err(err(format!("step = {step}: the scan step must be > 0, at most 100000 steps over the range")));
+            }
+            Ok((r, step))
+        };
+        let kind = match t.kind.as_str() {
+            "frequency" => {
+                let (speed_rpm, near_hz, free_free) = modal("frequency")?;
+                TargetKind::Frequency(ModeOf { speed_rpm, near_hz, free_free })
+            }
+            "damping_ratio" | "log_dec" => {
+                if t.near_hz.is_none() {
+                    return Err(err("a damping target needs the frequency of its mode (near_hz, Hz)".into()));
+                }
+                let (speed_rpm, near_hz, free_free) = modal("damping")?;
+                let of = ModeOf { speed_rpm, near_hz, free_free };
+                if t.kind == "log_dec" { TargetKind::LogDec(of) } else { TargetKind::DampingRatio(of) }
+            }
+            "critical_speed" => {
+                let speeds = parse_range(t.speeds.as_deref().unwrap_or("0:15000:100")).map_err(&err)?;
+                TargetKind::CriticalSpeed(t.n.unwrap_or(1).max(1), speeds)
+            }
+            "threshold" | "threshold_frequency" => {
+                let (range, step) = range()?;
+                if t.kind == "threshold" { TargetKind::Threshold(Search { range, step }) } else { TargetKind::ThresholdFrequency(Search { range, step }) }
+            }
+            o => {
+                return Err(err(format!(
+                    "kind = \"{o}\": valid kinds are frequency, damping_ratio, log_dec (a mode's, at speed_rpm or free_free), critical_speed, threshold and threshold_frequency"
+                )));
+            }
+        };
+        let name = t.name.clone().unwrap_or_else(|| t.kind.clone());
+        targets.push(Target { name, kind, value: t.value, uncertainty: t.uncertainty });
+    }
+    if targets.is_empty() {
+        return Err(map.whole("the file has no [[target]]; give at least one measured value to update the model to"));
+    }
+    if parameters.is_empty() && choices.is_empty() {
+        return Err(map.whole("the file has no [[parameter]] and no [[choice]]: nothing to update"));
+    }
+    let settings = raw.update.as_ref().map(|s| s.get_ref());
+    Ok(Problem {
+        base: base.to_path_buf(),
+        base_text: base_text.to_string(),
+        parameters,
+        choices,
+        targets,
+        starts: settings.and_then(|s| s.starts).unwrap_or(1).clamp(1, 64),
+        max_iterations: settings.and_then(|s| s.max_iterations).unwrap_or(40).clamp(1, 1000),
+    })
+}

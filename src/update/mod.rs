@@ -1,0 +1,574 @@
+//! Model updating: parameters of a model fitted to measured values by weighted least squares
+//! (Friswell & Mottershead, *Finite Element Model Updating in Structural Dynamics*, 1995,
+//! ch. 6–7), with discrete choices searched over — what the dissertation did by trial and
+//! error until the simulation matched the test (Jafri 2007, ch. VIII).
+//!
+//! An updating file (TOML), read by [`crate::io::update_file`]:
+//! ```toml
+//! [update]
+//! starts = 4                  # Levenberg–Marquardt runs: the model's own values, then Halton points
+//!
+//! [[parameter]]
+//! path = "interface.0.moment_damping"   # a dotted path, as in study files, in the model file's units
+//! min = 10.0
+//! max = 1e6                   # scale = "log" (the default when max/min ≥ 100) or "linear"
+//!
+//! [[choice]]
+//! path = "shaft.0.beam"
+//! values = ["timoshenko", "euler-bernoulli"]
+//!
+//! [[target]]
+//! kind = "damping_ratio"      # frequency, damping_ratio, log_dec, critical_speed, threshold, threshold_frequency
+//! value = 0.016
+//! uncertainty = 0.002
+//! near_hz = 128.0             # the mode nearest this frequency (Hz)
+//! free_free = true            # or speed_rpm = 3000
+//! ```
+//! Targets: `frequency` (a mode's damped frequency, Hz), `damping_ratio` and `log_dec` (its ζ
+//! and δ), each of the mode nearest `near_hz` at `speed_rpm` (default 0) or free-free;
+//! `critical_speed` (the `n`-th damped critical speed of forward whirl, rpm, on the Campbell
+//! grid `speeds`, default "0:15000:100"); `threshold` (rpm) and `threshold_frequency` (the
+//! unstable mode's, Hz), searched over `range` (default "0:15000") with scan `step` (100).
+//!
+//! **The fit.** Each parameter is mapped to u ∈ [0, 1] over its bounds (linearly, or in
+//! log₁₀ for `scale = "log"`); the weighted residuals `r_i = (y_i(u) − y_i*)/σ_i` are
+//! minimized by Levenberg–Marquardt (Marquardt 1963, with the diagonal of JᵀJ as the damping's
+//! scale) on a Jacobian of forward differences (10⁻⁴ in u), each step projected onto the bounds;
+//! it stops when the cost ½Σr² changes by less than 1e-10 relative, the step is below 1e-9, or
+//! after `max_iterations`. The first start is the model's own values (clamped into the bounds;
+//! a parameter the model lacks starts mid-range), the others the Halton sequence (bases 2, 3,
+//! 5, …). Every combination of the choices is fitted so; the best χ² = Σr² wins, and every
+//! combination's χ² is reported, so that choices the data cannot tell apart show as χ² within
+//! a few units of each other.
+//!
+//! **What the data determine.** At the solution, the parameters' covariance in u is
+//! `(JᵀJ)⁻¹` (σ_i are the targets' standard uncertainties), mapped to each parameter's own
+//! scale, with the correlations; the singular values of the weighted Jacobian J, and for each
+//! small one (below 1e-3 of the largest, or a standard deviation wider than the bounds) its
+//! right singular vector: the combination of parameters the data leave undetermined.
+//! A point where a target cannot be computed (a threshold outside its range, a lost mode) is a
+//! rejected step; at the start it is an error naming the target.
+
+// `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+use toml::Value;
+
+use crate::analysis::modes::{self, ModalOptions};
+use crate::analysis::threshold::{ThresholdSettings, threshold};
+use crate::assembly::System;
+use crate::model::Model;
+
+/// How a parameter is mapped onto [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// linearly between the bounds
+    Linear,
+    /// in log₁₀ between the bounds
+    Log,
+}
+
+/// A continuous parameter.
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    /// the dotted path into the model file
+    pub path: String,
+    /// its name in reports
+    pub name: String,
+    /// bounds, in the model file's units
+    pub min: f64,
+    /// upper bound
+    pub max: f64,
+    /// the mapping onto [0, 1]
+    pub scale: Scale,
+    /// the model's own value, where it has one
+    pub start: Option<f64>,
+}
+
+impl Parameter {
+    fn to_u(&self, x: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => (x - self.min) / (self.max - self.min),
+            Scale::Log => (x / self.min).log10() / (self.max / self.min).log10(),
+        }
+    }
+    fn at_u(&self, u: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => self.min + u * (self.max - self.min),
+            Scale::Log => self.min * (self.max / self.min).powf(u),
+        }
+    }
+    /// dx/du at u
+    fn dx_du(&self, u: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => self.max - self.min,
+            Scale::Log => self.at_u(u) * (self.max / self.min).ln(),
+        }
+    }
+}
+
+/// A discrete choice.
+#[derive(Clone, Debug)]
+pub struct Choice {
+    /// the dotted path into the model file
+    pub path: String,
+    /// its name in reports
+    pub name: String,
+    /// the values to choose between
+    pub values: Vec<Value>,
+}
+
+/// Which mode a modal target reads: the one nearest `near_hz` at `speed_rpm`, free-free or not.
+#[derive(Clone, Copy, Debug)]
+pub struct ModeOf {
+    /// the speed, rpm
+    pub speed_rpm: f64,
+    /// the mode's frequency, roughly, Hz
+    pub near_hz: f64,
+    /// the rotor hung free-free ([`Model::free_free`])
+    pub free_free: bool,
+}
+
+/// Where a threshold is searched.
+#[derive(Clone, Copy, Debug)]
+pub struct Search {
+    /// the range, rpm
+    pub range: (f64, f64),
+    /// the scan step, rpm
+    pub step: f64,
+}
+
+/// What a target measures.
+#[derive(Clone, Debug)]
+pub enum TargetKind {
+    /// a mode's damped frequency, Hz
+    Frequency(ModeOf),
+    /// a mode's damping ratio
+    DampingRatio(ModeOf),
+    /// a mode's logarithmic decrement
+    LogDec(ModeOf),
+    /// the `n`-th (from 1) damped critical speed of forward whirl on a Campbell grid (rpm), rpm
+    CriticalSpeed(usize, Vec<f64>),
+    /// the threshold speed, rpm
+    Threshold(Search),
+    /// the unstable mode's frequency at the threshold, Hz
+    ThresholdFrequency(Search),
+}
+
+/// A measured value.
+#[derive(Clone, Debug)]
+pub struct Target {
+    /// its name in reports
+    pub name: String,
+    /// what it is
+    pub kind: TargetKind,
+    /// the measured value
+    pub value: f64,
+    /// its standard uncertainty
+    pub uncertainty: f64,
+}
+
+/// An updating problem (module docs).
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// the base model file
+    pub base: PathBuf,
+    /// its text
+    pub base_text: String,
+    /// the continuous parameters
+    pub parameters: Vec<Parameter>,
+    /// the discrete choices
+    pub choices: Vec<Choice>,
+    /// the measured values
+    pub targets: Vec<Target>,
+    /// Levenberg–Marquardt runs per combination of choices
+    pub starts: usize,
+    /// iterations per run
+    pub max_iterations: usize,
+}
+
+/// A fitted parameter.
+#[derive(Clone, Debug, Serialize)]
+pub struct FittedParameter {
+    /// its name and path
+    pub name: String,
+    /// the dotted path
+    pub path: String,
+    /// the fitted value, in the model file's units
+    pub value: f64,
+    /// its standard deviation from the targets' uncertainties (first order)
+    pub std: f64,
+    /// its bounds
+    pub bounds: [f64; 2],
+    /// the fitted value is at a bound
+    pub at_bound: bool,
+}
+
+/// A target at the solution.
+#[derive(Clone, Debug, Serialize)]
+pub struct FittedTarget {
+    /// its name
+    pub name: String,
+    /// the measured value and its uncertainty
+    pub measured: f64,
+    /// its standard uncertainty
+    pub uncertainty: f64,
+    /// the updated model's value
+    pub model: f64,
+    /// (model − measured) / uncertainty
+    pub normalized_residual: f64,
+}
+
+/// A direction in parameter space the data leave undetermined.
+#[derive(Clone, Debug, Serialize)]
+pub struct Undetermined {
+    /// the singular value of the weighted Jacobian (in u)
+    pub singular_value: f64,
+    /// its right singular vector: each parameter's share
+    pub combination: Vec<(String, f64)>,
+}
+
+/// One combination of the choices and its best fit.
+#[derive(Clone, Debug, Serialize)]
+pub struct Combination {
+    /// the chosen value of each choice, as TOML text
+    pub choices: Vec<(String, String)>,
+    /// its best χ² (`None`: no start could be evaluated)
+    pub chi2: Option<f64>,
+    /// why it failed, when it did
+    pub error: Option<String>,
+}
+
+/// The result of an update (module docs).
+#[derive(Clone, Debug, Serialize)]
+pub struct Update {
+    /// the best combination's choices
+    pub choices: Vec<(String, String)>,
+    /// the fitted parameters
+    pub parameters: Vec<FittedParameter>,
+    /// every target at the solution
+    pub targets: Vec<FittedTarget>,
+    /// Σ r² at the solution
+    pub chi2: f64,
+    /// targets − parameters
+    pub degrees_of_freedom: i64,
+    /// the parameters' correlation matrix
+    pub correlation: Vec<Vec<f64>>,
+    /// the singular values of the weighted Jacobian, descending
+    pub singular_values: Vec<f64>,
+    /// the undetermined directions
+    pub undetermined: Vec<Undetermined>,
+    /// every combination of the choices tried
+    pub combinations: Vec<Combination>,
+    /// model evaluations used
+    pub evaluations: usize,
+    /// the changes that make the updated model, as (path, TOML value)
+    #[serde(skip)]
+    pub changes: Vec<(String, Value)>,
+}
+
+/// The value of one target on a model; the analyses of a point shared between its targets.
+struct Evaluator<'a> {
+    problem: &'a Problem,
+    evaluations: usize,
+}
+
+fn no(what: &str, why: String) -> crate::Error {
+    crate::Error::NoResult { analysis: "update", why: format!("target \"{what}\": {why}") }
+}
+
+impl Evaluator<'_> {
+    /// The model with `choice` values and parameters `x` (file units) put in place.
+    fn changes(&self, choice: &[usize], x: &[f64]) -> Vec<(String, Value)> {
+        let p = self.problem;
+        let mut ch: Vec<(String, Value)> = p.choices.iter().zip(choice).map(|(c, &k)| (c.path.clone(), c.values[k].clone())).collect();
+        ch.extend(p.parameters.iter().zip(x).map(|(q, &v)| (q.path.clone(), Value::Float(v))));
+        ch
+    }
+
+    /// Every target's value at (choice, x), or the first that cannot be computed.
+    fn values(&mut self, choice: &[usize], x: &[f64]) -> crate::Result<Vec<f64>> {
+        self.evaluations += 1;
+        let p = self.problem;
+        let (_, model) = crate::io::study_file::changed(&p.base, &p.base_text, &self.changes(choice, x))?;
+        let mut modal: Vec<((u64, bool), modes::ModalResult)> = Vec::new();
+        let mut thresholds: Vec<((u64, u64, u64), crate::analysis::threshold::Threshold)> = Vec::new();
+        let mut out = Vec::with_capacity(p.targets.len());
+        for t in &p.targets {
+            let v = match &t.kind {
+                TargetKind::Frequency(of) | TargetKind::DampingRatio(of) | TargetKind::LogDec(of) => {
+                    let key = (of.speed_rpm.to_bits(), of.free_free);
+                    if !modal.iter().any(|(k, _)| *k == key) {
+                        let m: Model = if of.free_free { model.free_free() } else { model.clone() };
+                        modal.push((key, modes::analyze(&System::new(&m)?, of.speed_rpm, ModalOptions::default())?));
+                    }
+                    let res = &modal.iter().find(|(k, _)| *k == key).expect("just solved").1;
+                    let mode = res
+                        .modes
+                        .iter()
+                        .min_by(|a, b| (a.frequency_hz - of.near_hz).abs().total_cmp(&(b.frequency_hz - of.near_hz).abs()))
+                        .ok_or_else(|| no(&t.name, "the model has no oscillatory mode".into()))?;
+                    match t.kind {
+                        TargetKind::Frequency(_) => mode.frequency_hz,
+                        TargetKind::DampingRatio(_) => mode.damping_ratio,
+                        _ => mode.log_dec,
+                    }
+                }
+                TargetKind::CriticalSpeed(n, speeds) => {
+                    let cb = crate::analysis::campbell::campbell(&System::new(&model)?, speeds, 2 * n + 4, ModalOptions::default())?;
+                    *cb.critical_speeds_rpm
+                        .get(n - 1)
+                        .ok_or_else(|| no(&t.name, format!("the model has {} critical speeds of forward whirl on the grid", cb.critical_speeds_rpm.len())))?
+                }
+                TargetKind::Threshold(sr) | TargetKind::ThresholdFrequency(sr) => {
+                    let key = (sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits());
+                    if !thresholds.iter().any(|(k, _)| *k == key) {
+                        let set = ThresholdSettings { step: sr.step, ..ThresholdSettings::new(sr.range.0, sr.range.1) };
+                        thresholds.push((key, threshold(&System::new(&model)?, &set)?));
+                    }
+                    let th = &thresholds.iter().find(|(k, _)| *k == key).expect("just searched").1;
+                    match (&t.kind, th.threshold_rpm, &th.unstable_mode) {
+                        (TargetKind::Threshold(_), Some(r), _) => r,
+                        (TargetKind::ThresholdFrequency(_), Some(_), Some(m)) => m.frequency_hz,
+                        _ => return Err(no(&t.name, format!("the model is stable over {}..{} rpm", sr.range.0, sr.range.1))),
+                    }
+                }
+            };
+            out.push(v);
+        }
+        Ok(out)
+    }
+
+    /// The weighted residuals at u, or why not.
+    fn residuals(&mut self, choice: &[usize], u: &[f64]) -> crate::Result<Vec<f64>> {
+        let x: Vec<f64> = self.problem.parameters.iter().zip(u).map(|(p, &u)| p.at_u(u)).collect();
+        let y = self.values(choice, &x)?;
+        Ok(self.problem.targets.iter().zip(y).map(|(t, y)| (y - t.value) / t.uncertainty).collect())
+    }
+
+    /// The Jacobian of the residuals at u by forward differences (backward at the upper bound).
+    fn jacobian(&mut self, choice: &[usize], u: &[f64], r: &[f64]) -> crate::Result<faer::Mat<f64>> {
+        const H: f64 = 1e-4;
+        let (m, n) = (r.len(), u.len());
+        let mut j = faer::Mat::<f64>::zeros(m, n);
+        for k in 0..n {
+            let h = if u[k] + H <= 1.0 { H } else { -H };
+            let mut v = u.to_vec();
+            v[k] += h;
+            let rk = self.residuals(choice, &v)?;
+            for i in 0..m {
+                j[(i, k)] = (rk[i] - r[i]) / h;
+            }
+        }
+        Ok(j)
+    }
+
+    /// Levenberg–Marquardt from u0 (module docs): (u, residuals, Jacobian there).
+    fn fit(&mut self, choice: &[usize], u0: Vec<f64>) -> crate::Result<Fit> {
+        use faer::linalg::solvers::Solve;
+        let cost = |r: &[f64]| 0.5 * r.iter().map(|v| v * v).sum::<f64>();
+        let mut u = u0;
+        let mut r = self.residuals(choice, &u)?;
+        let mut j = self.jacobian(choice, &u, &r)?;
+        let n = u.len();
+        let mut lambda = 1e-3;
+        for _ in 0..self.problem.max_iterations {
+            if n == 0 {
+                break;
+            }
+            let jtj = j.transpose() * &j;
+            let g = j.transpose() * faer::Mat::<f64>::from_fn(r.len(), 1, |i, _| r[i]);
+            let mut moved = false;
+            let mut small_step = false;
+            for _ in 0..12 {
+                let a = faer::Mat::<f64>::from_fn(n, n, |p, q| jtj[(p, q)] + if p == q { lambda * jtj[(p, p)].max(1e-12) } else { 0.0 });
+                let Ok(chol) = a.llt(faer::Side::Lower) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let d = chol.solve(&g);
+                let trial: Vec<f64> = (0..n).map(|k| (u[k] - d[(k, 0)]).clamp(0.0, 1.0)).collect();
+                let step = trial.iter().zip(&u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                if step < 1e-9 {
+                    small_step = true;
+                    break;
+                }
+                match self.residuals(choice, &trial) {
+                    Ok(rt) if cost(&rt) < cost(&r) => {
+                        let improvement = (cost(&r) - cost(&rt)) / (1.0 + cost(&r));
+                        u = trial;
+                        r = rt;
+                        lambda = (lambda / 3.0).max(1e-12);
+                        moved = true;
+                        if improvement < 1e-10 {
+                            small_step = true;
+                        }
+                        break;
+                    }
+                    _ => lambda *= 4.0,
+                }
+            }
+            if !moved || small_step {
+                if moved {
+                    j = self.jacobian(choice, &u, &r)?;
+                }
+                break;
+            }
+            j = self.jacobian(choice, &u, &r)?;
+        }
+        Ok((u, r, j))
+    }
+}
+
+/// A fit: the point in u, the weighted residuals and the Jacobian there.
+type Fit = (Vec<f64>, Vec<f64>, faer::Mat<f64>);
+
+/// The k-th point of the Halton sequence in `n` dimensions (bases the first primes).
+fn halton(k: usize, n: usize) -> Vec<f64> {
+    const PRIMES: [usize; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+    (0..n)
+        .map(|d| {
+            let b = PRIMES[d % PRIMES.len()];
+            let (mut f, mut r, mut i) = (1.0, 0.0, k);
+            while i > 0 {
+                f /= b as f64;
+                r += f * (i % b) as f64;
+                i /= b;
+            }
+            r
+        })
+        .collect()
+}
+
+/// Fit the problem (module docs).
+pub fn update(problem: &Problem) -> crate::Result<Update> {
+    let mut ev = Evaluator { problem, evaluations: 0 };
+    let p = problem;
+    let n = p.parameters.len();
+    let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map_or(0.5, |x| q.to_u(x).clamp(0.0, 1.0))).collect();
+    // every combination of the choices, the first index varying fastest
+    let combos: usize = p.choices.iter().map(|c| c.values.len()).product();
+    let mut best: Option<(Vec<usize>, Fit)> = None;
+    let mut combinations = Vec::new();
+    let mut first_error = None;
+    for k in 0..combos {
+        let mut rest = k;
+        let choice: Vec<usize> = p
+            .choices
+            .iter()
+            .map(|c| {
+                let i = rest % c.values.len();
+                rest /= c.values.len();
+                i
+            })
+            .collect();
+        let mut combo_best: Option<Fit> = None;
+        let mut error = None;
+        for s in 0..p.starts {
+            let u0 = if s == 0 { u_own.clone() } else { halton(s, n) };
+            match ev.fit(&choice, u0) {
+                Ok((u, r, j)) => {
+                    let chi2: f64 = r.iter().map(|v| v * v).sum();
+                    if combo_best.as_ref().is_none_or(|b| chi2 < b.1.iter().map(|v| v * v).sum::<f64>()) {
+                        combo_best = Some((u, r, j));
+                    }
+                }
+                Err(e) => error = Some(e.to_string()),
+            }
+        }
+        let label: Vec<(String, String)> = p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.values[i].to_string())).collect();
+        let chi2 = combo_best.as_ref().map(|b| b.1.iter().map(|v| v * v).sum::<f64>());
+        if chi2.is_none() && first_error.is_none() {
+            first_error = error.clone();
+        }
+        combinations.push(Combination { choices: label, chi2, error: if chi2.is_none() { error } else { None } });
+        if let Some(fit) = combo_best
+            && best.as_ref().is_none_or(|b| chi2.unwrap() < b.1.1.iter().map(|v| v * v).sum::<f64>())
+        {
+            best = Some((choice, fit));
+        }
+    }
+    let Some((choice, (u, r, j))) = best else {
+        return Err(first_error.map_or_else(
+            || crate::Error::NoResult { analysis: "update", why: "no start could be evaluated".into() },
+            |e| crate::Error::NoResult { analysis: "update", why: e },
+        ));
+    };
+    let x: Vec<f64> = p.parameters.iter().zip(&u).map(|(q, &u)| q.at_u(u)).collect();
+    let y = ev.values(&choice, &x)?;
+    let (cov, singular_values, undetermined) = determination(p, &j);
+    let parameters = p
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(k, q)| FittedParameter {
+            name: q.name.clone(),
+            path: q.path.clone(),
+            value: x[k],
+            std: cov.as_ref().map_or(f64::INFINITY, |c| c[k][k].sqrt() * q.dx_du(u[k]).abs()),
+            bounds: [q.min, q.max],
+            at_bound: u[k] <= 1e-9 || u[k] >= 1.0 - 1e-9,
+        })
+        .collect();
+    let correlation = match &cov {
+        Some(c) => (0..n).map(|a| (0..n).map(|b| c[a][b] / (c[a][a] * c[b][b]).sqrt()).collect()).collect(),
+        None => vec![vec![f64::NAN; n]; n],
+    };
+    let targets = p
+        .targets
+        .iter()
+        .zip(&y)
+        .zip(&r)
+        .map(|((t, &y), &r)| FittedTarget { name: t.name.clone(), measured: t.value, uncertainty: t.uncertainty, model: y, normalized_residual: r })
+        .collect();
+    let changes = ev.changes(&choice, &x);
+    Ok(Update {
+        choices: p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.values[i].to_string())).collect(),
+        parameters,
+        targets,
+        chi2: r.iter().map(|v| v * v).sum(),
+        degrees_of_freedom: p.targets.len() as i64 - n as i64,
+        correlation,
+        singular_values,
+        undetermined,
+        combinations,
+        evaluations: ev.evaluations,
+        changes,
+    })
+}
+
+/// The covariance in u (`None` when JᵀJ is singular), the singular values of J and the
+/// undetermined directions (module docs).
+type Determination = (Option<Vec<Vec<f64>>>, Vec<f64>, Vec<Undetermined>);
+
+fn determination(p: &Problem, j: &faer::Mat<f64>) -> Determination {
+    let n = j.ncols();
+    if n == 0 {
+        return (Some(Vec::new()), Vec::new(), Vec::new());
+    }
+    use faer::linalg::solvers::DenseSolveCore;
+    let jtj = j.transpose() * j;
+    let cov = faer::Mat::<f64>::from_fn(n, n, |a, b| jtj[(a, b)]).llt(faer::Side::Lower).ok().map(|c| {
+        let inv = c.inverse();
+        (0..n).map(|a| (0..n).map(|b| inv[(a, b)]).collect()).collect::<Vec<Vec<f64>>>()
+    });
+    let Ok(svd) = j.svd() else { return (cov, Vec::new(), Vec::new()) };
+    let s: Vec<f64> = (0..n.min(j.nrows())).map(|k| svd.S()[k]).collect();
+    let smax = s.first().copied().unwrap_or(0.0);
+    let v = svd.V();
+    let mut undetermined = Vec::new();
+    for k in 0..n {
+        let sk = s.get(k).copied().unwrap_or(0.0);
+        // a direction is undetermined when its singular value is tiny against the largest, or so
+        // small that one standard deviation along it spans more than the bounds
+        if sk < 1e-3 * smax || sk < 1.0 {
+            let combination = (0..n).filter(|&a| v[(a, k)].abs() > 0.3).map(|a| (p.parameters[a].name.clone(), v[(a, k)])).collect();
+            undetermined.push(Undetermined { singular_value: sk, combination });
+        }
+    }
+    (cov, s, undetermined)
+}

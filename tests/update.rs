@@ -1,0 +1,144 @@
+//! `whirl update` against closed forms: the Jeffcott rotor of the analytic tests (a disk at the
+//! middle of a massless clamped Euler–Bernoulli shaft, k = 192EI/L³, kθ = 16EI/L) on a bearing
+//! at the disk, whose x and y modes are `ω = √((k + k_b)/M)`, `ζ = c_b/(2√((k + k_b)M))` and whose
+//! tilt mode is `√(kθ/I_d)` (the damped frequencies `ω√(1 − ζ²)`): measured values made from chosen bearing coefficients are fitted
+//! back from other starting values; two bearings in parallel that only their sum can tell
+//! apart are reported undetermined; the beam theory the data were made with is chosen.
+mod common;
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use common::jeffcott::{ID, M, ei, jeffcott_text, tilt_stiffness};
+use whirl::update::update;
+
+const KXX: f64 = 2.0e5;
+const KYY: f64 = 5.0e5;
+const CXX: f64 = 300.0;
+
+fn k_shaft() -> f64 {
+    192.0 * ei() / common::jeffcott::L.powi(3)
+}
+
+/// The x mode's damped frequency (Hz) and ζ, the y mode's damped frequency (a bearing's `cyy`
+/// left out is its `cxx`), the tilt mode's frequency.
+fn measured() -> (f64, f64, f64, f64) {
+    let damped = |k: f64| {
+        let z = CXX / (2.0 * (k * M).sqrt());
+        ((k / M).sqrt() * (1.0 - z * z).sqrt() / (2.0 * PI), z)
+    };
+    let ((fx, zx), (fy, _)) = (damped(k_shaft() + KXX), damped(k_shaft() + KYY));
+    (fx, zx, fy, (tilt_stiffness() / ID).sqrt() / (2.0 * PI))
+}
+
+/// The model with a bearing of `kxx, kyy, cxx` at the disk (and `extra`), as a file's text.
+fn model(kxx: f64, kyy: f64, cxx: f64, extra: &str) -> String {
+    jeffcott_text(
+        ID,
+        0.0,
+        &format!("[[bearing]]\nname = \"at the disk\"   # the bearing\nstations = [2, 0]\nkxx = {kxx:e}\nkyy = {kyy:e}\ncxx = {cxx:e}\n{extra}"),
+    )
+}
+
+fn targets() -> String {
+    let (fx, zx, fy, ft) = measured();
+    format!(
+        r#"
+[[target]]
+kind = "frequency"
+name = "x mode"
+value = {fx:e}
+uncertainty = 1e-4
+[[target]]
+kind = "damping_ratio"
+name = "x mode damping"
+value = {zx:e}
+uncertainty = 1e-5
+near_hz = {fx:e}
+[[target]]
+kind = "frequency"
+name = "y mode"
+value = {fy:e}
+uncertainty = 1e-4
+[[target]]
+kind = "frequency"
+name = "tilt mode"
+value = {ft:e}
+uncertainty = 1e-4
+"#
+    )
+}
+
+fn problem(base: &str, file: &str) -> whirl::update::Problem {
+    whirl::io::update_file::parse(Path::new("base.toml"), base, Path::new("update.toml"), file).unwrap()
+}
+
+#[test]
+fn bearing_coefficients_are_fitted_back() {
+    let base = model(1e5, 1e6, 100.0, "");
+    let file = format!(
+        "[update]\nstarts = 2\n[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}",
+        targets()
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    for (p, want) in r.parameters.iter().zip([KXX, KYY, CXX]) {
+        common::assert_rel(p.value, want, 1e-5, &p.name);
+        assert!(p.std > 0.0 && p.std < 1e-3 * want, "{}: std {}", p.name, p.std);
+    }
+    assert!(r.chi2 < 1e-6 && r.undetermined.is_empty(), "{r:#?}");
+    assert_eq!(r.degrees_of_freedom, 1);
+}
+
+#[test]
+fn two_bearings_in_parallel_are_undetermined_apart() {
+    // a second bearing at the disk: only kxx + kxx₂ is measured
+    let base = model(1e5, KYY, CXX, "[[bearing]]\nname = \"twin\"\nstations = [2, 0]\nkxx = 5e4\nkyy = 0.0\n");
+    let file = format!(
+        "[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e6\n[[parameter]]\npath = \"bearing.1.kxx\"\nmin = 1e4\nmax = 1e6\nscale = \"linear\"\n{}",
+        targets()
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    let sum = r.parameters[0].value + r.parameters[1].value;
+    common::assert_rel(sum, KXX, 1e-5, "the sum of the twins");
+    assert_eq!(r.undetermined.len(), 1, "{r:#?}");
+    let u = &r.undetermined[0];
+    assert_eq!(u.combination.len(), 2, "both twins in the undetermined direction: {u:?}");
+    assert!(r.correlation[0][1] < -0.99, "the twins trade off: {:?}", r.correlation);
+}
+
+#[test]
+fn the_beam_theory_the_data_were_made_with_is_chosen() {
+    let base = model(1e5, 1e6, 100.0, "");
+    let file = format!(
+        "[update]\nstarts = 1\n[[choice]]\npath = \"shaft.0.beam\"\nvalues = [\"timoshenko\", \"euler-bernoulli\"]\n[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}",
+        targets()
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    assert_eq!(r.choices, [("shaft.0.beam".to_string(), "\"euler-bernoulli\"".to_string())], "{r:#?}");
+    let chi = |v: &str| r.combinations.iter().find(|c| c.choices[0].1.contains(v)).unwrap().chi2.unwrap();
+    assert!(chi("euler") < 1e-6 && chi("timoshenko") > 1e2 * chi("euler").max(1e-9), "{:?}", r.combinations);
+}
+
+#[test]
+fn the_command_line_writes_the_updated_model_with_its_comments() {
+    let dir = common::Scratch::new("update");
+    let (base, file, out) = (dir.join("base.toml"), dir.join("update.toml"), dir.join("updated.toml"));
+    std::fs::write(&base, model(1e5, 1e6, 100.0, "")).unwrap();
+    std::fs::write(&file, format!("[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}", targets())).unwrap();
+    let o = common::whirl(&["update", base.to_str().unwrap(), file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let j = common::json(&o);
+    common::assert_rel(j["parameters"][0]["value"].as_f64().unwrap(), KXX, 1e-5, "kxx in the JSON");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("# the bearing"), "the base file's comments are kept:\n{text}");
+    let m = common::parse(&text);
+    let back = whirl::assembly::System::new(&m).unwrap();
+    let modes = whirl::analysis::modes::analyze(&back, 0.0, Default::default()).unwrap();
+    common::assert_rel(modes.modes[0].frequency_hz, measured().0, 1e-6, "the updated model's x mode");
+    // a bad target kind names the file and line
+    std::fs::write(&file, "[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[target]]\nkind = \"mode\"\nvalue = 1.0\nuncertainty = 0.1\n")
+        .unwrap();
+    let o = common::whirl(&["update", base.to_str().unwrap(), file.to_str().unwrap()]);
+    let e = common::stderr(&o);
+    assert!(!o.status.success() && e.contains("update.toml:5") && e.contains("valid kinds"), "{e}");
+}
