@@ -301,3 +301,75 @@ fn hysteretic_damping_is_refused_in_time_by_name() {
     let e = whirl::analysis::simulate::simulate(&whirl::assembly::System::new(&m).unwrap(), &set).unwrap_err().to_string();
     assert!(e.contains("loss_factor") && e.contains("no law in time"), "{e}");
 }
+
+/// A fit loosening in time (the dissertation's heat-gun test): the rotor of
+/// `examples/friction/runup_through_fit.toml` below its critical at 1000 rpm, its disk held by a
+/// stick–slip joint (k_j = 2000 N·m/rad) whose slip moment comes from a shaft-in-hub fit whose hub
+/// is heated so that M_s falls nearly linearly to zero by t_loss = 2 s. While M_s stays above
+/// the moment the stuck joint carries, k_j a (a from the same run unheated), the joint stays
+/// stuck and the run is the unheated one (to 1e-4 of a); the relative tilt first departs from it
+/// within a cycle and a half after M_s has fallen to k_j a, at t* (from the fit at that
+/// temperature) — at the next passage of the orbit's major axis, where the joint carries most.
+#[test]
+fn a_heated_fit_starts_to_slip_when_its_slip_moment_falls_to_the_moment_it_carries() {
+    let dir = common::Scratch::new("heat");
+    // the hub's free growth α ΔT b reaches the interference δ after t_loss
+    let (b, c, e, delta, alpha, mu, l, t_loss) = (0.0125, 0.05, 2.0e11, 6e-8, 1.2e-5, 0.2, 0.02, 2.0);
+    let rate = delta / (alpha * b) / t_loss;
+    std::fs::write(
+        dir.join("hub.toml"),
+        format!(
+            "units = \"si\"\nplane = \"stress\"\n[[ring]]\nname = \"shaft\"\ninner_radius = 0.0\nouter_radius = {b:e}\ne = {e:e}\nnu = 0.3\ndensity = 7800.0\nyield = 3.5e8\n[[ring]]\nname = \"hub\"\ninner_radius = {b:e}\nouter_radius = {c:e}\ne = {e:e}\nnu = 0.3\ndensity = 7800.0\nyield = 3.5e8\nthermal_expansion = {alpha:e}\n[[interface]]\ninterference = {delta:e}\nfriction = {mu}\ncontact_length = {l}\n"
+        ),
+    )
+    .unwrap();
+    // M_s(t) from the fit at 1000 rpm with the hub ΔT(t) = rate t warmer (the fit module's own
+    // solve; the slip moment's closed form is checked in slip_moment::tests)
+    let (fit, _, _) = whirl::io::fit_file::load_fit(&dir.join("hub.toml")).unwrap();
+    let w = whirl::units::rpm_to_rad(1000.0);
+    let ms_at = |t: f64| {
+        let mut f = fit.clone();
+        f.rings[1].temperature_rise += rate * t;
+        whirl::fit::friction_moment_capacity(mu, f.state(w).pressure[0], l, b)
+    };
+    let ms0 = ms_at(0.0);
+    let kj = 2000.0;
+    let base = std::fs::read_to_string(common::root().join("examples/friction/runup_through_fit.toml")).unwrap();
+    let joint = |rate: f64| format!("model = \"stick-slip\"\nmoment_stiffness = {kj:e}\nfit = \"hub.toml\"\nheating_ring = 2\nheating_rate = {rate:e}\n");
+    let run = |rate: f64| {
+        let text = base.replace("model = \"coulomb\"\nfriction_moment = 0.2        # M_s, N·m\n", &joint(rate));
+        assert_ne!(text, base);
+        let path = dir.join(format!("rotor-{rate}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let m = whirl::io::model_file::load(&path).unwrap();
+        let sys = whirl::assembly::System::new(&m).unwrap();
+        let set = whirl::analysis::simulate::SimulationSettings {
+            tolerance: Some(1e-6),
+            unbalance: vec![whirl::analysis::simulate::Unbalance { station: 2, magnitude: 2e-4, phase: 0.0 }],
+            ..whirl::analysis::simulate::SimulationSettings::new(1000.0, 2.0, 1e-4)
+        };
+        whirl::analysis::simulate::simulate(&sys, &set).unwrap()
+    };
+    let (cold, warm) = (run(0.0), run(rate));
+    let tilt = |s: &whirl::analysis::simulate::Simulation| -> Vec<f64> { s.interface_tilt[0].1.iter().map(|t| t[0].hypot(t[1])).collect() };
+    let (tc, tw) = (tilt(&cold), tilt(&warm));
+    // the stuck joint's steady tilt over the last half second of the cold run
+    let n = tc.len();
+    let a = tc[3 * n / 4..].iter().fold(0.0f64, |m, &v| m.max(v));
+    let mc = kj * a;
+    assert!(mc < 0.5 * ms0, "the cold fit holds with a margin: carries {mc} of {ms0} N·m");
+    // M_s(t) falls monotonically: bisection for M_s(t*) = the carried moment
+    let (mut lo, mut hi) = (0.0, t_loss);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if ms_at(mid) > mc { lo = mid } else { hi = mid }
+    }
+    let t_star = 0.5 * (lo + hi);
+    // the first sample after the start-up (0.5 s) where the warm run departs by 1e-4 of a
+    let dt = cold.sample_interval;
+    let first = (n / 4..n).find(|&i| (tw[i] - tc[i]).abs() > 1e-4 * a).map(|i| i as f64 * dt);
+    let period = 60.0 / 1000.0;
+    let t1 = first.expect("the heated joint slips before the fit is lost");
+    println!("M_s0 = {ms0:.4} N·m, carried {mc:.4} N·m, t* = {t_star:.3} s, departs at {t1:.3} s");
+    assert!(t1 >= t_star - 0.01 && t1 <= t_star + 1.5 * period, "departs at {t1} s, M_s reaches the carried moment at {t_star} s");
+}

@@ -142,3 +142,45 @@ fn the_command_line_writes_the_updated_model_with_its_comments() {
     let e = common::stderr(&o);
     assert!(!o.status.success() && e.contains("update.toml:5") && e.contains("valid kinds"), "{e}");
 }
+
+#[test]
+fn a_choice_of_named_options_picks_the_one_the_data_were_made_with() {
+    let base = model(1e5, 1e6, 100.0, "");
+    let file = format!(
+        "[[choice]]\nname = \"y support\"\noptions = [{{ name = \"soft\", set = {{ \"bearing.0.kyy\" = 1e5 }} }}, {{ name = \"as built\", set = {{ \"bearing.0.kyy\" = {KYY:e} }} }}]\n[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\nstart = 250.0\n{}",
+        targets()
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    assert_eq!(r.choices, [("y support".to_string(), "as built".to_string())], "{:?}", r.combinations);
+    assert!(r.chi2 < 1e-6 && r.combinations[0].chi2.unwrap() > 1e3, "{:?}", r.combinations);
+    common::assert_rel(r.parameters[0].value, KXX, 1e-5, "kxx");
+    let bad = whirl::io::update_file::parse(
+        Path::new("b.toml"),
+        &base,
+        Path::new("u.toml"),
+        &format!("[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 10.0\nstart = 50.0\n{}", targets()),
+    );
+    assert!(bad.unwrap_err().to_string().contains("start = 50"), "a start outside the bounds is refused");
+}
+
+/// The unbalance response's peak on an isotropic bearing (its `kyy`, `cyy` left out are `kxx`,
+/// `cxx`): at `ω_n/√(1 − 2ζ²)` with the amplitude `m e / (M 2ζ√(1 − ζ²))` (the displacement
+/// response to a force `m e ω²`), k and c fitted back from both.
+#[test]
+fn the_unbalance_response_peak_gives_stiffness_and_damping() {
+    let me = 1e-4;
+    let k = k_shaft() + KXX;
+    let z = CXX / (2.0 * (k * M).sqrt());
+    let rpm = 60.0 / (2.0 * PI) * (k / M).sqrt() / (1.0 - 2.0 * z * z).sqrt();
+    let amp = me / (M * 2.0 * z * (1.0 - z * z).sqrt());
+    let base = jeffcott_text(ID, 0.0, "[[bearing]]\nstations = [2, 0]\nkxx = 1e5\ncxx = 100.0\n");
+    let file = format!(
+        "[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n\
+         [[target]]\nkind = \"response_peak\"\nvalue = {rpm:e}\nuncertainty = 0.01\nunbalance = [2, {me:e}, 0.0]\nprobe = 2\nspeeds = \"500:4000:20\"\n\
+         [[target]]\nkind = \"response_peak_amplitude\"\nvalue = {amp:e}\nuncertainty = {:e}\nunbalance = [2, {me:e}, 0.0]\nprobe = 2\nspeeds = \"500:4000:20\"\n",
+        1e-5 * amp
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    common::assert_rel(r.parameters[0].value, KXX, 1e-5, "kxx from the peak");
+    common::assert_rel(r.parameters[1].value, CXX, 1e-4, "cxx from the peak's height");
+}

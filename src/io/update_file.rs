@@ -40,14 +40,28 @@ struct ParameterIn {
     min: f64,
     max: f64,
     scale: Option<String>,
+    start: Option<f64>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ChoiceIn {
-    path: String,
     name: Option<String>,
+    /// one path and the values it may take
+    path: Option<String>,
+    #[serde(default)]
     values: Vec<Value>,
+    /// or named options, each a set of changes as a study case's
+    #[serde(default)]
+    options: Vec<OptionIn>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OptionIn {
+    name: String,
+    #[serde(default)]
+    set: toml::Table,
 }
 
 #[derive(Deserialize)]
@@ -64,6 +78,8 @@ struct TargetIn {
     speeds: Option<String>,
     range: Option<String>,
     step: Option<f64>,
+    unbalance: Option<(usize, f64, f64)>,
+    probe: Option<usize>,
 }
 
 /// The value at the dotted `path` of `doc`, if there is one.
@@ -88,6 +104,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
     let map = SourceMap::new(file, text);
     let raw: UpdateIn = toml::from_str(text).map_err(|e| map.error(e.span().map(|s| s.start).unwrap_or(0), e.message().trim().to_string()))?;
     let doc: Value = toml::from_str(base_text).map_err(|e| InputError { file: base.to_path_buf(), line: 0, col: 0, message: e.to_string() })?;
+    let model = super::model_file::parse(base, base_text)?;
     let mut parameters = Vec::new();
     for p in &raw.parameter {
         let at = p.span().start;
@@ -104,24 +121,38 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
             None => Scale::Linear,
             Some(o) => return Err(err(format!("scale = \"{o}\": valid scales are \"log\" and \"linear\""))),
         };
-        let start = match value_at(&doc, &p.path) {
+        let own = match value_at(&doc, &p.path) {
             Some(Value::Float(v)) => Some(*v),
             Some(Value::Integer(v)) => Some(*v as f64),
             Some(other) => return Err(err(format!("the base model has {other} there, not a number"))),
             None => None,
         };
+        if let Some(s0) = p.start
+            && !(s0 >= p.min && s0 <= p.max)
+        {
+            return Err(err(format!("start = {s0}: must lie within the bounds {}..{}", p.min, p.max)));
+        }
+        let start = p.start.or(own);
         parameters.push(Parameter { path: p.path.clone(), name: p.name.clone().unwrap_or_else(|| p.path.clone()), min: p.min, max: p.max, scale, start });
     }
     let mut choices = Vec::new();
     for c in &raw.choice {
         let at = c.span().start;
         let c = c.get_ref();
-        if c.values.len() < 2 {
-            return Err(map.error(at, format!("choice \"{}\": give at least two values to choose between", c.path)));
+        let options: Vec<(String, Vec<(String, Value)>)> = match (&c.path, c.options.is_empty()) {
+            (Some(path), true) => c.values.iter().map(|v| (v.to_string(), vec![(path.clone(), v.clone())])).collect(),
+            (None, false) if c.values.is_empty() => {
+                c.options.iter().map(|o| (o.name.clone(), o.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect())).collect()
+            }
+            _ => return Err(map.error(at, "a [[choice]] is path = \"…\" with values = […], or options = [{ name = \"…\", set = { … } }, …]")),
+        };
+        let name = c.name.clone().or_else(|| c.path.clone()).unwrap_or_else(|| format!("choice {}", choices.len() + 1));
+        if options.len() < 2 {
+            return Err(map.error(at, format!("choice \"{name}\": give at least two values or options to choose between")));
         }
-        choices.push(Choice { path: c.path.clone(), name: c.name.clone().unwrap_or_else(|| c.path.clone()), values: c.values.clone() });
+        choices.push(Choice { name, options });
     }
-    let combos: usize = choices.iter().map(|c| c.values.len()).product();
+    let combos: usize = choices.iter().map(|c| c.options.len()).product();
     if combos > 256 {
         return Err(map.whole(format!("the choices make {combos} combinations; at most 256 are searched")));
     }
@@ -174,9 +205,29 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
                 let (range, step) = range()?;
                 if t.kind == "threshold" { TargetKind::Threshold(Search { range, step }) } else { TargetKind::ThresholdFrequency(Search { range, step }) }
             }
+            "response_peak" | "response_peak_amplitude" => {
+                let Some((station, magnitude, deg)) = t.unbalance else {
+                    return Err(err("a response target needs unbalance = [station, magnitude, degrees] (magnitude in the model's units)".into()));
+                };
+                let Some(probe) = t.probe else { return Err(err("a response target needs probe = STATION, whose response peaks".into())) };
+                if station == 0 || station > model.n_stations() || probe == 0 || probe > model.n_stations() {
+                    return Err(err(format!("unbalance station {station} and probe {probe}: the model has stations 1..{}", model.n_stations())));
+                }
+                if !(magnitude > 0.0 && magnitude.is_finite() && deg.is_finite()) {
+                    return Err(err(format!("unbalance magnitude {magnitude}: must be > 0")));
+                }
+                let unbalance = crate::analysis::response::Unbalance {
+                    station,
+                    magnitude: magnitude * model.units.to_si(crate::units::Quantity::Unbalance),
+                    phase: deg.to_radians(),
+                };
+                let speeds = parse_range(t.speeds.as_deref().unwrap_or("0:15000:50")).map_err(&err)?;
+                let pk = crate::update::Peak { unbalance, probe, speeds, n: t.n.unwrap_or(1).max(1) };
+                if t.kind == "response_peak" { TargetKind::ResponsePeak(pk) } else { TargetKind::ResponsePeakAmplitude(pk) }
+            }
             o => {
                 return Err(err(format!(
-                    "kind = \"{o}\": valid kinds are frequency, damping_ratio, log_dec (a mode's, at speed_rpm or free_free), critical_speed, threshold and threshold_frequency"
+                    "kind = \"{o}\": valid kinds are frequency, damping_ratio, log_dec (a mode's, at speed_rpm or free_free), critical_speed, threshold, threshold_frequency, response_peak and response_peak_amplitude"
                 )));
             }
         };

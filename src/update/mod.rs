@@ -17,6 +17,10 @@
 //! path = "shaft.0.beam"
 //! values = ["timoshenko", "euler-bernoulli"]
 //!
+//! [[choice]]                  # or named options, each a set of changes as a study case's
+//! name = "bearing span"
+//! options = [{ name = "42 in" }, { name = "40 in", set = { "shaft.0.element.0.length" = 6.25 } }]
+//!
 //! [[target]]
 //! kind = "damping_ratio"      # frequency, damping_ratio, log_dec, critical_speed, threshold, threshold_frequency
 //! value = 0.016
@@ -28,16 +32,19 @@
 //! and δ), each of the mode nearest `near_hz` at `speed_rpm` (default 0) or free-free;
 //! `critical_speed` (the `n`-th damped critical speed of forward whirl, rpm, on the Campbell
 //! grid `speeds`, default "0:15000:100"); `threshold` (rpm) and `threshold_frequency` (the
-//! unstable mode's, Hz), searched over `range` (default "0:15000") with scan `step` (100).
+//! unstable mode's, Hz), searched over `range` (default "0:15000") with scan `step` (100);
+//! `response_peak` (rpm) and `response_peak_amplitude` (the major axis there, zero to peak, in
+//! the model's length unit) of the `n`-th peak at station `probe` of the response to
+//! `unbalance = [station, magnitude, degrees]` (magnitude in the model's units) on `speeds`.
 //!
 //! **The fit.** Each parameter is mapped to u ∈ [0, 1] over its bounds (linearly, or in
 //! log₁₀ for `scale = "log"`); the weighted residuals `r_i = (y_i(u) − y_i*)/σ_i` are
 //! minimized by Levenberg–Marquardt (Marquardt 1963, with the diagonal of JᵀJ as the damping's
 //! scale) on a Jacobian of forward differences (10⁻⁴ in u), each step projected onto the bounds;
 //! it stops when the cost ½Σr² changes by less than 1e-10 relative, the step is below 1e-9, or
-//! after `max_iterations`. The first start is the model's own values (clamped into the bounds;
-//! a parameter the model lacks starts mid-range), the others the Halton sequence (bases 2, 3,
-//! 5, …). Every combination of the choices is fitted so; the best χ² = Σr² wins, and every
+//! after `max_iterations`. The first start is each parameter's `start`, else the model's own
+//! value (clamped into the bounds; a parameter the model lacks starts mid-range), the others the
+//! Halton sequence (bases 2, 3, 5, …). Every combination of the choices is fitted so; the best χ² = Σr² wins, and every
 //! combination's χ² is reported, so that choices the data cannot tell apart show as χ² within
 //! a few units of each other.
 //!
@@ -85,7 +92,7 @@ pub struct Parameter {
     pub max: f64,
     /// the mapping onto [0, 1]
     pub scale: Scale,
-    /// the model's own value, where it has one
+    /// where the fit starts: the file's `start`, else the model's own value, where it has one
     pub start: Option<f64>,
 }
 
@@ -111,15 +118,13 @@ impl Parameter {
     }
 }
 
-/// A discrete choice.
+/// A discrete choice: options, each a name and the changes (dotted path, value) it makes.
 #[derive(Clone, Debug)]
 pub struct Choice {
-    /// the dotted path into the model file
-    pub path: String,
     /// its name in reports
     pub name: String,
-    /// the values to choose between
-    pub values: Vec<Value>,
+    /// the options to choose between
+    pub options: Vec<(String, Vec<(String, Value)>)>,
 }
 
 /// Which mode a modal target reads: the one nearest `near_hz` at `speed_rpm`, free-free or not.
@@ -157,6 +162,23 @@ pub enum TargetKind {
     Threshold(Search),
     /// the unstable mode's frequency at the threshold, Hz
     ThresholdFrequency(Search),
+    /// the speed of a peak of the unbalance response, rpm
+    ResponsePeak(Peak),
+    /// the amplitude at that peak (the orbit's major axis, zero to peak, in the model's length unit)
+    ResponsePeakAmplitude(Peak),
+}
+
+/// Which peak of which unbalance response a target reads.
+#[derive(Clone, Debug)]
+pub struct Peak {
+    /// the unbalance: station, kg·m (or the model's unit), phase in degrees as in the command line
+    pub unbalance: crate::analysis::response::Unbalance,
+    /// the station whose response peaks
+    pub probe: usize,
+    /// the speed grid, rpm
+    pub speeds: Vec<f64>,
+    /// which peak at that station, from 1 (lowest speed first)
+    pub n: usize,
 }
 
 /// A measured value.
@@ -285,7 +307,7 @@ impl Evaluator<'_> {
     /// The model with `choice` values and parameters `x` (file units) put in place.
     fn changes(&self, choice: &[usize], x: &[f64]) -> Vec<(String, Value)> {
         let p = self.problem;
-        let mut ch: Vec<(String, Value)> = p.choices.iter().zip(choice).map(|(c, &k)| (c.path.clone(), c.values[k].clone())).collect();
+        let mut ch: Vec<(String, Value)> = p.choices.iter().zip(choice).flat_map(|(c, &k)| c.options[k].1.iter().cloned()).collect();
         ch.extend(p.parameters.iter().zip(x).map(|(q, &v)| (q.path.clone(), Value::Float(v))));
         ch
     }
@@ -323,6 +345,15 @@ impl Evaluator<'_> {
                     *cb.critical_speeds_rpm
                         .get(n - 1)
                         .ok_or_else(|| no(&t.name, format!("the model has {} critical speeds of forward whirl on the grid", cb.critical_speeds_rpm.len())))?
+                }
+                TargetKind::ResponsePeak(pk) | TargetKind::ResponsePeakAmplitude(pk) => {
+                    let r = crate::analysis::response::response(&System::new(&model)?, &[pk.unbalance], &pk.speeds, &[pk.probe], None)?;
+                    let mut peaks: Vec<&crate::analysis::response::Peak> = r.peaks.iter().filter(|p| p.station == pk.probe).collect();
+                    peaks.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+                    let p = peaks
+                        .get(pk.n - 1)
+                        .ok_or_else(|| no(&t.name, format!("the response at station {} has {} peaks on the grid", pk.probe, peaks.len())))?;
+                    if matches!(t.kind, TargetKind::ResponsePeak(_)) { p.speed_rpm } else { model.units.from_si(crate::units::Quantity::Length, p.major_axis) }
                 }
                 TargetKind::Threshold(sr) | TargetKind::ThresholdFrequency(sr) => {
                     let key = (sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits());
@@ -451,7 +482,7 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
     let n = p.parameters.len();
     let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map_or(0.5, |x| q.to_u(x).clamp(0.0, 1.0))).collect();
     // every combination of the choices, the first index varying fastest
-    let combos: usize = p.choices.iter().map(|c| c.values.len()).product();
+    let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
     let mut best: Option<(Vec<usize>, Fit)> = None;
     let mut combinations = Vec::new();
     let mut first_error = None;
@@ -461,8 +492,8 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
             .choices
             .iter()
             .map(|c| {
-                let i = rest % c.values.len();
-                rest /= c.values.len();
+                let i = rest % c.options.len();
+                rest /= c.options.len();
                 i
             })
             .collect();
@@ -480,7 +511,7 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
                 Err(e) => error = Some(e.to_string()),
             }
         }
-        let label: Vec<(String, String)> = p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.values[i].to_string())).collect();
+        let label: Vec<(String, String)> = p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.options[i].0.clone())).collect();
         let chi2 = combo_best.as_ref().map(|b| b.1.iter().map(|v| v * v).sum::<f64>());
         if chi2.is_none() && first_error.is_none() {
             first_error = error.clone();
@@ -527,7 +558,7 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
         .collect();
     let changes = ev.changes(&choice, &x);
     Ok(Update {
-        choices: p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.values[i].to_string())).collect(),
+        choices: p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.options[i].0.clone())).collect(),
         parameters,
         targets,
         chi2: r.iter().map(|v| v * v).sum(),

@@ -109,7 +109,7 @@ impl<'a> Joints<'a> {
         };
         let rpm = self.profile.rpm(t);
         for (k, (c, ratio)) in self.conns.iter().enumerate() {
-            let ctx = TimeContext { rpm, spin: ratio * self.profile.speed(t), angle: ratio * self.profile.angle(t) };
+            let ctx = TimeContext { rpm, spin: ratio * self.profile.speed(t), angle: ratio * self.profile.angle(t), time: t };
             let dv = self.sys.relative(v, c.i, c.j);
             let ft = c.law.force(&ctx, &self.sys.relative(q, c.i, c.j), &dv, &states[k], &mut next[k]);
             power[k] = -(0..4).map(|a| ft.force[a] * dv[a]).sum::<f64>();

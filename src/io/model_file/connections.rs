@@ -161,6 +161,9 @@ pub(super) struct InterfaceIn {
     pub(super) fit: Option<S<String>>,
     /// which of its interfaces (1-based)
     pub(super) fit_interface: Option<S<i64>>,
+    /// a ring of the fit heated in time (1-based) and its rate of temperature rise (K/s or °F/s)
+    pub(super) heating_ring: Option<S<i64>>,
+    pub(super) heating_rate: Option<S<f64>>,
     /// friction coefficient μ (default: the fit file's)
     pub(super) friction: Option<S<f64>>,
     translational_stiffness: Option<S<f64>>,

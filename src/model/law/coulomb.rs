@@ -96,7 +96,7 @@ impl ConnectionLaw for CoulombInterface {
         let w = ctx.spin;
         let (u, vv) = (v[2] + w * d[3], v[3] - w * d[2]);
         let r = (u * u + vv * vv + SLIP_RATE_SCALE * SLIP_RATE_SCALE).sqrt();
-        let ms = self.friction_moment.at(w);
+        let ms = self.friction_moment.at_time(w, ctx.time);
         // the connection applies −f to station i: f is the moment M_s s/|s| of the slip direction
         ft.force[2] = ms * u / r;
         ft.force[3] = ms * vv / r;

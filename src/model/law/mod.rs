@@ -42,7 +42,7 @@ pub use hysteretic::{HystereticInterface, hysteretic_factors, slip_rate};
 pub use journal::{FilmModel, JournalBearing, JournalState, MAX_ECCENTRICITY};
 pub use reynolds::Grid;
 pub use seal::{AnnularSeal, MIN_AXIAL_REYNOLDS, SealState};
-pub use slip_moment::SlipMoment;
+pub use slip_moment::{Heating, SlipMoment};
 pub use stick_slip::StickSlipInterface;
 pub use tabulated::Tabulated;
 pub use viscous::ViscousInterface;
@@ -169,6 +169,8 @@ pub struct TimeContext {
     /// the angle that shaft has turned through, rad: the rotating frame of the interface is the
     /// fixed frame turned by it
     pub angle: f64,
+    /// the time in the run, s (a heated fit's slip moment changes with it)
+    pub time: f64,
 }
 
 /// `f = K Δ + C Δ̇ + M Δ̈`: stiffness, damping and mass over `(x, y, θx, θy)`, SI. The mass
@@ -322,7 +324,7 @@ mod tests {
     #[test]
     fn default_force_is_the_linear_law() {
         let law = ViscousInterface { moment_stiffness: 5.0, moment_damping: 2.0, translational_stiffness: 7.0, translational_damping: 0.5 };
-        let ctx = TimeContext { rpm: 0.0, spin: 3.0, angle: 0.4 };
+        let ctx = TimeContext { rpm: 0.0, spin: 3.0, angle: 0.4, time: 0.0 };
         let (d, v) = ([1.0, 2.0, 0.1, -0.2], [0.0, 1.0, 0.3, 0.4]);
         let ft = law.force(&ctx, &d, &v, &[], &mut []);
         // M_θx = K θx + C (θ̇x + ω θy), M_θy = K θy + C (θ̇y − ω θx)

@@ -119,7 +119,7 @@ impl ConnectionLaw for StickSlipInterface {
         let x = [c * d[2] + s * d[3], -s * d[2] + c * d[3]];
         let e_trial = [x[0] - state[0], x[1] - state[1]];
         let len = e_trial[0].hypot(e_trial[1]);
-        let (k, ms) = (self.moment_stiffness, self.friction_moment.at(ctx.spin));
+        let (k, ms) = (self.moment_stiffness, self.friction_moment.at_time(ctx.spin, ctx.time));
         let a_s = ms / k;
         let (e, t) = if k * len <= ms {
             next[..2].copy_from_slice(&state[..2]);
@@ -170,7 +170,7 @@ mod tests {
                 let t = k as f64 * dt;
                 // forward whirl at Ω in the fixed frame: θ = a (cos Ωt, sin Ωt)
                 let th = [a * (whirl * t).cos(), a * (whirl * t).sin()];
-                let ctx = TimeContext { rpm: 0.0, spin, angle: spin * t };
+                let ctx = TimeContext { rpm: 0.0, spin, angle: spin * t, time: t };
                 let mut next = [0.0; 2];
                 let ft = law.force(&ctx, &[0.0, 0.0, th[0], th[1]], &[0.0; 4], &state, &mut next);
                 state = next;
