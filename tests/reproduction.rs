@@ -184,11 +184,11 @@ fn app_b_moment_damping_from_the_measured_modal_damping() {
 }
 
 /// `examples/updates/single_disk_loose.toml`: the loose-fit rotor's interface updated against
-/// the first critical, the threshold and the centre rap test at once, over the beam theory, the
-/// bearing span and the foundation's placement (docs/reproduction.md). About two minutes: run by
+/// the first critical, the threshold and the seven App. B rap tests at once, over the beam
+/// theory and the foundation's placement (docs/reproduction.md). About a minute: run by
 /// `.ci/run` (`cargo test --release --test reproduction -- --ignored`).
 #[test]
-#[ignore = "about two minutes; .ci/run runs it"]
+#[ignore = "about a minute; .ci/run runs it"]
 fn the_seed_update_fits_the_threshold_and_the_rap_tests_damping_with_one_c() {
     let p = whirl::io::update_file::load(
         &common::root().join("examples/jafri/single_disk_loose.toml"),
@@ -196,24 +196,14 @@ fn the_seed_update_fits_the_threshold_and_the_rap_tests_damping_with_one_c() {
     )
     .unwrap();
     let r = whirl::update::update(&p).unwrap();
-    assert_eq!((r.choices[0].1.as_str(), r.choices[1].1.as_str()), ("\"timoshenko\"", "44 in"), "{:?}", r.combinations);
-    common::assert_rel(r.parameters[0].value, 1.454e5, 1e-2, "the interface's C, lbf·in·s");
+    assert_eq!(r.choices[0].1, "\"timoshenko\"", "{:?}", r.combinations);
+    common::assert_rel(r.parameters[0].value, 1.465e5, 1e-2, "the interface's C, lbf·in·s");
     assert!(r.undetermined.iter().any(|u| u.combination.iter().any(|(n, _)| n.contains("interface K"))), "K undetermined: {r:#?}");
     let res = |name: &str| r.targets.iter().find(|t| t.name.contains(name)).unwrap().normalized_residual;
-    assert!(
-        res("threshold").abs() < 0.5 && res("zeta").abs() < 0.5 && res("critical").abs() < 1.0,
-        "threshold, critical and rap-test damping met: {:?}",
-        r.targets
-    );
-    assert!(res("free-free first mode (Hz)") > 4.0, "the free-free rotor is stiffer than the rig's: {:?}", r.targets);
+    assert!(res("threshold").abs() < 1.0 && res("centre: zeta").abs() < 0.5, "the threshold and the centre rap test's damping met: {:?}", r.targets);
+    assert!(res("11 in right: zeta") < -5.0 && res("centre: frequency") > 4.0, "what the model cannot give: {:?}", r.targets);
+    assert!((r.chi2 - 140.9).abs() < 0.5, "χ² {}", r.chi2);
     // the foundation's placement is not told apart by these data
-    let chi = |found: &str| {
-        r.combinations
-            .iter()
-            .find(|c| c.choices[0].1.contains("timoshenko") && c.choices[1].1 == "44 in" && c.choices[2].1.contains(found))
-            .unwrap()
-            .chi2
-            .unwrap()
-    };
-    assert!((chi("thirds") - chi("halved")).abs() < 0.01, "{:?}", r.combinations);
+    let chi = |found: &str| r.combinations.iter().find(|c| c.choices[0].1.contains("timoshenko") && c.choices[1].1.contains(found)).unwrap().chi2.unwrap();
+    assert!((chi("thirds") - chi("halved")).abs() < 0.05, "{:?}", r.combinations);
 }

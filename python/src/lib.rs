@@ -358,7 +358,7 @@ impl PyModel {
     /// The moment damping (N·m·s/rad) of the interface(s) `connection` that gives the mode nearest
     /// `frequency_hz` the measured `damping_ratio` (App. B eq. 1, to first order and exactly),
     /// at `speed_rpm`, hung free-free if asked, searched over `c_range` (N·m·s/rad).
-    #[pyo3(signature = (connection, frequency_hz, damping_ratio, speed_rpm = 0.0, free_free = false, c_range = (1e-3, 1e7)))]
+    #[pyo3(signature = (connection, frequency_hz, damping_ratio, speed_rpm = 0.0, free_free = false, c_range = (1e-2, 1e8)))]
     #[allow(clippy::too_many_arguments)]
     fn modal_damping<'py>(
         &self,

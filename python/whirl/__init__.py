@@ -304,7 +304,7 @@ class Model:
         return Result(self._m.critical_map([str(b) for b in bearings], k_lo, k_hi, int(points), int(modes)))
 
     def modal_damping(self, connection: str, frequency_hz: float, damping_ratio: float, *, speed_rpm: float = 0.0,
-                      free_free: bool = False, c_range=(1e-3, 1e7)) -> Result:
+                      free_free: bool = False, c_range=(1e-2, 1e8)) -> Result:
         """The moment damping (N·m·s/rad) of the interface(s) ``connection`` that gives the mode
         nearest ``frequency_hz`` a measured ``damping_ratio`` (a rap test; App. B eq. 1):
         ``first_order`` (eq. 1), ``solutions`` (exact, ascending), ``max_damping_ratio`` and

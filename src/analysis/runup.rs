@@ -35,7 +35,7 @@
 //! of rotation — the full spectrum of `a + i b` ([`spectrum::full_spectrum`]) splits it into
 //! forward and backward circular whirls: its direction. A sub-synchronous whirl is two or more
 //! consecutive lines with a component; it starts at the first line's mean speed and stops at
-//! the last one's, each known to within the speed step between lines, and its growth rate
+//! the last one's, each known to within half a segment, and its growth rate
 //! (the slope of its log amplitude in time) tells a whirl growing past a threshold from a
 //! transient dying away after a critical.
 
@@ -304,6 +304,9 @@ pub fn runup(keyphasor: (&str, &[f64]), probes: &[(&str, &[f64])], t0: f64, dt: 
     {
         return Err("revolutions per point must be ≥ 1, lines ≥ 2, the band's top ratio in (0, 1), the resolution > 0 Hz and the smallest amplitude ≥ 0".into());
     }
+    if let Some((name, x)) = probes.iter().find(|p| p.1.len() != keyphasor.1.len()) {
+        return Err(format!("probe \"{name}\" has {} samples and the keyphasor {}; give every signal one sample per time", x.len(), keyphasor.1.len()));
+    }
     let events = keyphasor_events(keyphasor.1, t0, dt)?;
     let angle = ShaftAngle::new(events);
     let ev = &angle.events;
@@ -352,7 +355,8 @@ fn synchronous(angle: &ShaftAngle, time: &[f64], theta: &[f64], rpm: &[f64], sig
     while k + revs < ev.len() {
         let (a, b) = (time.partition_point(|&t| t < ev[k]), time.partition_point(|&t| t < ev[k + revs]));
         k += revs;
-        if b - a < 4 * revs {
+        // at least two samples per unknown of the fit (five with the sub-synchronous term)
+        if b - a < (4 * revs).max(10) {
             continue;
         }
         let at = 0.5 * (time[a] + time[b - 1]);
@@ -373,9 +377,18 @@ fn synchronous(angle: &ShaftAngle, time: &[f64], theta: &[f64], rpm: &[f64], sig
 fn subsynchronous(time: &[f64], rpm: &[f64], signals: &[&[f64]], dt: f64, set: &RunUpSettings) -> Result<(Subsynchronous, Vec<Vec<WaterfallLine>>), String> {
     let n = rpm.len();
     let length = match set.resolution_hz {
-        Some(r) => (1.0 / (r * dt)).ceil() as usize,
+        Some(r) => {
+            let need = 1.0 / (r * dt);
+            if need > n as f64 {
+                return Err(format!(
+                    "a resolution of {r} Hz needs segments of {need:.0} samples; the record has {n} between its first and last keyphasor events, so the finest is {:.4} Hz",
+                    1.0 / (n as f64 * dt)
+                ));
+            }
+            need.ceil() as usize
+        }
         // the power of two at or below an eighth of the record
-        None => 1usize << (usize::BITS - 1 - (n / 8).max(1).leading_zeros()),
+        None => spectrum::pow2_floor((n / 8).max(1)),
     };
     let Some((seg, starts)) = spectrum::segments(n, set.lines, Some(length.max(64))).filter(|(_, s)| s.len() >= 2) else {
         return Err(format!("{n} samples between the first and the last keyphasor event are too few for a waterfall"));

@@ -47,6 +47,11 @@ impl Spectrum {
     }
 }
 
+/// The largest power of two at or below `n` (≥ 1).
+pub fn pow2_floor(n: usize) -> usize {
+    1usize << (usize::BITS - 1 - n.max(1).leading_zeros())
+}
+
 /// In-place radix-2 decimation-in-time FFT of `(re, im)`; the length must be a power of two.
 pub fn fft(re: &mut [f64], im: &mut [f64]) {
     let n = re.len();
@@ -82,17 +87,22 @@ pub fn fft(re: &mut [f64], im: &mut [f64]) {
     }
 }
 
+/// The last power of two of samples of `x`, their mean removed and a Hann window applied.
+fn hann_tail(x: &[f64]) -> Vec<f64> {
+    let n = pow2_floor(x.len());
+    let tail = &x[x.len() - n..];
+    let mean = tail.iter().sum::<f64>() / n as f64;
+    tail.iter().enumerate().map(|(k, v)| (v - mean) * (0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos())).collect()
+}
+
 /// The amplitude spectrum (module docs) of the last `2^k ≤ len` samples of `signal`, sampled
 /// every `dt` s; `None` for fewer than 16 samples.
 pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Option<Spectrum> {
     if signal.len() < 16 || !(dt > 0.0) {
         return None;
     }
-    let n = 1usize << (usize::BITS - 1 - signal.len().leading_zeros());
-    let tail = &signal[signal.len() - n..];
-    let mean = tail.iter().sum::<f64>() / n as f64;
-    let hann = |k: usize| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos();
-    let mut re: Vec<f64> = tail.iter().enumerate().map(|(k, x)| (x - mean) * hann(k)).collect();
+    let mut re = hann_tail(signal);
+    let n = re.len();
     let mut im = vec![0.0; n];
     fft(&mut re, &mut im);
     let scale = 4.0 / n as f64;
@@ -172,10 +182,11 @@ pub fn segments(n: usize, lines: usize, length: Option<usize>) -> Option<(usize,
     if lines == 0 || n < 32 {
         return None;
     }
-    let seg = length.unwrap_or(2 * n / (lines + 1)).max(16).next_power_of_two();
-    let seg = if seg > n { 1usize << (usize::BITS - 1 - n.leading_zeros()) } else { seg };
+    let lines = lines.min(n);
+    let seg = length.unwrap_or(2 * n / (lines + 1)).clamp(16, n).next_power_of_two();
+    let seg = if seg > n { pow2_floor(n) } else { seg };
     let hop = ((n - seg) / lines.saturating_sub(1).max(1)).max(1);
-    Some((seg, (0..lines).map(|k| k * hop).filter(|&s| s + seg <= n).collect()))
+    Some((seg, (0..lines).map(|k| k * hop).take_while(|&s| s + seg <= n).collect()))
 }
 
 /// A waterfall: `lines` spectra of consecutive, overlapping [`segments`] of `signal`
@@ -198,19 +209,15 @@ pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Ve
 /// (`a` along x, `b` along y, the rotation from x to y): with a Hann window over the last
 /// power of two of samples, `forward[k]` is the radius of the circular orbit turning forward at
 /// `k / (N Δt)` Hz and `backward[k]` of the one turning backward (a whirl `R₊ e^{iωt} + R₋
-/// e^{−iωt}` reads R₊ and R₋; its ellipse has semi-axes R₊ ± R₋; Bently & Hatch, *Fundamentals of Rotating Machinery
-/// Diagnostics*, 2002, on the full spectrum).
+/// e^{−iωt}` reads R₊ and R₋; its ellipse has semi-axes R₊ ± R₋; Bently & Hatch,
+/// *Fundamentals of Rotating Machinery Diagnostics*, 2002, on the full spectrum).
 /// `None` for fewer than 16 samples or two records of different lengths.
 pub fn full_spectrum(a: &[f64], b: &[f64], dt: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     if a.len() < 16 || a.len() != b.len() || !(dt > 0.0) {
         return None;
     }
-    let n = 1usize << (usize::BITS - 1 - a.len().leading_zeros());
-    let (ta, tb) = (&a[a.len() - n..], &b[b.len() - n..]);
-    let (ma, mb) = (ta.iter().sum::<f64>() / n as f64, tb.iter().sum::<f64>() / n as f64);
-    let hann = |k: usize| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).cos();
-    let mut re: Vec<f64> = ta.iter().enumerate().map(|(k, x)| (x - ma) * hann(k)).collect();
-    let mut im: Vec<f64> = tb.iter().enumerate().map(|(k, y)| (y - mb) * hann(k)).collect();
+    let (mut re, mut im) = (hann_tail(a), hann_tail(b));
+    let n = re.len();
     fft(&mut re, &mut im);
     // the window's coherent gain 1/2 and the N of the sum divided out
     let scale = 2.0 / n as f64;

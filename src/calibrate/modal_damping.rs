@@ -6,8 +6,9 @@
 //! modal mass, a damping matrix adds `Φᵀ C Φ / (2ω)` to ζ. An interface's damping matrix is its
 //! moment damping C times that of C = 1, so to first order `ζ(C) = ζ₀ + C dζ/dC`, ζ₀ the mode's
 //! damping from the rest of the model, and eq. 1 reads `C₁ = (ζ* − ζ₀) / (dζ/dC)`. whirl takes
-//! dζ/dC at C = 0 from the mode's exact damping at a C that changes ζ by about 1e-6, checked
-//! linear at a tenth of that C, so that it holds for a complex mode at speed as well as for a
+//! dζ/dC at C = 0 from the mode's exact damping at a C that changes ζ by about 1e-6 (kept
+//! between a thousandth of the lower bound and the upper bound), checked linear at a tenth of
+//! that C, so that it holds for a complex mode at speed as well as for a
 //! free-free one.
 //!
 //! Eq. 1 stops holding once Cω is no longer small against the interface's stiffness and the
@@ -16,10 +17,10 @@
 //! So whirl also solves `ζ(C) = ζ*` exactly: the mode nearest the measured frequency at C = 0 is
 //! followed by its shape (the largest part of the last point's shape in the span of a mode's,
 //! with its twin's at the same eigenvalue where it has one: the MAC, generalized) over a logarithmic grid of C between the bounds,
-//! four points a decade, and every crossing of ζ* is refined by bisection in log C to 1e-6. A
-//! measured damping above the curve's maximum has no solution, and the maximum — refined by
-//! golden-section search in log C to 1e-6 — is reported: the most damping the interface can
-//! give that mode.
+//! four points a decade, and every crossing of ζ* is refined in log C to 1e-6 (Illinois,
+//! [`crate::root::illinois`]). A measured damping above the curve's maximum has no solution, and
+//! the maximum — refined by Brent's method in log C ([`crate::root::maximize`]) — is reported:
+//! the most damping the interface can give that mode.
 
 // `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -163,25 +164,8 @@ fn maximum(model: &Model, idx: &[usize], t: &ModalTarget, curve: &[(f64, f64, f6
     let from = &modes_on[k - 1];
     let zeta =
         |ln_c: f64| mode_at(model, idx, ln_c.exp(), t, Some((&from.vector, from.frequency_hz))).map(|m| m.map_or(f64::NEG_INFINITY, |m| m.damping_ratio));
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (curve[k - 1].0.ln(), curve[k + 1].0.ln());
-    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
-    let (mut f1, mut f2) = (zeta(x1)?, zeta(x2)?);
-    while b - a > 1e-6 {
-        if f1 < f2 {
-            a = x1;
-            (x1, f1) = (x2, f2);
-            x2 = a + g * (b - a);
-            f2 = zeta(x2)?;
-        } else {
-            b = x2;
-            (x2, f2) = (x1, f1);
-            x1 = b - g * (b - a);
-            f1 = zeta(x1)?;
-        }
-    }
-    let best = if f1 > f2 { (x1, f1) } else { (x2, f2) };
-    Ok(if best.1 > curve[k].1 { (best.0.exp(), best.1) } else { (curve[k].0, curve[k].1) })
+    let ((x, z), _) = crate::root::maximize(zeta, curve[k - 1].0.ln(), (curve[k].0.ln(), curve[k].1), curve[k + 1].0.ln(), 1e-6, 60)?;
+    Ok(if z > curve[k].1 { (x.exp(), z) } else { (curve[k].0, curve[k].1) })
 }
 
 /// The moment damping of the interfaces `key` (comma-separated names or `i-j`) that gives the
@@ -196,8 +180,11 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
         return Err(bad("damping ratio", t.damping_ratio, "the measured damping ratio, between 0 and 1"));
     }
     let (lo, hi) = t.c_range;
-    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
-        return Err(bad("moment damping bounds", lo, "0 < lower < upper, finite"));
+    if !(lo > 0.0 && lo.is_finite()) {
+        return Err(bad("c-min (the lower bound of the moment damping)", lo, "a finite moment damping > 0"));
+    }
+    if !(hi > lo && hi.is_finite()) {
+        return Err(bad("c-max (the upper bound of the moment damping)", hi, "a finite moment damping above the lower bound"));
     }
     let idx = calibrated_interfaces(model, key)?;
     let base = mode_there(model, &idx, 0.0, t, None)?;
@@ -252,23 +239,19 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
         if !crossing(a.1, b.1) || a.1 == b.1 {
             continue;
         }
-        // bisection in ln C, the mode followed from the bracket's lower end
-        let (mut l, mut r) = (a.0.ln(), b.0.ln());
-        let rising = b.1 > a.1;
-        let mut best = (a.0, a.2);
-        for _ in 0..40 {
-            if r - l < 1e-6 {
-                break;
-            }
-            let mid = 0.5 * (l + r);
-            let m = mode_there(model, &idx, mid.exp(), t, Some((&modes_on[k].vector, modes_on[k].frequency_hz)))?;
-            best = (mid.exp(), m.frequency_hz);
-            if (m.damping_ratio < t.damping_ratio) == rising {
-                l = mid;
-            } else {
-                r = mid;
-            }
-        }
+        // the root of ζ(ln C) − ζ* in the bracket (Illinois), the mode followed from its lower end
+        let from = (&modes_on[k].vector, modes_on[k].frequency_hz);
+        let mut freq = a.2;
+        let excess = |ln_c: f64| -> crate::Result<f64> {
+            let m = mode_there(model, &idx, ln_c.exp(), t, Some((from.0.as_slice(), from.1)))?;
+            freq = m.frequency_hz;
+            Ok(m.damping_ratio - t.damping_ratio)
+        };
+        let (lo_end, hi_end) = ((a.0.ln(), a.1 - t.damping_ratio), (b.0.ln(), b.1 - t.damping_ratio));
+        let (neg, pos) = if lo_end.1 <= 0.0 { (lo_end, hi_end) } else { (hi_end, lo_end) };
+        let ((n, p), _) = crate::root::illinois(excess, neg, pos, |x, y| (x - y).abs() < 1e-6, 60)?;
+        let ln_c = 0.5 * (n + p);
+        let best = (ln_c.exp(), freq);
         solutions.push(ModalSolution { moment_damping: best.0, frequency_hz: best.1 });
     }
     if t.damping_ratio <= z0 {

@@ -80,6 +80,8 @@ struct TargetIn {
     step: Option<f64>,
     unbalance: Option<(usize, f64, f64)>,
     probe: Option<usize>,
+    #[serde(default)]
+    set: toml::Table,
 }
 
 /// The value at the dotted `path` of `doc`, if there is one.
@@ -152,9 +154,21 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
         }
         choices.push(Choice { name, options });
     }
-    let combos: usize = choices.iter().map(|c| c.options.len()).product();
-    if combos > 256 {
-        return Err(map.whole(format!("the choices make {combos} combinations; at most 256 are searched")));
+    let combos = choices.iter().try_fold(1usize, |acc, c| acc.checked_mul(c.options.len()).filter(|&n| n <= 256));
+    if combos.is_none() {
+        return Err(map.whole("the choices make more than 256 combinations; at most 256 are searched"));
+    }
+    // every parameter's path and every option's changes must make a valid model
+    for (p, raw_p) in parameters.iter().zip(&raw.parameter) {
+        let probe = vec![(p.path.clone(), Value::Float(p.start.unwrap_or(p.min)))];
+        crate::io::study_file::changed(base, base_text, &probe)
+            .map_err(|e| map.error(raw_p.span().start, format!("parameter \"{}\": setting it makes an invalid model: {}", p.path, e.message)))?;
+    }
+    for (c, raw_c) in choices.iter().zip(&raw.choice) {
+        for (name, set) in &c.options {
+            crate::io::study_file::changed(base, base_text, set)
+                .map_err(|e| map.error(raw_c.span().start, format!("choice \"{}\", option {name}: it makes an invalid model: {}", c.name, e.message)))?;
+        }
     }
     let mut targets = Vec::new();
     for t in &raw.target {
@@ -168,6 +182,9 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
         if !(speed >= 0.0 && speed.is_finite()) {
             return Err(err(format!("speed_rpm = {speed}: must be ≥ 0")));
         }
+        if t.n == Some(0) {
+            return Err(err("n = 0: the peaks and critical speeds count from 1 (the lowest)".into()));
+        }
         let near = t.near_hz.unwrap_or(t.value);
         let free_free = t.free_free.unwrap_or(false);
         let modal = |what: &str| -> Result<(f64, f64, bool), InputError> {
@@ -179,7 +196,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
         let range = || -> Result<((f64, f64), f64), InputError> {
             let r = parse_span(t.range.as_deref().unwrap_or("0:15000")).map_err(&err)?;
             let step = t.step.unwrap_or(100.0);
-            if !(step > 0.0) || (r.1 - r.0) / step > 100_000.0 {
+            if !(step > 0.0 && step.is_finite()) || (r.1 - r.0) / step > 100_000.0 {
                 return Err(err(format!("step = {step}: the scan step must be > 0, at most 100000 steps over the range")));
             }
             Ok((r, step))
@@ -199,7 +216,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
             }
             "critical_speed" => {
                 let speeds = parse_range(t.speeds.as_deref().unwrap_or("0:15000:100")).map_err(&err)?;
-                TargetKind::CriticalSpeed(t.n.unwrap_or(1).max(1), speeds)
+                TargetKind::CriticalSpeed(t.n.unwrap_or(1), speeds)
             }
             "threshold" | "threshold_frequency" => {
                 let (range, step) = range()?;
@@ -222,7 +239,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
                     phase: deg.to_radians(),
                 };
                 let speeds = parse_range(t.speeds.as_deref().unwrap_or("0:15000:50")).map_err(&err)?;
-                let pk = crate::update::Peak { unbalance, probe, speeds, n: t.n.unwrap_or(1).max(1) };
+                let pk = crate::update::Peak { unbalance, probe, speeds, n: t.n.unwrap_or(1) };
                 if t.kind == "response_peak" { TargetKind::ResponsePeak(pk) } else { TargetKind::ResponsePeakAmplitude(pk) }
             }
             o => {
@@ -232,22 +249,53 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
             }
         };
         let name = t.name.clone().unwrap_or_else(|| t.kind.clone());
-        targets.push(Target { name, kind, value: t.value, uncertainty: t.uncertainty });
+        let set: Vec<(String, Value)> = t.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        if !set.is_empty() {
+            crate::io::study_file::changed(base, base_text, &set).map_err(|e| err(format!("its set makes an invalid model: {}", e.message)))?;
+        }
+        targets.push(Target { name, set, kind, value: t.value, uncertainty: t.uncertainty });
     }
     if targets.is_empty() {
         return Err(map.whole("the file has no [[target]]; give at least one measured value to update the model to"));
+    }
+    // a target's own changes would silently undo a parameter's or a choice's
+    for (t, raw_t) in targets.iter().zip(&raw.target) {
+        for (path, _) in &t.set {
+            let clash =
+                parameters.iter().find(|p| &p.path == path).map(|p| format!("parameter \"{}\"", p.name)).or_else(|| {
+                    choices.iter().find(|c| c.options.iter().any(|o| o.1.iter().any(|(q, _)| q == path))).map(|c| format!("choice \"{}\"", c.name))
+                });
+            if let Some(what) = clash {
+                return Err(map.error(
+                    raw_t.span().start,
+                    format!(
+                        "target \"{}\": its set changes \"{path}\", which the {what} also changes; a target's rig variant must leave the updated paths alone",
+                        t.name
+                    ),
+                ));
+            }
+        }
     }
     if parameters.is_empty() && choices.is_empty() {
         return Err(map.whole("the file has no [[parameter]] and no [[choice]]: nothing to update"));
     }
     let settings = raw.update.as_ref().map(|s| s.get_ref());
+    if let Some(s) = &raw.update {
+        let (at, v) = (s.span().start, s.get_ref());
+        if v.starts.is_some_and(|n| !(1..=64).contains(&n)) {
+            return Err(map.error(at, format!("starts = {}: between 1 and 64 starts", v.starts.unwrap_or(0))));
+        }
+        if v.max_iterations.is_some_and(|n| !(1..=1000).contains(&n)) {
+            return Err(map.error(at, format!("max_iterations = {}: between 1 and 1000", v.max_iterations.unwrap_or(0))));
+        }
+    }
     Ok(Problem {
         base: base.to_path_buf(),
         base_text: base_text.to_string(),
         parameters,
         choices,
         targets,
-        starts: settings.and_then(|s| s.starts).unwrap_or(1).clamp(1, 64),
-        max_iterations: settings.and_then(|s| s.max_iterations).unwrap_or(40).clamp(1, 1000),
+        starts: settings.and_then(|s| s.starts).unwrap_or(1),
+        max_iterations: settings.and_then(|s| s.max_iterations).unwrap_or(40),
     })
 }

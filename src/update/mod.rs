@@ -36,12 +36,14 @@
 //! `response_peak` (rpm) and `response_peak_amplitude` (the major axis there, zero to peak, in
 //! the model's length unit) of the `n`-th peak at station `probe` of the response to
 //! `unbalance = [station, magnitude, degrees]` (magnitude in the model's units) on `speeds`.
+//! A target measured on a variant of the rig (the rap test with the disk moved) carries the
+//! changes that make it, `set = { … }` as a study case's, applied after the parameters.
 //!
 //! **The fit.** Each parameter is mapped to u ∈ [0, 1] over its bounds (linearly, or in
 //! log₁₀ for `scale = "log"`); the weighted residuals `r_i = (y_i(u) − y_i*)/σ_i` are
 //! minimized by Levenberg–Marquardt (Marquardt 1963, with the diagonal of JᵀJ as the damping's
 //! scale) on a Jacobian of forward differences (10⁻⁴ in u), each step projected onto the bounds;
-//! it stops when the cost ½Σr² changes by less than 1e-10 relative, the step is below 1e-9, or
+//! it stops when the cost ½Σr² changes by less than 1e-10 (1 + cost), the step is below 1e-9, or
 //! after `max_iterations`. The first start is each parameter's `start`, else the model's own
 //! value (clamped into the bounds; a parameter the model lacks starts mid-range), the others the
 //! Halton sequence (bases 2, 3, 5, …). Every combination of the choices is fitted so; the best χ² = Σr² wins, and every
@@ -54,7 +56,8 @@
 //! small one (below 1e-3 of the largest, or a standard deviation wider than the bounds) its
 //! right singular vector: the combination of parameters the data leave undetermined.
 //! A point where a target cannot be computed (a threshold outside its range, a lost mode) is a
-//! rejected step; at the start it is an error naming the target.
+//! rejected step (a difference of the Jacobian is then taken the other way; with neither, the
+//! run ends at its last point); at the start it is an error naming the target.
 
 // `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -186,6 +189,10 @@ pub struct Peak {
 pub struct Target {
     /// its name in reports
     pub name: String,
+    /// the changes that make the rig it was measured on from the model (dotted path, value),
+    /// applied after the parameters and choices: a test on a variant of the rig (the disk moved,
+    /// a bearing removed); empty for the model itself
+    pub set: Vec<(String, Value)>,
     /// what it is
     pub kind: TargetKind,
     /// the measured value
@@ -316,14 +323,25 @@ impl Evaluator<'_> {
     fn values(&mut self, choice: &[usize], x: &[f64]) -> crate::Result<Vec<f64>> {
         self.evaluations += 1;
         let p = self.problem;
-        let (_, model) = crate::io::study_file::changed(&p.base, &p.base_text, &self.changes(choice, x))?;
-        let mut modal: Vec<((u64, bool), modes::ModalResult)> = Vec::new();
-        let mut thresholds: Vec<((u64, u64, u64), crate::analysis::threshold::Threshold)> = Vec::new();
+        let common = self.changes(choice, x);
+        // one model per rig variant (the targets' own changes), built once
+        let mut variants: Vec<(&[(String, Value)], Model)> = Vec::new();
+        let mut modal: Vec<((usize, u64, bool), modes::ModalResult)> = Vec::new();
+        let mut thresholds: Vec<((usize, u64, u64, u64), crate::analysis::threshold::Threshold)> = Vec::new();
         let mut out = Vec::with_capacity(p.targets.len());
         for t in &p.targets {
+            let vi = match variants.iter().position(|(s, _)| *s == t.set.as_slice()) {
+                Some(i) => i,
+                None => {
+                    let all: Vec<(String, Value)> = common.iter().chain(&t.set).cloned().collect();
+                    variants.push((&t.set, crate::io::study_file::changed(&p.base, &p.base_text, &all)?.1));
+                    variants.len() - 1
+                }
+            };
+            let model = &variants[vi].1;
             let v = match &t.kind {
                 TargetKind::Frequency(of) | TargetKind::DampingRatio(of) | TargetKind::LogDec(of) => {
-                    let key = (of.speed_rpm.to_bits(), of.free_free);
+                    let key = (vi, of.speed_rpm.to_bits(), of.free_free);
                     if !modal.iter().any(|(k, _)| *k == key) {
                         let m: Model = if of.free_free { model.free_free() } else { model.clone() };
                         modal.push((key, modes::analyze(&System::new(&m)?, of.speed_rpm, ModalOptions::default())?));
@@ -341,13 +359,13 @@ impl Evaluator<'_> {
                     }
                 }
                 TargetKind::CriticalSpeed(n, speeds) => {
-                    let cb = crate::analysis::campbell::campbell(&System::new(&model)?, speeds, 2 * n + 4, ModalOptions::default())?;
+                    let cb = crate::analysis::campbell::campbell(&System::new(model)?, speeds, 2 * n + 4, ModalOptions::default())?;
                     *cb.critical_speeds_rpm
                         .get(n - 1)
                         .ok_or_else(|| no(&t.name, format!("the model has {} critical speeds of forward whirl on the grid", cb.critical_speeds_rpm.len())))?
                 }
                 TargetKind::ResponsePeak(pk) | TargetKind::ResponsePeakAmplitude(pk) => {
-                    let r = crate::analysis::response::response(&System::new(&model)?, &[pk.unbalance], &pk.speeds, &[pk.probe], None)?;
+                    let r = crate::analysis::response::response(&System::new(model)?, &[pk.unbalance], &pk.speeds, &[pk.probe], None)?;
                     let mut peaks: Vec<&crate::analysis::response::Peak> = r.peaks.iter().filter(|p| p.station == pk.probe).collect();
                     peaks.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
                     let p = peaks
@@ -356,10 +374,10 @@ impl Evaluator<'_> {
                     if matches!(t.kind, TargetKind::ResponsePeak(_)) { p.speed_rpm } else { model.units.from_si(crate::units::Quantity::Length, p.major_axis) }
                 }
                 TargetKind::Threshold(sr) | TargetKind::ThresholdFrequency(sr) => {
-                    let key = (sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits());
+                    let key = (vi, sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits());
                     if !thresholds.iter().any(|(k, _)| *k == key) {
                         let set = ThresholdSettings { step: sr.step, ..ThresholdSettings::new(sr.range.0, sr.range.1) };
-                        thresholds.push((key, threshold(&System::new(&model)?, &set)?));
+                        thresholds.push((key, threshold(&System::new(model)?, &set)?));
                     }
                     let th = &thresholds.iter().find(|(k, _)| *k == key).expect("just searched").1;
                     match (&t.kind, th.threshold_rpm, &th.unstable_mode) {
@@ -387,10 +405,29 @@ impl Evaluator<'_> {
         let (m, n) = (r.len(), u.len());
         let mut j = faer::Mat::<f64>::zeros(m, n);
         for k in 0..n {
-            let h = if u[k] + H <= 1.0 { H } else { -H };
-            let mut v = u.to_vec();
-            v[k] += h;
-            let rk = self.residuals(choice, &v)?;
+            // forward, or backward at the upper bound or where the forward point cannot be computed
+            let first = if u[k] + H <= 1.0 { H } else { -H };
+            let mut column = None;
+            let mut failure = None;
+            for h in [first, -first] {
+                if !(0.0..=1.0).contains(&(u[k] + h)) {
+                    continue;
+                }
+                let mut v = u.to_vec();
+                v[k] += h;
+                match self.residuals(choice, &v) {
+                    Ok(rk) => {
+                        column = Some((rk, h));
+                        break;
+                    }
+                    Err(e) => failure = Some(e),
+                }
+            }
+            let Some((rk, h)) = column else {
+                return Err(
+                    failure.unwrap_or_else(|| crate::Error::NoResult { analysis: "update", why: "a parameter's bounds leave no room for a difference".into() })
+                );
+            };
             for i in 0..m {
                 j[(i, k)] = (rk[i] - r[i]) / h;
             }
@@ -449,7 +486,11 @@ impl Evaluator<'_> {
                 }
                 break;
             }
-            j = self.jacobian(choice, &u, &r)?;
+            // a point whose neighbours cannot be computed ends the run there, with the last Jacobian
+            match self.jacobian(choice, &u, &r) {
+                Ok(jn) => j = jn,
+                Err(_) => break,
+            }
         }
         Ok((u, r, j))
     }
@@ -480,7 +521,9 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
     let mut ev = Evaluator { problem, evaluations: 0 };
     let p = problem;
     let n = p.parameters.len();
-    let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map_or(0.5, |x| q.to_u(x).clamp(0.0, 1.0))).collect();
+    // the start, clamped into the bounds; a value the map cannot take (≤ 0 on a log scale) or
+    // none at all starts mid-range
+    let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map(|x| q.to_u(x)).filter(|u| u.is_finite()).map_or(0.5, |u| u.clamp(0.0, 1.0))).collect();
     // every combination of the choices, the first index varying fastest
     let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
     let mut best: Option<(Vec<usize>, Fit)> = None;

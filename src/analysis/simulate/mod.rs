@@ -202,13 +202,14 @@ impl Simulation {
     /// edge climbs linearly over an angle r centred on each multiple of 2π and which falls
     /// likewise a pulse width w later, so that its mid-level crossing, read by linear
     /// interpolation between the two samples on the edge, marks φ = 2πk. The edge spans 2.5
-    /// samples at the top speed (at least 0.05 rad), the pulse `w = max(0.3 rad, 2r)`, at most
-    /// half a revolution.
+    /// samples at the top speed (at least 0.05 rad, at most π/4), the pulse
+    /// `w = max(0.3 rad, 2r)`, at most `π − r`, so that the pulse stays shorter than the gap and
+    /// its baseline is the low level.
     pub fn keyphasor(&self) -> Vec<f64> {
         use std::f64::consts::{PI, TAU};
         let top = crate::units::rpm_to_rad(self.speed_rpm.abs().max(self.end_speed_rpm.abs()));
-        let r = (2.5 * self.sample_interval * top).clamp(0.05, 0.5 * PI);
-        let w = (2.0 * r).clamp(0.3, PI);
+        let r = (2.5 * self.sample_interval * top).clamp(0.05, 0.25 * PI);
+        let w = (2.0 * r).max(0.3).min(PI - r);
         self.shaft_angle()
             .iter()
             .map(|phi| {

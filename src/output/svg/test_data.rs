@@ -46,6 +46,8 @@ pub fn frf_svg(fit: &FrfFit, data: &[(f64, Option<f64>)], scale: f64, unit: &str
 pub fn runup_svg(r: &RunUp, unit: &str, title: &str) -> String {
     let sy = &r.synchronous;
     let (lo, hi) = (r.speed_range_rpm[0].min(r.speed_range_rpm[1]), r.speed_range_rpm[0].max(r.speed_range_rpm[1]));
+    // a run at constant speed: a range of ±1 % about it
+    let (lo, hi) = if hi - lo > 1e-6 * hi.abs().max(1.0) { (lo, hi) } else { (0.99 * lo - 1.0, 1.01 * hi + 1.0) };
     let top = sy.amplitude.iter().flatten().fold(0.0f64, |a, &b| a.max(b)).max(1e-300);
     let label = if unit.is_empty() { "1X amplitude (0-pk)".to_string() } else { format!("1X amplitude ({unit} 0-pk)") };
     let mut amp = Chart::new(
@@ -82,6 +84,8 @@ pub fn modal_damping_svg(r: &crate::calibrate::modal_damping::ModalDamping, u: c
     use crate::units::Quantity;
     let f = |c: f64| u.from_si(Quantity::MomentDamping, c);
     let (lo, hi) = (f(r.curve[0].0), f(r.curve[r.curve.len() - 1].0));
+    // a curve lost after its first point: a decade about it
+    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo / 10f64.sqrt(), lo * 10f64.sqrt()) };
     let top = r.curve.iter().map(|p| p.1).fold(r.target_damping_ratio, f64::max) * 1.1;
     let mut c = Chart::new(
         &format!("{title}: ζ of the {:.1} Hz mode against C of '{}'", r.mode_frequency_hz, r.connection),
