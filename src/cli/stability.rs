@@ -2,6 +2,9 @@
 //! unstable, an interface calibrated to a measured threshold or modal damping, and the API
 //! Level I screen.
 
+// `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use whirl::Error;
 use whirl::analysis::modes::ModalOptions;
 use whirl::analysis::threshold::ThresholdSettings;
@@ -84,6 +87,12 @@ pub fn modal_damping(a: ModalDampingArgs) -> Result<(), Error> {
         _ => return Err(arg_err("--damping-ratio/--log-dec", "both or neither", "give the measured damping as one of them")),
     };
     let speed = speed_arg("--speed", a.speed)?;
+    if !(a.c_min > 0.0 && a.c_min.is_finite()) {
+        return Err(arg_err("--c-min", whirl::io::num(a.c_min), "must be a finite moment damping > 0 (the model's units)"));
+    }
+    if !(a.c_max > a.c_min && a.c_max.is_finite()) {
+        return Err(arg_err("--c-max", whirl::io::num(a.c_max), "must be a finite moment damping above --c-min"));
+    }
     let m = load(&a.model)?;
     let fc = m.units.to_si(Quantity::MomentDamping);
     let t = whirl::calibrate::modal_damping::ModalTarget {
