@@ -69,6 +69,9 @@ uncertainty = 1e-4
     )
 }
 
+/// The bearing's kxx, kyy and cxx as parameters.
+const BEARING: &str = "[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n";
+
 fn problem(base: &str, file: &str) -> whirl::update::Problem {
     whirl::io::update_file::parse(Path::new("base.toml"), base, Path::new("update.toml"), file).unwrap()
 }
@@ -76,10 +79,7 @@ fn problem(base: &str, file: &str) -> whirl::update::Problem {
 #[test]
 fn bearing_coefficients_are_fitted_back() {
     let base = model(1e5, 1e6, 100.0, "");
-    let file = format!(
-        "[update]\nstarts = 2\n[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}",
-        targets()
-    );
+    let file = format!("[update]\nstarts = 2\n{BEARING}{}", targets());
     let r = update(&problem(&base, &file)).unwrap();
     for (p, want) in r.parameters.iter().zip([KXX, KYY, CXX]) {
         common::assert_rel(p.value, want, 1e-5, &p.name);
@@ -109,10 +109,7 @@ fn two_bearings_in_parallel_are_undetermined_apart() {
 #[test]
 fn the_beam_theory_the_data_were_made_with_is_chosen() {
     let base = model(1e5, 1e6, 100.0, "");
-    let file = format!(
-        "[update]\nstarts = 1\n[[choice]]\npath = \"shaft.0.beam\"\nvalues = [\"timoshenko\", \"euler-bernoulli\"]\n[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}",
-        targets()
-    );
+    let file = format!("[update]\nstarts = 1\n[[choice]]\npath = \"shaft.0.beam\"\nvalues = [\"timoshenko\", \"euler-bernoulli\"]\n{BEARING}{}", targets());
     let r = update(&problem(&base, &file)).unwrap();
     assert_eq!(r.choices, [("shaft.0.beam".to_string(), "\"euler-bernoulli\"".to_string())], "{r:#?}");
     let chi = |v: &str| r.combinations.iter().find(|c| c.choices[0].1.contains(v)).unwrap().chi2.unwrap();
@@ -124,7 +121,7 @@ fn the_command_line_writes_the_updated_model_with_its_comments() {
     let dir = common::Scratch::new("update");
     let (base, file, out) = (dir.join("base.toml"), dir.join("update.toml"), dir.join("updated.toml"));
     std::fs::write(&base, model(1e5, 1e6, 100.0, "")).unwrap();
-    std::fs::write(&file, format!("[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.kyy\"\nmin = 1e4\nmax = 1e7\n[[parameter]]\npath = \"bearing.0.cxx\"\nmin = 1.0\nmax = 1e4\n{}", targets())).unwrap();
+    std::fs::write(&file, format!("{BEARING}{}", targets())).unwrap();
     let o = common::whirl(&["update", base.to_str().unwrap(), file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"]);
     assert!(o.status.success(), "{}", common::stderr(&o));
     let j = common::json(&o);

@@ -390,9 +390,12 @@ fn subsynchronous(time: &[f64], rpm: &[f64], signals: &[&[f64]], dt: f64, set: &
         // the power of two at or below an eighth of the record
         None => spectrum::pow2_floor((n / 8).max(1)),
     };
-    let Some((seg, starts)) = spectrum::segments(n, set.lines, Some(length.max(64))).filter(|(_, s)| s.len() >= 2) else {
+    let length = Some(length.max(64));
+    let Some((seg, starts)) = spectrum::segments(n, set.lines, length).filter(|(_, s)| s.len() >= 2) else {
         return Err(format!("{n} samples between the first and the last keyphasor event are too few for a waterfall"));
     };
+    // every probe's waterfall, its lines the segments from `starts`
+    let waterfall: Vec<Vec<WaterfallLine>> = signals.iter().map(|x| spectrum::waterfall(x, rpm, dt, set.lines, length)).collect();
     let df = 1.0 / (seg as f64 * dt);
     let np = signals.len();
     let mut out = Subsynchronous {
@@ -407,12 +410,10 @@ fn subsynchronous(time: &[f64], rpm: &[f64], signals: &[&[f64]], dt: f64, set: &
         forward: Vec::new(),
         backward: Vec::new(),
     };
-    let mut waterfall = vec![Vec::new(); np];
-    for s in starts {
-        let speeds = &rpm[s..s + seg];
-        let mean = speeds.iter().sum::<f64>() / seg as f64;
-        let slowest = speeds.iter().fold(f64::INFINITY, |a, &b| a.min(b)) / 60.0;
-        let spectra: Vec<spectrum::Spectrum> = signals.iter().filter_map(|x| spectrum::amplitude_spectrum(&x[s..s + seg], dt)).collect();
+    for (line, s) in starts.into_iter().enumerate() {
+        let mean = waterfall[0][line].speed_rpm;
+        let slowest = rpm[s..s + seg].iter().fold(f64::INFINITY, |a, &b| a.min(b)) / 60.0;
+        let spectra: Vec<&spectrum::Spectrum> = waterfall.iter().map(|w| &w[line].spectrum).collect();
         let (lo, hi) = ((3.0 * df).max(0.05 * mean / 60.0), (set.max_ratio * slowest).min(slowest - 3.0 * df));
         // per probe: the band's floor and its peak (frequency, amplitude, bin) when it is one
         let mut best: Option<(f64, f64, usize)> = None;
@@ -459,9 +460,6 @@ fn subsynchronous(time: &[f64], rpm: &[f64], signals: &[&[f64]], dt: f64, set: &
         };
         out.forward.push(split.map(|s| s.0));
         out.backward.push(split.map(|s| s.1));
-        for (p, sp) in spectra.into_iter().enumerate() {
-            waterfall[p].push(WaterfallLine { speed_rpm: mean, spectrum: sp });
-        }
     }
     Ok((out, waterfall))
 }

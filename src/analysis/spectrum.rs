@@ -190,9 +190,10 @@ pub fn segments(n: usize, lines: usize, length: Option<usize>) -> Option<(usize,
 }
 
 /// A waterfall: `lines` spectra of consecutive, overlapping [`segments`] of `signal`
-/// (`speed_rpm` at the same samples).
-pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize) -> Vec<WaterfallLine> {
-    let Some((seg, starts)) = segments(signal.len(), lines, None).filter(|_| speed_rpm.len() == signal.len()) else {
+/// (`speed_rpm` at the same samples), `length` samples long (rounded as [`segments`] does) or
+/// by default twice their spacing.
+pub fn waterfall(signal: &[f64], speed_rpm: &[f64], dt: f64, lines: usize, length: Option<usize>) -> Vec<WaterfallLine> {
+    let Some((seg, starts)) = segments(signal.len(), lines, length).filter(|_| speed_rpm.len() == signal.len()) else {
         return Vec::new();
     };
     starts
@@ -289,7 +290,7 @@ mod tests {
             x.push(phase.sin());
             rpm.push(60.0 * f(t));
         }
-        let w = waterfall(&x, &rpm, dt, 10);
+        let w = waterfall(&x, &rpm, dt, 10, None);
         assert!(w.len() >= 8);
         for line in &w {
             let (fp, _) = line.spectrum.peak(1.0).unwrap();

@@ -152,20 +152,21 @@ fn mode_there(model: &Model, idx: &[usize], c: f64, t: &ModalTarget, prev: Optio
     })
 }
 
-/// The largest ζ along the curve, refined between the grid points about the grid's largest by
-/// golden-section search in ln C (to 1e-6), the mode followed from the grid point below:
-/// (C in N·m·s/rad, ζ).
-fn maximum(model: &Model, idx: &[usize], t: &ModalTarget, curve: &[(f64, f64, f64)], modes_on: &[Mode]) -> crate::Result<(f64, f64)> {
-    let k = (0..curve.len()).max_by(|&a, &b| curve[a].1.total_cmp(&curve[b].1)).expect("the grid has points");
-    if k == 0 || k == curve.len() - 1 {
+/// The largest ζ along the followed grid (C, its mode), refined between the grid points about
+/// the grid's largest by Brent's method in ln C (to 1e-6), the mode followed from the grid
+/// point below: (C in N·m·s/rad, ζ).
+fn maximum(model: &Model, idx: &[usize], t: &ModalTarget, grid: &[(f64, Mode)]) -> crate::Result<(f64, f64)> {
+    let k = (0..grid.len()).max_by(|&a, &b| grid[a].1.damping_ratio.total_cmp(&grid[b].1.damping_ratio)).expect("the grid has points");
+    let (ck, zk) = (grid[k].0, grid[k].1.damping_ratio);
+    if k == 0 || k == grid.len() - 1 {
         // at an end of the range: the maximum is the bound's
-        return Ok((curve[k].0, curve[k].1));
+        return Ok((ck, zk));
     }
-    let from = &modes_on[k - 1];
+    let from = &grid[k - 1].1;
     let zeta =
         |ln_c: f64| mode_at(model, idx, ln_c.exp(), t, Some((&from.vector, from.frequency_hz))).map(|m| m.map_or(f64::NEG_INFINITY, |m| m.damping_ratio));
-    let ((x, z), _) = crate::root::maximize(zeta, curve[k - 1].0.ln(), (curve[k].0.ln(), curve[k].1), curve[k + 1].0.ln(), 1e-6, 60)?;
-    Ok(if z > curve[k].1 { (x.exp(), z) } else { (curve[k].0, curve[k].1) })
+    let ((x, z), _) = crate::root::maximize(zeta, grid[k - 1].0.ln(), (ck.ln(), zk), grid[k + 1].0.ln(), 1e-6, 60)?;
+    Ok(if z > zk { (x.exp(), z) } else { (ck, zk) })
 }
 
 /// The moment damping of the interfaces `key` (comma-separated names or `i-j`) that gives the
@@ -206,21 +207,20 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
     // the curve over the range, the mode followed by its shape
     let decades = (hi / lo).log10();
     let points = (4.0 * decades).ceil().max(1.0) as usize;
-    let mut curve = Vec::with_capacity(points + 1);
-    let mut modes_on = Vec::with_capacity(points + 1);
-    let mut prev = base.clone();
+    // (C, the mode) at each grid point
+    let mut grid: Vec<(f64, Mode)> = Vec::with_capacity(points + 1);
     for k in 0..=points {
         let c = lo * (hi / lo).powf(k as f64 / points as f64);
+        let prev = grid.last().map_or(&base, |g| &g.1);
         let Some(m) = mode_at(model, &idx, c, t, Some((&prev.vector, prev.frequency_hz)))? else {
             notes.push(format!(
                 "above C = {c:.3e} N·m·s/rad the mode is no longer an oscillatory mode of its own (overdamped, or merged into another): the search stops there"
             ));
             break;
         };
-        curve.push((c, m.damping_ratio, m.frequency_hz));
-        modes_on.push(m.clone());
-        prev = m;
+        grid.push((c, m));
     }
+    let curve: Vec<(f64, f64, f64)> = grid.iter().map(|(c, m)| (*c, m.damping_ratio, m.frequency_hz)).collect();
     if curve.is_empty() {
         return Err(crate::Error::NoResult {
             analysis: "modal-damping",
@@ -228,7 +228,7 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
         });
     }
     let points = curve.len() - 1;
-    let (max_at, max_z) = maximum(model, &idx, t, &curve, &modes_on)?;
+    let (max_at, max_z) = maximum(model, &idx, t, &grid)?;
     let mut solutions = Vec::new();
     let crossing = |a: f64, b: f64| (a - t.damping_ratio) * (b - t.damping_ratio) <= 0.0;
     if z0 < t.damping_ratio && curve[0].1 > t.damping_ratio {
@@ -240,7 +240,7 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
             continue;
         }
         // the root of ζ(ln C) − ζ* in the bracket (Illinois), the mode followed from its lower end
-        let from = (&modes_on[k].vector, modes_on[k].frequency_hz);
+        let from = (&grid[k].1.vector, grid[k].1.frequency_hz);
         let mut freq = a.2;
         let excess = |ln_c: f64| -> crate::Result<f64> {
             let m = mode_there(model, &idx, ln_c.exp(), t, Some((from.0.as_slice(), from.1)))?;
@@ -250,9 +250,7 @@ pub fn modal_damping(model: &Model, key: &str, t: &ModalTarget) -> crate::Result
         let (lo_end, hi_end) = ((a.0.ln(), a.1 - t.damping_ratio), (b.0.ln(), b.1 - t.damping_ratio));
         let (neg, pos) = if lo_end.1 <= 0.0 { (lo_end, hi_end) } else { (hi_end, lo_end) };
         let ((n, p), _) = crate::root::illinois(excess, neg, pos, |x, y| (x - y).abs() < 1e-6, 60)?;
-        let ln_c = 0.5 * (n + p);
-        let best = (ln_c.exp(), freq);
-        solutions.push(ModalSolution { moment_damping: best.0, frequency_hz: best.1 });
+        solutions.push(ModalSolution { moment_damping: (0.5 * (n + p)).exp(), frequency_hz: freq });
     }
     if t.damping_ratio <= z0 {
         notes.push(format!("the mode is already damped ζ₀ = {z0:.5} without the interface's damping, at or above the measured {:.5}", t.damping_ratio));

@@ -61,9 +61,8 @@ fn write_files(dir: &Path, st: &Study, rs: &[CaseResult], md: String) -> Result<
 
 pub fn update(a: UpdateArgs) -> Result<(), Error> {
     let problem = whirl::io::update_file::load(&a.model, &a.update)?;
-    let units = whirl::io::model_file::parse(&a.model, &problem.base_text)?.units;
     let r = whirl::update::update(&problem)?;
-    super::output::emit(a.json, &a.model, units, &r, || whirl::output::table::update_table(&r))?;
+    super::output::emit(a.json, &a.model, problem.units, &r, || whirl::output::table::update_table(&r))?;
     if let Some(out) = &a.out {
         let head = format!("# {} updated by whirl update {} (chi2 = {:.4}; docs/model-format.md)\n", a.model.display(), a.update.display(), r.chi2);
         let text = match whirl::io::study_file::edited(&problem.base_text, &r.changes) {

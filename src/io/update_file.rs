@@ -96,7 +96,6 @@ pub fn value_at<'a>(doc: &'a Value, path: &str) -> Option<&'a Value> {
 /// Read an updating file against its base model.
 pub fn load(base: &Path, file: &Path) -> Result<Problem, InputError> {
     let base_text = super::read_text(base, "base model")?;
-    super::model_file::parse(base, &base_text)?;
     let text = super::read_text(file, "updating file")?;
     parse(base, &base_text, file, &text)
 }
@@ -186,12 +185,11 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
             return Err(err("n = 0: the peaks and critical speeds count from 1 (the lowest)".into()));
         }
         let near = t.near_hz.unwrap_or(t.value);
-        let free_free = t.free_free.unwrap_or(false);
-        let modal = |what: &str| -> Result<(f64, f64, bool), InputError> {
+        let modal = |what: &str| -> Result<ModeOf, InputError> {
             if !(near > 0.0 && near.is_finite()) {
                 return Err(err(format!("near_hz = {near}: the {what} target needs the frequency of its mode (near_hz, Hz)")));
             }
-            Ok((speed, near, free_free))
+            Ok(ModeOf { speed_rpm: speed, near_hz: near, free_free: t.free_free.unwrap_or(false) })
         };
         let range = || -> Result<((f64, f64), f64), InputError> {
             let r = parse_span(t.range.as_deref().unwrap_or("0:15000")).map_err(&err)?;
@@ -202,16 +200,12 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
             Ok((r, step))
         };
         let kind = match t.kind.as_str() {
-            "frequency" => {
-                let (speed_rpm, near_hz, free_free) = modal("frequency")?;
-                TargetKind::Frequency(ModeOf { speed_rpm, near_hz, free_free })
-            }
+            "frequency" => TargetKind::Frequency(modal("frequency")?),
             "damping_ratio" | "log_dec" => {
                 if t.near_hz.is_none() {
                     return Err(err("a damping target needs the frequency of its mode (near_hz, Hz)".into()));
                 }
-                let (speed_rpm, near_hz, free_free) = modal("damping")?;
-                let of = ModeOf { speed_rpm, near_hz, free_free };
+                let of = modal("damping")?;
                 if t.kind == "log_dec" { TargetKind::LogDec(of) } else { TargetKind::DampingRatio(of) }
             }
             "critical_speed" => {
@@ -227,10 +221,10 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
                     return Err(err("a response target needs unbalance = [station, magnitude, degrees] (magnitude in the model's units)".into()));
                 };
                 let Some(probe) = t.probe else { return Err(err("a response target needs probe = STATION, whose response peaks".into())) };
-                if station == 0 || station > model.n_stations() || probe == 0 || probe > model.n_stations() {
-                    return Err(err(format!("unbalance station {station} and probe {probe}: the model has stations 1..{}", model.n_stations())));
+                if probe == 0 || probe > model.n_stations() {
+                    return Err(err(format!("probe {probe}: the model has stations 1..{}", model.n_stations())));
                 }
-                if !(magnitude > 0.0 && magnitude.is_finite() && deg.is_finite()) {
+                if !(magnitude > 0.0) {
                     return Err(err(format!("unbalance magnitude {magnitude}: must be > 0")));
                 }
                 let unbalance = crate::analysis::response::Unbalance {
@@ -238,6 +232,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
                     magnitude: magnitude * model.units.to_si(crate::units::Quantity::Unbalance),
                     phase: deg.to_radians(),
                 };
+                unbalance.check(model.n_stations()).map_err(|e| err(e.to_string()))?;
                 let speeds = parse_range(t.speeds.as_deref().unwrap_or("0:15000:50")).map_err(&err)?;
                 let pk = crate::update::Peak { unbalance, probe, speeds, n: t.n.unwrap_or(1) };
                 if t.kind == "response_peak" { TargetKind::ResponsePeak(pk) } else { TargetKind::ResponsePeakAmplitude(pk) }
@@ -291,6 +286,7 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
     }
     Ok(Problem {
         base: base.to_path_buf(),
+        units: model.units,
         base_text: base_text.to_string(),
         parameters,
         choices,

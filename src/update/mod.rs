@@ -208,6 +208,8 @@ pub struct Problem {
     pub base: PathBuf,
     /// its text
     pub base_text: String,
+    /// its units (the parameters', targets' and report's)
+    pub units: crate::units::UnitSystem,
     /// the continuous parameters
     pub parameters: Vec<Parameter>,
     /// the discrete choices
@@ -306,6 +308,15 @@ struct Evaluator<'a> {
     evaluations: usize,
 }
 
+/// The index in `cache` of the value for `key`, made by `make` the first time it is asked for.
+fn cached<K: PartialEq, V>(cache: &mut Vec<(K, V)>, key: K, make: impl FnOnce() -> crate::Result<V>) -> crate::Result<usize> {
+    if let Some(i) = cache.iter().position(|(k, _)| *k == key) {
+        return Ok(i);
+    }
+    cache.push((key, make()?));
+    Ok(cache.len() - 1)
+}
+
 fn no(what: &str, why: String) -> crate::Error {
     crate::Error::NoResult { analysis: "update", why: format!("target \"{what}\": {why}") }
 }
@@ -330,23 +341,18 @@ impl Evaluator<'_> {
         let mut thresholds: Vec<((usize, u64, u64, u64), crate::analysis::threshold::Threshold)> = Vec::new();
         let mut out = Vec::with_capacity(p.targets.len());
         for t in &p.targets {
-            let vi = match variants.iter().position(|(s, _)| *s == t.set.as_slice()) {
-                Some(i) => i,
-                None => {
-                    let all: Vec<(String, Value)> = common.iter().chain(&t.set).cloned().collect();
-                    variants.push((&t.set, crate::io::study_file::changed(&p.base, &p.base_text, &all)?.1));
-                    variants.len() - 1
-                }
-            };
+            let vi = cached(&mut variants, t.set.as_slice(), || {
+                let all: Vec<(String, Value)> = common.iter().chain(&t.set).cloned().collect();
+                Ok(crate::io::study_file::changed(&p.base, &p.base_text, &all)?.1)
+            })?;
             let model = &variants[vi].1;
             let v = match &t.kind {
                 TargetKind::Frequency(of) | TargetKind::DampingRatio(of) | TargetKind::LogDec(of) => {
-                    let key = (vi, of.speed_rpm.to_bits(), of.free_free);
-                    if !modal.iter().any(|(k, _)| *k == key) {
+                    let i = cached(&mut modal, (vi, of.speed_rpm.to_bits(), of.free_free), || {
                         let m: Model = if of.free_free { model.free_free() } else { model.clone() };
-                        modal.push((key, modes::analyze(&System::new(&m)?, of.speed_rpm, ModalOptions::default())?));
-                    }
-                    let res = &modal.iter().find(|(k, _)| *k == key).expect("just solved").1;
+                        modes::analyze(&System::new(&m)?, of.speed_rpm, ModalOptions::default())
+                    })?;
+                    let res = &modal[i].1;
                     let mode = res
                         .modes
                         .iter()
@@ -374,12 +380,10 @@ impl Evaluator<'_> {
                     if matches!(t.kind, TargetKind::ResponsePeak(_)) { p.speed_rpm } else { model.units.from_si(crate::units::Quantity::Length, p.major_axis) }
                 }
                 TargetKind::Threshold(sr) | TargetKind::ThresholdFrequency(sr) => {
-                    let key = (vi, sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits());
-                    if !thresholds.iter().any(|(k, _)| *k == key) {
-                        let set = ThresholdSettings { step: sr.step, ..ThresholdSettings::new(sr.range.0, sr.range.1) };
-                        thresholds.push((key, threshold(&System::new(model)?, &set)?));
-                    }
-                    let th = &thresholds.iter().find(|(k, _)| *k == key).expect("just searched").1;
+                    let i = cached(&mut thresholds, (vi, sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits()), || {
+                        threshold(&System::new(model)?, &ThresholdSettings { step: sr.step, ..ThresholdSettings::new(sr.range.0, sr.range.1) })
+                    })?;
+                    let th = &thresholds[i].1;
                     match (&t.kind, th.threshold_rpm, &th.unstable_mode) {
                         (TargetKind::Threshold(_), Some(r), _) => r,
                         (TargetKind::ThresholdFrequency(_), Some(_), Some(m)) => m.frequency_hz,
@@ -492,12 +496,18 @@ impl Evaluator<'_> {
                 Err(_) => break,
             }
         }
-        Ok((u, r, j))
+        let chi2 = r.iter().map(|v| v * v).sum();
+        Ok(Fit { u, r, j, chi2 })
     }
 }
 
-/// A fit: the point in u, the weighted residuals and the Jacobian there.
-type Fit = (Vec<f64>, Vec<f64>, faer::Mat<f64>);
+/// A fit: the point in u, the weighted residuals and the Jacobian there, and Σ r².
+struct Fit {
+    u: Vec<f64>,
+    r: Vec<f64>,
+    j: faer::Mat<f64>,
+    chi2: f64,
+}
 
 /// The k-th point of the Halton sequence in `n` dimensions (bases the first primes).
 fn halton(k: usize, n: usize) -> Vec<f64> {
@@ -526,7 +536,8 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
     let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map(|x| q.to_u(x)).filter(|u| u.is_finite()).map_or(0.5, |u| u.clamp(0.0, 1.0))).collect();
     // every combination of the choices, the first index varying fastest
     let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
-    let mut best: Option<(Vec<usize>, Fit)> = None;
+    // the best fit: its combination's index and choices, and the fit
+    let mut best: Option<(usize, Vec<usize>, Fit)> = None;
     let mut combinations = Vec::new();
     let mut first_error = None;
     for k in 0..combos {
@@ -545,35 +556,30 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
         for s in 0..p.starts {
             let u0 = if s == 0 { u_own.clone() } else { halton(s, n) };
             match ev.fit(&choice, u0) {
-                Ok((u, r, j)) => {
-                    let chi2: f64 = r.iter().map(|v| v * v).sum();
-                    if combo_best.as_ref().is_none_or(|b| chi2 < b.1.iter().map(|v| v * v).sum::<f64>()) {
-                        combo_best = Some((u, r, j));
-                    }
-                }
+                Ok(fit) if combo_best.as_ref().is_none_or(|b| fit.chi2 < b.chi2) => combo_best = Some(fit),
+                Ok(_) => {}
                 Err(e) => error = Some(e.to_string()),
             }
         }
         let label: Vec<(String, String)> = p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.options[i].0.clone())).collect();
-        let chi2 = combo_best.as_ref().map(|b| b.1.iter().map(|v| v * v).sum::<f64>());
+        let chi2 = combo_best.as_ref().map(|b| b.chi2);
         if chi2.is_none() && first_error.is_none() {
             first_error = error.clone();
         }
         combinations.push(Combination { choices: label, chi2, error: if chi2.is_none() { error } else { None } });
         if let Some(fit) = combo_best
-            && best.as_ref().is_none_or(|b| chi2.unwrap() < b.1.1.iter().map(|v| v * v).sum::<f64>())
+            && best.as_ref().is_none_or(|b| fit.chi2 < b.2.chi2)
         {
-            best = Some((choice, fit));
+            best = Some((k, choice, fit));
         }
     }
-    let Some((choice, (u, r, j))) = best else {
+    let Some((best_k, choice, Fit { u, r, j, chi2 })) = best else {
         return Err(first_error.map_or_else(
             || crate::Error::NoResult { analysis: "update", why: "no start could be evaluated".into() },
             |e| crate::Error::NoResult { analysis: "update", why: e },
         ));
     };
     let x: Vec<f64> = p.parameters.iter().zip(&u).map(|(q, &u)| q.at_u(u)).collect();
-    let y = ev.values(&choice, &x)?;
     let (cov, singular_values, undetermined) = determination(p, &j);
     let parameters = p
         .parameters
@@ -592,19 +598,25 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
         Some(c) => (0..n).map(|a| (0..n).map(|b| c[a][b] / (c[a][a] * c[b][b]).sqrt()).collect()).collect(),
         None => vec![vec![f64::NAN; n]; n],
     };
+    // the model's values are the residuals' own: r = (y − y*)/σ
     let targets = p
         .targets
         .iter()
-        .zip(&y)
         .zip(&r)
-        .map(|((t, &y), &r)| FittedTarget { name: t.name.clone(), measured: t.value, uncertainty: t.uncertainty, model: y, normalized_residual: r })
+        .map(|(t, &r)| FittedTarget {
+            name: t.name.clone(),
+            measured: t.value,
+            uncertainty: t.uncertainty,
+            model: t.value + r * t.uncertainty,
+            normalized_residual: r,
+        })
         .collect();
     let changes = ev.changes(&choice, &x);
     Ok(Update {
-        choices: p.choices.iter().zip(&choice).map(|(c, &i)| (c.name.clone(), c.options[i].0.clone())).collect(),
+        choices: combinations[best_k].choices.clone(),
         parameters,
         targets,
-        chi2: r.iter().map(|v| v * v).sum(),
+        chi2,
         degrees_of_freedom: p.targets.len() as i64 - n as i64,
         correlation,
         singular_values,
@@ -626,7 +638,7 @@ fn determination(p: &Problem, j: &faer::Mat<f64>) -> Determination {
     }
     use faer::linalg::solvers::DenseSolveCore;
     let jtj = j.transpose() * j;
-    let cov = faer::Mat::<f64>::from_fn(n, n, |a, b| jtj[(a, b)]).llt(faer::Side::Lower).ok().map(|c| {
+    let cov = jtj.llt(faer::Side::Lower).ok().map(|c| {
         let inv = c.inverse();
         (0..n).map(|a| (0..n).map(|b| inv[(a, b)]).collect()).collect::<Vec<Vec<f64>>>()
     });

@@ -132,7 +132,7 @@ pub fn waterfall_svg(s: &crate::analysis::simulate::Simulation, u: crate::units:
         return Chart::new(&format!("{title}: no probe to draw"), "frequency (cpm)", "speed (rpm)", (0.0, 1.0), (0.0, 1.0), false).finish();
     };
     let x: Vec<f64> = p.x.iter().map(|v| v / vf).collect();
-    let lines = waterfall(&x, &s.speed, s.sample_interval, 40);
+    let lines = waterfall(&x, &s.speed, s.sample_interval, 40, None);
     waterfall_chart(&lines, &format!("waterfall of station {} x, {}", p.station, speed_text(s)), title, vu, &[]).finish()
 }
 
