@@ -56,6 +56,10 @@ enum Cmd {
     /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
     /// the steady whirl amplitude and frequency at one speed
     LimitCycle(LimitCycleArgs),
+    /// A friction interface's describing function over relative tilt amplitudes: in-phase
+    /// stiffness, dissipating moment and energy per cycle, and where it starts and ends slipping
+    /// (a micro-slip fit's slices, first and full slip)
+    Friction(FrictionArgs),
     /// Time integration with the nonlinear (friction) interface laws at constant speed: the
     /// relative tilt across each friction interface and the steady whirl it settles at
     Simulate(SimulateArgs),
@@ -146,6 +150,11 @@ struct ThresholdArgs {
     /// function at each relative tilt amplitude A1,A2,… (rad)
     #[arg(long)]
     amplitude: Option<String>,
+    /// the threshold as the rotor's own unbalance sets the friction's amplitude: the friction
+    /// interface linearized at the slip the unbalance response puts across it at each speed;
+    /// STATION:MAGNITUDE:PHASE (kg·m or oz·in as the model's units; degrees), repeatable
+    #[arg(long, conflicts_with = "amplitude")]
+    unbalance: Vec<String>,
 }
 
 #[derive(Args)]
@@ -296,6 +305,26 @@ struct StudyArgs {
     jobs: usize,
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Args)]
+struct FrictionArgs {
+    model: PathBuf,
+    /// the interface (its name or i-j)
+    #[arg(long)]
+    name: String,
+    /// the speed, rpm (a slip moment from a fit changes with it)
+    #[arg(long, default_value_t = 0.0)]
+    speed: f64,
+    /// relative tilt amplitudes, rad, LOW:HIGH:N (N points, logarithmic); around the joint's slip
+    /// range when left out
+    #[arg(long)]
+    amplitudes: Option<String>,
+    #[arg(long)]
+    json: bool,
+    /// the describing function and the energy per cycle against the amplitude
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -578,6 +607,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Calibrate(a) => stability::calibrate(a),
         Cmd::Study(a) => study::study(a),
         Cmd::LimitCycle(a) => nonlinear::limit_cycle(a),
+        Cmd::Friction(a) => nonlinear::friction(a),
         Cmd::Simulate(a) => nonlinear::simulate(a),
         Cmd::Response(a) => response::response(a),
         Cmd::Deflection(a) => response::deflection(a),

@@ -139,6 +139,14 @@ fn negative_loss_factor_and_interface_models() {
     let slip = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"stick-slip\"\nfriction_moment = 2.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &slip).unwrap_err().to_string();
     assert!(e.contains("needs a positive moment_stiffness"), "{e}");
+    // a micro-slip joint is built from a fit's rings, never from a typed slip moment or spring
+    let micro = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"micro-slip\"\nfriction_moment = 2.0\n";
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &micro).unwrap_err().to_string();
+    let line = micro.lines().position(|l| l.contains("friction_moment")).unwrap() + 1;
+    assert!(e.contains("takes its contact from an interference fit") && e.starts_with(&format!("model.toml:{line}:")), "{e}");
+    let micro = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"micro-slip\"\nmoment_stiffness = 2.0\n";
+    let e = whirl::io::model_file::parse(Path::new("model.toml"), &micro).unwrap_err().to_string();
+    assert!(e.contains("moment_stiffness does not belong to model = \"micro-slip\""), "{e}");
     let hyst = BASE.to_string() + "\n[[interface]]\nstations = [3, 4]\nmodel = \"hysteretic\"\nmoment_damping = 1.0\n";
     let e = whirl::io::model_file::parse(Path::new("model.toml"), &hyst).unwrap_err().to_string();
     assert!(e.contains("needs hysteretic_damping"), "{e}");

@@ -74,6 +74,24 @@ fn every_example_runs_campbell_and_threshold() {
             let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
             assert!(page.contains("id=\"bearing-eye1\"") && page.contains("id=\"bearing-eye2\"") && page.contains("added mass"), "{f}: report");
         }
+        if std::fs::read_to_string(&p).unwrap().contains("model = \"micro-slip\"") {
+            // a micro-slip fit describes itself: its slices converged, its describing function
+            // rising from stuck (no dissipation below the first slip) to the slip moment
+            let dir = common::Scratch::new("friction-svg");
+            let svg = dir.join("friction.svg");
+            let fr = run_json(&["friction", f, "--name", "fit", "--speed", "6000", "--json", "--svg", svg.to_str().unwrap()]);
+            let r = &fr;
+            assert_eq!(r["summary"]["slices_converged"], serde_json::Value::Bool(true), "{f}");
+            let (a, t) = (r["amplitude"].as_array().unwrap(), r["tangential_moment"].as_array().unwrap());
+            let first = r["summary"]["first_slip"].as_f64().unwrap();
+            for (a, t) in a.iter().zip(t) {
+                if a.as_f64().unwrap() < first {
+                    assert_eq!(t.as_f64(), Some(0.0), "{f}: dissipation below the first slip");
+                }
+            }
+            assert!(t.last().unwrap().as_f64().unwrap() > 0.99 * r["summary"]["slip_moment"].as_f64().unwrap(), "{f}");
+            assert!(std::fs::read_to_string(&svg).unwrap().contains("energy dissipated per cycle"), "{f}: friction svg");
+        }
         let t = run_json(&["threshold", f, "--range", &format!("{lo}:15000"), "--step", "500", "--json"]);
         // the command line gives what the library gives
         let sys = whirl::assembly::System::new(&whirl::io::model_file::load(&p).unwrap()).unwrap();

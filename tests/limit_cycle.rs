@@ -207,9 +207,14 @@ fn jenkins_roots(ms: f64, kj: f64, ce: f64) -> (f64, f64) {
         let w = ((kt + kj * r * r) / IT).sqrt();
         ms * (1.0 - r * r).sqrt() - ce * w * a
     };
-    // the balance is negative at a_s, positive in between, negative at large a; its maximum
-    // found on a fine log grid brackets both roots
-    let grid: Vec<f64> = (1..4000).map(|k| a_s * (1e3f64).powf(k as f64 / 4000.0)).collect();
+    window_roots(balance, a_s * (1.0 + 1e-12), a_s * 1e3)
+}
+
+/// The two roots of an energy balance that is negative at `lo`, positive in between and
+/// negative at `hi` (the threshold amplitude and the limit cycle): its maximum on a fine log grid
+/// brackets both, each then bisected.
+fn window_roots(balance: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    let grid: Vec<f64> = (0..=4000).map(|k| lo * (hi / lo).powf(k as f64 / 4000.0)).collect();
     let top = grid.iter().copied().max_by(|a, b| balance(*a).total_cmp(&balance(*b))).unwrap();
     assert!(balance(top) > 0.0, "no subcritical window for these numbers");
     let bisect = |mut lo: f64, mut hi: f64| {
@@ -221,7 +226,7 @@ fn jenkins_roots(ms: f64, kj: f64, ce: f64) -> (f64, f64) {
         }
         0.5 * (lo + hi)
     };
-    (bisect(a_s * (1.0 + 1e-12), top), bisect(top, a_s * 1e3))
+    (bisect(lo, top), bisect(top, hi))
 }
 
 #[test]
@@ -318,4 +323,71 @@ fn coulomb_whirl_in_time_balances_its_energy_and_the_step_control_converges() {
     let work = cf.interfaces[0].work_per_cycle;
     common::assert_rel(work, 2.0 * PI * a * ms, 0.01, "friction work per cycle against 2π a M_s");
     common::assert_rel(work, 2.0 * PI * ce * w * a * a, 0.01, "friction work per cycle against the external damping's");
+}
+
+/// The tilting disk held by a micro-slip joint (theory manual §4.8) cut from a shaft-in-hub fit
+/// of a soft, light material (E = 2.5 GPa, 1 kg/m³, so that the fit holds at speed, the stuck joint, K₀ = π R³ k_t L ≈ 6e3 N·m/rad, is
+/// of the order of the shaft's tilt stiffness, and M_s = 4 μ p L R² ≈ 2 N·m). Its whirl is steady
+/// where the joint's tangential moment balances the external damping, `M_tan(a) = c_e Ω(a) a`
+/// with `Ω(a)² = (k_θ + K_eq(a))/I_t` (the joint's moments on a circle, validated against Iwan's
+/// closed forms in the law's own tests): the describing-function limit cycle and threshold
+/// amplitude are those roots (1e-6), and in time a whirl started above the threshold grows to
+/// the same limit cycle (2 %) with the friction's work per cycle equal to `2π a M_tan(a)` (1 %).
+#[test]
+fn micro_slip_fit_has_the_limit_cycle_of_its_describing_function_in_time() {
+    let dir = common::Scratch::new("microslip");
+    let (b, c, e, delta, mu, l) = (0.01, 0.04, 2.5e9, 1.067e-5, 0.2, 0.02);
+    std::fs::write(
+        dir.join("fit.toml"),
+        format!(
+            "units = \"si\"\nplane = \"stress\"\n[[ring]]\nname = \"shaft\"\ninner_radius = 0.0\nouter_radius = {b:e}\ne = {e:e}\nnu = 0.3\ndensity = 1.0\nyield = 1e8\n[[ring]]\nname = \"hub\"\ninner_radius = {b:e}\nouter_radius = {c:e}\ne = {e:e}\nnu = 0.3\ndensity = 1.0\nyield = 1e8\n[[interface]]\ninterference = {delta:e}\nfriction = {mu}\ncontact_length = {l}\n"
+        ),
+    )
+    .unwrap();
+    let ce = 3.0;
+    let text = common::jeffcott::jeffcott_text(
+        IT,
+        0.0,
+        &format!(
+            "[[interface]]\nname = \"fit\"\nstations = [2, 0]\nmodel = \"micro-slip\"\nfit = \"fit.toml\"\n[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}\n"
+        ),
+    );
+    std::fs::write(dir.join("rotor.toml"), text).unwrap();
+    let m = whirl::io::model_file::load(&dir.join("rotor.toml")).unwrap();
+    let wn = (tilt_stiffness() / IT).sqrt();
+    let rpm = whirl::units::rad_to_rpm(3.0 * wn);
+    let spin = whirl::units::rpm_to_rad(rpm);
+    let law = m.connections.iter().find(|c| c.name == "fit").unwrap().law.clone();
+    let summary = law.slip_summary(spin).unwrap();
+    println!("{summary:?}");
+    assert!(summary.slices_converged == Some(true) && summary.full_slip > summary.first_slip);
+    // the energy balance from the joint's own moments on a circle
+    let balance = |a: f64| {
+        let (r, t) = law.circle_moments(a, spin).unwrap();
+        t - ce * ((tilt_stiffness() + r / a) / IT).sqrt() * a
+    };
+    let (a_threshold, a_cycle) = window_roots(balance, summary.first_slip, 1e4 * summary.first_slip);
+    println!("threshold amplitude {a_threshold:.6e}, limit cycle {a_cycle:.6e}");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let set = whirl::analysis::limit_cycle::LimitCycleSettings { points: 161, ..whirl::analysis::limit_cycle::LimitCycleSettings::new(rpm) };
+    let lc = whirl::analysis::limit_cycle::limit_cycle(&sys, &set).unwrap();
+    let cyc = lc.limit_cycle.unwrap_or_else(|| panic!("{:?}", lc.notes));
+    common::assert_rel(cyc.interfaces[0].tilt_amplitude, a_cycle, 1e-6, "micro-slip limit cycle");
+    common::assert_rel(cyc.threshold_amplitude.expect("a subcritical threshold"), a_threshold, 1e-6, "micro-slip threshold amplitude");
+    // in time, from a circular whirl above the threshold
+    let start = 1.3 * a_threshold;
+    let (r, _) = law.circle_moments(start, spin).unwrap();
+    let w = ((tilt_stiffness() + r / start) / IT).sqrt();
+    let sim = whirl::analysis::simulate::SimulationSettings {
+        initial: circular_whirl(start, w),
+        tolerance: Some(1e-7),
+        ..whirl::analysis::simulate::SimulationSettings::new(rpm, 2.0, 2.0 * PI / wn / 40.0)
+    };
+    let run = whirl::analysis::simulate::simulate(&sys, &sim).unwrap();
+    let c = run.limit_cycle.unwrap_or_else(|| panic!("{:?}", run.notes));
+    let a = c.interfaces[0].tilt_amplitude;
+    common::assert_rel(a, a_cycle, 0.02, "micro-slip limit cycle in time");
+    let (_, t) = law.circle_moments(a, spin).unwrap();
+    println!("work per cycle: simulated {:.6e} J, describing function {:.6e} J", c.interfaces[0].work_per_cycle, 2.0 * PI * a * t);
+    common::assert_rel(c.interfaces[0].work_per_cycle, 2.0 * PI * a * t, 0.01, "friction work per cycle against the describing function");
 }

@@ -12,13 +12,15 @@ use whirl::solver;
 
 /// Every shipped model file (the fit and study files are other formats), with the amplitude its
 /// friction laws are linearized at (a Coulomb joint has no small-amplitude linearization).
-const EXAMPLES: [(&str, Option<f64>); 13] = [
+const EXAMPLES: [(&str, Option<f64>); 15] = [
     ("examples/friswell_5_9_1.toml", None),
     ("examples/friswell_5_9_2.toml", None),
     ("examples/friswell_5_9_5.toml", None),
     ("examples/friswell_5_9_9.toml", None),
     ("examples/jafri/single_disk_loose.toml", None),
     ("examples/jafri/single_disk_tight.toml", None),
+    ("examples/jafri/single_disk_loose_microslip.toml", Some(3e-4)),
+    ("examples/jafri/single_disk_tight_microslip.toml", Some(3e-4)),
     ("examples/jafri/two_disk_config3.toml", None),
     ("examples/jafri/two_disk_same_fit.toml", None),
     ("examples/jafri/vance_ying.toml", None),

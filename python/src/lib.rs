@@ -308,6 +308,16 @@ impl PyModel {
         run(py, move || whirl::analysis::bearing::sweep(&model, &name, &speeds_rpm))
     }
 
+    /// The describing function of the friction interface `name` at `speed_rpm` over `n`
+    /// relative tilt amplitudes from `lo` to `hi` rad (logarithmic; around its slip range when
+    /// `amplitudes_rad` is `None`).
+    #[pyo3(signature = (name, speed_rpm = 0.0, amplitudes_rad = None))]
+    fn friction<'py>(&self, py: Python<'py>, name: String, speed_rpm: f64, amplitudes_rad: Option<(f64, f64, usize)>) -> PyResult<Bound<'py, PyAny>> {
+        let rpm = speed("speed_rpm", speed_rpm)?;
+        let model = self.model.clone();
+        run(py, move || whirl::analysis::friction::friction_curve(&model, &name, rpm, amplitudes_rad))
+    }
+
     /// The free-free modes at `speed_rpm` (ground connections and non-rotating shafts removed),
     /// the `n` lowest (all when `None`).
     #[pyo3(signature = (speed_rpm = 0.0, n = None))]

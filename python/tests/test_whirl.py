@@ -269,7 +269,7 @@ def _same(py, cli, path="result"):
         assert py == cli, f"{path}: {py!r} against {cli!r}"
 
 
-@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing"])
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing", "friction"])
 def test_every_result_equals_the_command_line_json(case):
     exe = os.path.join(ROOT, "target", "release", "whirl")
     if not os.path.exists(exe):
@@ -279,6 +279,7 @@ def test_every_result_equals_the_command_line_json(case):
     coulomb = os.path.join(ROOT, "examples", "friction", "coulomb_tilting_disk.toml")
     fit_file = os.path.join(ROOT, "examples", "fit", "single_disk_loose.toml")
     journal = os.path.join(ROOT, "examples", "bearings", "rigid_rotor_short_bearings.toml")
+    micro = os.path.join(ROOT, "examples", "jafri", "single_disk_loose_microslip.toml")
     runs = {
         "bearing": (lambda: whirl.load(journal).bearing("left", np.arange(1000.0, 20001.0, 1000.0)), ["bearing", journal, "--name", "left", "--speeds", "1000:20000:1000"]),
         "level1": (lambda: m.level1(4000.0, [(3, 1.5e6, 0.3, 0.02, 1.4, "centrifugal")]), ["level1", EXAMPLE, "--speed", "4000", "--stage", "3:1500:0.3:0.02:1.4"]),
@@ -286,6 +287,7 @@ def test_every_result_equals_the_command_line_json(case):
         "free_free": (lambda: m.free_free(0.0, n=4), ["free-free", EXAMPLE, "--modes", "4"]),
         "critical_map": (lambda: m.critical_map(points=9, modes=3), ["critical-map", EXAMPLE, "--points", "9", "--modes", "3"]),
         "limit_cycle": (lambda: whirl.load(coulomb).limit_cycle(12000.0), ["limit-cycle", coulomb, "--speed", "12000"]),
+        "friction": (lambda: whirl.load(micro).friction("fit", 6000.0, (1e-5, 1e-2, 13)), ["friction", micro, "--name", "fit", "--speed", "6000", "--amplitudes", "1e-5:1e-2:13"]),
         "modes": (lambda: m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
         "threshold": (lambda: j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),
         "response": (lambda: m.response([(3, 1e-4, 30.0)], np.arange(0.0, 4001.0, 200.0), probes=[3, 5]),

@@ -294,6 +294,15 @@ class Model:
         ``whirl_frequency_ratio``."""
         return Result(self._m.bearing(str(name), [float(s) for s in speeds_rpm]))
 
+    def friction(self, name: str, speed_rpm: float = 0.0, amplitudes_rad=None) -> Result:
+        """The describing function of the friction interface ``name`` at ``speed_rpm``: in-phase
+        ``stiffness`` (N·m/rad), ``tangential_moment`` (N·m) and ``energy_per_cycle`` (J) over
+        ``amplitude`` (rad; ``amplitudes_rad = (lo, hi, n)``, logarithmic, or around the joint's
+        slip range), with its ``summary`` (slip moment, stuck stiffness, first and full slip,
+        slices)."""
+        rng = None if amplitudes_rad is None else (float(amplitudes_rad[0]), float(amplitudes_rad[1]), int(amplitudes_rad[2]))
+        return Result(self._m.friction(str(name), float(speed_rpm), rng))
+
     def free_free(self, speed_rpm: float = 0.0, n: Optional[int] = None) -> Modes:
         """The free-free modes (ground connections and non-rotating shafts removed)."""
         return Modes(self._m.free_free(float(speed_rpm), n))

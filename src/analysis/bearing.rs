@@ -97,10 +97,7 @@ pub enum Sweep {
 
 /// The connection called `name` (or written `i-j`), or the error listing the valid names.
 fn connection<'a>(model: &'a Model, name: &str) -> crate::Result<&'a crate::model::Connection> {
-    match model.find_connection(name) {
-        Some(ci) => Ok(&model.connections[ci]),
-        None => Err(crate::Error::UnknownConnection { key: name.to_string(), valid: model.connections.iter().map(|c| c.name.clone()).collect() }),
-    }
+    Ok(&model.connections[model.connection_index(name)?])
 }
 
 /// The journal bearing's film or the seal's flow, whichever the connection called `name` is, at

@@ -135,14 +135,7 @@ pub fn critical_map(model: &Model, which: &[String], k_lo: f64, k_hi: f64, point
     let idx: Vec<usize> = if which.is_empty() {
         (0..model.connections.len()).filter(|&i| model.connections[i].kind == ConnectionKind::Bearing).collect()
     } else {
-        which
-            .iter()
-            .map(|w| {
-                model
-                    .find_connection(w)
-                    .ok_or_else(|| crate::Error::UnknownConnection { key: w.clone(), valid: model.connections.iter().map(|c| c.name.clone()).collect() })
-            })
-            .collect::<crate::Result<_>>()?
+        which.iter().map(|w| model.connection_index(w)).collect::<crate::Result<_>>()?
     };
     if idx.is_empty() {
         return Err(crate::Error::NoResult {

@@ -162,27 +162,7 @@ pub fn response_at_ratio(
     let excitation = ratio;
     let model = sys.model();
     let n_st = model.n_stations();
-    if unbalance.is_empty() {
-        return Err(crate::Error::invalid("unbalance", "none", "at least one unbalance STATION:MAGNITUDE:PHASE"));
-    }
-    for u in unbalance {
-        u.check(n_st)?;
-    }
-    let spin_ratio = model.shafts[model.shaft_of_station(unbalance[0].station)].spin_ratio;
-    if unbalance.iter().any(|u| model.shafts[model.shaft_of_station(u.station)].spin_ratio != spin_ratio) {
-        return Err(crate::Error::invalid(
-            "unbalance",
-            "shafts of different spin ratios",
-            "unbalances on shafts turning at one speed (each spin ratio is a response of its own frequency)",
-        ));
-    }
-    if spin_ratio == 0.0 {
-        return Err(crate::Error::invalid(
-            "unbalance",
-            format!("station {}", unbalance[0].station),
-            "a station of a rotating shaft (this shaft has spin ratio 0)",
-        ));
-    }
+    let spin_ratio = unbalance_spin_ratio(model, unbalance)?;
     crate::analysis::modes::linearizable(model, "the response of a friction joint is `whirl simulate --unbalance`")?;
     model.check_stations("probe", probes)?;
     let probes: Vec<usize> = if probes.is_empty() { (1..=n_st).collect() } else { probes.to_vec() };
@@ -247,6 +227,45 @@ pub fn response_at_ratio(
         }
     }
     Ok(Response { speeds_rpm: speeds.to_vec(), excitation_ratio: excitation, amplitude: "zero-to-peak, m", probes: probes_out, peaks, warnings, shapes })
+}
+
+/// The spin ratio of the shaft the unbalances are on, once they are checked: at least one,
+/// each valid ([`Unbalance::check`]), all on rotating shafts of one spin ratio.
+pub fn unbalance_spin_ratio(model: &crate::Model, unbalance: &[Unbalance]) -> crate::Result<f64> {
+    if unbalance.is_empty() {
+        return Err(crate::Error::invalid("unbalance", "none", "at least one unbalance STATION:MAGNITUDE:PHASE"));
+    }
+    for u in unbalance {
+        u.check(model.n_stations())?;
+    }
+    let spin_ratio = model.shafts[model.shaft_of_station(unbalance[0].station)].spin_ratio;
+    if unbalance.iter().any(|u| model.shafts[model.shaft_of_station(u.station)].spin_ratio != spin_ratio) {
+        return Err(crate::Error::invalid(
+            "unbalance",
+            "shafts of different spin ratios",
+            "unbalances on shafts turning at one speed (each spin ratio is a response of its own frequency)",
+        ));
+    }
+    if spin_ratio == 0.0 {
+        return Err(crate::Error::invalid(
+            "unbalance",
+            format!("station {}", unbalance[0].station),
+            "a station of a rotating shaft (this shaft has spin ratio 0)",
+        ));
+    }
+    Ok(spin_ratio)
+}
+
+/// The orbit of the relative tilt `(θx, θy)_i − (θx, θy)_j` across stations i and j (j = 0:
+/// ground) in the steady response to the unbalances at `rpm`, their forces turning at
+/// `spin_ratio` times the speed, with the model's friction joints stuck (their small-amplitude
+/// linearization): its forward and backward circles ([`Orbit`]).
+pub fn relative_tilt(sys: &System, rpm: f64, spin_ratio: f64, unbalance: &[Unbalance], i: usize, j: usize) -> crate::Result<Orbit> {
+    let w = spin_ratio * rpm_to_rad(rpm);
+    let mats = sys.at_whirl(rpm, Default::default(), w);
+    let (re, im) = forced(sys, &mats, w, unbalance).map_err(|e| e.at_speed(rpm))?;
+    let (a, b) = (sys.relative(&re, i, j), sys.relative(&im, i, j));
+    Ok(Orbit::of([a[2], b[2]], [a[3], b[3]]))
 }
 
 /// The steady response `q = Re(Q e^{iωt})` (reduced, real and imaginary parts of Q) to the

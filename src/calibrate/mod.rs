@@ -233,10 +233,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
 fn calibrated_interfaces(model: &Model, key: &str) -> crate::Result<Vec<usize>> {
     let mut idx = Vec::new();
     for k in key.split(',').map(str::trim) {
-        let i = model.find_connection(k).ok_or_else(|| crate::Error::UnknownConnection {
-            key: k.to_string(),
-            valid: model.connections.iter().map(|c| format!("{} ({})", c.name, c.stations_label())).collect(),
-        })?;
+        let i = model.connection_index(k)?;
         let con = &model.connections[i];
         if con.kind != ConnectionKind::Interface || moments(model, i).is_none() {
             return Err(crate::Error::WrongConnection {

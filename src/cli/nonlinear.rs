@@ -14,7 +14,32 @@ use whirl::output::{svg as plot, table as report};
 
 use super::args::{arg_err, initial_arg, pair, speed_arg, station_list, unbalances};
 use super::output::{emit, load, svg_out, title_or};
-use crate::{LimitCycleArgs, SimulateArgs};
+use crate::{FrictionArgs, LimitCycleArgs, SimulateArgs};
+
+pub fn friction(a: FrictionArgs) -> Result<(), Error> {
+    let FrictionArgs { model, name, speed, amplitudes, json, svg } = a;
+    if !(speed >= 0.0 && speed.is_finite()) {
+        return Err(arg_err("--speed", speed, "must be a speed in rpm, 0 or more"));
+    }
+    let range = match &amplitudes {
+        None => None,
+        Some(text) => {
+            let bad = || arg_err("--amplitudes", text, "must be LOW:HIGH:N in rad with 0 < LOW < HIGH and N ≥ 2 points");
+            let parts: Vec<&str> = text.split(':').collect();
+            let [lo, hi, n] = parts[..] else { return Err(bad()) };
+            let (lo, hi, n): (f64, f64, usize) =
+                (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+            if !(lo > 0.0 && hi > lo && hi.is_finite() && n >= 2) {
+                return Err(bad());
+            }
+            Some((lo, hi, n))
+        }
+    };
+    let m = load(&model)?;
+    let curve = whirl::analysis::friction::friction_curve(&m, &name, speed, range)?;
+    emit(json, &model, m.units, &curve, || report::friction_table(&curve, m.units))?;
+    svg_out(&svg, || plot::friction_svg(&curve, m.units, title_or(&m, &model.display().to_string())))
+}
 
 pub fn limit_cycle(a: LimitCycleArgs) -> Result<(), Error> {
     let LimitCycleArgs { model, speed, amplitudes, json } = a;

@@ -14,20 +14,39 @@ use whirl::io::speeds::parse_range;
 use whirl::output::{svg as plot, table as report};
 use whirl::units::Quantity;
 
-use super::args::{arg_err, span, speed_arg, stage_arg};
+use super::args::{arg_err, span, speed_arg, stage_arg, unbalances};
 use super::output::{emit, load, svg_out, title_or};
 use crate::{CalibrateArgs, Level1Args, ModalDampingArgs, ThresholdArgs};
 
 pub fn threshold(mut a: ThresholdArgs) -> Result<(), Error> {
+    if !a.unbalance.is_empty() {
+        return versus_unbalance(a);
+    }
     match a.amplitude.take() {
         Some(list) => versus_amplitude(a, &list),
         None => linear(a),
     }
 }
 
+/// `threshold --unbalance ST:MAG:DEG …`: the friction interface linearized at the slip the
+/// unbalance response puts across it.
+fn versus_unbalance(a: ThresholdArgs) -> Result<(), Error> {
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency: _, amplitude: _, unbalance } = a;
+    let (lo, hi) = span(&range)?;
+    if svg.is_some() || mode_svg.is_some() {
+        return Err(arg_err("--svg", "with --unbalance", "is drawn for one linearization; leave out --unbalance to draw it"));
+    }
+    let m = load(&model)?;
+    let ub = unbalances(&unbalance, &m)?;
+    let sys = System::new(&m)?;
+    let t = whirl::analysis::disturbance::versus_unbalance(&sys, &ThresholdSettings { step, ..ThresholdSettings::new(lo, hi) }, &ub)?;
+    super::output::warn(&t.warnings);
+    emit(json, &model, m.units, &t, || report::disturbance_table(&t))
+}
+
 /// `threshold --amplitude A1,A2,…`: the threshold of each describing-function linearization.
 fn versus_amplitude(a: ThresholdArgs, list: &str) -> Result<(), Error> {
-    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _ } = a;
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _, unbalance: _ } = a;
     let (lo, hi) = span(&range)?;
     if svg.is_some() || mode_svg.is_some() {
         return Err(arg_err("--svg", "with --amplitude", "is drawn for one linearization; leave out --amplitude to draw it"));
@@ -45,7 +64,7 @@ fn versus_amplitude(a: ThresholdArgs, list: &str) -> Result<(), Error> {
 
 /// `threshold` of the linear model, with its stability map and unstable mode.
 fn linear(a: ThresholdArgs) -> Result<(), Error> {
-    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _ } = a;
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _, unbalance: _ } = a;
     let (lo, hi) = span(&range)?;
     let m = load(&model)?;
     let sys = System::new(&m)?;

@@ -272,6 +272,37 @@ impl FitModel {
         FitState { omega: w, constants: ab, pressure, closed }
     }
 
+    /// The contact's normal stiffness at interface k, Pa/m: the rise of its contact pressure per
+    /// unit rise of its radial interference, every interface closed, at rest (Lamé: the rings'
+    /// radial compliances in series; for a solid shaft in a hub of one material, plane stress,
+    /// `E (c² − b²)/(2 b c²)`). The rings are linear, so the difference of two solves is exact.
+    pub fn contact_stiffness(&self, k: usize) -> f64 {
+        let closed = vec![true; self.interfaces.len()];
+        let mut delta = vec![0.0; self.interfaces.len()];
+        let b = self.radius(k);
+        let p = |delta: &[f64]| -self.stresses(k, b, 0.0, self.solve_set(0.0, &closed, delta)[k]).0;
+        let p0 = p(&delta);
+        delta[k] = 1e-3 * b;
+        (p(&delta) - p0) / (1e-3 * b)
+    }
+
+    /// The contact's tangential stiffness at interface k, Pa/m: the normal one scaled by
+    /// Mindlin's ratio for the two rings' materials, `k_t/k_n = 4 G*/E*` with
+    /// `1/E* = Σ (1 − ν²)/E` and `1/G* = Σ (2 − ν)/G` (Johnson 1985, §7.2; `2(1 − ν)/(2 − ν)`
+    /// for one material).
+    pub fn tangential_contact_stiffness(&self, k: usize) -> f64 {
+        let pair = [&self.rings[k], &self.rings[k + 1]];
+        let e_star: f64 = 1.0 / pair.iter().map(|r| (1.0 - r.nu * r.nu) / r.e).sum::<f64>();
+        let g_star: f64 = 1.0 / pair.iter().map(|r| (2.0 - r.nu) * 2.0 * (1.0 + r.nu) / r.e).sum::<f64>();
+        self.contact_stiffness(k) * 4.0 * g_star / e_star
+    }
+
+    /// The bending stiffness EI of what lies inside interface k (rings 0..=k, each
+    /// `E π (r_o⁴ − r_i⁴)/4`), N·m².
+    pub fn bending_stiffness_inside(&self, k: usize) -> f64 {
+        self.rings[..=k].iter().map(|r| r.e * std::f64::consts::PI * (r.outer_radius.powi(4) - r.inner_radius.powi(4)) / 4.0).sum()
+    }
+
     /// The state at speed `w` (rad/s) with the interferences as given.
     pub fn state(&self, w: f64) -> FitState {
         let d: Vec<f64> = self.interfaces.iter().map(|i| i.interference).collect();
@@ -411,6 +442,25 @@ mod tests {
             assert!((st - aa * (1.0 + b * b / (r * r))).abs() < 1e-6 * p);
         }
         assert!((m.stresses(0, a, 0.0, ab).0 + p).abs() < 1e-6 * p);
+    }
+
+    /// The contact stiffness of a solid shaft in a hub of one material (plane stress) is Lamé's
+    /// `E (c² − b²)/(2 b c²)`; Mindlin's ratio is `2(1 − ν)/(2 − ν)`; a hollow shaft's EI is
+    /// `E π (b⁴ − a⁴)/4`.
+    #[test]
+    fn contact_stiffness_is_lames() {
+        let (b, c) = (0.03, 0.1);
+        let m = FitModel {
+            rings: vec![steel(0.0, b), steel(b, c)],
+            interfaces: vec![FitInterface { interference: 3e-5, friction: None, contact_length: None }],
+            plane: Plane::Stress,
+        };
+        let want = 200e9 * (c * c - b * b) / (2.0 * b * c * c);
+        assert!((m.contact_stiffness(0) / want - 1.0).abs() < 1e-9, "{} vs {want}", m.contact_stiffness(0));
+        assert!((m.tangential_contact_stiffness(0) / (want * 1.4 / 1.7) - 1.0).abs() < 1e-9);
+        let hollow = FitModel { rings: vec![steel(0.01, b), steel(b, c)], ..m };
+        let ei = 200e9 * std::f64::consts::PI * (b.powi(4) - 0.01f64.powi(4)) / 4.0;
+        assert!((hollow.bending_stiffness_inside(0) / ei - 1.0).abs() < 1e-12);
     }
 
     #[test]

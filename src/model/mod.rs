@@ -165,6 +165,15 @@ impl Model {
         })
     }
 
+    /// The index of the connection called `key` (its name or `i-j`), or the error listing the
+    /// model's connections.
+    pub fn connection_index(&self, key: &str) -> crate::Result<usize> {
+        self.find_connection(key).ok_or_else(|| crate::Error::UnknownConnection {
+            key: key.to_string(),
+            valid: self.connections.iter().map(|c| format!("{} ({})", c.name, c.stations_label())).collect(),
+        })
+    }
+
     /// Check every coefficient table at `rpm` against its connection's extrapolation policy.
     /// Returns the warnings of held tables, or an error for a table whose policy is `error`.
     pub fn check_speed(&self, rpm: f64) -> crate::Result<Vec<String>> {

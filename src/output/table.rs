@@ -760,3 +760,80 @@ pub fn frf_table(f: &crate::analysis::frf::FrfFit, u: UnitSystem) -> String {
     let _ = writeln!(o, "  natural frequency {:.4} Hz, damping ratio {:.5}, rms relative misfit {:.3e}", f.natural_frequency_hz, f.damping_ratio, f.residual);
     o
 }
+
+/// A friction interface's describing function over amplitudes (`whirl friction`), in the
+/// model's units (moments and energies in force·length, amplitudes in rad).
+pub fn friction_table(c: &crate::analysis::friction::FrictionCurve, u: UnitSystem) -> String {
+    let mut o = String::new();
+    let ks = u.label(Quantity::MomentStiffness);
+    let moment = ks.trim_end_matches("/rad");
+    let m = |x: f64| u.from_si(Quantity::MomentStiffness, x);
+    let s = &c.summary;
+    let _ = writeln!(o, "interface '{}' ({} law) at {} rpm", c.interface, c.law, c.rpm);
+    let _ = writeln!(o, "  slip moment              {:.6e} {moment}", m(s.slip_moment));
+    match s.stuck_stiffness {
+        Some(k) => {
+            let _ = writeln!(o, "  stuck moment stiffness   {:.6e} {ks}", m(k));
+        }
+        None => {
+            let _ = writeln!(o, "  stuck moment stiffness   rigid (a Coulomb joint sticks)");
+        }
+    }
+    let _ = writeln!(o, "  first slip               {:.4e} rad", s.first_slip);
+    let _ = writeln!(o, "  full slip                {:.4e} rad", s.full_slip);
+    if let (Some(n), Some(ok)) = (s.slices, s.slices_converged) {
+        let _ = writeln!(o, "  slices                   {n}{}", if ok { " (converged)" } else { " (NOT converged: the most slices the rule takes)" });
+    }
+    if let Some(l) = s.shear_lag {
+        let _ = writeln!(o, "  shear lag λL             {l:.4}");
+    }
+    let _ = writeln!(
+        o,
+        "{:>12} {:>14} {:>14} {:>14} {:>9}",
+        "tilt rad",
+        &format!("K_eq {ks}"),
+        &format!("M_tan {moment}"),
+        &format!("W/cycle {moment}"),
+        "M_tan/M_s"
+    );
+    for i in 0..c.amplitude.len() {
+        let frac = if s.slip_moment > 0.0 { c.tangential_moment[i] / s.slip_moment } else { 0.0 };
+        let _ = writeln!(
+            o,
+            "{:>12.4e} {:>14.6e} {:>14.6e} {:>14.6e} {:>9.5}",
+            c.amplitude[i],
+            m(c.stiffness[i]),
+            m(c.tangential_moment[i]),
+            m(c.energy_per_cycle[i]),
+            frac
+        );
+    }
+    let _ = writeln!(o, "(a circular relative whirl of the amplitude; C_eq = M_tan/(a ν) at the slip rate ν = |Ω − ω|)");
+    o
+}
+
+/// The threshold the unbalance response's slip sets (`whirl threshold --unbalance`): per scan
+/// speed the relative tilt's forward and backward circles, the slip amplitude the friction joint
+/// is linearized at, its first slip and the rotor's instability `u = −min ζ`.
+pub fn disturbance_table(t: &crate::analysis::disturbance::DisturbanceThreshold) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "interface '{}' linearized at the slip of the unbalance response (relative tilt, rad)", t.interface);
+    let _ = writeln!(o, "{:>9} {:>12} {:>12} {:>12} {:>12} {:>11}", "rpm", "forward", "backward", "slip amp", "first slip", "−min ζ");
+    for k in 0..t.speeds_rpm.len() {
+        let _ = writeln!(
+            o,
+            "{:>9.1} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e} {:>11.3e}",
+            t.speeds_rpm[k], t.forward_tilt[k], t.backward_tilt[k], t.slip_amplitude[k], t.first_slip[k], t.instability[k]
+        );
+    }
+    match (t.threshold_rpm, t.slip_amplitude_at_threshold) {
+        (Some(n), Some(a)) => {
+            let _ = writeln!(o, "threshold {n:.1} rpm, the joint slipping at {a:.4e} rad");
+        }
+        _ => {
+            let (lo, hi) = (t.speeds_rpm[0], t.speeds_rpm[t.speeds_rpm.len() - 1]);
+            let _ = writeln!(o, "stable from {lo:.0} to {hi:.0} rpm with the unbalance response's slip");
+        }
+    }
+    o
+}

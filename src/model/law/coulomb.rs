@@ -22,7 +22,7 @@
 //! [`super::StickSlipInterface`], whose elastic spring is the stuck joint.
 
 use super::{
-    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, TimeContext,
+    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, SlipSummary, TimeContext,
     add_rotating_moment_damping, interface_coefficients, slip_rate,
 };
 
@@ -86,12 +86,17 @@ impl ConnectionLaw for CoulombInterface {
         false
     }
 
+    fn circle_moments(&self, _a: f64, spin: f64) -> Option<(f64, f64)> {
+        Some((0.0, self.friction_moment.at(spin)))
+    }
+
+    fn slip_summary(&self, spin: f64) -> Option<SlipSummary> {
+        let slip_moment = self.friction_moment.at(spin);
+        Some(SlipSummary { slip_moment, stuck_stiffness: None, first_slip: 0.0, full_slip: 0.0, slices: None, slices_converged: None, shear_lag: None })
+    }
+
     fn force(&self, ctx: &TimeContext, d: &[f64; 4], v: &[f64; 4], _state: &[f64], _next: &mut [f64]) -> ForceTangent {
-        let lin = interface_coefficients(self.translational_stiffness, self.translational_damping, 0.0, false);
-        let mut ft = ForceTangent { stiffness: lin.k, damping: lin.c, ..Default::default() };
-        for a in 0..2 {
-            ft.force[a] = lin.k[a][a] * d[a] + lin.c[a][a] * v[a];
-        }
+        let mut ft = super::stick_slip::translational_force(self.translational_stiffness, self.translational_damping, d, v);
         // slip rate in fixed-frame components: u = θ̇x + ω θy, v = θ̇y − ω θx
         let w = ctx.spin;
         let (u, vv) = (v[2] + w * d[3], v[3] - w * d[2]);

@@ -29,6 +29,7 @@ mod coulomb;
 mod film_table;
 mod hysteretic;
 mod journal;
+mod micro_slip;
 mod reynolds;
 mod seal;
 mod slip_moment;
@@ -40,6 +41,7 @@ pub use coulomb::CoulombInterface;
 pub use film_table::{COEFFICIENT_TOLERANCE, GRID_TOLERANCE, TABLE_STEP};
 pub use hysteretic::{HystereticInterface, hysteretic_factors, slip_rate};
 pub use journal::{FilmModel, JournalBearing, JournalState, MAX_ECCENTRICITY};
+pub use micro_slip::{Contact, MAX_SLICES, MicroSlipInterface, SLICE_TOLERANCE, Slice};
 pub use reynolds::Grid;
 pub use seal::{AnnularSeal, MIN_AXIAL_REYNOLDS, SealState};
 pub use slip_moment::{Heating, SlipMoment};
@@ -117,7 +119,7 @@ pub struct InterfaceLaw {
 }
 
 /// Every interface law, the default (`model` left out) first.
-pub const INTERFACE_LAWS: [InterfaceLaw; 4] = [viscous::LAW, hysteretic::LAW, coulomb::LAW, stick_slip::LAW];
+pub const INTERFACE_LAWS: [InterfaceLaw; 5] = [viscous::LAW, hysteretic::LAW, coulomb::LAW, stick_slip::LAW, micro_slip::LAW];
 
 /// The interface law called `name` in a model file.
 pub fn interface_law(name: &str) -> Option<&'static InterfaceLaw> {
@@ -184,6 +186,25 @@ pub struct Coefficients {
     pub c: Block,
     /// mass ∂f/∂Δ̈
     pub m: Block,
+}
+
+/// A friction law's slipping in numbers, SI ([`ConnectionLaw::slip_summary`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SlipSummary {
+    /// the slip moment of the whole joint, N·m
+    pub slip_moment: f64,
+    /// the stuck joint's moment stiffness, N·m/rad (`None`: a rigid stuck joint)
+    pub stuck_stiffness: Option<f64>,
+    /// the relative tilt amplitude at which the joint starts to slip, rad
+    pub first_slip: f64,
+    /// the amplitude beyond which all of it slips, rad
+    pub full_slip: f64,
+    /// the contact's slices, for a law made of them
+    pub slices: Option<usize>,
+    /// whether the slices' convergence rule was met
+    pub slices_converged: Option<bool>,
+    /// the contact's shear lag λL, for a law made of slices
+    pub shear_lag: Option<f64>,
 }
 
 /// The force of a law in a time step and its tangent `∂f/∂Δ`, `∂f/∂Δ̇`.
@@ -255,6 +276,20 @@ pub trait ConnectionLaw: Debug + Send + Sync {
         false
     }
 
+    /// The steady moments `(in-phase, tangential)` of a friction law on a circular relative tilt
+    /// whirl of amplitude `a` (rad) with its shaft at spin `spin`, N·m (theory manual §4.5): its
+    /// describing function is `K_eq = in-phase/a`, `C_eq = tangential/(a ν)` and its energy per
+    /// cycle `2π a · tangential`; `None` for a law that is not amplitude-dependent.
+    fn circle_moments(&self, _a: f64, _spin: f64) -> Option<(f64, f64)> {
+        None
+    }
+
+    /// What a friction law's slipping is made of at spin `spin`, for a report; `None` for a law
+    /// that is not amplitude-dependent.
+    fn slip_summary(&self, _spin: f64) -> Option<SlipSummary> {
+        None
+    }
+
     /// Whether the law has a small-amplitude linearization: a pure Coulomb slider has none (it
     /// sticks, a rigid joint), so the linear analyses refuse it without an amplitude.
     fn linear_at_small_amplitude(&self) -> bool {
@@ -305,6 +340,25 @@ pub fn interface_coefficients(kt: f64, ct: f64, km: f64, undamped: bool) -> Coef
     co
 }
 
+/// The linear coefficients of a friction law whose stuck joint is the spring `stuck` and whose
+/// steady moments on a circle of radius a at spin ω are `circle(a, ω) = (M_rad, M_tan)`: stuck at
+/// small amplitude, else its describing function (§4.5) `K_eq = M_rad/a` and the rotating
+/// damping `C_eq = M_tan/(a ν)`, `ν = |Ω − ω|`; beside the translational `kt`, `ct`.
+pub fn describing_coefficients(ctx: &LinearContext, kt: f64, ct: f64, stuck: f64, circle: impl FnOnce(f64, f64) -> (f64, f64)) -> Coefficients {
+    let (k, c) = match (ctx.amplitude, ctx.whirl) {
+        (Some(a), Some(w)) => {
+            let (radial, tangential) = circle(a, ctx.spin);
+            (radial / a, tangential / (a * slip_rate(w, ctx.spin)))
+        }
+        _ => (stuck, 0.0),
+    };
+    let mut co = interface_coefficients(kt, ct, k, ctx.undamped);
+    if !ctx.undamped && c > 0.0 {
+        add_rotating_moment_damping(&mut co, c, ctx.spin);
+    }
+    co
+}
+
 /// The interface's moment coupling seen from the fixed frame (Jafri 2007, eq. 17–20): a moment
 /// damping `c` acting on the slip rate in the frame turning at `spin` gives
 /// `M_θx = c (θ̇x + spin·θy)`, `M_θy = c (θ̇y − spin·θx)`, i.e. damping `c` on θx, θy and the
@@ -314,6 +368,36 @@ pub fn add_rotating_moment_damping(co: &mut Coefficients, c: f64, spin: f64) {
     co.c[3][3] += c;
     co.k[2][3] += c * spin;
     co.k[3][2] -= c * spin;
+}
+
+/// The moments `(radial, tangential)` a friction law's own time-domain force settles to on a
+/// steady forward circular relative whirl θ = a (cos Ωt, sin Ωt) of its shaft turning at `spin`
+/// (six slip cycles in the rotating frame, from rest): the radial part along the slip circle's
+/// radius, the tangential one against the slip's motion, in the rotating frame (for a test
+/// against the describing function).
+#[cfg(test)]
+fn steady_circle(law: &dyn ConnectionLaw, a: f64, spin: f64, whirl: f64) -> (f64, f64) {
+    let mut state = vec![0.0; law.internal_states()];
+    let (mut radial, mut tangential) = (0.0, 0.0);
+    let steps = 20_000;
+    let dt = 6.0 * std::f64::consts::TAU / (spin - whirl).abs() / steps as f64;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let th = [a * (whirl * t).cos(), a * (whirl * t).sin()];
+        let ctx = TimeContext { rpm: 0.0, spin, angle: spin * t, time: t };
+        let mut next = vec![0.0; state.len()];
+        let ft = law.force(&ctx, &[0.0, 0.0, th[0], th[1]], &[0.0; 4], &state, &mut next);
+        state = next;
+        // in the rotating frame the slip turns at ν = Ω − ω: for ν < 0 its direction of motion
+        // is −(−sin, cos) of the slip angle
+        let ang = (whirl - spin) * t;
+        let (radial_dir, motion_dir) = ([ang.cos(), ang.sin()], [ang.sin(), -ang.cos()]);
+        let (c, s) = ((spin * t).cos(), (spin * t).sin());
+        let m = [c * ft.force[2] + s * ft.force[3], -s * ft.force[2] + c * ft.force[3]];
+        radial = m[0] * radial_dir[0] + m[1] * radial_dir[1];
+        tangential = m[0] * motion_dir[0] + m[1] * motion_dir[1];
+    }
+    (radial, tangential)
 }
 
 #[cfg(test)]
@@ -334,6 +418,17 @@ mod tests {
         }
     }
 
+    /// A slip moment from a steel shaft in a steel hub, for a law that needs the fit's contact.
+    fn fit_slip_moment() -> SlipMoment {
+        use crate::fit::{FitInterface, FitModel, Plane, Ring};
+        let fit = FitModel {
+            rings: vec![Ring::new("shaft", 0.0, 0.02, 2e11, 0.3, 7800.0, 350e6, None), Ring::new("hub", 0.02, 0.08, 2e11, 0.3, 7800.0, 350e6, Some(0.05))],
+            interfaces: vec![FitInterface { interference: 2e-5, friction: Some(0.2), contact_length: Some(0.05) }],
+            plane: Plane::Stress,
+        };
+        SlipMoment::Fit { fit: std::sync::Arc::new(fit), interface: 0, mu: 0.2, length: 0.05, heating: None, last: Default::default() }
+    }
+
     /// The registry of interface laws is consistent: unique names, the required keys among the
     /// taken ones, the default first, and every law built from parameters with its required keys
     /// (a positive value for each) has its own name.
@@ -352,7 +447,7 @@ mod tests {
                 moment_stiffness: Some(1e4),
                 moment_damping: Some(10.0),
                 hysteretic_damping: Some(5.0),
-                slip_moment: Some(SlipMoment::Constant(2.0)),
+                slip_moment: Some(if l.name == "micro-slip" { fit_slip_moment() } else { SlipMoment::Constant(2.0) }),
                 ..Default::default()
             };
             let built = (l.build)(&p).unwrap_or_else(|e| panic!("{}: {}", l.name, e.message));

@@ -20,8 +20,8 @@
 //! state; its tangent is `k_j I` (stuck) or `k_j (a_s/|e*|)(I − êêᵀ)` (slipping).
 
 use super::{
-    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, TimeContext,
-    add_rotating_moment_damping, interface_coefficients, slip_rate,
+    Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, SlipSummary, TimeContext,
+    describing_coefficients, interface_coefficients,
 };
 
 /// Stick–slip interface coefficients, SI.
@@ -70,13 +70,68 @@ impl StickSlipInterface {
     /// The describing function at amplitude a, spin ω and rotating-frame slip rate
     /// `ν = |Ω − ω|`: `(K_eq, C_eq)` of the module docs.
     pub fn describing(&self, a: f64, spin: f64, nu: f64) -> (f64, f64) {
-        let a_s = self.slip_amplitude(spin);
-        if a <= a_s {
-            return (self.moment_stiffness, 0.0);
-        }
-        let r = a_s / a;
-        (self.moment_stiffness * r * r, self.friction_moment.at(spin) * (1.0 - r * r).sqrt() / (a * nu))
+        let (radial, tangential) = circle_moments(self.moment_stiffness, self.friction_moment.at(spin), a);
+        (radial / a, tangential / (a * nu))
     }
+}
+
+/// The steady moments of a 2-D Jenkins element (spring `k`, slider limit `ms`) whose deflection
+/// runs on a circle of radius `a` (module docs): `(radial, tangential)`, the in-phase part
+/// `k a` and 0 while stuck (`k a ≤ ms`), `ms a_s/a` and `ms √(1 − (a_s/a)²)` slipping.
+pub(super) fn circle_moments(k: f64, ms: f64, a: f64) -> (f64, f64) {
+    if k * a <= ms {
+        return (k * a, 0.0);
+    }
+    let r = ms / (k * a);
+    (ms * r, ms * (1.0 - r * r).sqrt())
+}
+
+/// One step of a 2-D Jenkins element (spring `k`, slider limit `ms`) at deflection `x` from the
+/// slider position `slider` of the last accepted step (module docs, the return map): the moment
+/// `k e`, the slider's new position and the tangent `∂M/∂x`.
+pub(super) fn jenkins_step(k: f64, ms: f64, x: [f64; 2], slider: [f64; 2]) -> ([f64; 2], [f64; 2], [[f64; 2]; 2]) {
+    let e_trial = [x[0] - slider[0], x[1] - slider[1]];
+    let len = e_trial[0].hypot(e_trial[1]);
+    if k * len <= ms {
+        return ([k * e_trial[0], k * e_trial[1]], slider, [[k, 0.0], [0.0, k]]);
+    }
+    let n = [e_trial[0] / len, e_trial[1] / len];
+    let a_s = ms / k;
+    let e = [a_s * n[0], a_s * n[1]];
+    let g = k * a_s / len;
+    ([k * e[0], k * e[1]], [x[0] - e[0], x[1] - e[1]], [[g * (1.0 - n[0] * n[0]), -g * n[0] * n[1]], [-g * n[0] * n[1], g * (1.0 - n[1] * n[1])]])
+}
+
+/// The relative tilt `(θx, θy)` of `d` in the interface's rotating frame, turned by `angle`:
+/// `x = R(−φ) θ`.
+pub(super) fn to_rotating_frame(angle: f64, d: &[f64; 4]) -> [f64; 2] {
+    let (c, s) = (angle.cos(), angle.sin());
+    [c * d[2] + s * d[3], -s * d[2] + c * d[3]]
+}
+
+/// A tilt moment `m` and its tangent `t` from the rotating frame back to the fixed one,
+/// `M = R(φ) m` and `R t Rᵀ`, into the moment rows of `ft`.
+pub(super) fn moment_to_fixed_frame(angle: f64, m: [f64; 2], t: [[f64; 2]; 2], ft: &mut ForceTangent) {
+    let (c, s) = (angle.cos(), angle.sin());
+    ft.force[2] = c * m[0] - s * m[1];
+    ft.force[3] = s * m[0] + c * m[1];
+    let r = [[c, -s], [s, c]];
+    for i in 0..2 {
+        for j in 0..2 {
+            ft.stiffness[2 + i][2 + j] = (0..2).map(|p| (0..2).map(|q| r[i][p] * t[p][q] * r[j][q]).sum::<f64>()).sum();
+        }
+    }
+}
+
+/// The translational part of an interface's force in a time step: `kt` and `ct` on x and y,
+/// the moment rows left to the friction law.
+pub(super) fn translational_force(kt: f64, ct: f64, d: &[f64; 4], v: &[f64; 4]) -> ForceTangent {
+    let lin = interface_coefficients(kt, ct, 0.0, false);
+    let mut ft = ForceTangent { stiffness: lin.k, damping: lin.c, ..Default::default() };
+    for a in 0..2 {
+        ft.force[a] = lin.k[a][a] * d[a] + lin.c[a][a] * v[a];
+    }
+    ft
 }
 
 impl ConnectionLaw for StickSlipInterface {
@@ -85,15 +140,9 @@ impl ConnectionLaw for StickSlipInterface {
     }
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
-        let (k, c) = match (ctx.amplitude, ctx.whirl) {
-            (Some(a), Some(w)) => self.describing(a, ctx.spin, slip_rate(w, ctx.spin)),
-            _ => (self.moment_stiffness, 0.0),
-        };
-        let mut co = interface_coefficients(self.translational_stiffness, self.translational_damping, k, ctx.undamped);
-        if !ctx.undamped && c > 0.0 {
-            add_rotating_moment_damping(&mut co, c, ctx.spin);
-        }
-        co
+        describing_coefficients(ctx, self.translational_stiffness, self.translational_damping, self.moment_stiffness, |a, spin| {
+            circle_moments(self.moment_stiffness, self.friction_moment.at(spin), a)
+        })
     }
 
     fn whirl_dependent(&self) -> bool {
@@ -108,40 +157,30 @@ impl ConnectionLaw for StickSlipInterface {
         2
     }
 
+    fn circle_moments(&self, a: f64, spin: f64) -> Option<(f64, f64)> {
+        Some(circle_moments(self.moment_stiffness, self.friction_moment.at(spin), a))
+    }
+
+    fn slip_summary(&self, spin: f64) -> Option<SlipSummary> {
+        let a_s = self.slip_amplitude(spin);
+        Some(SlipSummary {
+            slip_moment: self.friction_moment.at(spin),
+            stuck_stiffness: Some(self.moment_stiffness),
+            first_slip: a_s,
+            full_slip: a_s,
+            slices: None,
+            slices_converged: None,
+            shear_lag: None,
+        })
+    }
+
     fn force(&self, ctx: &TimeContext, d: &[f64; 4], v: &[f64; 4], state: &[f64], next: &mut [f64]) -> ForceTangent {
-        let lin = interface_coefficients(self.translational_stiffness, self.translational_damping, 0.0, false);
-        let mut ft = ForceTangent { stiffness: lin.k, damping: lin.c, ..Default::default() };
-        for a in 0..2 {
-            ft.force[a] = lin.k[a][a] * d[a] + lin.c[a][a] * v[a];
-        }
-        // the relative tilt in the rotating frame: x = R(−φ) θ
-        let (c, s) = (ctx.angle.cos(), ctx.angle.sin());
-        let x = [c * d[2] + s * d[3], -s * d[2] + c * d[3]];
-        let e_trial = [x[0] - state[0], x[1] - state[1]];
-        let len = e_trial[0].hypot(e_trial[1]);
-        let (k, ms) = (self.moment_stiffness, self.friction_moment.at_time(ctx.spin, ctx.time));
-        let a_s = ms / k;
-        let (e, t) = if k * len <= ms {
-            next[..2].copy_from_slice(&state[..2]);
-            (e_trial, [[k, 0.0], [0.0, k]])
-        } else {
-            let n = [e_trial[0] / len, e_trial[1] / len];
-            let e = [a_s * n[0], a_s * n[1]];
-            next[0] = x[0] - e[0];
-            next[1] = x[1] - e[1];
-            let g = k * a_s / len;
-            (e, [[g * (1.0 - n[0] * n[0]), -g * n[0] * n[1]], [-g * n[0] * n[1], g * (1.0 - n[1] * n[1])]])
-        };
-        // the moment back in the fixed frame, M = R(φ) k e, and the tangent R t Rᵀ
-        let m = [k * e[0], k * e[1]];
-        ft.force[2] = c * m[0] - s * m[1];
-        ft.force[3] = s * m[0] + c * m[1];
-        let r = [[c, -s], [s, c]];
-        for i in 0..2 {
-            for j in 0..2 {
-                ft.stiffness[2 + i][2 + j] = (0..2).map(|p| (0..2).map(|q| r[i][p] * t[p][q] * r[j][q]).sum::<f64>()).sum();
-            }
-        }
+        let mut ft = translational_force(self.translational_stiffness, self.translational_damping, d, v);
+        let x = to_rotating_frame(ctx.angle, d);
+        let ms = self.friction_moment.at_time(ctx.spin, ctx.time);
+        let (m, slider, t) = jenkins_step(self.moment_stiffness, ms, x, [state[0], state[1]]);
+        next[..2].copy_from_slice(&slider);
+        moment_to_fixed_frame(ctx.angle, m, t, &mut ft);
         ft
     }
 }
@@ -162,27 +201,7 @@ mod tests {
         let a_s = law.slip_amplitude(100.0);
         for a in [0.5 * a_s, 1.5 * a_s, 4.0 * a_s] {
             let (spin, whirl) = (100.0, 40.0);
-            let mut state = [0.0, 0.0];
-            let (mut tangential, mut radial) = (0.0, 0.0);
-            let steps = 20_000;
-            let dt = 6.0 * std::f64::consts::TAU / (spin - whirl) / steps as f64;
-            for k in 0..=steps {
-                let t = k as f64 * dt;
-                // forward whirl at Ω in the fixed frame: θ = a (cos Ωt, sin Ωt)
-                let th = [a * (whirl * t).cos(), a * (whirl * t).sin()];
-                let ctx = TimeContext { rpm: 0.0, spin, angle: spin * t, time: t };
-                let mut next = [0.0; 2];
-                let ft = law.force(&ctx, &[0.0, 0.0, th[0], th[1]], &[0.0; 4], &state, &mut next);
-                state = next;
-                // in the rotating frame the slip turns backwards at ν = Ω − ω < 0: its direction
-                // of motion is −(−sin, cos) of the slip angle
-                let ang = (whirl - spin) * t;
-                let (radial_dir, motion_dir) = ([ang.cos(), ang.sin()], [ang.sin(), -ang.cos()]);
-                let (c, s) = ((spin * t).cos(), (spin * t).sin());
-                let m = [c * ft.force[2] + s * ft.force[3], -s * ft.force[2] + c * ft.force[3]];
-                radial = m[0] * radial_dir[0] + m[1] * radial_dir[1];
-                tangential = m[0] * motion_dir[0] + m[1] * motion_dir[1];
-            }
+            let (radial, tangential) = super::super::steady_circle(&law, a, spin, whirl);
             let r = a_s / a;
             let (want_t, want_r) = if a <= a_s { (0.0, law.moment_stiffness * a) } else { (ms * (1.0 - r * r).sqrt(), ms * r) };
             assert!((tangential - want_t).abs() <= 2e-3 * ms, "a/a_s = {}: tangential {tangential} vs {want_t}", a / a_s);

@@ -11,6 +11,7 @@
 
 mod bearing;
 mod fit;
+mod friction;
 mod modal;
 mod model;
 mod response;
@@ -24,6 +25,7 @@ use crate::analysis::modes::Whirl;
 
 pub use bearing::{bearing_svg, seal_svg};
 pub use fit::{fit_compare_svg, fit_stress_svg, fit_svg, fit_yield_svg};
+pub use friction::friction_svg;
 pub use modal::{campbell_svg, critical_map_svg, level1_svg, mode_shape_svg, stability_svg};
 pub use model::geometry_svg;
 pub use response::{bode_svg, deflected_shape_svg, polar_svg, response_orbits_svg};
@@ -207,6 +209,13 @@ impl Chart {
     /// The points inside the plot area (a line leaving it is cut there).
     pub fn clip(&self, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
         pts.iter().map(|&(x, y)| (self.px(x), self.py(y.clamp(self.y.0, self.y.1)))).collect()
+    }
+    /// A dashed vertical line across the plot area at data x, labelled near its foot (clear of
+    /// a legend at the top).
+    pub fn vmark(&mut self, x: f64, label: &str) {
+        let p = self.px(x);
+        self.svg.line(p, self.top, p, self.bottom, "#555", 1.0, Some("6,4"));
+        self.svg.text(p + 4.0, self.bottom - 8.0, label, 11.0, "start", "#555");
     }
     /// A legend: label, colour and dash pattern of each entry.
     pub fn legend(&mut self, items: &[(&str, &str, Option<&str>)]) {

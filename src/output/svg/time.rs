@@ -114,9 +114,7 @@ pub fn spectrum_svg(s: &crate::analysis::simulate::Simulation, u: crate::units::
             c.svg.text(c.px(fmax) - 8.0, c.py(amax) + 18.0 + 16.0 * k as f64, name, 12.0, "end", col);
         }
         if fspin > 0.0 && fspin < fmax {
-            let x = c.px(fspin);
-            c.svg.line(x, c.top, x, c.bottom, "#555", 1.0, Some("6,4"));
-            c.svg.text(x + 4.0, c.top + 14.0, "1X", 12.0, "start", "#555");
+            c.vmark(fspin, "1X");
         }
         charts.push(c);
     }
