@@ -391,3 +391,24 @@ fn micro_slip_fit_has_the_limit_cycle_of_its_describing_function_in_time() {
     println!("work per cycle: simulated {:.6e} J, describing function {:.6e} J", c.interfaces[0].work_per_cycle, 2.0 * PI * a * t);
     common::assert_rel(c.interfaces[0].work_per_cycle, 2.0 * PI * a * t, 0.01, "friction work per cycle against the describing function");
 }
+
+/// On the seed's single-disk rotor the anisotropic foundation makes the modes near 59 Hz nearly
+/// planar; with the micro-slip fit linearized at 3e-4 rad, evaluating the describing function
+/// forward makes such a mode whirl backward and the other way round. The iteration stops at
+/// the first cycle (instead of 40 passes) and keeps the less stable of the two, with a warning
+/// naming the mode (theory manual §5.3); the result is the same on a second call.
+#[test]
+fn a_nearly_planar_mode_that_flips_its_whirl_is_kept_at_its_less_stable() {
+    let m = common::load("examples/jafri/single_disk_loose_microslip.toml");
+    let sys = whirl::assembly::System::new(&m).unwrap();
+    let mut opt = whirl::analysis::modes::ModalOptions::default();
+    opt.assembly.amplitude = Some(3e-4);
+    let r = whirl::analysis::modes::analyze(&sys, 5800.0, opt).unwrap();
+    let flips: Vec<&String> = r.warnings.iter().filter(|w| w.contains("nearly planar")).collect();
+    assert!(!flips.is_empty(), "{:?}", r.warnings);
+    assert!(!r.warnings.iter().any(|w| w.contains("did not converge")), "{:?}", r.warnings);
+    let again = whirl::analysis::modes::analyze(&sys, 5800.0, opt).unwrap();
+    for (a, b) in r.modes.iter().zip(&again.modes) {
+        assert_eq!(a.eigenvalue, b.eigenvalue);
+    }
+}

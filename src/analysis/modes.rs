@@ -529,6 +529,8 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
         for start in modes.iter().take(n) {
             let mut cur = start.clone();
             let mut converged = false;
+            // the signed whirl two passes back, to see the iteration cycle
+            let mut before: Option<f64> = None;
             for _ in 0..40 {
                 let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
                 let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
@@ -545,6 +547,24 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
                 let pool: Vec<&Mode> = if free.is_empty() { ms.iter().collect() } else { free };
                 let Some(next) = pool.into_iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
                 let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
+                // a nearly planar mode whose whirl direction flips from pass to pass (the law
+                // evaluated forward makes it backward and the other way round) has no
+                // self-consistent whirl: the less stable of the two is kept
+                let flips =
+                    signed_whirl(next) * signed_whirl(&cur) < 0.0 && before.is_some_and(|b| (signed_whirl(next) - b).abs() <= 1e-9 * next.eigenvalue[1]);
+                if flips {
+                    if next.damping_ratio < cur.damping_ratio {
+                        cur = next.clone();
+                    }
+                    first_roots.get_or_insert(rr);
+                    warnings.push(format!(
+                        "the mode near {:.1} cpm is nearly planar (whirl ratio {:.3}) and flips its whirl direction under its own whirl-dependent terms: the less stable of the two is kept",
+                        cur.frequency_cpm, cur.whirl_ratio
+                    ));
+                    converged = true;
+                    break;
+                }
+                before = Some(signed_whirl(&cur));
                 cur = next.clone();
                 first_roots.get_or_insert(rr);
                 if done {
