@@ -237,6 +237,64 @@ def test_a_failed_sample_is_reported_in_its_row():
     assert np.isnan(mc.threshold_rpm[1]) and not np.isnan(mc.threshold_rpm[0])
 
 
+def _ishigami_inputs(m):
+    """The three inputs a sample wrote into the changed model (each shifted by 10)."""
+    import tomllib
+
+    t = tomllib.loads(m.text)
+    return t["bearing"][0]["cxx"] - 10.0, t["bearing"][0]["kxx"] - 10.0, t["shaft"][0]["rotating_damping"] - 10.0
+
+
+def _ishigami(m):
+    x1, x2, x3 = _ishigami_inputs(m)
+    return {"y": math.sin(x1) + 7.0 * math.sin(x2) ** 2 + 0.1 * x3**4 * math.sin(x1)}
+
+
+ISHIGAMI = {"bearing.0.cxx": _Uniform(10 - math.pi, 10 + math.pi), "bearing.0.kxx": _Uniform(10 - math.pi, 10 + math.pi),
+            "shaft.0.rotating_damping": _Uniform(10 - math.pi, 10 + math.pi)}
+
+
+def test_sobol_indices_of_the_ishigami_function_are_the_closed_form():
+    # Ishigami & Homma (1990), a = 7, b = 0.1: V = a²/8 + bπ⁴/5 + b²π⁸/18 + 1/2, V1 = bπ⁴/5 +
+    # b²π⁸/50 + 1/2, V2 = a²/8, V3 = 0, the x1–x3 interaction 8b²π⁸/225 (Saltelli et al. 2008)
+    a, b, pi = 7.0, 0.1, math.pi
+    v = a * a / 8 + b * pi**4 / 5 + b * b * pi**8 / 18 + 0.5
+    v1, v2, v13 = b * pi**4 / 5 + b * b * pi**8 / 50 + 0.5, a * a / 8, 8 * b * b * pi**8 / 225
+    s = whirl.sobol(jeffcott(), ISHIGAMI, 4096, _ishigami, of="y", seed=3)
+    assert s.errors == [] and s.n == 4096
+    want_first = {"bearing.0.cxx": v1 / v, "bearing.0.kxx": v2 / v, "shaft.0.rotating_damping": 0.0}
+    want_total = {"bearing.0.cxx": (v1 + v13) / v, "bearing.0.kxx": v2 / v, "shaft.0.rotating_damping": v13 / v}
+    for k in ISHIGAMI:
+        # the estimators' standard errors at n = 4096 are about 0.01
+        assert s.first_order[k] == pytest.approx(want_first[k], abs=0.04), k
+        assert s.total[k] == pytest.approx(want_total[k], abs=0.04), k
+    assert [k for k, _ in s.ranking()] == ["bearing.0.cxx", "bearing.0.kxx", "shaft.0.rotating_damping"]
+    assert whirl.sobol(jeffcott(), ISHIGAMI, 4096, _ishigami, of="y", seed=3, workers=1).total == s.total
+
+
+def test_monte_carlo_runs_any_analysis():
+    # a callable's results become columns, as the built-in limit cycle's do: a Coulomb tilting
+    # disk whirls at a* = M_s/(c_e ω_n) (theory manual §4.5), proportional to the slip moment
+    coulomb = whirl.load(os.path.join(ROOT, "examples", "friction", "coulomb_tilting_disk.toml"))
+    mc = whirl.monte_carlo(coulomb, {"interface.0.friction_moment": [1.0, 2.0, 4.0]}, 3, "limit_cycle", speed_rpm=12000.0, seed=1)
+    assert mc.errors == [None] * 3
+    ratio = mc.tilt_amplitude / mc.samples["interface.0.friction_moment"]
+    assert ratio == pytest.approx([ratio[0]] * 3, rel=1e-6) and np.all(mc.frequency_hz > 0)
+    mc = whirl.monte_carlo(jeffcott(), ISHIGAMI, 5, _ishigami, seed=2)
+    assert mc.y == pytest.approx([_ishigami(jeffcott().changed({k: v[i] for k, v in mc.samples.items()}))["y"] for i in range(5)])
+    assert set(mc.to_frame().columns) >= {"y", "error", "bearing.0.cxx"} if _has("pandas") else True
+    with pytest.raises(AttributeError, match="results are"):
+        mc.nothing
+
+
+def _has(module):
+    try:
+        __import__(module)
+        return True
+    except ImportError:
+        return False
+
+
 def test_monte_carlo_on_a_dask_cluster_equals_the_local_run():
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
@@ -245,6 +303,13 @@ def test_monte_carlo_on_a_dask_cluster_equals_the_local_run():
     local = _jeffcott_study(64)
     assert remote.errors == [None] * 64
     assert np.array_equal(remote.threshold_rpm, local.threshold_rpm)
+    # Sobol' indices from the same engines: the same numbers
+    params = {"bearing.0.cxx": _Uniform(40.0, 200.0), "shaft.0.rotating_damping": _Uniform(1e-4, 5e-4)}
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            remote = whirl.sobol(jeffcott(), params, 16, range=(0.0, 40000.0), step=500.0, seed=5, client=client)
+    local = whirl.sobol(jeffcott(), params, 16, range=(0.0, 40000.0), step=500.0, seed=5)
+    assert remote.first_order == local.first_order and remote.total == local.total
 
 
 def _same(py, cli, path="result"):

@@ -23,7 +23,7 @@ import numpy as np
 from . import _whirl
 from ._whirl import WhirlError
 
-__all__ = ["Model", "load", "fit", "decay", "frf", "runup", "update", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
+__all__ = ["Model", "load", "fit", "decay", "frf", "runup", "update", "load_ross", "from_ross", "RossImportError", "monte_carlo", "MonteCarlo", "sobol", "Sobol", "WhirlError", "Modes", "Campbell", "Threshold", "Response", "Simulation", "__version__"]
 __version__ = _whirl.__version__
 
 
@@ -419,5 +419,5 @@ def load(path) -> Model:
     return Model(_whirl.load(str(path)))
 
 
-from .study import MonteCarlo, monte_carlo  # noqa: E402  (after Model, which it uses)
+from .study import MonteCarlo, Sobol, monte_carlo, sobol  # noqa: E402  (after Model, which it uses)
 from .ross import RossImportError, from_ross, load_ross  # noqa: E402
