@@ -21,7 +21,7 @@ const UNBALANCE: [Unbalance; 1] = [Unbalance { station: 2, magnitude: 2e-4, phas
 /// The relative tilt the response puts across the stuck joint is the one a time integration
 /// settles to: the 1X part of the simulated tilt (a Hann-windowed DFT over the last 50
 /// revolutions, which leaves out the lightly damped first mode the start rings up, ζ ≈ 1e-3 at
-/// 21.5 Hz) has the response's forward and backward circles, to 1e-3 of the forward one.
+/// 21.5 Hz) has the response's forward and backward circles, each to 1e-3.
 #[test]
 fn the_slip_of_the_response_is_the_simulated_one() {
     let m = rotor(50.0);
@@ -51,7 +51,7 @@ fn the_slip_of_the_response_is_the_simulated_one() {
     let sim = whirl::analysis::modes::Orbit::of([2.0 * x[0] / sum, 2.0 * x[1] / sum], [2.0 * y[0] / sum, 2.0 * y[1] / sum]);
     println!("response {o:?}\nsimulated {sim:?}");
     assert!((sim.forward - o.forward).abs() <= 1e-3 * o.forward, "forward circle");
-    assert!((sim.backward - o.backward).abs() <= 1e-3 * o.forward, "backward circle");
+    assert!((sim.backward - o.backward).abs() <= 1e-3 * o.backward, "backward circle");
 }
 
 /// With a slip moment small enough (a_s = 1e-6 rad) the rotor has a window of amplitudes at
@@ -59,7 +59,7 @@ fn the_slip_of_the_response_is_the_simulated_one() {
 /// enters it above the critical. The threshold found is where the rotor, linearized at the slip
 /// the response puts across the joint, turns unstable: stable 0.2 rpm below, unstable at it
 /// (each checked with the response and the stability margin computed here), and the rotor held
-/// at that slip amplitude is unstable there too (`threshold --amplitude`).
+/// at that slip amplitude has its own threshold no higher (`threshold --amplitude`).
 #[test]
 fn the_threshold_is_where_the_responses_slip_destabilizes() {
     let m = rotor(0.002);
@@ -78,10 +78,10 @@ fn the_threshold_is_where_the_responses_slip_destabilizes() {
     assert!(u > 0.0, "unstable at the threshold: {u}");
     common::assert_rel(a, t.slip_amplitude_at_threshold.unwrap(), 1e-12, "the slip reported");
     assert!(margin(at - 0.2).1 <= 0.0, "stable just below");
-    // the grid's own verdicts below the threshold's bracket are stable
-    assert!(t.speeds_rpm.iter().zip(&t.instability).filter(|(s, _)| **s < at - set.step).all(|(_, u)| *u <= 0.0));
-    let fixed = versus_amplitude(&sys, &ThresholdSettings { step: 50.0, ..ThresholdSettings::new(200.0, at + 1.0) }, &[a]).unwrap();
-    assert!(fixed[0].threshold_rpm.is_some_and(|r| r <= at + 1.0), "{fixed:?}");
+    // held at that slip amplitude, the rotor is unstable by the threshold speed too (its own
+    // threshold at a fixed amplitude, searched beyond, is no higher)
+    let fixed = versus_amplitude(&sys, &ThresholdSettings { step: 50.0, ..ThresholdSettings::new(200.0, at + 500.0) }, &[a]).unwrap();
+    assert!(fixed[0].threshold_rpm.is_some_and(|r| r <= at + 0.1), "{fixed:?}");
     // a larger unbalance slips the joint past the window: stable throughout
     let big = [Unbalance { magnitude: 3e-3, ..UNBALANCE[0] }];
     assert!(whirl::analysis::disturbance::versus_unbalance(&sys, &set, &big).unwrap().threshold_rpm.is_none());

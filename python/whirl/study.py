@@ -192,42 +192,19 @@ class MonteCarlo:
         return f"MonteCarlo(n={self.n}, parameters={list(self.samples)}, failed={sum(e is not None for e in self.errors)})"
 
 
-def monte_carlo(model, params: Mapping[str, Any], n: int, analysis: str = "threshold", *, client=None,
-                seed: Optional[int] = None, workers: Optional[int] = None, **options) -> MonteCarlo:
-    """Sample the uncertain ``params`` (dotted path → frozen ``scipy.stats`` distribution or
-    array of samples, values in the model file's units) ``n`` times and run ``analysis`` on
-    every changed model: ``"threshold"`` (options ``range=(lo_rpm, hi_rpm)``, ``step=``, and
-    ``speeds=`` to add the first forward critical speed) or ``"first_critical"`` (``speeds=``).
-
-    ``client``: a ``dask.distributed.Client`` to run the samples on its workers; None runs them
-    on this machine's cores (``workers`` threads; the analyses release the GIL)."""
-    if n < 1:
-        raise ValueError(f"n = {n}: need at least one sample")
-    rng = np.random.default_rng(seed)
-    samples = {k: _draw(d, n, rng) for k, d in params.items()}
-    changes = [{k: float(v[i]) for k, v in samples.items()} for i in range(n)]
-    if client is None:
-        with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-            rows = list(pool.map(lambda ch: run_sample(model, ch, analysis, options), changes))
-    else:
-        futures = client.map(run_sample, [model] * n, changes, [analysis] * n, [options] * n, pure=False)
-        rows = client.gather(futures)
-    return MonteCarlo(samples, rows)
-
-
 class Sobol:
     """Sobol' sensitivity indices of one result over the parameters: ``first_order[path]`` (the
     share of the result's variance the parameter explains alone) and ``total[path]`` (with all
     its interactions), from ``n`` base samples (``n (d + 2)`` analyses); ``variance`` of the
     result; ``errors``, the failures among the analyses (a failed analysis leaves its base row
-    out of every estimate)."""
+    out of every estimate, as does a NaN result without ``stable_as``)."""
 
     def __init__(self, first_order, total, variance, n, errors):
         self.first_order, self.total, self.variance, self.n, self.errors = first_order, total, variance, n, errors
 
     def ranking(self) -> list:
         """The parameters by their total index, largest first: ``[(path, total), ...]``."""
-        return sorted(self.total.items(), key=lambda kv: -kv[1] if not math.isnan(kv[1]) else 0.0)
+        return sorted(self.total.items(), key=lambda kv: (math.isnan(kv[1]), -kv[1] if not math.isnan(kv[1]) else 0.0))
 
     def __repr__(self):
         return f"Sobol(n={self.n}, first_order={self.first_order}, total={self.total})"
@@ -243,8 +220,9 @@ def sobol(model, params: Mapping[str, Any], n: int, analysis="threshold", *, of:
     ``S_i = mean(f_B (f_ABi − f_A)) / V``, total ones by Jansen (1999),
     ``S_Ti = mean((f_A − f_ABi)²) / (2V)``, V the variance of f over A and B together.
 
-    A stable sample of a threshold (NaN) counts as ``stable_as`` (default: the top of
-    ``range``); the ``n (d + 2)`` analyses run on this machine's cores or on ``client``'s
+    A NaN result counts as ``stable_as`` when given — for the threshold (a stable sample) it
+    defaults to the top of ``range`` — and otherwise leaves its base row out, as a failed
+    analysis does; the ``n (d + 2)`` analyses run on this machine's cores or on ``client``'s
     workers, the samples drawn from ``seed`` first, so that the indices do not depend on the
     engine."""
     if n < 2:
@@ -259,11 +237,17 @@ def sobol(model, params: Mapping[str, Any], n: int, analysis="threshold", *, of:
     blocks = [a, b] + [{k: (b[k] if k == i else a[k]) for k in names} for i in names]
     changes = [{k: float(blk[k][r]) for k in names} for blk in blocks for r in range(n)]
     rows = _run(model, changes, analysis, options, client, workers)
-    if stable_as is None:
+    if not any(of in r for r in rows):
+        names = sorted({k for r in rows for k in r if k != "error"})
+        raise ValueError(f"of = {of!r}: the analysis gives {names}" if names else f"every analysis failed: {rows[0]['error']}")
+    if stable_as is None and analysis == "threshold" and of == "threshold_rpm":
         stable_as = float(options.get("range", (0.0, 15000.0))[1])
     f = np.array([r.get(of, math.nan) if r["error"] is None else math.nan for r in rows], dtype=float)
-    failed = np.array([r["error"] is not None for r in rows]).reshape(len(blocks), n).any(axis=0)
-    f = np.where(np.isnan(f), stable_as, f).reshape(len(blocks), n)[:, ~failed]
+    if stable_as is not None:
+        f = np.where(np.isnan(f) & np.array([r["error"] is None for r in rows]), stable_as, f)
+    # a base row with a failed or missing result is left out of every estimate
+    failed = np.isnan(f).reshape(len(blocks), n).any(axis=0)
+    f = f.reshape(len(blocks), n)[:, ~failed]
     fa, fb = f[0], f[1]
     var = float(np.var(np.concatenate([fa, fb])))
     first, total = {}, {}

@@ -31,10 +31,13 @@ pub fn threshold(mut a: ThresholdArgs) -> Result<(), Error> {
 /// `threshold --unbalance ST:MAG:DEG …`: the friction interface linearized at the slip the
 /// unbalance response puts across it.
 fn versus_unbalance(a: ThresholdArgs) -> Result<(), Error> {
-    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency: _, amplitude: _, unbalance } = a;
+    let ThresholdArgs { model, range, step, json, svg, mode_svg, max_frequency, amplitude: _, unbalance } = a;
     let (lo, hi) = span(&range)?;
     if svg.is_some() || mode_svg.is_some() {
         return Err(arg_err("--svg", "with --unbalance", "is drawn for one linearization; leave out --unbalance to draw it"));
+    }
+    if let Some(f) = max_frequency {
+        return Err(arg_err("--max-frequency", f, "chooses the least stable mode of a stable range, which --unbalance does not report; leave it out"));
     }
     let m = load(&model)?;
     let ub = unbalances(&unbalance, &m)?;

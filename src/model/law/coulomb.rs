@@ -96,7 +96,7 @@ impl ConnectionLaw for CoulombInterface {
     }
 
     fn force(&self, ctx: &TimeContext, d: &[f64; 4], v: &[f64; 4], _state: &[f64], _next: &mut [f64]) -> ForceTangent {
-        let mut ft = super::stick_slip::translational_force(self.translational_stiffness, self.translational_damping, d, v);
+        let mut ft = super::jenkins::translational_force(self.translational_stiffness, self.translational_damping, d, v);
         // slip rate in fixed-frame components: u = θ̇x + ω θy, v = θ̇y − ω θx
         let w = ctx.spin;
         let (u, vv) = (v[2] + w * d[3], v[3] - w * d[2]);

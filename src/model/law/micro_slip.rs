@@ -10,7 +10,8 @@
 //! `k_r ψ dz`, `k_r = π R³ k_t`, and at full slip the moment `4 μ p R² dz` (the integral of
 //! `μ p |cos φ| R² dφ`: Jafri 2007, eq. 40–43, per unit length). `k_t` is the rings' normal
 //! contact stiffness (the pressure per radial interference, Lamé) times Mindlin's ratio
-//! `4 G*/E*` (Johnson 1985, §7.2).
+//! `4 G*/E*` (Johnson 1985, §7.2) — a ratio of local contact compliances, taken here for the
+//! rings' whole compliance: an assumption.
 //!
 //! **The end concentration.** The hub passes the moment it carries into the shaft through the
 //! contact, and the shaft bends inside it (EI, the rings inside the interface): as a beam on
@@ -24,7 +25,8 @@
 //! **The joint.** n slices of length L/n at their midpoints, slice i a Jenkins element of spring
 //! `k_i = k_r L/n` and limit `M_i = M_s(Ω)/n` (`M_s = 4 μ p L R²`, the slip moment of the whole
 //! fit) driven by the deflection `g_i x` (x the relative tilt in the rotating frame). The joint
-//! moment is the sum of the slices' moments (equilibrium), `M = Σ M_i(g_i x)`, so that stuck it
+//! moment is the sum of the slices' moments (equilibrium), `M = Σ M_i(g_i x)` — in x, Iwan's
+//! parallel Jenkins elements of springs `k_i g_i` and limits `M_i` — so that stuck it
 //! is `K₀ x` with `K₀ = Σ k_i g_i = k_r L` exactly, and fully slipping it is M_s; between them
 //! the slices let go from the ends inward. The slices' shape is the stuck one (the slipped ends
 //! are not let to shed load onto the middle): an assumed-shape model, exact at both limits.
@@ -34,9 +36,9 @@
 //! **Describing function** for a circular relative whirl of amplitude a at slip rate ν (each
 //! slice's deflection runs on a circle of radius `g_i a`, §4.4): the sums of the slices' in-phase
 //! and tangential moments give `K_eq = Σ M_rad,i/a` and `C_eq = Σ M_tan,i/(a ν)`; the energy
-//! per cycle is `2π a Σ M_tan,i`. For slip amplitudes spread evenly from zero it grows as a³
-//! (Iwan 1966, whose parallel Jenkins elements these are); for a fit, the first slip is at the
-//! finite amplitude `a_s/g_max`, `a_s = M_s/K₀`.
+//! per cycle the rotor loses to the joint is `2π a Σ M_tan,i`. For slip amplitudes spread evenly
+//! from zero it grows as a³ (Iwan 1966, whose parallel Jenkins elements these are); for a fit,
+//! the first slip is at the finite amplitude `a_s/g_max`, `a_s = M_s/K₀`.
 //!
 //! **The number of slices** is chosen by a convergence rule: doubled from 4 until the describing
 //! function over the slipping range (from the first slip to beyond the last) changes by less
@@ -44,7 +46,7 @@
 
 use std::f64::consts::PI;
 
-use super::stick_slip::{circle_moments, jenkins_step, moment_to_fixed_frame, to_rotating_frame, translational_force};
+use super::jenkins::{circle_moments, jenkins_step, moment_to_fixed_frame, to_rotating_frame, translational_force};
 use super::{
     Coefficients, ConnectionLaw, ForceTangent, InterfaceKey, InterfaceLaw, InterfaceParams, LawInputError, LinearContext, SlipMoment, SlipSummary, TimeContext,
     describing_coefficients,
@@ -101,7 +103,7 @@ impl Contact {
         }
         // cosh(2hζ)/sinh(h) without overflow: (e^{2hζ−h} + e^{−2hζ−h})/(1 − e^{−2h})
         let x = 2.0 * h * zeta;
-        h * ((x - h).exp() + (-x - h).exp()) / (1.0 - (-2.0 * h).exp())
+        h * ((x - h).exp() + (-x - h).exp()) / -(-2.0 * h).exp_m1()
     }
 
     /// n slices at their midpoints (module docs): spring `K₀/n`, share `1/n` and the gains
@@ -238,9 +240,9 @@ impl ConnectionLaw for MicroSlipInterface {
     }
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
-        describing_coefficients(ctx, self.translational_stiffness, self.translational_damping, self.stuck_stiffness(), |a, spin| {
-            self.circle(a, self.friction_moment.at(spin))
-        })
+        // a fit that has lost contact holds nothing, stuck or not
+        let stuck = if self.friction_moment.at(ctx.spin) > 0.0 { self.stuck_stiffness() } else { 0.0 };
+        describing_coefficients(ctx, self.translational_stiffness, self.translational_damping, stuck, |a, spin| self.circle(a, self.friction_moment.at(spin)))
     }
 
     fn whirl_dependent(&self) -> bool {

@@ -28,6 +28,7 @@ use super::table::SpeedTable;
 mod coulomb;
 mod film_table;
 mod hysteretic;
+mod jenkins;
 mod journal;
 mod micro_slip;
 mod reynolds;
@@ -342,11 +343,12 @@ pub fn interface_coefficients(kt: f64, ct: f64, km: f64, undamped: bool) -> Coef
 
 /// The linear coefficients of a friction law whose stuck joint is the spring `stuck` and whose
 /// steady moments on a circle of radius a at spin ω are `circle(a, ω) = (M_rad, M_tan)`: stuck at
-/// small amplitude, else its describing function (§4.5) `K_eq = M_rad/a` and the rotating
-/// damping `C_eq = M_tan/(a ν)`, `ν = |Ω − ω|`; beside the translational `kt`, `ct`.
+/// small amplitude (no amplitude, or none above zero), else its describing function (§4.5)
+/// `K_eq = M_rad/a` and the rotating damping `C_eq = M_tan/(a ν)`, `ν = |Ω − ω|`; beside the
+/// translational `kt`, `ct`.
 pub fn describing_coefficients(ctx: &LinearContext, kt: f64, ct: f64, stuck: f64, circle: impl FnOnce(f64, f64) -> (f64, f64)) -> Coefficients {
     let (k, c) = match (ctx.amplitude, ctx.whirl) {
-        (Some(a), Some(w)) => {
+        (Some(a), Some(w)) if a > 0.0 => {
             let (radial, tangential) = circle(a, ctx.spin);
             (radial / a, tangential / (a * slip_rate(w, ctx.spin)))
         }
@@ -388,10 +390,11 @@ fn steady_circle(law: &dyn ConnectionLaw, a: f64, spin: f64, whirl: f64) -> (f64
         let mut next = vec![0.0; state.len()];
         let ft = law.force(&ctx, &[0.0, 0.0, th[0], th[1]], &[0.0; 4], &state, &mut next);
         state = next;
-        // in the rotating frame the slip turns at ν = Ω − ω: for ν < 0 its direction of motion
-        // is −(−sin, cos) of the slip angle
+        // in the rotating frame the slip turns at ν = Ω − ω, its direction of motion
+        // sgn(ν) (−sin, cos) of the slip angle
         let ang = (whirl - spin) * t;
-        let (radial_dir, motion_dir) = ([ang.cos(), ang.sin()], [ang.sin(), -ang.cos()]);
+        let sign = (whirl - spin).signum();
+        let (radial_dir, motion_dir) = ([ang.cos(), ang.sin()], [-sign * ang.sin(), sign * ang.cos()]);
         let (c, s) = ((spin * t).cos(), (spin * t).sin());
         let m = [c * ft.force[2] + s * ft.force[3], -s * ft.force[2] + c * ft.force[3]];
         radial = m[0] * radial_dir[0] + m[1] * radial_dir[1];
