@@ -396,7 +396,7 @@ fn micro_slip_fit_has_the_limit_cycle_of_its_describing_function_in_time() {
 /// planar; with the micro-slip fit linearized at 3e-4 rad, evaluating the describing function
 /// forward makes such a mode whirl backward and the other way round. The iteration stops at
 /// the first cycle (instead of running out its 40 passes) with a warning naming the mode
-/// (theory manual §5.3: it keeps the less stable of the two, which this test does not see), and
+/// (theory manual §5.3: it keeps the less stable of the two, which `modes::tests` checks), and
 /// the result is the same on a second call.
 #[test]
 fn a_nearly_planar_mode_that_flips_its_whirl_is_kept_at_its_less_stable() {

@@ -740,6 +740,36 @@ pub fn match_by_mac(prev: &[(&[[f64; 2]], f64)], cands: &[(&[[f64; 2]], f64)], w
 mod tests {
     use super::*;
 
+    /// The seed's single-disk rotor with its micro-slip fit linearized at 3e-4 rad has nearly
+    /// planar modes whose whirl flips under the describing function; for each such mode the one
+    /// kept is the less stable of its cycle: the pencil at the kept mode's own whirl gives the
+    /// cycle's other mode (best MAC), which is no less stable.
+    #[test]
+    fn a_flipping_mode_keeps_the_less_stable_of_its_cycle() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/jafri/single_disk_loose_microslip.toml");
+        let m = crate::io::model_file::load(&path).unwrap();
+        let sys = System::new(&m).unwrap();
+        let mut opt = ModalOptions::default();
+        opt.assembly.amplitude = Some(3e-4);
+        let rpm = 5800.0;
+        let r = analyze(&sys, rpm, opt).unwrap();
+        let flipped: Vec<f64> = r
+            .warnings
+            .iter()
+            .filter(|w| w.contains("nearly planar"))
+            .map(|w| w.split("near ").nth(1).unwrap().split(' ').next().unwrap().parse::<f64>().unwrap())
+            .collect();
+        assert!(!flipped.is_empty(), "{:?}", r.warnings);
+        for cpm in flipped {
+            let kept = r.modes.iter().min_by(|a, b| (a.frequency_cpm - cpm).abs().total_cmp(&(b.frequency_cpm - cpm).abs())).unwrap();
+            let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(kept));
+            let (ms, _, _) = modes_of(&sys, &solver::solve(&m2, true).unwrap(), rpm).unwrap();
+            let other = ms.iter().max_by(|a, b| mac(&a.vector, &kept.vector).total_cmp(&mac(&b.vector, &kept.vector))).unwrap();
+            assert!(signed_whirl(other) * signed_whirl(kept) < 0.0, "the cycle's other mode whirls the other way");
+            assert!(kept.damping_ratio <= other.damping_ratio, "kept ζ {} against {}", kept.damping_ratio, other.damping_ratio);
+        }
+    }
+
     #[test]
     fn log_dec_of_small_damping() {
         let z = 0.01;

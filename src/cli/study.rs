@@ -26,9 +26,13 @@ pub fn study(a: StudyArgs) -> Result<(), Error> {
         eprintln!("[{}{}] {d}/{n} {name}", "#".repeat(w), " ".repeat(30 - w));
     };
     let rs = whirl::study::run(&st, jobs, &progress);
-    let md = whirl::output::study::markdown(&rs);
+    let summary = whirl::study::monte_carlo_summary(&st, &rs);
+    let mut md = whirl::output::study::markdown(&rs);
+    if let Some(s) = &summary {
+        md += &whirl::output::study::monte_carlo_markdown(s, st.range.1);
+    }
     if json {
-        print_json(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs }))?;
+        print_json(&serde_json::json!({ "base": base.display().to_string(), "study": study.display().to_string(), "cases": rs, "monte_carlo": summary }))?;
     } else {
         print_out(&md)?;
     }

@@ -16,6 +16,71 @@ struct StudyIn {
     study: Option<toml::Spanned<SettingsIn>>,
     #[serde(default)]
     case: Vec<toml::Spanned<CaseIn>>,
+    monte_carlo: Option<toml::Spanned<MonteCarloIn>>,
+    #[serde(default)]
+    uncertain: Vec<toml::Spanned<UncertainIn>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MonteCarloIn {
+    samples: i64,
+    seed: Option<i64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UncertainIn {
+    path: String,
+    distribution: String,
+    low: Option<f64>,
+    high: Option<f64>,
+    mean: Option<f64>,
+    std: Option<f64>,
+    median: Option<f64>,
+    sigma: Option<f64>,
+}
+
+/// The most samples a Monte Carlo study takes.
+pub const MAX_SAMPLES: i64 = 100_000;
+
+impl UncertainIn {
+    /// The distribution it names, or what is wrong with it.
+    fn distribution(&self) -> Result<crate::study::sampling::Distribution, String> {
+        use crate::study::sampling::Distribution as D;
+        let need = |v: Option<f64>, k: &str| v.filter(|x| x.is_finite()).ok_or_else(|| format!("distribution = \"{}\" needs a finite {k}", self.distribution));
+        let keys: &[&str] = match self.distribution.as_str() {
+            "uniform" | "loguniform" => &["low", "high"],
+            "normal" => &["mean", "std"],
+            "lognormal" => &["median", "sigma"],
+            o => {
+                return Err(format!(
+                    "distribution = \"{o}\": valid values are \"uniform\", \"loguniform\" (low, high), \"normal\" (mean, std) and \"lognormal\" (median, sigma)"
+                ));
+            }
+        };
+        let given = [("low", self.low), ("high", self.high), ("mean", self.mean), ("std", self.std), ("median", self.median), ("sigma", self.sigma)];
+        if let Some((k, _)) = given.iter().find(|(k, v)| v.is_some() && !keys.contains(k)) {
+            return Err(format!("{k} does not belong to distribution = \"{}\" (it takes {})", self.distribution, keys.join(" and ")));
+        }
+        let d = match self.distribution.as_str() {
+            "uniform" => D::Uniform { low: need(self.low, "low")?, high: need(self.high, "high")? },
+            "loguniform" => D::LogUniform { low: need(self.low, "low")?, high: need(self.high, "high")? },
+            "normal" => D::Normal { mean: need(self.mean, "mean")?, std: need(self.std, "std")? },
+            _ => D::LogNormal { median: need(self.median, "median")?, sigma: need(self.sigma, "sigma")? },
+        };
+        match d {
+            D::Uniform { low, high } if !(high > low) => Err(format!("high = {} must be above low = {}", super::num(high), super::num(low))),
+            D::LogUniform { low, high } if !(low > 0.0 && high > low) => {
+                Err(format!("a log-uniform distribution needs 0 < low < high, not {}..{}", super::num(low), super::num(high)))
+            }
+            D::Normal { std, .. } if !(std > 0.0) => Err(format!("std = {}: must be positive", super::num(std))),
+            D::LogNormal { median, sigma } if !(median > 0.0 && sigma > 0.0) => {
+                Err(format!("a log-normal distribution needs a positive median and sigma, not {} and {}", super::num(median), super::num(sigma)))
+            }
+            d => Ok(d),
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -159,6 +224,12 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         }
         None => ((0..=60).map(|k| 250.0 * k as f64).collect(), (0.0, 15000.0), 100.0, toml::Table::new(), 0),
     };
+    if let Some(mc) = &raw.monte_carlo {
+        return monte_carlo(study, &map, &base_doc, &raw, mc, (&common, sspan), Study { analysis, speeds, range, step, cases: Vec::new(), samples: None });
+    }
+    if let Some(u) = raw.uncertain.first() {
+        return Err(map.error(u.span().start, "[[uncertain]] parameters go with a [monte_carlo] table (samples, seed)"));
+    }
     if raw.case.is_empty() {
         return Err(map.whole("the study has no [[case]]; the first case is the reference for the trends"));
     }
@@ -176,9 +247,73 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         let t = toml::to_string(&doc).map_err(|e| map.error(span, format!("case '{}': {e}", c.name)))?;
         let name = PathBuf::from(format!("{} (case '{}')", study.display(), c.name));
         let model = super::model_file::parse(&name, &t).map_err(|e| map.error(span, format!("case '{}' makes an invalid model: {}", c.name, e.message)))?;
-        cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model });
+        cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model, invalid: None });
     }
-    Ok(Study { analysis, speeds, range, step, cases })
+    Ok(Study { analysis, speeds, range, step, cases, samples: None })
+}
+
+/// A Monte Carlo study (format in [`crate::study`]): the baseline (the base with `[study] set`)
+/// and one case per sample, drawn from the seed before anything runs.
+fn monte_carlo(
+    study: &Path,
+    map: &SourceMap,
+    base_doc: &Value,
+    raw: &StudyIn,
+    mc: &toml::Spanned<MonteCarloIn>,
+    (common, sspan): (&toml::Table, usize),
+    mut out: Study,
+) -> Result<Study, InputError> {
+    if let Some(c) = raw.case.first() {
+        return Err(map.error(c.span().start, "a [monte_carlo] study makes its own cases from the samples; leave out [[case]]"));
+    }
+    let n = mc.get_ref().samples;
+    if !(1..=MAX_SAMPLES).contains(&n) {
+        return Err(map.error(mc.span().start, format!("samples = {n}: give 1 to {MAX_SAMPLES}")));
+    }
+    let seed = mc.get_ref().seed.unwrap_or(0);
+    if seed < 0 {
+        return Err(map.error(mc.span().start, format!("seed = {seed}: a seed is a whole number, 0 or more")));
+    }
+    if raw.uncertain.is_empty() {
+        return Err(map.error(mc.span().start, "a [monte_carlo] study needs at least one [[uncertain]] parameter (path, distribution and its values)"));
+    }
+    let mut doc = base_doc.clone();
+    for (k, v) in common.iter() {
+        set_path(&mut doc, k, v.clone()).map_err(|e| map.error(sspan, format!("[study] set \"{k}\": {e}")))?;
+    }
+    let mut dists = Vec::new();
+    for u in &raw.uncertain {
+        let d = u.get_ref().distribution().map_err(|e| map.error(u.span().start, format!("uncertain \"{}\": {e}", u.get_ref().path)))?;
+        // the path must hold a value already (a sample changes a parameter; it adds none)
+        let mut probe = doc.clone();
+        set_path(&mut probe, &u.get_ref().path, Value::Float(0.0))
+            .map_err(|e| map.error(u.span().start, format!("uncertain \"{}\": {e}", u.get_ref().path)))?;
+        dists.push(d);
+    }
+    let paths: Vec<String> = raw.uncertain.iter().map(|u| u.get_ref().path.clone()).collect();
+    let mut g = crate::study::sampling::Generator::new(seed as u64);
+    let values: Vec<Vec<f64>> = (0..n).map(|_| dists.iter().map(|d| g.sample(d)).collect()).collect();
+    let text = toml::to_string(&doc).map_err(|e| map.error(mc.span().start, e.to_string()))?;
+    let baseline = super::model_file::parse(&PathBuf::from(format!("{} (baseline)", study.display())), &text)
+        .map_err(|e| map.error(sspan, format!("the baseline makes an invalid model: {}", e.message)))?;
+    out.cases.push(Case { name: "baseline".into(), note: String::new(), model: baseline.clone(), invalid: None });
+    for (k, v) in values.iter().enumerate() {
+        let name = format!("sample {}", k + 1);
+        let mut d = doc.clone();
+        for (p, x) in paths.iter().zip(v) {
+            set_path(&mut d, p, Value::Float(*x)).map_err(|e| map.error(mc.span().start, format!("{name}: set \"{p}\": {e}")))?;
+        }
+        let note = paths.iter().zip(v).map(|(p, x)| format!("{p} = {}", super::num(*x))).collect::<Vec<_>>().join(", ");
+        let parsed = toml::to_string(&d)
+            .map_err(|e| e.to_string())
+            .and_then(|t| super::model_file::parse(&PathBuf::from(format!("{} ({name})", study.display())), &t).map_err(|e| e.message));
+        match parsed {
+            Ok(model) => out.cases.push(Case { name, note, model, invalid: None }),
+            Err(why) => out.cases.push(Case { name, note, model: baseline.clone(), invalid: Some(format!("the sample makes an invalid model: {why}")) }),
+        }
+    }
+    out.samples = Some(crate::study::Samples { paths, values, seed: seed as u64 });
+    Ok(out)
 }
 
 #[cfg(test)]

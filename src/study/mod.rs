@@ -22,6 +22,24 @@
 //! array may grow by one entry (index = its length) and a table may gain a key. Every changed
 //! model is validated as a model file is, and an error names the study file, the case and the
 //! change.
+//!
+//! **Monte Carlo.** Instead of named cases, a study may sample uncertain parameters:
+//! ```toml
+//! [monte_carlo]
+//! samples = 64
+//! seed = 1                    # the same seed, the same samples on any machine
+//!
+//! [[uncertain]]
+//! path = "interface.0.moment_damping"
+//! distribution = "loguniform" # or "uniform" (low, high), "normal" (mean, std), "lognormal" (median, sigma)
+//! low = 2e2
+//! high = 2e5
+//! ```
+//! The cases are then the baseline (the base model with `[study] set`) and one per sample; a
+//! sample that makes an invalid model is reported in its row and the others run. The summary
+//! ([`monte_carlo_summary`]): the threshold's 5th, 50th and 95th percentiles (a stable sample
+//! counted above every speed), the fraction of samples unstable within the range, and each
+//! parameter's Spearman rank correlation with the threshold.
 
 use serde::Serialize;
 
@@ -31,6 +49,8 @@ use crate::analysis::sweep::par_map_with;
 use crate::analysis::threshold::{Threshold, ThresholdSettings, threshold};
 use crate::assembly::System;
 
+pub mod sampling;
+
 /// A case ready to run: its name and the full model text after the changes.
 pub struct Case {
     /// the case's name
@@ -39,6 +59,21 @@ pub struct Case {
     pub note: String,
     /// the changed model
     pub model: crate::Model,
+    /// why the changes make no valid model, for a Monte Carlo sample (which is then reported in
+    /// its row instead of stopping the study); `model` is the base model then
+    pub invalid: Option<String>,
+}
+
+/// A study's Monte Carlo samples: the uncertain parameters' paths and, per sample, their values
+/// (in the model file's units).
+#[derive(Clone, Debug)]
+pub struct Samples {
+    /// the dotted paths
+    pub paths: Vec<String>,
+    /// per sample, a value for each path
+    pub values: Vec<Vec<f64>>,
+    /// the seed they were drawn from
+    pub seed: u64,
 }
 
 /// What a study computes for each case.
@@ -62,6 +97,8 @@ pub struct Study {
     pub step: f64,
     /// the cases; the first is the reference for the trends
     pub cases: Vec<Case>,
+    /// the Monte Carlo samples, the cases after the first (the baseline) in order
+    pub samples: Option<Samples>,
 }
 
 /// The result of one case.
@@ -96,6 +133,9 @@ struct Outcome {
 }
 
 fn run_case(study: &Study, c: &Case) -> crate::Result<Outcome> {
+    if let Some(why) = &c.invalid {
+        return Err(crate::Error::NoResult { analysis: "study case", why: why.clone() });
+    }
     match study.analysis {
         Analysis::FreeFree => {
             let r = crate::analysis::free_free::free_free(&c.model, 0.0, ModalOptions::default())?;
@@ -169,4 +209,56 @@ pub fn run(study: &Study, workers: usize, progress: &(dyn Fn(usize, usize, &str)
     }
     out[0].trend = "baseline".into();
     out
+}
+
+/// The Monte Carlo summary of a study's results (module docs), SI speeds in rpm.
+#[derive(Clone, Debug, Serialize)]
+pub struct MonteCarloSummary {
+    /// samples drawn
+    pub samples: usize,
+    /// their seed
+    pub seed: u64,
+    /// samples whose case failed
+    pub failed: usize,
+    /// the threshold's 5th, 50th and 95th percentiles over the samples that did not fail (null:
+    /// above the range, i.e. a stable sample), rpm
+    pub threshold_percentiles_rpm: [(f64, Option<f64>); 3],
+    /// the fraction of those samples with a threshold in the range
+    pub probability_unstable: f64,
+    /// each parameter's Spearman rank correlation with the threshold (a stable sample ranked
+    /// above every threshold; null where undefined)
+    pub influence: Vec<(String, Option<f64>)>,
+}
+
+/// The summary of `results` (from [`run`]) for a Monte Carlo study, `None` for a study of named
+/// cases.
+pub fn monte_carlo_summary(study: &Study, results: &[CaseResult]) -> Option<MonteCarloSummary> {
+    let s = study.samples.as_ref()?;
+    let rows: Vec<(usize, &CaseResult)> = results.iter().skip(1).enumerate().filter(|(_, r)| r.error.is_none()).collect();
+    let t: Vec<f64> = rows.iter().map(|(_, r)| r.threshold_rpm.unwrap_or(f64::INFINITY)).collect();
+    let mut sorted = t.clone();
+    sorted.sort_by(f64::total_cmp);
+    // no interpolation between samples (a percentile among the stable ones is above the range)
+    let pct = |p: f64| -> (f64, Option<f64>) {
+        let v = if sorted.is_empty() { f64::NAN } else { sorted[((p / 100.0 * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1] };
+        (p, v.is_finite().then_some(v))
+    };
+    let unstable = t.iter().filter(|v| v.is_finite()).count();
+    let influence = s
+        .paths
+        .iter()
+        .enumerate()
+        .map(|(j, p)| {
+            let x: Vec<f64> = rows.iter().map(|(k, _)| s.values[*k][j]).collect();
+            (p.clone(), sampling::spearman(&x, &t))
+        })
+        .collect();
+    Some(MonteCarloSummary {
+        samples: s.values.len(),
+        seed: s.seed,
+        failed: s.values.len() - rows.len(),
+        threshold_percentiles_rpm: [pct(5.0), pct(50.0), pct(95.0)],
+        probability_unstable: if t.is_empty() { f64::NAN } else { unstable as f64 / t.len() as f64 },
+        influence,
+    })
 }
