@@ -296,6 +296,18 @@ impl PyModel {
         run_reporting(py, progress, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
     }
 
+    /// The threshold in `[lo_rpm, hi_rpm]` (scanned every `step` rpm) with the friction interface
+    /// linearized at the slip the response to `unbalance` (`(station, kg·m, deg)`) puts across it.
+    #[pyo3(signature = (lo_rpm, hi_rpm, unbalance, step = 100.0))]
+    fn unbalance_threshold<'py>(&self, py: Python<'py>, lo_rpm: f64, hi_rpm: f64, unbalance: Vec<(usize, f64, f64)>, step: f64) -> PyResult<Bound<'py, PyAny>> {
+        let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);
+        let ub = self.unbalances(&unbalance)?;
+        let sys = self.system()?;
+        run(py, move || {
+            whirl::analysis::disturbance::versus_unbalance(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }, &ub)
+        })
+    }
+
     /// A journal bearing computed from its geometry (`name`, or `i-j`) at `speeds_rpm`:
     /// eccentricity, attitude, journal locus, Sommerfeld number, film, coefficients; or an
     /// annular seal's leakage, Reynolds number, friction factor, K, k, C, c, M and

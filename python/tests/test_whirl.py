@@ -334,7 +334,7 @@ def _same(py, cli, path="result"):
         assert py == cli, f"{path}: {py!r} against {cli!r}"
 
 
-@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing", "friction"])
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing", "friction", "unbalance_threshold"])
 def test_every_result_equals_the_command_line_json(case):
     exe = os.path.join(ROOT, "target", "release", "whirl")
     if not os.path.exists(exe):
@@ -345,6 +345,9 @@ def test_every_result_equals_the_command_line_json(case):
     fit_file = os.path.join(ROOT, "examples", "fit", "single_disk_loose.toml")
     journal = os.path.join(ROOT, "examples", "bearings", "rigid_rotor_short_bearings.toml")
     micro = os.path.join(ROOT, "examples", "jafri", "single_disk_loose_microslip.toml")
+    # the run-up rotor's fit as a stick-slip joint (tests/disturbance.rs)
+    jenkins = whirl.load(os.path.join(ROOT, "examples", "friction", "runup_through_fit.toml")).changed(
+        {"interface.0.model": "stick-slip", "interface.0.moment_stiffness": 2000.0, "interface.0.friction_moment": 0.002})
     runs = {
         "bearing": (lambda: whirl.load(journal).bearing("left", np.arange(1000.0, 20001.0, 1000.0)), ["bearing", journal, "--name", "left", "--speeds", "1000:20000:1000"]),
         "level1": (lambda: m.level1(4000.0, [(3, 1.5e6, 0.3, 0.02, 1.4, "centrifugal")]), ["level1", EXAMPLE, "--speed", "4000", "--stage", "3:1500:0.3:0.02:1.4"]),
@@ -353,6 +356,7 @@ def test_every_result_equals_the_command_line_json(case):
         "critical_map": (lambda: m.critical_map(points=9, modes=3), ["critical-map", EXAMPLE, "--points", "9", "--modes", "3"]),
         "limit_cycle": (lambda: whirl.load(coulomb).limit_cycle(12000.0), ["limit-cycle", coulomb, "--speed", "12000"]),
         "friction": (lambda: whirl.load(micro).friction("fit", 6000.0, (1e-5, 1e-2, 13)), ["friction", micro, "--name", "fit", "--speed", "6000", "--amplitudes", "1e-5:1e-2:13"]),
+        "unbalance_threshold": (lambda: jenkins.unbalance_threshold(200.0, 4000.0, [(2, 2e-4, 0.0)], step=200.0), None),
         "modes": (lambda: m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
         "threshold": (lambda: j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),
         "response": (lambda: m.response([(3, 1e-4, 30.0)], np.arange(0.0, 4001.0, 200.0), probes=[3, 5]),
@@ -362,6 +366,17 @@ def test_every_result_equals_the_command_line_json(case):
     }
     make, args = runs[case]
     py = make()
+    if case == "unbalance_threshold":
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "jenkins.toml")
+            with open(p, "w") as f:
+                f.write(jenkins.text)
+            cli = json.loads(subprocess.run([exe, "threshold", p, "--range", "200:4000", "--step", "200", "--unbalance", "2:2e-4:0", "--json"],
+                                            capture_output=True, check=True).stdout)
+        _same(py.raw, cli)
+        return
     if args is None:
         # the changed model as a file, through the command line
         import tempfile

@@ -294,6 +294,15 @@ class Model:
         ``whirl_frequency_ratio``."""
         return Result(self._m.bearing(str(name), [float(s) for s in speeds_rpm]))
 
+    def unbalance_threshold(self, lo_rpm: float, hi_rpm: float, unbalance, step: float = 100.0) -> Result:
+        """The threshold with the friction interface linearized at the slip the steady response to
+        ``unbalance`` (``[(station, kg·m, deg)]``) puts across it, as ``whirl threshold
+        --unbalance``: ``threshold_rpm`` (None: stable), ``slip_amplitude_at_threshold`` and per
+        scan speed ``forward_tilt``, ``backward_tilt``, ``slip_amplitude``, ``first_slip``,
+        ``instability`` (rad; ``−min ζ``)."""
+        ub = [(int(s), float(m), float(d)) for s, m, d in unbalance]
+        return Result(self._m.unbalance_threshold(float(lo_rpm), float(hi_rpm), ub, float(step)))
+
     def friction(self, name: str, speed_rpm: float = 0.0, amplitudes_rad=None) -> Result:
         """The describing function of the friction interface ``name`` at ``speed_rpm``: in-phase
         ``stiffness`` (N·m/rad), ``tangential_moment`` (N·m) and ``energy_per_cycle`` (J) over
