@@ -25,7 +25,7 @@ use serde::Serialize;
 use crate::analysis::modes::ModalOptions;
 use crate::analysis::response::{Unbalance, relative_tilt, unbalance_spin_ratio};
 use crate::analysis::sweep::par_map;
-use crate::analysis::threshold::{ThresholdSettings, instability};
+use crate::analysis::threshold::{ThresholdSettings, instability, scan_grid};
 use crate::assembly::System;
 
 /// The threshold set by the unbalance response, SI (speeds in rpm), arrays over the scan.
@@ -73,13 +73,9 @@ pub fn versus_unbalance(sys: &System, set: &ThresholdSettings, unbalance: &[Unba
         });
     }
     let forcing = unbalance_spin_ratio(model, unbalance)?;
-    if !(set.lo >= 0.0 && set.hi > set.lo && set.step > 0.0 && set.hi.is_finite()) {
-        return Err(crate::Error::invalid("range", format!("{}:{} step {}", set.lo, set.hi, set.step), "0 ≤ START < STOP rpm and a positive step"));
-    }
+    let speeds = scan_grid(set)?;
     let warnings = model.check_range(set.lo, set.hi)?;
     let joint_spin = model.shafts[model.shaft_of_station(joint.i)].spin_ratio;
-    let n = ((set.hi - set.lo) / set.step).ceil() as usize;
-    let speeds: Vec<f64> = (0..=n).map(|k| (set.lo + k as f64 * set.step).min(set.hi)).collect();
     // the slip amplitude, the first slip and u at one speed
     let at = |rpm: f64| -> crate::Result<(f64, f64, f64, f64, f64)> {
         let o = relative_tilt(sys, rpm, forcing, unbalance, joint.i, joint.j)?;

@@ -50,7 +50,7 @@ pub fn friction_curve(model: &Model, name: &str, rpm: f64, amplitudes: Option<(f
     if !(lo > 0.0 && hi > lo && hi.is_finite() && n >= 2) {
         return Err(crate::Error::invalid("--amplitudes", format!("{lo:e}:{hi:e}:{n}"), "LO:HI:N with 0 < LO < HI (rad) and N ≥ 2 points"));
     }
-    let amplitude: Vec<f64> = (0..n).map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64)).collect();
+    let amplitude = crate::analysis::limit_cycle::amplitude_grid(lo, hi, n);
     let (mut stiffness, mut tangential_moment, mut energy_per_cycle) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for &a in &amplitude {
         let (r, t) = c.law.circle_moments(a, spin).unwrap_or_default();

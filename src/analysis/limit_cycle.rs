@@ -110,7 +110,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
             s.margin()
         })
     };
-    let amps: Vec<f64> = (0..set.points).map(|k| lo * (hi / lo).powf(k as f64 / (set.points - 1) as f64)).collect();
+    let amps = amplitude_grid(lo, hi, set.points);
     let margins: Vec<f64> = par_map(&amps, |&a| g(a)).into_iter().collect::<crate::Result<_>>()?;
     let scan: Vec<[f64; 2]> = amps.iter().zip(&margins).map(|(a, m)| [*a, *m]).collect();
     let mut out = LimitCycle { speed_rpm: set.rpm, limit_cycle: None, scan, notes: Vec::new() };
@@ -148,4 +148,9 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
         threshold_amplitude,
     });
     Ok(out)
+}
+/// `n` (≥ 2) relative tilt amplitudes spaced logarithmically from `lo` to `hi`, both ends
+/// included: the scan of a friction law's amplitude-dependent analyses.
+pub fn amplitude_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64)).collect()
 }

@@ -530,7 +530,7 @@ fn search(sys: &System, set: &ThresholdSettings, fast: bool) -> crate::Result<Th
 }
 
 /// The scan speeds of a checked range and step: `lo`, `lo + step`, … and `hi`.
-fn scan_grid(set: &ThresholdSettings) -> crate::Result<Vec<f64>> {
+pub(crate) fn scan_grid(set: &ThresholdSettings) -> crate::Result<Vec<f64>> {
     let (lo, hi, step) = (set.lo, set.hi, set.step);
     if !(hi > lo && lo >= 0.0 && hi.is_finite()) {
         return Err(crate::Error::InvalidArgument {

@@ -225,7 +225,14 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
         None => ((0..=60).map(|k| 250.0 * k as f64).collect(), (0.0, 15000.0), 100.0, toml::Table::new(), 0),
     };
     if let Some(mc) = &raw.monte_carlo {
-        return monte_carlo(study, &map, &base_doc, &raw, mc, (&common, sspan), Study { analysis, speeds, range, step, cases: Vec::new(), samples: None });
+        return monte_carlo(
+            study,
+            &map,
+            &raw,
+            mc,
+            (|| with_common(&base_doc, &common, &map, sspan), sspan),
+            Study { analysis, speeds, range, step, cases: Vec::new(), samples: None },
+        );
     }
     if let Some(u) = raw.uncertain.first() {
         return Err(map.error(u.span().start, "[[uncertain]] parameters go with a [monte_carlo] table (samples, seed)"));
@@ -233,34 +240,46 @@ pub fn load(base: &Path, study: &Path) -> Result<Study, InputError> {
     if raw.case.is_empty() {
         return Err(map.whole("the study has no [[case]]; the first case is the reference for the trends"));
     }
+    let common_doc = with_common(&base_doc, &common, &map, sspan)?;
     let mut cases = Vec::new();
     for c in &raw.case {
         let span = c.span().start;
         let c = c.get_ref();
-        let mut doc = base_doc.clone();
-        for (k, v) in common.iter() {
-            set_path(&mut doc, k, v.clone()).map_err(|e| map.error(sspan, format!("[study] set \"{k}\": {e}")))?;
-        }
+        let mut doc = common_doc.clone();
         for (k, v) in c.set.iter() {
             set_path(&mut doc, k, v.clone()).map_err(|e| map.error(span, format!("case '{}': set \"{k}\": {e}", c.name)))?;
         }
-        let t = toml::to_string(&doc).map_err(|e| map.error(span, format!("case '{}': {e}", c.name)))?;
-        let name = PathBuf::from(format!("{} (case '{}')", study.display(), c.name));
-        let model = super::model_file::parse(&name, &t).map_err(|e| map.error(span, format!("case '{}' makes an invalid model: {}", c.name, e.message)))?;
+        let model =
+            model_of(study, &format!("case '{}'", c.name), &doc).map_err(|e| map.error(span, format!("case '{}' makes an invalid model: {e}", c.name)))?;
         cases.push(Case { name: c.name.clone(), note: c.note.clone().unwrap_or_default(), model, invalid: None });
     }
     Ok(Study { analysis, speeds, range, step, cases, samples: None })
 }
 
-/// A Monte Carlo study (format in [`crate::study`]): the baseline (the base with `[study] set`)
-/// and one case per sample, drawn from the seed before anything runs.
+/// The base model's document with `[study] set` (`common`, at `sspan`) applied.
+fn with_common(base_doc: &Value, common: &toml::Table, map: &SourceMap, sspan: usize) -> Result<Value, InputError> {
+    let mut doc = base_doc.clone();
+    for (k, v) in common.iter() {
+        set_path(&mut doc, k, v.clone()).map_err(|e| map.error(sspan, format!("[study] set \"{k}\": {e}")))?;
+    }
+    Ok(doc)
+}
+
+/// The model a changed document makes (named `study (label)` in its own errors), or why it
+/// makes none.
+fn model_of(study: &Path, label: &str, doc: &Value) -> Result<crate::Model, String> {
+    let t = toml::to_string(doc).map_err(|e| e.to_string())?;
+    super::model_file::parse(&PathBuf::from(format!("{} ({label})", study.display())), &t).map_err(|e| e.message)
+}
+
+/// A Monte Carlo study (format in [`crate::study`]): the baseline (the base with `[study] set`,
+/// `common_doc`) and one case per sample, drawn from the seed before anything runs.
 fn monte_carlo(
     study: &Path,
     map: &SourceMap,
-    base_doc: &Value,
     raw: &StudyIn,
     mc: &toml::Spanned<MonteCarloIn>,
-    (common, sspan): (&toml::Table, usize),
+    (common_doc, sspan): (impl FnOnce() -> Result<Value, InputError>, usize),
     mut out: Study,
 ) -> Result<Study, InputError> {
     if let Some(c) = raw.case.first() {
@@ -277,10 +296,7 @@ fn monte_carlo(
     if raw.uncertain.is_empty() {
         return Err(map.error(mc.span().start, "a [monte_carlo] study needs at least one [[uncertain]] parameter (path, distribution and its values)"));
     }
-    let mut doc = base_doc.clone();
-    for (k, v) in common.iter() {
-        set_path(&mut doc, k, v.clone()).map_err(|e| map.error(sspan, format!("[study] set \"{k}\": {e}")))?;
-    }
+    let doc = common_doc()?;
     let mut dists = Vec::new();
     for u in &raw.uncertain {
         let d = u.get_ref().distribution().map_err(|e| map.error(u.span().start, format!("uncertain \"{}\": {e}", u.get_ref().path)))?;
@@ -293,9 +309,7 @@ fn monte_carlo(
     let paths: Vec<String> = raw.uncertain.iter().map(|u| u.get_ref().path.clone()).collect();
     let mut g = crate::study::sampling::Generator::new(seed as u64);
     let values: Vec<Vec<f64>> = (0..n).map(|_| dists.iter().map(|d| g.sample(d)).collect()).collect();
-    let text = toml::to_string(&doc).map_err(|e| map.error(mc.span().start, e.to_string()))?;
-    let baseline = super::model_file::parse(&PathBuf::from(format!("{} (baseline)", study.display())), &text)
-        .map_err(|e| map.error(sspan, format!("the baseline makes an invalid model: {}", e.message)))?;
+    let baseline = model_of(study, "baseline", &doc).map_err(|e| map.error(sspan, format!("the baseline makes an invalid model: {e}")))?;
     out.cases.push(Case { name: "baseline".into(), note: String::new(), model: baseline.clone(), invalid: None });
     for (k, v) in values.iter().enumerate() {
         let name = format!("sample {}", k + 1);
@@ -304,10 +318,7 @@ fn monte_carlo(
             set_path(&mut d, p, Value::Float(*x)).map_err(|e| map.error(mc.span().start, format!("{name}: set \"{p}\": {e}")))?;
         }
         let note = paths.iter().zip(v).map(|(p, x)| format!("{p} = {}", super::num(*x))).collect::<Vec<_>>().join(", ");
-        let parsed = toml::to_string(&d)
-            .map_err(|e| e.to_string())
-            .and_then(|t| super::model_file::parse(&PathBuf::from(format!("{} ({name})", study.display())), &t).map_err(|e| e.message));
-        match parsed {
+        match model_of(study, &name, &d) {
             Ok(model) => out.cases.push(Case { name, note, model, invalid: None }),
             Err(why) => out.cases.push(Case { name, note, model: baseline.clone(), invalid: Some(format!("the sample makes an invalid model: {why}")) }),
         }
