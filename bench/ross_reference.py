@@ -2,7 +2,11 @@
 """Write the ROSS reference data of python/tests/test_ross.py (run with ROSS 3.1.0 installed).
 
 For ROSS's `rotor_example()` and `compressor_example()`, and `rotor_example()` rebuilt with
-proportional damping (`alpha = 5`, `beta = 2e-5`: ROSS's `alpha M0 + beta K0`), it saves the rotor as ROSS does
+proportional damping (`alpha = 5`, `beta = 2e-5`: ROSS's `alpha M0 + beta K0`) and with a
+per-element option changed on each of its six elements (no shear, no rotary inertia, no gyroscopic
+moments, tension, compression with the element's own alpha and beta, beta alone), and on two
+bearings tabulated over speed and whirl frequency (its modes each at its own whirl frequency,
+`matched_whirl`), it saves the rotor as ROSS does
 (`Rotor.save`, TOML) to python/tests/ross_data/NAME.toml and records in python/tests/ross_data/NAME.json
 ROSS's damped natural frequencies `wd` (rad/s, `run_campbell`, 12 lowest, lateral, axial and
 torsional together) at a few speeds inside and outside the coefficient tables, and its
@@ -30,10 +34,41 @@ def main():
         r = rs.rotor_example()
         return rs.Rotor(r.shaft_elements, r.disk_elements, r.bearing_elements, alpha=5.0, beta=2e-5)
 
-    for name, build in [("rotor_example", rs.rotor_example), ("compressor_example", rs.compressor_example), ("rotor_example_rayleigh", rayleigh)]:
+    def switches():
+        # rotor_example's six elements, each with one of ROSS's per-element options changed
+        r = rs.rotor_example()
+        options = [
+            dict(shear_effects=False),
+            dict(rotary_inertia=False),
+            dict(gyroscopic=False),
+            dict(axial_force=3.0e4),
+            dict(axial_force=-2.0e4, alpha=2.0, beta=1e-5),
+            dict(beta=3e-5),
+        ]
+        shaft = [rs.ShaftElement(e.L, e.idl, e.odl, material=e.material, n=e.n, **o) for e, o in zip(r.shaft_elements, options)]
+        return rs.Rotor(shaft, r.disk_elements, r.bearing_elements)
+
+    def whirl_tables():
+        # rotor_example on two bearings tabulated over speed and whirl frequency (2-D PCHIP)
+        r = rs.rotor_example()
+        speed = np.array([0.0, 300.0, 600.0, 900.0, 1200.0])
+        freq = np.array([0.0, 200.0, 400.0, 800.0, 1600.0])
+        s, f = np.meshgrid(speed, freq, indexing="ij")
+        kxx = 1e6 * (1 + 0.3 * s / 1200 + 0.5 * (f / 1600) ** 1.5)
+        kyy = 0.8e6 * (1 + 0.2 * s / 1200 + 0.4 * (f / 1600) ** 2)
+        kxy = 1.5e5 * s / 1200 * (1 - 0.3 * f / 1600)
+        cxx = 150 + 250 * f / 1600 + 50 * s / 1200
+        b0 = rs.BearingElement(n=0, kxx=kxx, kyy=kyy, kxy=kxy, kyx=-kxy, cxx=cxx, cyy=cxx, speed=speed, frequency=freq)
+        b1 = rs.BearingElement(n=6, kxx=kxx, kyy=kyy, cxx=cxx, frequency=freq, speed=speed)
+        return rs.Rotor(r.shaft_elements, r.disk_elements, [b0, b1])
+
+    builds = [("rotor_example", rs.rotor_example), ("compressor_example", rs.compressor_example), ("rotor_example_rayleigh", rayleigh), ("rotor_example_switches", switches), ("rotor_example_whirl", whirl_tables)]
+    for name, build in builds:
         rotor = build()
         rotor.save(os.path.join(OUT, f"{name}.toml"))
-        camp = rotor.run_campbell(np.array(SPEEDS_RAD), frequencies=12)
+        # each mode at its own whirl frequency (converged far below the tests' tolerance)
+        matched = dict(matched_whirl=True, whirl_rtol=1e-12, whirl_max_iter=200) if name.endswith("_whirl") else {}
+        camp = rotor.run_campbell(np.array(SPEEDS_RAD), frequencies=12, **matched)
         ref = {"ross_version": rs.__version__, "speeds_rad": SPEEDS_RAD, "wd": np.asarray(camp.wd).tolist(), "log_dec": np.asarray(camp.log_dec).tolist()}
         nodes = sorted(int(d.n) for d in rotor.disk_elements)
         speeds = np.linspace(50.0, 1300.0, 12)

@@ -246,3 +246,53 @@ fn unknown_interpolation() {
         "valid values are \"linear\" (default) and \"pchip\"",
     );
 }
+
+#[test]
+fn element_options() {
+    bad("od = 0.05\n", "od = 0.05\n  beam = \"bernoulli\"\n", "beam = \"bernoulli\"", "valid values are \"timoshenko\" and \"euler-bernoulli\"");
+    bad("od = 0.05\n", "od = 0.05\n  axial_force = nan\n", "axial_force = nan", "axial_force");
+    bad("od = 0.05\n", "od = 0.05\n  rayleigh = { beta = -1e-5 }\n", "rayleigh = {", "beta");
+    bad("od = 0.05\n", "od = 0.05\n  gyroscopic = \"no\"\n", "gyroscopic = \"no\"", "invalid type");
+}
+
+#[test]
+fn whirl_tables() {
+    let right = "kxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"";
+    // a whirl table must say what happens beyond its frequencies
+    bad(
+        right,
+        "whirl_cpm = [0, 5000]\nkxx = [1e6, 2e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "whirl_cpm = [0, 5000]",
+        "extrapolate = \"hold\" or \"linear\"",
+    );
+    bad(
+        right,
+        "whirl_cpm = [0, 5000]\nextrapolate = \"hold\"\nkxx = [1e6, 2e6, 3e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "kxx = [1e6, 2e6, 3e6]",
+        "one value per whirl frequency",
+    );
+    bad(
+        right,
+        "speeds_rpm = [0, 3000]\nwhirl_cpm = [0, 5000]\nextrapolate = \"hold\"\nkxx = [[1e6, 2e6], [1e6]]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "kxx = [[1e6, 2e6], [1e6]]",
+        "a row of kxx has 1 values but whirl_cpm has 2",
+    );
+    bad(
+        right,
+        "speeds_rpm = [0, 3000]\nwhirl_cpm = [0, 5000]\nextrapolate = \"hold\"\nkxx = [1e6, 2e6]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "kxx = [1e6, 2e6]",
+        "give 2 rows (one per speed) of 2 values",
+    );
+    bad(
+        right,
+        "speeds_rpm = [0, 3000]\nkxx = [[1e6, 2e6], [1e6, 2e6]]\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "kxx = [[",
+        "needs both speeds_rpm and whirl_cpm",
+    );
+    bad(
+        right,
+        "whirl_cpm = [5000, 0]\nextrapolate = \"hold\"\nkxx = 1e6\nkyy = 1e6\n\n[[bearing]]\nname = \"right\"",
+        "whirl_cpm = [5000, 0]",
+        "whirl_cpm must be strictly increasing",
+    );
+}

@@ -31,18 +31,21 @@ def worst_difference(model, name, n_modes=6):
     return max(float(np.min(np.abs(wd[i] - w)) / w) for i in range(len(speeds_rpm)) for w in c.frequency_hz[:, i] * 2 * math.pi)
 
 
-@pytest.mark.parametrize("name", ["rotor_example", "compressor_example", "rotor_example_rayleigh"])
+@pytest.mark.parametrize("name", ["rotor_example", "compressor_example", "rotor_example_rayleigh", "rotor_example_switches", "rotor_example_whirl"])
 def test_ross_examples_have_ross_frequencies(name):
     m = whirl.load_ross(os.path.join(DATA, f"{name}.toml"))
     assert worst_difference(m, name) < 1e-6
 
 
-def test_ross_proportional_damping_gives_ross_log_decrements():
-    """ROSS's rotor_example with alpha M0 + beta K0 (alpha = 5, beta = 2e-5): whirl's [rayleigh]
-    gives each mode ROSS's log decrement (matched by damped frequency) to 1e-6."""
-    m = whirl.load_ross(os.path.join(DATA, "rotor_example_rayleigh.toml"))
-    assert "[rayleigh]" in m.text
-    with open(os.path.join(DATA, "rotor_example_rayleigh.json")) as f:
+@pytest.mark.parametrize("name,key", [("rotor_example_rayleigh", "[rayleigh]"), ("rotor_example_switches", "rayleigh = {"), ("rotor_example_whirl", "whirl_cpm")])
+def test_ross_proportional_damping_gives_ross_log_decrements(name, key):
+    """ROSS's rotor_example with alpha M0 + beta K0 (alpha = 5, beta = 2e-5), and with each of its
+    six elements changed (no shear, no rotary inertia, no gyroscopic moments, tension, compression
+    with its own alpha and beta, beta alone): whirl's [rayleigh] and element `rayleigh` give each
+    mode ROSS's log decrement (matched by damped frequency) to 1e-6."""
+    m = whirl.load_ross(os.path.join(DATA, f"{name}.toml"))
+    assert key in m.text
+    with open(os.path.join(DATA, f"{name}.json")) as f:
         ref = json.load(f)
     speeds_rpm = np.array(ref["speeds_rad"]) * 30.0 / math.pi
     wd, ld = np.asarray(ref["wd"]), np.asarray(ref["log_dec"])
@@ -75,9 +78,9 @@ def test_what_whirl_cannot_express_is_refused_by_name():
 
     bearing = next(k for k in base if k.startswith("BearingElement_"))
     shaft = next(k for k in base if k.startswith("ShaftElement_"))
-    refused(lambda d: d[bearing].update(frequency=[1.0, 2.0]), f"{bearing}: .*whirl frequency")
-    refused(lambda d: d[shaft].update(axial_force=1e3), f"{shaft}: axial_force")
-    refused(lambda d: d[shaft].update(gyroscopic=False), f"{shaft}: gyroscopic")
+    refused(lambda d: d[bearing].update(frequency=[1.0, 2.0]), f"{bearing}: kxx is not a table")
+    refused(lambda d: d[shaft].update(torque=1e3), f"{shaft}: torque")
+    refused(lambda d: d[shaft].update(shear_method_calc="hutchinson"), f"{shaft}: shear_method_calc")
     refused(lambda d: d["parameters"].update(default_damping_ratio=0.01), "default_damping_ratio")
     refused(lambda d: d.update({"MagneticBearingElement_x": {"n": 3}}), "MagneticBearingElement_x")
     refused(lambda d: d[bearing].update(n_link=500), f"{bearing}: node 500")
@@ -87,10 +90,11 @@ def test_bearing_mass_coefficients_come_across():
     d = _read(os.path.join(DATA, "compressor_example.toml"))
     bearing = next(k for k in d if k.startswith("BearingElement_"))
     n = len(d[bearing]["kxx"])
-    d[bearing].update(mxx=[2.5] * n, myy=[3.5] * n)
+    d[bearing].update(mxx=[2.5 + 0.1 * k for k in range(n)], myy=[3.5] * n)
     text = ross_to_toml(d)
-    assert "mxx = [2.5" in text, text
-    assert "myy = [3.5" in text
+    assert "mxx = [2.5, 2.6" in text, text
+    # a table of one value throughout is that value
+    assert "myy = 3.5\n" in text
     whirl.Model.from_toml(text)
 
 
@@ -101,7 +105,7 @@ def test_from_a_live_ross_rotor():
     assert worst_difference(m, "compressor_example") < 1e-6
 
 
-@pytest.mark.parametrize("name", ["rotor_example", "compressor_example"])
+@pytest.mark.parametrize("name", ["rotor_example", "compressor_example", "rotor_example_whirl"])
 def test_ross_examples_have_ross_unbalance_response(name):
     with open(os.path.join(DATA, f"{name}.json")) as f:
         ub = json.load(f)["unbalance"]

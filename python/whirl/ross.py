@@ -3,14 +3,15 @@ JSON) without ROSS installed; `from_ross` takes a live `ross.Rotor` (it saves it
 file and reads that, so that both paths are one).
 
 What is carried over (SI, as ROSS keeps it): shaft elements with their material (rho, E, G_s),
-tapers and parallel elements (a further element on the same node interval becomes a sleeve shaft
-tied rigidly to the main shaft at both of its nodes, which is how ROSS adds parallel elements'
-matrices), disks (m, Id, Ip), point masses at shaft nodes, bearings and seals with their
-speed-dependent stiffness and damping, interpolated as ROSS does (PCHIP or linear, the end slope
-continued outside the table). Where ROSS has something whirl cannot express — bearing mass
-coefficients, coefficients that depend on the whirl frequency, Rayleigh damping, axial load or
-torque on an element, an element without rotary inertia or gyroscopic moments, a connection to a
-node off the shaft — the import fails with a message naming the element; it never approximates.
+their switches (shear_effects, rotary_inertia, gyroscopic), axial force and own proportional
+damping (alpha, beta), tapers and parallel elements (a further element on the same node interval
+becomes a sleeve shaft tied rigidly to the main shaft at both of its nodes, which is how ROSS adds
+parallel elements' matrices), disks (m, Id, Ip), point masses at shaft nodes, bearings and seals
+with their stiffness, damping and mass coefficients over speed, whirl frequency or both,
+interpolated as ROSS does (PCHIP or linear, the end slope continued outside the table). Where
+ROSS has something whirl cannot express — a torque on an element, a shear
+coefficient other than Cowper's, a connection to a node off the shaft, the rotor's modal damping —
+the import fails with a message naming the element; it never approximates.
 ROSS's axial and torsional coefficients (kzz, czz) are left out: whirl is lateral only.
 """
 
@@ -51,12 +52,35 @@ def _list(xs) -> str:
 
 
 def _nonzero(v) -> bool:
-    vals = v if isinstance(v, (list, tuple)) else [v]
-    return any(float(x) != 0.0 for x in vals)
+    if isinstance(v, (list, tuple)):
+        return any(_nonzero(x) for x in v)
+    return float(v) != 0.0
 
 
 def _kind(key: str) -> str:
     return key.split("_", 1)[0]
+
+
+def _coefficient(key: str, name: str, v, speed, freq) -> str:
+    """One ROSS coefficient on its table's axes as a whirl model file value: a number, one per
+    speed or whirl frequency, or a row of one per whirl frequency for each speed."""
+    def flat(x):
+        return [y for r in x for y in (r if isinstance(r, list) else [r])] if isinstance(x, list) else [x]
+
+    values = flat(v)
+    if len(set(values)) == 1:
+        return _num(values[0])
+    shape = [len(a) for a in (speed, freq) if a is not None]
+    if not shape:
+        raise RossImportError(f"{key}: {name} has {len(values)} values but the bearing has no speed or frequency axis")
+    if len(shape) == 1:
+        if len(values) != shape[0]:
+            raise RossImportError(f"{key}: {name} has {len(values)} values, its axis {shape[0]}")
+        return _list(values)
+    rows = v if isinstance(v, list) and all(isinstance(r, list) for r in v) else None
+    if rows is None or len(rows) != shape[0] or any(len(r) != shape[1] for r in rows):
+        raise RossImportError(f"{key}: {name} is not a table of {shape[0]} speeds by {shape[1]} frequencies")
+    return "[" + ", ".join(_list(r) for r in rows) + "]"
 
 
 def ross_to_toml(data: Dict[str, Any], title: str = "") -> str:
@@ -89,20 +113,11 @@ def ross_to_toml(data: Dict[str, Any], title: str = "") -> str:
         # ROSS's proportional damping alpha M0 + beta K0 of the elements other than bearings
         out.append(f"[rayleigh]\nalpha = {_num(alpha)}\nbeta = {_num(beta)}\n")
     mats: Dict[str, tuple] = {}
-    beams = set()
     for key, e in shafts:
-        for p, why in (("axial_force", "an axial load"), ("torque", "a torque")):
-            if _nonzero(e.get(p, 0.0)):
-                raise RossImportError(f"{key}: {p} = {e[p]}: whirl has no element with {why}")
-        for p in ("alpha", "beta"):
-            if _nonzero(e.get(p, 0.0)):
-                raise RossImportError(f"{key}: {p} = {e[p]}: whirl has no Rayleigh damping on elements")
-        for p in ("rotary_inertia", "gyroscopic"):
-            if not e.get(p, True):
-                raise RossImportError(f"{key}: {p} = false: whirl's elements always carry rotary inertia and gyroscopic moments")
+        if _nonzero(e.get("torque", 0.0)):
+            raise RossImportError(f"{key}: torque = {e['torque']}: whirl has no element with a torque")
         if e.get("shear_method_calc", "cowper") != "cowper":
             raise RossImportError(f"{key}: shear_method_calc = {e['shear_method_calc']!r}: whirl's Timoshenko elements use Cowper's shear coefficient")
-        beams.add(bool(e.get("shear_effects", True)))
         m = e["material"]
         props = (float(m["rho"]), float(m["E"]), float(m["G_s"]))
         name = m.get("name", "material")
@@ -110,9 +125,10 @@ def ross_to_toml(data: Dict[str, Any], title: str = "") -> str:
             name += "'"
         mats[name] = props
         e["_material"] = name
-    if len(beams) > 1:
-        raise RossImportError("the rotor mixes elements with and without shear_effects; whirl sets the beam theory per shaft")
-    beam = "timoshenko" if beams.pop() else "euler-bernoulli"
+    # the shaft's beam theory is its elements' most common one; the others say their own
+    shear = [bool(e.get("shear_effects", True)) for _, e in shafts]
+    timoshenko = 2 * sum(shear) >= len(shear)
+    beam = "timoshenko" if timoshenko else "euler-bernoulli"
     for name, (rho, e, g) in mats.items():
         out.append(f"[[material]]\nname = {json.dumps(name)}\ndensity = {_num(rho)}\ne = {_num(e)}\ng = {_num(g)}\n")
 
@@ -136,8 +152,20 @@ def ross_to_toml(data: Dict[str, Any], title: str = "") -> str:
         idr = float(e["idr"]) if e.get("idr") is not None else idl
         odr = float(e["odr"]) if e.get("odr") is not None else odl
         if idl == idr and odl == odr:
-            return s + f"  od = {_num(odl)}\n  bore = {_num(idl)}\n"
-        return s + f"  od_left = {_num(odl)}\n  od_right = {_num(odr)}\n  bore_left = {_num(idl)}\n  bore_right = {_num(idr)}\n"
+            s += f"  od = {_num(odl)}\n  bore = {_num(idl)}\n"
+        else:
+            s += f"  od_left = {_num(odl)}\n  od_right = {_num(odr)}\n  bore_left = {_num(idl)}\n  bore_right = {_num(idr)}\n"
+        if bool(e.get("shear_effects", True)) != timoshenko:
+            s += '  beam = "%s"\n' % ("timoshenko" if not timoshenko else "euler-bernoulli")
+        for p in ("rotary_inertia", "gyroscopic"):
+            if not e.get(p, True):
+                s += f"  {p} = false\n"
+        if _nonzero(e.get("axial_force", 0.0)):
+            s += f"  axial_force = {_num(e['axial_force'])}\n"
+        a, b = float(e.get("alpha") or 0.0), float(e.get("beta") or 0.0)
+        if a != 0.0 or b != 0.0:
+            s += f"  rayleigh = {{ alpha = {_num(a)}, beta = {_num(b)} }}\n"
+        return s
 
     out.append(f'[[shaft]]\nname = "rotor"\nbeam = "{beam}"\n' + "".join(element(e) for e in main))
     # node positions along the main shaft, for the sleeves' starts
@@ -178,28 +206,24 @@ def ross_to_toml(data: Dict[str, Any], title: str = "") -> str:
         missing = [c for c in COEFFICIENTS if c not in b]
         if missing:
             raise RossImportError(f"{key}: no {', '.join(missing)} table (a {_kind(key)} whose coefficients ROSS computes when built has no whirl counterpart; save it with BearingElement.save_coefficient_table)")
-        if b.get("frequency") is not None and len(b["frequency"]) > 1:
-            raise RossImportError(f"{key}: its coefficients depend on the whirl frequency; whirl's bearings depend on the speed only")
         i = station(b["n"], key)
         j = 0 if b.get("n_link") is None else station(b["n_link"], key)
         s = f"[[bearing]]\nname = {json.dumps(str(b.get('tag', key)))}\nstations = [{i}, {j}]\n"
-        speed = b.get("speed")
-        n = max(len(b[c]) if isinstance(b[c], list) else 1 for c in COEFFICIENTS)
-        if n > 1:
-            if speed is None or len(speed) != n:
-                raise RossImportError(f"{key}: {n} coefficient values but no speed axis of that length")
+        # the table's axes: rotor speed and whirl frequency (rad/s in ROSS), an axis of one
+        # value being no axis
+        speed = b.get("speed") if b.get("speed") is not None and len(b["speed"]) > 1 else None
+        freq = b.get("frequency") if b.get("frequency") is not None and len(b["frequency"]) > 1 else None
+        if speed is not None:
             s += f"speeds_rpm = {_list(w * 30.0 / math.pi for w in speed)}\n"
-            if n > 2 and b.get("interpolation", "pchip") == "pchip":
+        if freq is not None:
+            s += f"whirl_cpm = {_list(w * 30.0 / math.pi for w in freq)}\n"
+        if speed is not None or freq is not None:
+            if b.get("interpolation", "pchip") == "pchip":
                 s += 'interpolation = "pchip"\n'
             s += 'extrapolate = "linear"\n'
         masses = [m for m in MASSES if m in b and _nonzero(b[m])]
         for c in COEFFICIENTS + masses:
-            v = b[c] if isinstance(b[c], list) else [b[c]]
-            if len(v) not in (1, n):
-                raise RossImportError(f"{key}: {c} has {len(v)} values, the other coefficients {n}")
-            if len(v) == 1 and n > 1:
-                v = v * n
-            s += f"{c} = {_list(v) if n > 1 else _num(v[0])}\n"
+            s += f"{c} = {_coefficient(key, c, b[c], speed, freq)}\n"
         out.append(s)
     for a, c in ties:
         out.append(f"[[tie]]\nstations = [{a}, {c}]\n")

@@ -232,16 +232,7 @@ fn follow_lines(prev: &[Critical], all: &[Critical], n_modes: usize, window: f64
 
 /// A bearing's kxx and kyy over its table speeds (0 and 20 000 rpm for constants).
 fn bearing_curve(c: &crate::model::Connection) -> BearingCurve {
-    let mut speeds: Vec<f64> = c
-        .law
-        .tables()
-        .iter()
-        .filter_map(|(_, t)| match t {
-            crate::model::SpeedTable::Table { speeds_rpm, .. } => Some(speeds_rpm.clone()),
-            _ => None,
-        })
-        .flatten()
-        .collect();
+    let mut speeds: Vec<f64> = c.law.tables().iter().filter_map(|(_, t)| t.speeds().map(<[f64]>::to_vec)).flatten().collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     if speeds.len() < 2 {

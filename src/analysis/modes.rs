@@ -573,7 +573,7 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
                 }
             }
             if !converged {
-                warnings.push(format!("hysteretic iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
+                warnings.push(format!("the whirl-frequency iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
             }
             out.push(cur);
         }

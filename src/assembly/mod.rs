@@ -22,7 +22,6 @@ pub use sparse::{Accumulate, Pattern, SparseMatrix};
 pub use ties::Reduction;
 
 use crate::model::Model;
-use crate::model::beam::beam_matrices;
 use crate::model::law::{Block, LinearContext, hysteretic_factors};
 use crate::units::rpm_to_rad;
 
@@ -231,26 +230,36 @@ impl System {
         Ok(())
     }
 
-    /// Beam elements: M, K, G and the rotating material damping `C_r = β K_e`, which the fixed
+    /// Beam elements: M, K (elastic and geometric), G, the element's own proportional damping
+    /// `α M_e + β (K_e + K_P)` and the rotating material damping `C_r = β K_e`, which the fixed
     /// frame sees as damping `C_r` in each plane and circulatory stiffness `+Ω_s C_r` (x rows,
     /// y cols), `−Ω_s C_r` (y rows, x cols) (Zorzi & Nelson 1977; theory manual §2.3).
     fn add_beams(&mut self) {
         let model = &self.model;
         for e in &model.elements {
             let sh = &model.shafts[e.shaft];
-            let bm = beam_matrices(&e.section, e.length, sh.theory);
+            let bm = e.matrices();
             let (xp, yp) = planes(e.left, e.right);
-            let cr = scaled(&bm.k, sh.rotating_damping);
+            let stiffness = bm.stiffness();
+            let mut cr = scaled(&bm.k, sh.rotating_damping);
+            let (alpha, beta) = (e.rayleigh.alpha, e.rayleigh.beta);
+            let fixed: [[f64; 4]; 4] = std::array::from_fn(|a| std::array::from_fn(|b| alpha * bm.m[a][b] + beta * stiffness[a][b]));
+            for (a, row) in cr.iter_mut().enumerate() {
+                for (b, x) in row.iter_mut().enumerate() {
+                    *x += fixed[a][b];
+                }
+            }
             for p in [&xp, &yp] {
                 scatter(&self.reduction.map, &mut self.m, p, p, &bm.m);
-                scatter(&self.reduction.map, &mut self.k0, p, p, &bm.k);
+                scatter(&self.reduction.map, &mut self.k0, p, p, &stiffness);
                 scatter(&self.reduction.map, &mut self.c0, p, p, &cr);
             }
             scatter(&self.reduction.map, &mut self.g, &xp, &yp, &scaled(&bm.g, sh.spin_ratio));
             scatter(&self.reduction.map, &mut self.g, &yp, &xp, &scaled(&bm.g, -sh.spin_ratio));
             if sh.rotating_damping > 0.0 {
-                scatter(&self.reduction.map, &mut self.kcirc, &xp, &yp, &scaled(&cr, sh.spin_ratio));
-                scatter(&self.reduction.map, &mut self.kcirc, &yp, &xp, &scaled(&cr, -sh.spin_ratio));
+                let rotating = scaled(&bm.k, sh.rotating_damping);
+                scatter(&self.reduction.map, &mut self.kcirc, &xp, &yp, &scaled(&rotating, sh.spin_ratio));
+                scatter(&self.reduction.map, &mut self.kcirc, &yp, &xp, &scaled(&rotating, -sh.spin_ratio));
             }
         }
     }
@@ -264,7 +273,7 @@ impl System {
             }
             let (mut damping, mut circulatory) = (SparseMatrix::zeros(self.m.pattern()), SparseMatrix::zeros(self.m.pattern()));
             for e in model.elements.iter().filter(|e| e.shaft == k) {
-                let bm = beam_matrices(&e.section, e.length, sh.theory);
+                let bm = e.matrices();
                 let (xp, yp) = planes(e.left, e.right);
                 let hk = scaled(&bm.k, sh.loss_factor);
                 scatter(&self.reduction.map, &mut damping, &xp, &xp, &hk);
@@ -469,7 +478,7 @@ impl System {
         let model = &self.model;
         let mut full = vec![0.0; self.reduction.map.len()];
         for e in &model.elements {
-            let bm = beam_matrices(&e.section, e.length, model.shafts[e.shaft].theory);
+            let bm = e.matrices();
             let (_, yp) = planes(e.left, e.right);
             for (a, &p) in yp.iter().enumerate() {
                 full[p] -= g * (bm.m[a][0] + bm.m[a][2]);

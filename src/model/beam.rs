@@ -19,7 +19,15 @@
 //! - gyroscopic matrix: the polar inertia per length is `ρJ = 2ρI`, so the fixed-frame
 //!   coupling is `G_xy = +2 M_R`, `G_yx = −2 M_R` (rows x-plane, columns y-plane), which is the
 //!   element form of the disk's `Id s̈x + Ip ω ṡy = …`, `Id s̈y − Ip ω ṡx = …`
-//!   (theory manual §1 rewritten in slopes).
+//!   (theory manual §1 rewritten in slopes);
+//! - geometric stiffness of an axial force P (tension positive), `P ∫ w'ᵀ w' dz` over the
+//!   Timoshenko element's displacement shape functions:
+//!   `K_P = P/(30L(1+φ)²) [36+60φ+30φ², 3L, −(36+60φ+30φ²), 3L; 3L, (4+5φ+2.5φ²)L², −3L,
+//!   −(1+5φ+2.5φ²)L²; …]` (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, §15.3
+//!   with shear; φ = 0 gives the Euler–Bernoulli `P/(30L) [36, 3L, −36, 3L; 3L, 4L², −3L, −L²; …]`).
+//!
+//! Each element can leave out its shear deformation, rotary inertia or gyroscopic moments
+//! ([`BeamEffects`], as ROSS's `shear_effects`, `rotary_inertia`, `gyroscopic` switches).
 
 /// Beam theory of a shaft.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -120,11 +128,33 @@ impl Section {
     }
 }
 
+/// What one beam element carries besides its bending stiffness and translational inertia.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BeamEffects {
+    /// with or without shear deformation
+    pub theory: BeamTheory,
+    /// whether its sections' rotary inertia `M_R` is in the mass matrix
+    pub rotary_inertia: bool,
+    /// whether its gyroscopic moments (the block `G`) are
+    pub gyroscopic: bool,
+    /// constant axial force, N, tension positive (its geometric stiffness `K_P`)
+    pub axial_force: f64,
+}
+
+impl BeamEffects {
+    /// Everything a Timoshenko or Euler–Bernoulli element carries, without axial force.
+    pub fn full(theory: BeamTheory) -> BeamEffects {
+        BeamEffects { theory, rotary_inertia: true, gyroscopic: true, axial_force: 0.0 }
+    }
+}
+
 /// The per-plane 4×4 matrices of one beam element over `(w1, s1, w2, s2)`.
 #[derive(Clone, Debug)]
 pub struct BeamMatrices {
-    /// stiffness
+    /// elastic stiffness (the strain's: what material damping acts on)
     pub k: [[f64; 4]; 4],
+    /// geometric stiffness of the axial force (zero without one)
+    pub kp: [[f64; 4]; 4],
     /// translational + rotary inertia
     pub m: [[f64; 4]; 4],
     /// `M_R` with ρJ = 2ρI in place of ρI: the gyroscopic block (x rows, y columns)
@@ -145,9 +175,16 @@ pub fn shear_factor(s: &Section, l: f64, theory: BeamTheory) -> f64 {
     }
 }
 
+impl BeamMatrices {
+    /// The whole stiffness `K + K_P`.
+    pub fn stiffness(&self) -> [[f64; 4]; 4] {
+        std::array::from_fn(|a| std::array::from_fn(|b| self.k[a][b] + self.kp[a][b]))
+    }
+}
+
 /// Element matrices (see the module docs for the formulas and their source).
-pub fn beam_matrices(s: &Section, l: f64, theory: BeamTheory) -> BeamMatrices {
-    let phi = shear_factor(s, l, theory);
+pub fn beam_matrices(s: &Section, l: f64, fx: &BeamEffects) -> BeamMatrices {
+    let phi = shear_factor(s, l, fx.theory);
     let p1 = 1.0 + phi;
     let kf = s.ei / (p1 * l.powi(3));
     let l2 = l * l;
@@ -171,16 +208,31 @@ pub fn beam_matrices(s: &Section, l: f64, theory: BeamTheory) -> BeamMatrices {
     let r3 = (4.0 + 5.0 * phi + 10.0 * ph2) * l2;
     let r4 = (-1.0 - 5.0 * phi + 5.0 * ph2) * l2;
     let fr = s.rho_i / (30.0 * l * p1 * p1);
+    let (fm, fg) = (if fx.rotary_inertia { fr } else { 0.0 }, if fx.gyroscopic { 2.0 * fr } else { 0.0 });
     let mr = [[r1, r2, -r1, r2], [r2, r3, -r2, r4], [-r1, -r2, r1, -r2], [r2, r4, -r2, r3]];
     let mut m = [[0.0; 4]; 4];
     let mut g = [[0.0; 4]; 4];
     for a in 0..4 {
         for b in 0..4 {
-            m[a][b] = ft * mt[a][b] + fr * mr[a][b];
-            g[a][b] = 2.0 * fr * mr[a][b];
+            m[a][b] = ft * mt[a][b] + fm * mr[a][b];
+            g[a][b] = fg * mr[a][b];
         }
     }
-    BeamMatrices { k, m, g }
+    BeamMatrices { k, kp: geometric_stiffness(fx.axial_force, l, phi), m, g }
+}
+
+/// `K_P` of an axial force `p` (N, tension positive) on an element of length `l` and shear
+/// factor `phi` (module docs).
+fn geometric_stiffness(p: f64, l: f64, phi: f64) -> [[f64; 4]; 4] {
+    if p == 0.0 {
+        return [[0.0; 4]; 4];
+    }
+    let f = p / (30.0 * l * (1.0 + phi).powi(2));
+    let a = (36.0 + 60.0 * phi + 30.0 * phi * phi) * f;
+    let b = 3.0 * l * f;
+    let c = (4.0 + 5.0 * phi + 2.5 * phi * phi) * l * l * f;
+    let d = -(1.0 + 5.0 * phi + 2.5 * phi * phi) * l * l * f;
+    [[a, b, -a, b], [b, c, -b, d], [-a, -b, a, -b], [b, d, -b, c]]
 }
 
 #[cfg(test)]
@@ -212,7 +264,7 @@ mod tests {
         // rigid translation (w = 1, s = 0 at both ends) has kinetic mass ρAL
         let s = Section::of_layer((0.05, 0.05), (0.0, 0.0), &steel(), true);
         let l = 0.25;
-        let bm = beam_matrices(&s, l, BeamTheory::Timoshenko);
+        let bm = beam_matrices(&s, l, &BeamEffects::full(BeamTheory::Timoshenko));
         let v = [1.0, 0.0, 1.0, 0.0];
         let mut tot = 0.0;
         for a in 0..4 {
@@ -232,6 +284,56 @@ mod tests {
             let f: f64 = (0..4).map(|b| bm.k[a][b] * v[b]).sum();
             assert!(f.abs() < 1e-9 * bm.k[0][0]);
         }
+    }
+
+    #[test]
+    fn geometric_stiffness_is_the_integral_of_the_slope_squared() {
+        // K_P / P = ∫ N'ᵀ N' dz over the Timoshenko displacement shape functions
+        // (Przemieniecki 1968; φ = 0 the cubic Hermite ones), by 3-point Gauss–Legendre
+        // quadrature (exact for the quartic products of the quadratic slopes)
+        let l = 0.3;
+        for phi in [0.0, 0.07, 0.9] {
+            let dn = |xi: f64| -> [f64; 4] {
+                let q = 1.0 / ((1.0 + phi) * l);
+                [
+                    q * (-6.0 * xi + 6.0 * xi * xi - phi),
+                    q * l * (1.0 - 4.0 * xi + 3.0 * xi * xi + 0.5 * phi * (1.0 - 2.0 * xi)),
+                    q * (6.0 * xi - 6.0 * xi * xi + phi),
+                    q * l * (-2.0 * xi + 3.0 * xi * xi - 0.5 * phi * (1.0 - 2.0 * xi)),
+                ]
+            };
+            let gp = [(0.5 - 0.5 * 0.6f64.sqrt(), 5.0 / 18.0), (0.5, 8.0 / 18.0), (0.5 + 0.5 * 0.6f64.sqrt(), 5.0 / 18.0)];
+            let mut want = [[0.0; 4]; 4];
+            for (xi, wi) in gp {
+                let d = dn(xi);
+                for a in 0..4 {
+                    for b in 0..4 {
+                        want[a][b] += wi * l * d[a] * d[b];
+                    }
+                }
+            }
+            let got = geometric_stiffness(1.0, l, phi);
+            for a in 0..4 {
+                for b in 0..4 {
+                    assert!((got[a][b] - want[a][b]).abs() < 1e-12 * want[0][0], "φ {phi} [{a}][{b}]: {} vs {}", got[a][b], want[a][b]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn switches_leave_out_their_terms() {
+        let s = Section::of_layer((0.05, 0.05), (0.0, 0.0), &steel(), true);
+        let full = beam_matrices(&s, 0.2, &BeamEffects::full(BeamTheory::Timoshenko));
+        let bare = beam_matrices(&s, 0.2, &BeamEffects { rotary_inertia: false, gyroscopic: false, ..BeamEffects::full(BeamTheory::Timoshenko) });
+        assert!(bare.g.iter().flatten().all(|&x| x == 0.0));
+        // what rotary inertia adds is M_R = G/2
+        for a in 0..4 {
+            for b in 0..4 {
+                assert!((full.m[a][b] - bare.m[a][b] - full.g[a][b] / 2.0).abs() < 1e-15 * full.m[0][0]);
+            }
+        }
+        assert_eq!(full.k, bare.k);
     }
 
     #[test]

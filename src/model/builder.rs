@@ -44,7 +44,7 @@
 
 use std::sync::Arc;
 
-use super::beam::{BeamTheory, Layer, Material, Section};
+use super::beam::{BeamEffects, BeamTheory, Layer, Material, Section};
 use super::connection::{Connection, ConnectionKind};
 use super::law::{ConnectionLaw, Tabulated};
 use super::{Disk, Element, Model, Node, Shaft, Tie};
@@ -110,12 +110,35 @@ pub struct ElementSpec {
     pub repeat: usize,
     /// extra concentric layers
     pub layers: Vec<LayerSpec>,
+    /// its own beam theory (`None`: its shaft's)
+    pub theory: Option<BeamTheory>,
+    /// whether its rotary inertia is in the mass matrix
+    pub rotary_inertia: bool,
+    /// whether its gyroscopic moments are in
+    pub gyroscopic: bool,
+    /// constant axial force, N, tension positive
+    pub axial_force: f64,
+    /// its own proportional damping (fixed frame)
+    pub rayleigh: super::Rayleigh,
 }
 
 impl ElementSpec {
     /// A uniform tube.
     pub fn tube(length: f64, od: f64, bore: f64, material: &Material) -> ElementSpec {
-        ElementSpec { length, od: (od, od), bore: (bore, bore), material: material.clone(), subelements: 1, repeat: 1, layers: Vec::new() }
+        ElementSpec {
+            length,
+            od: (od, od),
+            bore: (bore, bore),
+            material: material.clone(),
+            subelements: 1,
+            repeat: 1,
+            layers: Vec::new(),
+            theory: None,
+            rotary_inertia: true,
+            gyroscopic: true,
+            axial_force: 0.0,
+            rayleigh: Default::default(),
+        }
     }
 }
 
@@ -252,6 +275,19 @@ impl ModelBuilder {
         if !(1..=10_000).contains(&spec.subelements) || !(1..=10_000).contains(&spec.repeat) {
             return Err(invalid(item(), "subelements and repeat must be from 1 to 10000"));
         }
+        if !spec.axial_force.is_finite() {
+            return Err(invalid(item(), format!("axial force {} N must be a finite number (tension positive)", spec.axial_force)));
+        }
+        let r = spec.rayleigh;
+        if !(r.alpha >= 0.0 && r.alpha.is_finite() && r.beta >= 0.0 && r.beta.is_finite()) {
+            return Err(invalid(item(), format!("Rayleigh alpha {} and beta {} must be zero or positive", r.alpha, r.beta)));
+        }
+        let effects = BeamEffects {
+            theory: spec.theory.unwrap_or(self.model.shafts[k].theory),
+            rotary_inertia: spec.rotary_inertia,
+            gyroscopic: spec.gyroscopic,
+            axial_force: spec.axial_force,
+        };
         let mat = &spec.material;
         let layers: Vec<Layer> = spec.layers.iter().map(|l| Layer { od: l.od, bore: l.bore, material: l.material.clone(), stiffness: l.stiffness }).collect();
         let layer_od = layers.iter().map(|l| l.od).fold(od.0.max(od.1), f64::max);
@@ -270,7 +306,18 @@ impl ModelBuilder {
                 }
                 z += spec.length / sub as f64;
                 let right = self.push_node(z, k, s + 1 == sub);
-                self.model.elements.push(Element { shaft: k, left, right, length: spec.length / sub as f64, section, od: o, bore: b, layer_od });
+                self.model.elements.push(Element {
+                    shaft: k,
+                    left,
+                    right,
+                    length: spec.length / sub as f64,
+                    section,
+                    od: o,
+                    bore: b,
+                    layer_od,
+                    effects,
+                    rayleigh: r,
+                });
                 left = right;
             }
         }

@@ -13,7 +13,7 @@ pub mod law;
 pub mod reference;
 pub mod table;
 
-pub use beam::{BeamTheory, Material, Section};
+pub use beam::{BeamEffects, BeamTheory, Material, Section};
 pub use builder::{DiskSpec, ElementSpec, LayerSpec, ModelBuilder, ShaftSpec};
 pub use connection::{AXES, Connection, ConnectionKind};
 pub use table::{Extrapolation, Interpolation, SpeedTable};
@@ -69,6 +69,18 @@ pub struct Element {
     pub bore: (f64, f64),
     /// largest layer OD, m (for plots)
     pub layer_od: f64,
+    /// its beam theory, rotary inertia, gyroscopic moments and axial force
+    pub effects: BeamEffects,
+    /// its own proportional damping `α M_e + β (K_e + K_P)`, fixed frame (ROSS's element
+    /// `alpha`, `beta`), beside the structure's [`Model::rayleigh`]
+    pub rayleigh: Rayleigh,
+}
+
+impl Element {
+    /// Its per-plane matrices ([`beam::beam_matrices`] with its own effects).
+    pub fn matrices(&self) -> beam::BeamMatrices {
+        beam::beam_matrices(&self.section, self.length, &self.effects)
+    }
 }
 
 /// A rigid disk (point inertia) at a station: `m`, `Ip`, and the transverse (diametral) `It`.

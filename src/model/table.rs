@@ -7,6 +7,15 @@
 //! Outside the table the connection's policy decides: `Extrapolation::Error` (the default)
 //! refuses the speed, `Extrapolation::Hold` holds the end value, `Extrapolation::Linear`
 //! continues the end slope (ROSS's behaviour); the analysis reports a held or extended table.
+//!
+//! A coefficient may also depend on the **whirl frequency** of the motion (a seal's or a
+//! tilting-pad bearing's, reduced from its frequency response): [`SpeedTable::Whirl`], a table
+//! over whirl frequencies (cpm) whose every column is a table versus speed (or a constant). It is
+//! interpolated along the speed first, then along the whirl frequency, each with the
+//! connection's interpolation, as ROSS's `BearingCoefficient` does; without a whirl frequency
+//! (the synchronous response, the base pencil of an eigen-analysis) it is read at the
+//! synchronous whirl, frequency = speed. The linear analyses iterate each mode on its own
+//! frequency (theory manual §5.3).
 
 use serde::Serialize;
 
@@ -49,6 +58,17 @@ pub enum SpeedTable {
         /// outside the speeds, the end slope continues (else the end value holds)
         extend: bool,
     },
+    /// values over whirl frequencies (module docs)
+    Whirl {
+        /// the whirl frequencies, cpm, strictly increasing
+        frequencies_cpm: Vec<f64>,
+        /// the coefficient versus speed at each whirl frequency (all with the same speeds)
+        columns: Vec<SpeedTable>,
+        /// how it is interpolated between the frequencies
+        interpolation: Interpolation,
+        /// outside the frequencies, the end slope continues (else the end value holds)
+        extend: bool,
+    },
 }
 
 /// Whether a speed lies inside, below or above a table's range.
@@ -73,11 +93,45 @@ impl SpeedTable {
         SpeedTable::Table { speeds_rpm, values, slopes, extend }
     }
 
+    /// A coefficient over whirl frequencies `frequencies_cpm` (strictly increasing), each column
+    /// its table versus speed.
+    pub fn whirl(frequencies_cpm: Vec<f64>, columns: Vec<SpeedTable>, interpolation: Interpolation, extend: bool) -> SpeedTable {
+        SpeedTable::Whirl { frequencies_cpm, columns, interpolation, extend }
+    }
+
+    /// Value at `rpm` and whirl frequency `whirl_cpm` (only a [`SpeedTable::Whirl`] depends on
+    /// it): along the speed first, then along the whirl frequency.
+    pub fn at_whirl(&self, rpm: f64, whirl_cpm: f64) -> f64 {
+        match self {
+            SpeedTable::Whirl { frequencies_cpm, columns, interpolation, extend } => {
+                let values = columns.iter().map(|c| c.at(rpm)).collect();
+                SpeedTable::table(frequencies_cpm.clone(), values, *interpolation, *extend).at(whirl_cpm)
+            }
+            _ => self.at(rpm),
+        }
+    }
+
+    /// Whether the value depends on the whirl frequency.
+    pub fn whirl_dependent(&self) -> bool {
+        matches!(self, SpeedTable::Whirl { .. })
+    }
+
+    /// The table's speeds, `None` for a constant (and a whirl table whose columns are constants).
+    pub fn speeds(&self) -> Option<&[f64]> {
+        match self {
+            SpeedTable::Constant(_) => None,
+            SpeedTable::Table { speeds_rpm, .. } => Some(speeds_rpm),
+            SpeedTable::Whirl { columns, .. } => columns[0].speeds(),
+        }
+    }
+
     /// Value at `rpm`; outside the table the end value, or the end slope continued for a table
-    /// that extends (the caller checks coverage against the connection's policy).
+    /// that extends (the caller checks coverage against the connection's policy). A whirl table
+    /// is read at the synchronous whirl, `whirl_cpm = rpm`.
     pub fn at(&self, rpm: f64) -> f64 {
         match self {
             SpeedTable::Constant(v) => *v,
+            SpeedTable::Whirl { .. } => self.at_whirl(rpm, rpm),
             SpeedTable::Table { speeds_rpm: s, values: v, slopes: d, extend } => {
                 let n = s.len();
                 if n == 1 {
@@ -108,6 +162,7 @@ impl SpeedTable {
     pub fn coverage(&self, rpm: f64) -> Coverage {
         match self {
             SpeedTable::Constant(_) => Coverage::Inside,
+            SpeedTable::Whirl { columns, .. } => columns[0].coverage(rpm),
             SpeedTable::Table { speeds_rpm: s, .. } => {
                 if rpm < s[0] {
                     Coverage::Below
@@ -122,10 +177,7 @@ impl SpeedTable {
 
     /// Speed range of the table, `None` for a constant.
     pub fn range(&self) -> Option<(f64, f64)> {
-        match self {
-            SpeedTable::Constant(_) => None,
-            SpeedTable::Table { speeds_rpm: s, .. } => Some((s[0], s[s.len() - 1])),
-        }
+        self.speeds().map(|s| (s[0], s[s.len() - 1]))
     }
 
     /// The same table with every value multiplied by `f`.
@@ -136,6 +188,12 @@ impl SpeedTable {
                 speeds_rpm: speeds_rpm.clone(),
                 values: values.iter().map(|v| v * f).collect(),
                 slopes: slopes.iter().map(|v| v * f).collect(),
+                extend: *extend,
+            },
+            SpeedTable::Whirl { frequencies_cpm, columns, interpolation, extend } => SpeedTable::Whirl {
+                frequencies_cpm: frequencies_cpm.clone(),
+                columns: columns.iter().map(|c| c.scaled(f)).collect(),
+                interpolation: *interpolation,
                 extend: *extend,
             },
         }
@@ -209,5 +267,23 @@ mod tests {
         // two points: the straight line, extended
         let l = SpeedTable::table(vec![0.0, 100.0], vec![1.0, 2.0], Interpolation::Pchip, true);
         assert!((l.at(50.0) - 1.5).abs() < 1e-15 && (l.at(200.0) - 3.0).abs() < 1e-15);
+    }
+
+    /// A whirl table of a function bilinear in speed and frequency is read exactly by linear
+    /// interpolation on both axes, and at the synchronous whirl without one.
+    #[test]
+    fn whirl_table_is_interpolated_on_both_axes() {
+        let f = |rpm: f64, cpm: f64| 1.0 + 2e-3 * rpm + 3e-4 * cpm + 1e-7 * rpm * cpm;
+        let (speeds, freqs) = (vec![0.0, 1000.0, 3000.0], vec![500.0, 2000.0, 6000.0, 9000.0]);
+        let columns =
+            freqs.iter().map(|&w| SpeedTable::table(speeds.clone(), speeds.iter().map(|&s| f(s, w)).collect(), Interpolation::Linear, true)).collect();
+        let t = SpeedTable::whirl(freqs.clone(), columns, Interpolation::Linear, true);
+        for (rpm, cpm) in [(200.0, 800.0), (2500.0, 7000.0), (3500.0, 100.0), (1000.0, 9500.0)] {
+            assert!((t.at_whirl(rpm, cpm) - f(rpm, cpm)).abs() < 1e-12 * f(rpm, cpm), "{rpm} {cpm}");
+        }
+        assert!((t.at(1500.0) - f(1500.0, 1500.0)).abs() < 1e-12);
+        assert!(t.whirl_dependent() && !SpeedTable::Constant(1.0).whirl_dependent());
+        assert_eq!(t.range(), Some((0.0, 3000.0)));
+        assert!((t.scaled(2.0).at_whirl(200.0, 800.0) - 2.0 * f(200.0, 800.0)).abs() < 1e-12);
     }
 }

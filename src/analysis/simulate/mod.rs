@@ -261,18 +261,21 @@ fn check(set: &SimulationSettings, model: &crate::model::Model) -> crate::Result
     for u in &set.unbalance {
         u.check(model.n_stations())?;
     }
-    // the ideal hysteretic damping is defined per frequency, not in time (its impulse response is
-    // not causal): refused rather than left out
+    // the ideal hysteretic damping and coefficients tabulated over the whirl frequency are
+    // defined per frequency, not in time (a run has no single whirl frequency; the hysteretic
+    // impulse response is not even causal): refused rather than left out
     // (the friction laws, Coulomb and stick–slip, depend on the whirl through their describing
     // functions only; in time they have their sliders)
     if let Some(c) = model.connections.iter().find(|c| c.law.whirl_dependent() && !c.law.amplitude_dependent()) {
-        return Err(crate::Error::InvalidModel {
-            item: format!("{} '{}'", c.kind.as_str(), c.name),
-            problem: format!(
+        let problem = if c.law.name() == "table" {
+            "its coefficients depend on the whirl frequency (whirl_cpm), which a run in time does not have; simulate it with its coefficients at the whirl of interest, versus speed only".to_string()
+        } else {
+            format!(
                 "its {} law has no law in time (hysteretic damping is defined per frequency); simulate it with model = \"viscous\" and the moment damping C/|Ω − ω| at the whirl of interest, or with the stick–slip law",
                 c.law.name()
-            ),
-        });
+            )
+        };
+        return Err(crate::Error::InvalidModel { item: format!("{} '{}'", c.kind.as_str(), c.name), problem });
     }
     if let Some(sh) = model.shafts.iter().find(|sh| sh.loss_factor > 0.0) {
         return Err(crate::Error::InvalidModel {

@@ -13,13 +13,33 @@ use crate::model::law::{AnnularSeal, FilmModel, JournalBearing, SlipMoment, Tabu
 use crate::model::{AXES, Connection, ConnectionKind, Extrapolation, Interpolation, SpeedTable};
 use crate::units::Quantity as Q;
 
-/// A coefficient in a file: one number, or one number per entry of `speeds_rpm`.
+/// A coefficient in a file: one number, one number per entry of `speeds_rpm` (or of `whirl_cpm`
+/// without speeds), or a row of one number per whirl frequency for each speed.
 #[derive(Clone, Debug)]
 pub enum Coef {
     /// one value for every speed
     Scalar(f64),
-    /// one value per entry of `speeds_rpm`
+    /// one value per entry of `speeds_rpm` (or of `whirl_cpm` alone)
     Array(Vec<f64>),
+    /// one row per speed, one value per whirl frequency in each row
+    Grid(Vec<Vec<f64>>),
+}
+
+/// An entry of a coefficient array: a number or a row of numbers.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum CoefEntry {
+    Number(f64),
+    Row(Vec<f64>),
+}
+
+/// The axes a connection's coefficients are tabulated on, with its interpolation and
+/// extrapolation.
+struct Axes {
+    speeds: Option<Vec<f64>>,
+    whirl: Option<Vec<f64>>,
+    interpolation: Interpolation,
+    extend: bool,
 }
 
 impl<'de> Deserialize<'de> for Coef {
@@ -28,7 +48,9 @@ impl<'de> Deserialize<'de> for Coef {
         impl<'de> Visitor<'de> for V {
             type Value = Coef;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a number, or an array of numbers with one entry per speed in speeds_rpm")
+                f.write_str(
+                    "a number, an array of numbers with one entry per speed in speeds_rpm, or an array of rows with one entry per whirl frequency in whirl_cpm",
+                )
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<Coef, E> {
                 Ok(Coef::Scalar(v))
@@ -40,11 +62,20 @@ impl<'de> Deserialize<'de> for Coef {
                 Ok(Coef::Scalar(v as f64))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Coef, A::Error> {
-                let mut v = Vec::new();
-                while let Some(x) = a.next_element::<f64>()? {
-                    v.push(x);
+                let (mut numbers, mut rows) = (Vec::new(), Vec::new());
+                while let Some(x) = a.next_element::<CoefEntry>()? {
+                    match x {
+                        CoefEntry::Number(v) => numbers.push(v),
+                        CoefEntry::Row(r) => rows.push(r),
+                    }
                 }
-                Ok(Coef::Array(v))
+                match (numbers.is_empty(), rows.is_empty()) {
+                    (_, true) => Ok(Coef::Array(numbers)),
+                    (true, false) => Ok(Coef::Grid(rows)),
+                    (false, false) => Err(de::Error::custom(
+                        "a coefficient array holds numbers (one per speed) or rows of numbers (one row per speed, one number per whirl frequency), not both",
+                    )),
+                }
             }
         }
         d.deserialize_any(V)
@@ -63,6 +94,8 @@ pub(super) struct BearingIn {
     /// the shaft whose station at `z` is meant
     shaft: Option<S<String>>,
     speeds_rpm: Option<S<Vec<f64>>>,
+    /// the whirl frequencies, cpm, of coefficients that depend on them
+    whirl_cpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
     interpolation: Option<S<String>>,
     /// a plain journal bearing computed from its geometry, instead of coefficients
@@ -139,6 +172,8 @@ pub(super) struct GeneralIn {
     id: Option<S<String>>,
     stations: S<Vec<i64>>,
     speeds_rpm: Option<S<Vec<f64>>>,
+    /// the whirl frequencies, cpm, of coefficients that depend on them
+    whirl_cpm: Option<S<Vec<f64>>>,
     extrapolate: Option<S<String>>,
     interpolation: Option<S<String>>,
     k: Option<S<BTreeMap<String, S<Coef>>>>,
@@ -189,10 +224,18 @@ impl Reader<'_> {
         }
     }
 
-    /// A table's interpolation and whether it extends its end slopes, from the connection's
-    /// `interpolation` and `extrapolate`.
-    fn table_shape(&self, interpolation: &Option<S<String>>, extrapolate: &Option<S<String>>) -> Result<(Interpolation, bool), InputError> {
-        let i = match interpolation {
+    /// A connection's table axes (`speeds_rpm`, `whirl_cpm`), its interpolation and whether it
+    /// extends its end slopes (`interpolation`, `extrapolate`). Whirl frequencies are found
+    /// while an analysis runs, so a table over them must say what happens outside them
+    /// (`extrapolate = "hold"` or `"linear"`).
+    fn axes(
+        &self,
+        speeds: &Option<S<Vec<f64>>>,
+        whirl: &Option<S<Vec<f64>>>,
+        interpolation: &Option<S<String>>,
+        extrapolate: &Option<S<String>>,
+    ) -> Result<Axes, InputError> {
+        let interpolation = match interpolation {
             None => Interpolation::Linear,
             Some(s) => match s.get_ref().as_str() {
                 "linear" => Interpolation::Linear,
@@ -200,47 +243,87 @@ impl Reader<'_> {
                 o => return self.err(s.span(), format!("interpolation = \"{o}\": valid values are \"linear\" (default) and \"pchip\"")),
             },
         };
-        Ok((i, self.extrapolation(extrapolate)? == Extrapolation::Linear))
+        let policy = self.extrapolation(extrapolate)?;
+        if let (Some(w), Extrapolation::Error) = (whirl, policy) {
+            return self.err(w.span(), "a table over whirl frequencies needs extrapolate = \"hold\" or \"linear\": a mode's whirl frequency is found while the analysis runs and may fall outside whirl_cpm");
+        }
+        Ok(Axes { speeds: self.axis(speeds, "speeds_rpm")?, whirl: self.axis(whirl, "whirl_cpm")?, interpolation, extend: policy == Extrapolation::Linear })
     }
 
-    fn speeds(&self, v: &Option<S<Vec<f64>>>) -> Result<Option<Vec<f64>>, InputError> {
+    /// A table axis (`speeds_rpm` or `whirl_cpm`): non-empty, finite, non-negative, strictly
+    /// increasing.
+    fn axis(&self, v: &Option<S<Vec<f64>>>, key: &str) -> Result<Option<Vec<f64>>, InputError> {
         let Some(s) = v else { return Ok(None) };
         let x = s.get_ref();
         if x.is_empty() {
-            return self.err(s.span(), "speeds_rpm is empty; give at least one speed");
+            return self.err(s.span(), format!("{key} is empty; give at least one value"));
         }
         for w in x.windows(2) {
             if !(w[1] > w[0]) {
-                return self.err(s.span(), format!("speeds_rpm must be strictly increasing ({} is followed by {})", w[0], w[1]));
+                return self.err(s.span(), format!("{key} must be strictly increasing ({} is followed by {})", w[0], w[1]));
             }
         }
         if x.iter().any(|v| !v.is_finite() || *v < 0.0) {
-            return self.err(s.span(), "speeds_rpm must be finite and non-negative");
+            return self.err(s.span(), format!("{key} must be finite and non-negative"));
         }
         Ok(Some(x.clone()))
     }
 
-    fn table(&self, c: &S<Coef>, name: &str, speeds: &Option<Vec<f64>>, shape: (Interpolation, bool), q: Q) -> Result<SpeedTable, InputError> {
+    /// One coefficient's table on the connection's axes, SI.
+    fn table(&self, c: &S<Coef>, name: &str, axes: &Axes, q: Q) -> Result<SpeedTable, InputError> {
         let f = self.units.to_si(q);
-        match c.get_ref() {
-            Coef::Scalar(v) => {
-                if !in_range(v * f) {
-                    return self.err(c.span(), out_of_range(name, *v));
-                }
-                Ok(SpeedTable::Constant(v * f))
+        let checked = |vals: &[f64]| -> Result<Vec<f64>, InputError> {
+            match vals.iter().find(|v| !in_range(*v * f)) {
+                Some(v) => self.err(c.span(), out_of_range(name, *v)),
+                None => Ok(vals.iter().map(|v| v * f).collect()),
             }
-            Coef::Array(vals) => {
-                let Some(sp) = speeds else {
-                    return self.err(c.span(), format!("{name} is a table but the connection has no speeds_rpm; add speeds_rpm = [...] or give one number"));
-                };
+        };
+        let versus_speed = |vals: Vec<f64>| match &axes.speeds {
+            Some(sp) => SpeedTable::table(sp.clone(), vals, axes.interpolation, axes.extend),
+            None => SpeedTable::Constant(vals[0]),
+        };
+        match (c.get_ref(), &axes.speeds, &axes.whirl) {
+            (Coef::Scalar(v), _, _) => Ok(SpeedTable::Constant(checked(&[*v])?[0])),
+            (Coef::Array(vals), Some(sp), None) => {
                 if vals.len() != sp.len() {
                     return self.err(c.span(), format!("{name} has {} values but speeds_rpm has {}; give one value per speed", vals.len(), sp.len()));
                 }
-                if let Some(v) = vals.iter().find(|v| !in_range(*v * f)) {
-                    return self.err(c.span(), out_of_range(name, *v));
-                }
-                Ok(SpeedTable::table(sp.clone(), vals.iter().map(|v| v * f).collect(), shape.0, shape.1))
+                Ok(versus_speed(checked(vals)?))
             }
+            (Coef::Array(vals), None, Some(wf)) => {
+                if vals.len() != wf.len() {
+                    return self.err(c.span(), format!("{name} has {} values but whirl_cpm has {}; give one value per whirl frequency", vals.len(), wf.len()));
+                }
+                let columns = checked(vals)?.into_iter().map(SpeedTable::Constant).collect();
+                Ok(SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend))
+            }
+            (Coef::Array(_), Some(sp), Some(wf)) => self.err(
+                c.span(),
+                format!(
+                    "{name} is one row but the connection has speeds_rpm and whirl_cpm; give {} rows (one per speed) of {} values (one per whirl frequency)",
+                    sp.len(),
+                    wf.len()
+                ),
+            ),
+            (Coef::Array(_), None, None) => {
+                self.err(c.span(), format!("{name} is a table but the connection has no speeds_rpm; add speeds_rpm = [...] or give one number"))
+            }
+            (Coef::Grid(rows), Some(sp), Some(wf)) => {
+                if rows.len() != sp.len() {
+                    return self.err(c.span(), format!("{name} has {} rows but speeds_rpm has {}; give one row per speed", rows.len(), sp.len()));
+                }
+                if let Some(r) = rows.iter().find(|r| r.len() != wf.len()) {
+                    return self.err(
+                        c.span(),
+                        format!("a row of {name} has {} values but whirl_cpm has {}; give one value per whirl frequency in each row", r.len(), wf.len()),
+                    );
+                }
+                let rows = rows.iter().map(|r| checked(r)).collect::<Result<Vec<_>, _>>()?;
+                let columns = (0..wf.len()).map(|k| versus_speed(rows.iter().map(|r| r[k]).collect())).collect();
+                Ok(SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend))
+            }
+            (Coef::Grid(_), _, _) => self
+                .err(c.span(), format!("{name} has rows (one per speed, one value per whirl frequency): the connection needs both speeds_rpm and whirl_cpm")),
         }
     }
 
@@ -274,8 +357,7 @@ impl Reader<'_> {
             (Some(_), Some(sl)) => return self.err(sl.span(), "a bearing is a journal bearing ([bearing.journal]) or a seal ([bearing.seal]), not both"),
             (None, None) => {}
         }
-        let sp = self.speeds(&r.speeds_rpm)?;
-        let shape = self.table_shape(&r.interpolation, &r.extrapolate)?;
+        let axes = self.axes(&r.speeds_rpm, &r.whirl_cpm, &r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
         let entries = [
             (&r.kxx, "kxx", 0, 0, true),
@@ -289,13 +371,13 @@ impl Reader<'_> {
         ];
         for (v, name, a, bb, is_k) in entries {
             if let Some(v) = v {
-                let t = self.table(v, name, &sp, shape, if is_k { Q::Stiffness } else { Q::Damping })?;
+                let t = self.table(v, name, &axes, if is_k { Q::Stiffness } else { Q::Damping })?;
                 if is_k { law.k[a][bb] = Some(t) } else { law.c[a][bb] = Some(t) }
             }
         }
         for (v, name, a, bb) in [(&r.mxx, "mxx", 0, 0), (&r.mxy, "mxy", 0, 1), (&r.myx, "myx", 1, 0), (&r.myy, "myy", 1, 1)] {
             if let Some(v) = v {
-                law.m[a][bb] = Some(self.table(v, name, &sp, shape, Q::Mass)?);
+                law.m[a][bb] = Some(self.table(v, name, &axes, Q::Mass)?);
             }
         }
         // a direct coefficient given for one direction only is the other's too (kyy = kxx,
@@ -316,8 +398,8 @@ impl Reader<'_> {
     /// has none of its own.
     fn no_coefficients(&self, r: &BearingIn, table: std::ops::Range<usize>, what: &str) -> Result<(), InputError> {
         let given = [&r.kxx, &r.kxy, &r.kyx, &r.kyy, &r.cxx, &r.cxy, &r.cyx, &r.cyy, &r.mxx, &r.mxy, &r.myx, &r.myy].iter().any(|c| c.is_some());
-        if given || r.speeds_rpm.is_some() || r.interpolation.is_some() || r.extrapolate.is_some() {
-            return self.err(table, format!("a bearing with a {what} table computes its coefficients at every speed; leave out kxx … cyy, mxx … myy, speeds_rpm, interpolation and extrapolate"));
+        if given || r.speeds_rpm.is_some() || r.whirl_cpm.is_some() || r.interpolation.is_some() || r.extrapolate.is_some() {
+            return self.err(table, format!("a bearing with a {what} table computes its coefficients at every speed; leave out kxx … cyy, mxx … myy, speeds_rpm, whirl_cpm, interpolation and extrapolate"));
         }
         Ok(())
     }
@@ -419,8 +501,7 @@ impl Reader<'_> {
     pub(super) fn build_general(&mut self, g: &S<GeneralIn>, n: usize) -> Result<Connection, InputError> {
         let r = g.get_ref();
         let (i, j) = self.station_pair(&r.stations, false)?;
-        let sp = self.speeds(&r.speeds_rpm)?;
-        let shape = self.table_shape(&r.interpolation, &r.extrapolate)?;
+        let axes = self.axes(&r.speeds_rpm, &r.whirl_cpm, &r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
         for (tab, is_k) in [(&r.k, true), (&r.c, false)] {
             let Some(tab) = tab else { continue };
@@ -440,7 +521,7 @@ impl Reader<'_> {
                     (_, _, false) => Q::CouplingDamping,
                 };
                 let name = format!("{}.{key}", if is_k { "k" } else { "c" });
-                let t = self.table(v, &name, &sp, shape, q)?;
+                let t = self.table(v, &name, &axes, q)?;
                 if is_k { law.k[a][b] = Some(t) } else { law.c[a][b] = Some(t) }
             }
         }

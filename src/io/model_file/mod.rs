@@ -69,7 +69,7 @@ struct FileIn {
 /// `[rayleigh]`: `alpha` (1/s) and `beta` (s), the structure's damping α M + β K.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RayleighIn {
+pub(super) struct RayleighIn {
     alpha: Option<S<f64>>,
     beta: Option<S<f64>>,
 }
@@ -93,9 +93,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Model, InputError> {
     let mut r = Reader { map: &map, units, materials: Vec::new(), b: ModelBuilder::new(raw.title.as_deref().unwrap_or("")) };
     r.b.units(units);
     if let Some(ray) = &raw.rayleigh {
-        let f = Fields { map: &map, units };
-        let (alpha, beta) = (f.opt_nonneg(&ray.get_ref().alpha, "alpha", Q::Ratio)?, f.opt_nonneg(&ray.get_ref().beta, "beta", Q::Ratio)?);
-        r.b.rayleigh(alpha, beta);
+        let ray = r.rayleigh(ray)?;
+        r.b.rayleigh(ray.alpha, ray.beta);
     }
     r.read(&raw)?;
     let model = r.b.build().map_err(|e| map.whole(e.to_string()))?;
@@ -234,6 +233,13 @@ impl<'a> Reader<'a> {
 
     fn err<T>(&self, span: std::ops::Range<usize>, msg: impl Into<String>) -> Result<T, InputError> {
         Err(self.map.error(span.start, msg))
+    }
+
+    /// A `rayleigh` table (the model's or an element's): α in 1/s and β in s, the same in both
+    /// unit systems, each zero or positive.
+    fn rayleigh(&self, ray: &S<RayleighIn>) -> Result<crate::model::Rayleigh, InputError> {
+        let (f, r) = (self.f(), ray.get_ref());
+        Ok(crate::model::Rayleigh { alpha: f.opt_nonneg(&r.alpha, "alpha", Q::Ratio)?, beta: f.opt_nonneg(&r.beta, "beta", Q::Ratio)? })
     }
 
     /// The builder's verdict on an item the reader has already checked, placed at its table.

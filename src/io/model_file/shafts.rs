@@ -2,7 +2,7 @@
 
 use serde::Deserialize;
 
-use super::{Reader, S, renamed};
+use super::{RayleighIn, Reader, S, renamed};
 use crate::error::InputError;
 use crate::model::{BeamTheory, ElementSpec, LayerSpec, Material, ShaftSpec};
 use crate::units::Quantity as Q;
@@ -50,6 +50,14 @@ struct ElementIn {
     repeat: Option<S<i64>>,
     #[serde(default)]
     layer: Vec<S<LayerIn>>,
+    /// its own beam theory (default: its shaft's)
+    beam: Option<S<String>>,
+    rotary_inertia: Option<bool>,
+    gyroscopic: Option<bool>,
+    /// constant axial force, tension positive
+    axial_force: Option<S<f64>>,
+    /// its own proportional damping α M_e + β K_e
+    rayleigh: Option<S<RayleighIn>>,
 }
 
 #[derive(Deserialize)]
@@ -114,14 +122,7 @@ impl Reader<'_> {
             }
             None => 1.0,
         };
-        let theory = match &r.beam {
-            None => BeamTheory::Timoshenko,
-            Some(b) => match b.get_ref().as_str() {
-                "timoshenko" => BeamTheory::Timoshenko,
-                "euler-bernoulli" => BeamTheory::EulerBernoulli,
-                other => return self.err(b.span(), format!("beam = \"{other}\": valid values are \"timoshenko\" and \"euler-bernoulli\"")),
-            },
-        };
+        let theory = self.beam_theory(&r.beam)?.unwrap_or(BeamTheory::Timoshenko);
         // β in seconds (C_r = β K_e) and the loss factor η are the same in both unit systems
         let rotating_damping = f.opt_nonneg(&r.rotating_damping, "rotating_damping", Q::Ratio)?;
         let loss_factor = f.opt_nonneg(&r.loss_factor, "loss_factor", Q::Ratio)?;
@@ -169,7 +170,40 @@ impl Reader<'_> {
             }
             layers.push(LayerSpec { od: lo, bore: lb, material: self.material(&x.material)?, stiffness: x.stiffness.unwrap_or(true) });
         }
-        Ok(ElementSpec { length, od, bore, material, subelements, repeat, layers })
+        let axial_force = match &e.axial_force {
+            Some(p) => f.finite(p, "axial_force", Q::Force)?,
+            None => 0.0,
+        };
+        let rayleigh = match &e.rayleigh {
+            Some(r) => self.rayleigh(r)?,
+            None => Default::default(),
+        };
+        Ok(ElementSpec {
+            length,
+            od,
+            bore,
+            material,
+            subelements,
+            repeat,
+            layers,
+            theory: self.beam_theory(&e.beam)?,
+            rotary_inertia: e.rotary_inertia.unwrap_or(true),
+            gyroscopic: e.gyroscopic.unwrap_or(true),
+            axial_force,
+            rayleigh,
+        })
+    }
+
+    /// `beam = "timoshenko" | "euler-bernoulli"` of a shaft or an element.
+    fn beam_theory(&self, beam: &Option<S<String>>) -> Result<Option<BeamTheory>, InputError> {
+        match beam {
+            None => Ok(None),
+            Some(b) => match b.get_ref().as_str() {
+                "timoshenko" => Ok(Some(BeamTheory::Timoshenko)),
+                "euler-bernoulli" => Ok(Some(BeamTheory::EulerBernoulli)),
+                other => self.err(b.span(), format!("beam = \"{other}\": valid values are \"timoshenko\" and \"euler-bernoulli\"")),
+            },
+        }
     }
 
     fn count(&self, v: &Option<S<i64>>, field: &str) -> Result<usize, InputError> {

@@ -153,7 +153,8 @@ pub struct LinearContext {
     /// spin of station i's shaft, rad/s (the interface's rotating frame turns at this rate)
     pub spin: f64,
     /// signed whirl frequency of the mode being iterated, rad/s (> 0 forward); `None` for the
-    /// base pencil, where whirl-dependent terms are left out
+    /// base pencil, where hysteretic terms are left out and whirl tables read at the
+    /// synchronous whirl
     pub whirl: Option<f64>,
     /// the undamped problem: damping and the circulatory stiffness it creates are dropped
     pub undamped: bool,

@@ -36,22 +36,29 @@ impl ConnectionLaw for Tabulated {
         "table"
     }
 
+    /// The coefficients at the speed and, for whirl tables, at the whirl frequency `|ctx.whirl|`
+    /// (the synchronous one, equal to the speed, without one).
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
+        let cpm = ctx.whirl.map_or(ctx.rpm, |w| w.abs() * 30.0 / std::f64::consts::PI);
         let mut co = Coefficients::default();
         for a in 0..4 {
             for b in 0..4 {
                 if let Some(t) = &self.k[a][b] {
-                    co.k[a][b] = t.at(ctx.rpm);
+                    co.k[a][b] = t.at_whirl(ctx.rpm, cpm);
                 }
                 if let Some(t) = self.c[a][b].as_ref().filter(|_| !ctx.undamped) {
-                    co.c[a][b] = t.at(ctx.rpm);
+                    co.c[a][b] = t.at_whirl(ctx.rpm, cpm);
                 }
                 if let Some(t) = &self.m[a][b] {
-                    co.m[a][b] = t.at(ctx.rpm);
+                    co.m[a][b] = t.at_whirl(ctx.rpm, cpm);
                 }
             }
         }
         co
+    }
+
+    fn whirl_dependent(&self) -> bool {
+        [&self.k, &self.c, &self.m].iter().any(|t| t.iter().flatten().flatten().any(SpeedTable::whirl_dependent))
     }
 
     fn has_mass(&self) -> bool {
