@@ -464,6 +464,115 @@ fn neutralize(m: &mut Mode) {
     m.stable = true;
 }
 
+/// Whether a mode `c` is one that another start has already converged to (in `out`): two
+/// starts from a repeated pair of the base pencil would otherwise both find one of its
+/// successors, and the other would be lost.
+fn taken(out: &[Mode], c: &Mode) -> bool {
+    out.iter().any(|o| {
+        (o.eigenvalue[0] - c.eigenvalue[0]).hypot(o.eigenvalue[1] - c.eigenvalue[1]) <= 1e-6 * c.eigenvalue[0].hypot(c.eigenvalue[1])
+            && mac(&o.vector, &c.vector) > 0.9
+    })
+}
+
+/// One mode's whirl iteration (theory manual §5.3) with a full solve of the pencil at its whirl
+/// each pass, the mode found again by MAC among the roots no other start has converged to; a
+/// nearly planar mode whose whirl flips from pass to pass keeps the less stable of its cycle.
+/// The roots of the first pass's solve go to `first_roots`.
+fn whirl_iteration_solved(
+    sys: &System,
+    rpm: f64,
+    opt: ModalOptions,
+    start: &Mode,
+    out: &[Mode],
+    warnings: &mut Vec<String>,
+    first_roots: &mut Option<Vec<[f64; 2]>>,
+) -> crate::Result<Mode> {
+    let mut cur = start.clone();
+    let mut converged = false;
+    // the signed whirl two passes back, to see the iteration cycle
+    let mut before: Option<f64> = None;
+    for _ in 0..40 {
+        let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
+        let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
+        // a mode another start has already converged to is not this one's
+        let free: Vec<&Mode> = ms.iter().filter(|c| !taken(out, c)).collect();
+        let pool: Vec<&Mode> = if free.is_empty() { ms.iter().collect() } else { free };
+        let Some(next) = pool.into_iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
+        let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
+        // a nearly planar mode whose whirl direction flips from pass to pass (the law
+        // evaluated forward makes it backward and the other way round) has no
+        // self-consistent whirl: the less stable of the two is kept
+        let flips = signed_whirl(next) * signed_whirl(&cur) < 0.0 && before.is_some_and(|b| (signed_whirl(next) - b).abs() <= 1e-9 * next.eigenvalue[1]);
+        if flips {
+            if next.damping_ratio < cur.damping_ratio {
+                cur = next.clone();
+            }
+            first_roots.get_or_insert(rr);
+            warnings.push(format!(
+                "the mode near {:.1} cpm is nearly planar (whirl ratio {:.3}) and flips its whirl direction under its own whirl-dependent terms: the less stable of the two is kept",
+                cur.frequency_cpm, cur.whirl_ratio
+            ));
+            converged = true;
+            break;
+        }
+        before = Some(signed_whirl(&cur));
+        cur = next.clone();
+        first_roots.get_or_insert(rr);
+        if done {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        warnings.push(format!("the whirl-frequency iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
+    }
+    Ok(cur)
+}
+
+/// One mode's whirl iteration (theory manual §5.3) by following: each pass the pencil at its
+/// current whirl, the pair continued from the last by inverse iteration with one band LU
+/// ([`solver::follow`]) instead of a full solve, to the same convergence (the signed whirl
+/// within 1e-9). `None` when a pass cannot be followed with certainty, when the whirl changes
+/// direction (a nearly planar mode's cycle, which [`whirl_iteration_solved`] resolves), when it
+/// does not converge in 40 passes, or when it arrives at a mode another start has: the caller
+/// then iterates the mode with full solves. `scale` is the base pencil's (ζ's round-off
+/// allowance).
+#[allow(clippy::too_many_arguments)]
+fn whirl_iteration_followed(
+    sys: &System,
+    rpm: f64,
+    opt: ModalOptions,
+    band: &solver::band::Band,
+    start: &Mode,
+    q: &[faer::c64],
+    scale: f64,
+    out: &[Mode],
+) -> Option<Mode> {
+    let mut cur = start.clone();
+    let (mut lambda, mut vector) = (faer::c64::new(cur.eigenvalue[0], cur.eigenvalue[1]), q.to_vec());
+    let mut change = 1e-2 * lambda.norm();
+    for _ in 0..40 {
+        let mats = sys.sparse_at_whirl(rpm, opt.assembly, signed_whirl(&cur));
+        let branch = solver::follow::Branch { shift: lambda, spread: change.max(1e-4 * lambda.norm()), vector };
+        let (l, v) = solver::follow::follow(&mats, band, &[branch])?.pop()?;
+        if !is_vibration(l.re, l.im) {
+            return None;
+        }
+        let (re, im): (Vec<f64>, Vec<f64>) = v.iter().map(|z| (z.re, z.im)).unzip();
+        let (fr, fi) = sys.expand(&re, &im);
+        let next = make_mode(sys.model(), l.re, l.im, zeta_tolerance(l.norm(), scale), &fr, &fi);
+        if signed_whirl(&next) * signed_whirl(&cur) < 0.0 {
+            return None;
+        }
+        let done = (signed_whirl(&next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
+        (change, lambda, vector, cur) = ((l - lambda).norm(), l, v, next);
+        if done {
+            return (!taken(out, &cur)).then_some(cur);
+        }
+    }
+    None
+}
+
 /// Signed whirl frequency of a mode: +ω_d forward, −ω_d backward.
 fn signed_whirl(m: &Mode) -> f64 {
     if m.whirl_ratio < 0.0 { -m.eigenvalue[1] } else { m.eigenvalue[1] }
@@ -488,7 +597,7 @@ fn signed_whirl(m: &Mode) -> f64 {
 /// assert!(r.stable);
 /// ```
 pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<ModalResult> {
-    Ok(analyze_keeping(sys, rpm, opt, false)?.0)
+    Ok(analyze_keeping(sys, rpm, opt, false, true)?.0)
 }
 
 /// [`analyze`] with each mode's eigenvector over the model's coordinates beside it (that of
@@ -496,10 +605,12 @@ pub fn analyze(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<Modal
 /// starts ([`crate::solver::follow`]). The vectors are empty for a model with hysteretic
 /// terms, whose modes are iterated rather than solved once.
 pub fn analyze_with_vectors(sys: &System, rpm: f64, opt: ModalOptions) -> crate::Result<(ModalResult, Vec<Vec<faer::c64>>, f64)> {
-    analyze_keeping(sys, rpm, opt, true)
+    analyze_keeping(sys, rpm, opt, true, true)
 }
 
-fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool) -> crate::Result<(ModalResult, Vec<Vec<faer::c64>>, f64)> {
+/// [`analyze_with_vectors`]; with `follow` false the whirl iteration solves every pass in full
+/// (the reference its following is tested against).
+fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool, follow: bool) -> crate::Result<(ModalResult, Vec<Vec<faer::c64>>, f64)> {
     check_speed_value(rpm)?;
     check_linearizable(sys, opt)?;
     let mut warnings = sys.model().check_speed(rpm)?;
@@ -522,59 +633,21 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     let (indexed, mut roots, rigid) = indexed_modes_of(sys, &sol, rpm)?;
     let (mut modes, mut index): (Vec<Mode>, Vec<usize>) = indexed.into_iter().unzip();
     if sys.whirl_dependent() && !opt.assembly.undamped {
-        index.clear();
         let n = opt.lowest.unwrap_or(12).min(modes.len());
-        let mut out = Vec::with_capacity(n);
+        let starts: Vec<(Mode, Vec<faer::c64>)> = modes.iter().zip(&index).take(n).map(|(m, &i)| (m.clone(), sol.pairs[i].vector())).collect();
+        index.clear();
+        // following pays where a band LU is cheaper than the dense solve of every pass
+        let band = (follow && sys.n > solver::SolverParams::DEFAULT.dense_up_to)
+            .then(|| solver::band::Band::new(sys.sparse_at(rpm, opt.assembly).k.pattern()))
+            .filter(solver::follow::pays);
+        let mut out: Vec<Mode> = Vec::with_capacity(n);
         let mut first_roots = None;
-        for start in modes.iter().take(n) {
-            let mut cur = start.clone();
-            let mut converged = false;
-            // the signed whirl two passes back, to see the iteration cycle
-            let mut before: Option<f64> = None;
-            for _ in 0..40 {
-                let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
-                let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
-                // a mode another start has already converged to is not this one's (two starts
-                // from a repeated pair of the base pencil would otherwise both find one of its
-                // successors, and the other would be lost)
-                let taken = |c: &Mode| {
-                    out.iter().any(|o: &Mode| {
-                        (o.eigenvalue[0] - c.eigenvalue[0]).hypot(o.eigenvalue[1] - c.eigenvalue[1]) <= 1e-6 * c.eigenvalue[0].hypot(c.eigenvalue[1])
-                            && mac(&o.vector, &c.vector) > 0.9
-                    })
-                };
-                let free: Vec<&Mode> = ms.iter().filter(|c| !taken(c)).collect();
-                let pool: Vec<&Mode> = if free.is_empty() { ms.iter().collect() } else { free };
-                let Some(next) = pool.into_iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
-                let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
-                // a nearly planar mode whose whirl direction flips from pass to pass (the law
-                // evaluated forward makes it backward and the other way round) has no
-                // self-consistent whirl: the less stable of the two is kept
-                let flips =
-                    signed_whirl(next) * signed_whirl(&cur) < 0.0 && before.is_some_and(|b| (signed_whirl(next) - b).abs() <= 1e-9 * next.eigenvalue[1]);
-                if flips {
-                    if next.damping_ratio < cur.damping_ratio {
-                        cur = next.clone();
-                    }
-                    first_roots.get_or_insert(rr);
-                    warnings.push(format!(
-                        "the mode near {:.1} cpm is nearly planar (whirl ratio {:.3}) and flips its whirl direction under its own whirl-dependent terms: the less stable of the two is kept",
-                        cur.frequency_cpm, cur.whirl_ratio
-                    ));
-                    converged = true;
-                    break;
-                }
-                before = Some(signed_whirl(&cur));
-                cur = next.clone();
-                first_roots.get_or_insert(rr);
-                if done {
-                    converged = true;
-                    break;
-                }
-            }
-            if !converged {
-                warnings.push(format!("the whirl-frequency iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
-            }
+        for (start, q) in &starts {
+            let followed = band.as_ref().and_then(|b| whirl_iteration_followed(sys, rpm, opt, b, start, q, sol.scale, &out));
+            let cur = match followed {
+                Some(m) => m,
+                None => whirl_iteration_solved(sys, rpm, opt, start, &out, &mut warnings, &mut first_roots)?,
+            };
             out.push(cur);
         }
         out.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
@@ -767,6 +840,35 @@ mod tests {
             let other = ms.iter().max_by(|a, b| mac(&a.vector, &kept.vector).total_cmp(&mac(&b.vector, &kept.vector))).unwrap();
             assert!(signed_whirl(other) * signed_whirl(kept) < 0.0, "the cycle's other mode whirls the other way");
             assert!(kept.damping_ratio <= other.damping_ratio, "kept ζ {} against {}", kept.damping_ratio, other.damping_ratio);
+        }
+    }
+
+    /// The whirl iteration by following arrives at the modes the full solves of every pass
+    /// arrive at: the seed's micro-slip rotor linearized at 1e-4 and 3e-4 rad (its nearly planar
+    /// modes left to the full iteration), and the same rotor with a shaft loss factor.
+    #[test]
+    fn whirl_iteration_by_following_equals_full_solves() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/jafri/single_disk_loose_microslip.toml");
+        let m = crate::io::model_file::load(&path).unwrap();
+        let mut lossy = m.clone();
+        lossy.shafts[0].loss_factor = 2e-3;
+        for (model, amplitude) in [(&m, Some(1e-4)), (&m, Some(3e-4)), (&lossy, Some(2e-4))] {
+            let sys = System::new(model).unwrap();
+            assert!(sys.n > solver::SolverParams::DEFAULT.dense_up_to, "the test needs a model the following is used on");
+            let mut opt = ModalOptions::default();
+            opt.assembly.amplitude = amplitude;
+            for rpm in [3000.0, 5800.0] {
+                let (a, _, _) = analyze_keeping(&sys, rpm, opt, false, true).unwrap();
+                let (b, _, _) = analyze_keeping(&sys, rpm, opt, false, false).unwrap();
+                assert_eq!(a.modes.len(), b.modes.len());
+                for (x, y) in a.modes.iter().zip(&b.modes) {
+                    let scale = y.eigenvalue[0].hypot(y.eigenvalue[1]);
+                    let d = (x.eigenvalue[0] - y.eigenvalue[0]).hypot(x.eigenvalue[1] - y.eigenvalue[1]);
+                    assert!(d <= 1e-8 * scale, "{rpm} rpm: {:?} against {:?}", x.eigenvalue, y.eigenvalue);
+                    assert!((x.damping_ratio - y.damping_ratio).abs() <= 1e-8, "ζ {} against {}", x.damping_ratio, y.damping_ratio);
+                }
+                assert_eq!(a.stable, b.stable);
+            }
         }
     }
 

@@ -381,6 +381,11 @@ impl System {
         self.assemble(rpm, opt, Some(whirl_rad)).to_dense()
     }
 
+    /// [`System::at_whirl`] over the sparse pattern.
+    pub fn sparse_at_whirl(&self, rpm: f64, opt: AssemblyOptions, whirl_rad: f64) -> SparseMatrices {
+        self.assemble(rpm, opt, Some(whirl_rad))
+    }
+
     fn assemble(&self, rpm: f64, opt: AssemblyOptions, whirl: Option<f64>) -> SparseMatrices {
         let w = rpm_to_rad(rpm);
         let mut k = self.k0.clone();
