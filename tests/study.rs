@@ -1,4 +1,4 @@
-//! Monte Carlo studies (`whirl study` with `[monte_carlo]`, `src/study/mod.rs`): on a Jeffcott
+//! Monte Carlo studies (`whirl study` with `[monte_carlo]`, `crates/whirl/src/study/mod.rs`): on a Jeffcott
 //! rotor with rotating damping β K and an external damper c_e, every sample's threshold is the
 //! closed form `ω_n (1 + c_e/(β k))`; a seed gives the same samples; a sample that makes an
 //! invalid model is reported in its row; the summary's percentiles and rank correlations are

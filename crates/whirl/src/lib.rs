@@ -23,7 +23,8 @@
 //!
 //! ```
 //! // the threshold speed of instability of a shipped example, from its file
-//! let model = whirl::io::model_file::load(std::path::Path::new("examples/jafri/single_disk_loose.toml")).unwrap();
+//! # let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+//! let model = whirl::io::model_file::load(&examples.join("jafri/single_disk_loose.toml")).unwrap();
 //! let sys = whirl::assembly::System::new(&model).unwrap();
 //! let set = whirl::analysis::threshold::ThresholdSettings { step: 500.0, ..whirl::analysis::threshold::ThresholdSettings::new(0.0, 6000.0) };
 //! let t = whirl::analysis::threshold::threshold(&sys, &set).unwrap();

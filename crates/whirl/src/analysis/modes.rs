@@ -589,7 +589,8 @@ fn signed_whirl(m: &Mode) -> f64 {
 ///
 /// ```
 /// use whirl::analysis::modes::{analyze, ModalOptions};
-/// let m = whirl::io::model_file::load(std::path::Path::new("examples/friswell_5_9_1.toml")).unwrap();
+/// # let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let m = whirl::io::model_file::load(&examples.join("friswell_5_9_1.toml")).unwrap();
 /// let sys = whirl::assembly::System::new(&m).unwrap();
 /// let r = analyze(&sys, 0.0, ModalOptions::default()).unwrap();
 /// // Friswell et al. 2010, Example 5.9.1: the first natural frequency at rest is 86.66 rad/s
@@ -819,7 +820,7 @@ mod tests {
     /// cycle's other mode (best MAC), which is no less stable.
     #[test]
     fn a_flipping_mode_keeps_the_less_stable_of_its_cycle() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/jafri/single_disk_loose_microslip.toml");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/jafri/single_disk_loose_microslip.toml");
         let m = crate::io::model_file::load(&path).unwrap();
         let sys = System::new(&m).unwrap();
         let mut opt = ModalOptions::default();
@@ -848,7 +849,7 @@ mod tests {
     /// modes left to the full iteration), and the same rotor with a shaft loss factor.
     #[test]
     fn whirl_iteration_by_following_equals_full_solves() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/jafri/single_disk_loose_microslip.toml");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/jafri/single_disk_loose_microslip.toml");
         let m = crate::io::model_file::load(&path).unwrap();
         let mut lossy = m.clone();
         lossy.shafts[0].loss_factor = 2e-3;

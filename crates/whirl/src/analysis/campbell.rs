@@ -86,7 +86,8 @@ pub struct Campbell {
 ///
 /// ```
 /// use whirl::analysis::campbell::campbell;
-/// let m = whirl::io::model_file::load(std::path::Path::new("examples/friswell_5_9_1.toml")).unwrap();
+/// # let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let m = whirl::io::model_file::load(&examples.join("friswell_5_9_1.toml")).unwrap();
 /// let sys = whirl::assembly::System::new(&m).unwrap();
 /// let c = campbell(&sys, &[0.0, 2000.0, 4000.0], 4, Default::default()).unwrap();
 /// // Friswell et al. 2010, Example 5.9.1: the first pair splits to 85.39 (backward) and
