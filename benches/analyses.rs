@@ -253,3 +253,39 @@ fn threshold_tabulated_bearings(b: divan::Bencher, path: &str) {
     let set = whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(1000.0, 11000.0) };
     b.bench(|| whirl::analysis::threshold::threshold(&sys, &set).unwrap());
 }
+
+/// The periodic steady state with a slipping friction joint, by harmonic balance (9 harmonics)
+/// and by a run in time long enough to settle (4 s from rest at T/400 fixed steps, the run
+/// `tests/harmonic_balance.rs` compares with): `examples/friction/gravity_slipping_fit.toml` at
+/// 1000 rpm under gravity and unbalance; and the seed's single-disk rotor with its Coulomb fit
+/// at 6000 rpm (2 s in time), whose fit holds.
+const STEADY: [(&str, usize, f64, f64); 2] =
+    [("examples/friction/gravity_slipping_fit.toml", 2, 1000.0, 4.0), ("examples/friction/seed_single_disk_fit.toml", 15, 6000.0, 2.0)];
+
+fn steady_loads(station: usize) -> Vec<whirl::analysis::response::Unbalance> {
+    vec![whirl::analysis::response::Unbalance { station, magnitude: 2e-4, phase: 0.3 }]
+}
+
+#[divan::bench(args = STEADY, sample_count = 5)]
+fn steady_state_harmonic_balance(b: divan::Bencher, (path, station, rpm, _): (&str, usize, f64, f64)) {
+    let sys = system(path);
+    let set = whirl::analysis::harmonic_balance::HarmonicSettings {
+        unbalance: steady_loads(station),
+        gravity: true,
+        ..whirl::analysis::harmonic_balance::HarmonicSettings::new(rpm, 9)
+    };
+    b.bench(|| whirl::analysis::harmonic_balance::harmonic_balance(&sys, &set).unwrap());
+}
+
+#[divan::bench(args = STEADY, sample_count = 3)]
+fn steady_state_in_time(b: divan::Bencher, (path, station, rpm, duration): (&str, usize, f64, f64)) {
+    let sys = system(path);
+    let period = 60.0 / rpm;
+    let set = whirl::analysis::simulate::SimulationSettings {
+        unbalance: steady_loads(station),
+        gravity: true,
+        tolerance: None,
+        ..whirl::analysis::simulate::SimulationSettings::new(rpm, duration, period / 400.0)
+    };
+    b.bench(|| whirl::analysis::simulate::simulate(&sys, &set).unwrap());
+}

@@ -56,6 +56,9 @@ enum Cmd {
     /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
     /// the steady whirl amplitude and frequency at one speed
     LimitCycle(LimitCycleArgs),
+    /// The periodic steady response to unbalance and gravity of a rotor with friction joints, by
+    /// harmonic balance: each station's harmonics of the speed, each joint's work on the rotor
+    HarmonicBalance(HarmonicArgs),
     /// A friction interface's describing function over relative tilt amplitudes: in-phase
     /// stiffness, dissipating moment and energy per cycle, and where it starts and ends slipping
     /// (a micro-slip fit's slices, first and full slip)
@@ -340,6 +343,30 @@ struct LimitCycleArgs {
 }
 
 #[derive(Args)]
+struct HarmonicArgs {
+    model: PathBuf,
+    #[arg(long)]
+    speed: f64,
+    /// the highest harmonic of the speed kept
+    #[arg(long, default_value_t = 9)]
+    harmonics: usize,
+    /// time samples a revolution for the friction laws (default 32 (2H + 1), at least 256)
+    #[arg(long)]
+    samples: Option<usize>,
+    /// unbalance STATION:MAGNITUDE:PHASE (kg·m or oz·in as the model's units; degrees), repeatable
+    #[arg(long)]
+    unbalance: Vec<String>,
+    /// gravity in −y
+    #[arg(long)]
+    gravity: bool,
+    /// stations reported, comma-separated (default: the disks')
+    #[arg(long)]
+    probes: Option<String>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
 struct SimulateArgs {
     model: PathBuf,
     #[arg(long)]
@@ -607,6 +634,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Cmd::Calibrate(a) => stability::calibrate(a),
         Cmd::Study(a) => study::study(a),
         Cmd::LimitCycle(a) => nonlinear::limit_cycle(a),
+        Cmd::HarmonicBalance(a) => nonlinear::harmonic_balance(a),
         Cmd::Friction(a) => nonlinear::friction(a),
         Cmd::Simulate(a) => nonlinear::simulate(a),
         Cmd::Response(a) => response::response(a),

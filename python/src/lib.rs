@@ -308,6 +308,27 @@ impl PyModel {
         })
     }
 
+    /// The periodic steady response of a model with friction joints to `unbalance`
+    /// (`[(station, kg·m, deg)]`) and, with `gravity`, its weight, by harmonic balance with
+    /// `harmonics` harmonics of the speed (`samples` a revolution for the friction laws).
+    #[pyo3(signature = (speed_rpm, unbalance = vec![], gravity = false, harmonics = 9, samples = None, probes = vec![]))]
+    #[allow(clippy::too_many_arguments)]
+    fn harmonic_balance<'py>(
+        &self,
+        py: Python<'py>,
+        speed_rpm: f64,
+        unbalance: Vec<(usize, f64, f64)>,
+        gravity: bool,
+        harmonics: usize,
+        samples: Option<usize>,
+        probes: Vec<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        use whirl::analysis::harmonic_balance::{HarmonicSettings, harmonic_balance};
+        let ub = self.unbalances(&unbalance)?;
+        let sys = self.system()?;
+        run(py, move || harmonic_balance(&sys, &HarmonicSettings { samples, unbalance: ub, gravity, probes, ..HarmonicSettings::new(speed_rpm, harmonics) }))
+    }
+
     /// A journal bearing computed from its geometry (`name`, or `i-j`) at `speeds_rpm`:
     /// eccentricity, attitude, journal locus, Sommerfeld number, film, coefficients; or an
     /// annular seal's leakage, Reynolds number, friction factor, K, k, C, c, M and

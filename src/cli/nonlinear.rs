@@ -1,5 +1,5 @@
-//! `limit-cycle` and `simulate`: the friction interfaces' nonlinear laws, by their describing
-//! function and in the time domain.
+//! `friction`, `limit-cycle`, `harmonic-balance` and `simulate`: the friction interfaces'
+//! nonlinear laws, by their describing function, by harmonic balance and in the time domain.
 
 // `!(x > 0.0)` is how whirl refuses NaN along with the out-of-range values, on purpose
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -14,7 +14,7 @@ use whirl::output::{svg as plot, table as report};
 
 use super::args::{arg_err, initial_arg, pair, speed_arg, station_list, unbalances};
 use super::output::{emit, load, svg_out, title_or};
-use crate::{FrictionArgs, LimitCycleArgs, SimulateArgs};
+use crate::{FrictionArgs, HarmonicArgs, LimitCycleArgs, SimulateArgs};
 
 pub fn friction(a: FrictionArgs) -> Result<(), Error> {
     let FrictionArgs { model, name, speed, amplitudes, json, svg } = a;
@@ -66,6 +66,19 @@ pub fn limit_cycle(a: LimitCycleArgs) -> Result<(), Error> {
         result: &lc,
     };
     emit(json, &model, m.units, &out, || report::limit_cycle_table(&lc))
+}
+
+pub fn harmonic_balance(a: HarmonicArgs) -> Result<(), Error> {
+    let m = load(&a.model)?;
+    let set = whirl::analysis::harmonic_balance::HarmonicSettings {
+        samples: a.samples,
+        unbalance: unbalances(&a.unbalance, &m)?,
+        gravity: a.gravity,
+        probes: station_list("--probes", a.probes.as_deref(), &m)?,
+        ..whirl::analysis::harmonic_balance::HarmonicSettings::new(a.speed, a.harmonics)
+    };
+    let hb = whirl::analysis::harmonic_balance::harmonic_balance(&System::new(&m)?, &set)?;
+    emit(a.json, &a.model, m.units, &hb, || report::harmonic_balance_table(&hb, m.units))
 }
 
 pub fn simulate(a: SimulateArgs) -> Result<(), Error> {

@@ -13,6 +13,7 @@ pub mod disturbance;
 pub mod free_free;
 pub mod frf;
 pub mod friction;
+pub mod harmonic_balance;
 pub mod level1;
 pub mod limit_cycle;
 pub mod modes;

@@ -276,8 +276,19 @@ pub fn relative_tilt(sys: &System, rpm: f64, spin_ratio: f64, unbalance: &[Unbal
 pub fn forced(sys: &System, mats: &crate::assembly::Matrices, w: f64, unbalance: &[Unbalance]) -> crate::Result<(Vec<f64>, Vec<f64>)> {
     let n = sys.n;
     let a = Mat::<c64>::from_fn(n, n, |i, j| c64::new(mats.k[(i, j)] - w * w * mats.m[(i, j)], w * mats.c[(i, j)]));
-    // the load: Pᵀ f per unbalance, built from its real and imaginary parts
-    let (mut fr, mut fi) = (vec![0.0; n], vec![0.0; n]);
+    let (fr, fi) = unbalance_load(sys, w, unbalance);
+    let q = a.partial_piv_lu().solve(&Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fr[i], fi[i])));
+    if (0..n).any(|i| !(q[(i, 0)].re.is_finite() && q[(i, 0)].im.is_finite())) {
+        return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: None });
+    }
+    Ok((0..n).map(|i| (q[(i, 0)].re, q[(i, 0)].im)).unzip())
+}
+
+/// The reduced load `F = Pᵀ f` of the unbalances' forces turning at ω (rad/s), as its real and
+/// imaginary parts: `F_x = m e ω² e^{iψ}`, `F_y = −i F_x` at each unbalance's station
+/// (`f(t) = Re(F e^{iωt})`).
+pub fn unbalance_load(sys: &System, w: f64, unbalance: &[Unbalance]) -> (Vec<f64>, Vec<f64>) {
+    let (mut fr, mut fi) = (vec![0.0; sys.n], vec![0.0; sys.n]);
     for u in unbalance {
         let me = u.magnitude * w * w;
         let (s, c) = u.phase.sin_cos();
@@ -285,11 +296,7 @@ pub fn forced(sys: &System, mats: &crate::assembly::Matrices, w: f64, unbalance:
         sys.add_connection_force(&mut fr, u.station, 0, &[me * c, me * s, 0.0, 0.0]);
         sys.add_connection_force(&mut fi, u.station, 0, &[me * s, -me * c, 0.0, 0.0]);
     }
-    let q = a.partial_piv_lu().solve(&Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fr[i], fi[i])));
-    if (0..n).any(|i| !(q[(i, 0)].re.is_finite() && q[(i, 0)].im.is_finite())) {
-        return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: None });
-    }
-    Ok((0..n).map(|i| (q[(i, 0)].re, q[(i, 0)].im)).unzip())
+    (fr, fi)
 }
 
 /// The semi-major axis of a station's orbit `[x_re, x_im, y_re, y_im]`.

@@ -596,6 +596,45 @@ pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::uni
     o
 }
 
+/// The periodic steady state by harmonic balance
+/// ([`crate::analysis::harmonic_balance::HarmonicBalance`]), vibration in the model's units:
+/// per probe and harmonic the amplitude and phase of x and y, per joint its work on the rotor a
+/// revolution and its largest moment (force·length).
+pub fn harmonic_balance_table(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: UnitSystem) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "steady state at {:.1} rpm: {} harmonics, {} samples a revolution, {} Newton iterations, residual {:.1e}",
+        h.speed_rpm, h.harmonics, h.samples, h.iterations, h.residual
+    );
+    let (vu, vf) = u.vibration();
+    let _ = writeln!(o, "{:>8} {:>4} {:>14} {:>9} {:>14} {:>9}", "station", "k", format!("|x| ({vu})"), "x (deg)", format!("|y| ({vu})"), "y (deg)");
+    for p in &h.probes {
+        for (k, (x, y)) in p.x.iter().zip(&p.y).enumerate() {
+            let deg = |z: &[f64; 2]| z[1].atan2(z[0]).to_degrees();
+            let _ = writeln!(o, "{:>8} {:>4} {:>14.5e} {:>9.2} {:>14.5e} {:>9.2}", p.station, k, x[0].hypot(x[1]) / vf, deg(x), y[0].hypot(y[1]) / vf, deg(y));
+        }
+    }
+    // moments and energies in force·length, as the friction table
+    let ks = u.label(Quantity::MomentStiffness);
+    let mu = ks.trim_end_matches("/rad");
+    let m = |x: f64| u.from_si(Quantity::MomentStiffness, x);
+    for j in &h.joints {
+        let _ = writeln!(
+            o,
+            "joint '{}': work of its moment on the rotor {:.4e} {mu} a revolution ({}), largest moment {:.4e} {mu}",
+            j.name,
+            m(j.work_per_period),
+            if j.work_per_period > 0.0 { "feeds the motion" } else { "damps it" },
+            m(j.peak_moment)
+        );
+    }
+    for w in &h.warnings {
+        let _ = writeln!(o, "warning: {w}");
+    }
+    o
+}
+
 /// A fluid-film bearing versus speed ([`crate::analysis::bearing::BearingSweep`]), in the model's
 /// units.
 pub fn bearing_table(b: &crate::analysis::bearing::BearingSweep, u: UnitSystem) -> String {
