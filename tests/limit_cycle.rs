@@ -413,3 +413,35 @@ fn a_nearly_planar_mode_that_flips_its_whirl_is_kept_at_its_less_stable() {
         assert_eq!(a.eigenvalue, b.eigenvalue);
     }
 }
+
+/// A micro-slip fit's `tangential_ratio` (the contact's tangential over normal stiffness, default
+/// Mindlin's 4G*/E*) scales its stuck stiffness K₀ = π R³ k_t L in proportion, and moves its first
+/// slip to `(M_s/K₀) tanh(λL/2)/(λL/2)` with the shear lag λL ∝ √k_t (theory manual §4.8): the
+/// seed's loose fit at 6000 rpm with ratios 0.4 and 1.6.
+#[test]
+fn a_micro_slip_fits_tangential_ratio_scales_its_contact() {
+    let path = common::root().join("examples/jafri/single_disk_loose_microslip.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let summary = |ratio: f64| {
+        let t = text.replacen("model = \"micro-slip\"\n", &format!("model = \"micro-slip\"\ntangential_ratio = {ratio}\n"), 1);
+        let m = whirl::io::model_file::parse(&path, &t).unwrap();
+        let c = m.connections.iter().find(|c| c.name == "fit").unwrap();
+        c.law.slip_summary(6000.0 * std::f64::consts::PI / 30.0).unwrap()
+    };
+    let (a, b) = (summary(0.4), summary(1.6));
+    common::assert_rel(b.stuck_stiffness.unwrap() / a.stuck_stiffness.unwrap(), 4.0, 1e-12, "K₀ in proportion to k_t");
+    common::assert_rel(b.shear_lag.unwrap() / a.shear_lag.unwrap(), 2.0, 1e-12, "λL ∝ √k_t");
+    let first = |s: &whirl::model::law::SlipSummary| {
+        let h = s.shear_lag.unwrap() / 2.0;
+        s.slip_moment / s.stuck_stiffness.unwrap() * h.tanh() / h
+    };
+    for s in [&a, &b] {
+        // the slices' midpoints put the first slip within λL/n of the continuous end
+        common::assert_rel(s.first_slip, first(s), 2.0 * s.shear_lag.unwrap() / s.slices.unwrap() as f64, "first slip");
+    }
+    // and a ratio out of range, or on another law, is refused at its line
+    let bad = text.replacen("model = \"micro-slip\"\n", "model = \"micro-slip\"\ntangential_ratio = -1\n", 1);
+    let e = whirl::io::model_file::parse(&path, &bad).unwrap_err().to_string();
+    let line = bad.lines().position(|l| l.contains("tangential_ratio")).unwrap() + 1;
+    assert!(e.contains("above 0 and at most 10") && e.contains(&format!(":{line}:")), "{e}");
+}

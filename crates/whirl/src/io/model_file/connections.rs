@@ -203,6 +203,8 @@ pub(super) struct InterfaceIn {
     pub(super) friction: Option<S<f64>>,
     translational_stiffness: Option<S<f64>>,
     translational_damping: Option<S<f64>>,
+    /// a micro-slip contact's tangential over normal stiffness (default Mindlin's)
+    tangential_ratio: Option<S<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -547,6 +549,7 @@ impl Reader<'_> {
                 InterfaceKey::MomentDamping => r.moment_damping.as_ref().map(|v| v.span()),
                 InterfaceKey::HystereticDamping => r.hysteretic_damping.as_ref().map(|v| v.span()),
                 InterfaceKey::SlipMoment => r.friction_moment.as_ref().map(|v| v.span()),
+                InterfaceKey::TangentialRatio => r.tangential_ratio.as_ref().map(|v| v.span()),
             }
         };
         let from_fit = self.slip_from_fit(r, f, law.takes.contains(&InterfaceKey::SlipMoment), law.name)?;
@@ -574,6 +577,7 @@ impl Reader<'_> {
             moment_damping: opt(&r.moment_damping, "moment_damping", Q::MomentDamping)?,
             hysteretic_damping: opt(&r.hysteretic_damping, "hysteretic_damping", Q::MomentStiffness)?,
             slip_moment,
+            tangential_ratio: r.tangential_ratio.as_ref().map(|v| *v.get_ref()),
             translational_stiffness: fl.opt_nonneg(&r.translational_stiffness, "translational_stiffness", Q::Stiffness)?,
             translational_damping: fl.opt_nonneg(&r.translational_damping, "translational_damping", Q::Damping)?,
         };

@@ -74,12 +74,14 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// The contact of interface `interface` (0-based) of a fit over the length `length`.
-    pub fn from_fit(fit: &FitModel, interface: usize, length: f64) -> Contact {
+    /// The contact of interface `interface` (0-based) of a fit over the length `length`; its
+    /// tangential stiffness the normal one times `ratio` when given, else Mindlin's
+    /// ([`FitModel::tangential_contact_stiffness`]).
+    pub fn from_fit(fit: &FitModel, interface: usize, length: f64, ratio: Option<f64>) -> Contact {
         Contact {
             radius: fit.radius(interface),
             length,
-            tangential_stiffness: fit.tangential_contact_stiffness(interface),
+            tangential_stiffness: ratio.map_or_else(|| fit.tangential_contact_stiffness(interface), |r| r * fit.contact_stiffness(interface)),
             bending_stiffness: fit.bending_stiffness_inside(interface),
         }
     }
@@ -179,15 +181,25 @@ pub const LAW: InterfaceLaw = InterfaceLaw {
     name: "micro-slip",
     // (the slip moment is required too, from a fit only: the check below says so)
     requires: &[],
-    takes: &[InterfaceKey::SlipMoment],
+    takes: &[InterfaceKey::SlipMoment, InterfaceKey::TangentialRatio],
     build: |p: &InterfaceParams| -> Result<std::sync::Arc<dyn ConnectionLaw>, LawInputError> {
+        if let Some(r) = p.tangential_ratio
+            && !(r > 0.0 && r <= 10.0)
+        {
+            return Err(LawInputError {
+                key: Some(InterfaceKey::TangentialRatio),
+                message: format!(
+                    "tangential_ratio = {r}: the contact's tangential over normal stiffness, above 0 and at most 10 (Mindlin's 4G*/E* is 0.8–0.9 for metals)"
+                ),
+            });
+        }
         let Some(SlipMoment::Fit { fit, interface, length, .. }) = &p.slip_moment else {
             return Err(LawInputError {
                 key: Some(InterfaceKey::SlipMoment),
                 message: "a micro-slip interface takes its contact from an interference fit: fit = \"FILE\" (its rings give the contact stiffness and the shaft's bending), not a friction_moment".into(),
             });
         };
-        let contact = Contact::from_fit(fit, *interface, *length);
+        let contact = Contact::from_fit(fit, *interface, *length, p.tangential_ratio);
         if !(contact.stuck_stiffness() > 0.0 && contact.bending_stiffness > 0.0) {
             return Err(LawInputError { key: Some(InterfaceKey::SlipMoment), message: "the fit's rings give no contact stiffness at this interface".into() });
         }

@@ -62,11 +62,15 @@ pub enum InterfaceKey {
     HystereticDamping,
     /// the slip moment: `friction_moment` (N·m) or `fit = "FILE"` (from the fit at speed)
     SlipMoment,
+    /// `tangential_ratio`: a fit contact's tangential over normal stiffness (micro-slip; default
+    /// Mindlin's `4G*/E*`)
+    TangentialRatio,
 }
 
 impl InterfaceKey {
     /// Every key, in the order of the messages.
-    pub const ALL: [InterfaceKey; 4] = [InterfaceKey::MomentStiffness, InterfaceKey::MomentDamping, InterfaceKey::HystereticDamping, InterfaceKey::SlipMoment];
+    pub const ALL: [InterfaceKey; 5] =
+        [InterfaceKey::MomentStiffness, InterfaceKey::MomentDamping, InterfaceKey::HystereticDamping, InterfaceKey::SlipMoment, InterfaceKey::TangentialRatio];
 
     /// The key as written in the model file.
     pub fn name(self) -> &'static str {
@@ -75,6 +79,7 @@ impl InterfaceKey {
             InterfaceKey::MomentDamping => "moment_damping",
             InterfaceKey::HystereticDamping => "hysteretic_damping",
             InterfaceKey::SlipMoment => "friction_moment",
+            InterfaceKey::TangentialRatio => "tangential_ratio",
         }
     }
 }
@@ -91,6 +96,8 @@ pub struct InterfaceParams {
     pub hysteretic_damping: Option<f64>,
     /// `friction_moment` as a constant, or the slip moment of `fit = "FILE"`
     pub slip_moment: Option<SlipMoment>,
+    /// `tangential_ratio`
+    pub tangential_ratio: Option<f64>,
     /// `translational_stiffness`
     pub translational_stiffness: f64,
     /// `translational_damping`
