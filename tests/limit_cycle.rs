@@ -444,4 +444,7 @@ fn a_micro_slip_fits_tangential_ratio_scales_its_contact() {
     let e = whirl::io::model_file::parse(&path, &bad).unwrap_err().to_string();
     let line = bad.lines().position(|l| l.contains("tangential_ratio")).unwrap() + 1;
     assert!(e.contains("above 0 and at most 10") && e.contains(&format!(":{line}:")), "{e}");
+    let other = std::fs::read_to_string(common::root().join("examples/friction/gravity_slipping_fit.toml")).unwrap() + "tangential_ratio = 0.5\n";
+    let e = whirl::io::model_file::parse(&path, &other).unwrap_err().to_string();
+    assert!(e.contains("tangential_ratio does not belong to model = \"stick-slip\""), "{e}");
 }

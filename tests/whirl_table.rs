@@ -99,3 +99,20 @@ fn simulate_refuses_a_whirl_table() {
     let err = err.to_string();
     assert!(err.contains("bearing 'pads'") && err.contains("whirl_cpm"), "{err}");
 }
+
+#[test]
+fn a_whirl_outside_the_table_is_reported() {
+    // the same bearing tabulated from 5000 cpm up: the mode near 2100 cpm reads it extended
+    let text = bearing(None).replace("whirl_cpm = [0e0, 3e3, 2e4]", "whirl_cpm = [5e3, 1e4, 2e4]");
+    assert!(text.contains("5e3"), "test setup: {text}");
+    let m = jeffcott::jeffcott(jeffcott::ID, 0.0, &text);
+    let r = modes_at(&m, 0.0);
+    assert!(
+        r.warnings.iter().any(|w| w.contains("bearing 'pads': kxx extended along its end slope outside its whirl frequencies 5000..20000 cpm")),
+        "{:?}",
+        r.warnings
+    );
+    // inside the table, nothing is said
+    let inside = modes_at(&jeffcott::jeffcott(jeffcott::ID, 0.0, &bearing(None)), 0.0);
+    assert!(!inside.warnings.iter().any(|w| w.contains("whirl frequencies")), "{:?}", inside.warnings);
+}

@@ -232,7 +232,19 @@ fn follow_lines(prev: &[Critical], all: &[Critical], n_modes: usize, window: f64
 
 /// A bearing's kxx and kyy over its table speeds (0 and 20 000 rpm for constants).
 fn bearing_curve(c: &crate::model::Connection) -> BearingCurve {
-    let mut speeds: Vec<f64> = c.law.tables().iter().filter_map(|(_, t)| t.speeds().map(<[f64]>::to_vec)).flatten().collect();
+    // a table's speeds, and a whirl table's frequencies (the synchronous curve runs along them)
+    let mut speeds: Vec<f64> = c
+        .law
+        .tables()
+        .iter()
+        .flat_map(|(_, t)| {
+            let mut at = t.speeds().map(<[f64]>::to_vec).unwrap_or_default();
+            if let crate::model::SpeedTable::Whirl { frequencies_cpm, .. } = t {
+                at.extend(frequencies_cpm);
+            }
+            at
+        })
+        .collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     if speeds.len() < 2 {

@@ -358,6 +358,9 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
             ));
         }
     }
+    for k in 0..=h {
+        model.note_whirl(k as f64 * set.rpm, &mut warnings);
+    }
     let delta = unpack(&z, m, h);
     let (forces, per_joint) = aft.forces(&delta);
     for (j, _) in joints.iter().zip(&per_joint).filter(|(_, p)| !p.closed) {
@@ -562,7 +565,8 @@ impl Aft<'_> {
             for _ in 0..MAX_PERIODS {
                 let start = state.clone();
                 for (s, &t) in times.iter().enumerate() {
-                    let ctx = TimeContext { rpm: self.rpm, spin: j.ratio * w, angle: j.ratio * w * t, time: t };
+                    // (time 0: the fit at the start, as in every analysis but a run in time)
+                    let ctx = TimeContext { rpm: self.rpm, spin: j.ratio * w, angle: j.ratio * w * t, time: 0.0 };
                     let d: [f64; 4] = std::array::from_fn(|a| motion[s].0[4 * jj + a]);
                     let v: [f64; 4] = std::array::from_fn(|a| motion[s].1[4 * jj + a]);
                     let ft = law.force(&ctx, &d, &v, &state, &mut next);

@@ -477,23 +477,14 @@ fn taken(out: &[Mode], c: &Mode) -> bool {
 /// One mode's whirl iteration (theory manual §5.3) with a full solve of the pencil at its whirl
 /// each pass, the mode found again by MAC among the roots no other start has converged to; a
 /// nearly planar mode whose whirl flips from pass to pass keeps the less stable of its cycle.
-/// The roots of the first pass's solve go to `first_roots`.
-fn whirl_iteration_solved(
-    sys: &System,
-    rpm: f64,
-    opt: ModalOptions,
-    start: &Mode,
-    out: &[Mode],
-    warnings: &mut Vec<String>,
-    first_roots: &mut Option<Vec<[f64; 2]>>,
-) -> crate::Result<Mode> {
+fn whirl_iteration_solved(sys: &System, rpm: f64, opt: ModalOptions, start: &Mode, out: &[Mode], warnings: &mut Vec<String>) -> crate::Result<Mode> {
     let mut cur = start.clone();
     let mut converged = false;
     // the signed whirl two passes back, to see the iteration cycle
     let mut before: Option<f64> = None;
     for _ in 0..40 {
         let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
-        let (ms, rr, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
+        let (ms, _, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
         // a mode another start has already converged to is not this one's
         let free: Vec<&Mode> = ms.iter().filter(|c| !taken(out, c)).collect();
         let pool: Vec<&Mode> = if free.is_empty() { ms.iter().collect() } else { free };
@@ -507,7 +498,6 @@ fn whirl_iteration_solved(
             if next.damping_ratio < cur.damping_ratio {
                 cur = next.clone();
             }
-            first_roots.get_or_insert(rr);
             warnings.push(format!(
                 "the mode near {:.1} cpm is nearly planar (whirl ratio {:.3}) and flips its whirl direction under its own whirl-dependent terms: the less stable of the two is kept",
                 cur.frequency_cpm, cur.whirl_ratio
@@ -517,7 +507,6 @@ fn whirl_iteration_solved(
         }
         before = Some(signed_whirl(&cur));
         cur = next.clone();
-        first_roots.get_or_insert(rr);
         if done {
             converged = true;
             break;
@@ -631,9 +620,11 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
             solver::solve(&sys.at(rpm, opt.assembly), true).map_err(|e| e.at_speed(rpm))?
         }
     };
-    let (indexed, mut roots, rigid) = indexed_modes_of(sys, &sol, rpm)?;
+    let (indexed, roots, rigid) = indexed_modes_of(sys, &sol, rpm)?;
     let (mut modes, mut index): (Vec<Mode>, Vec<usize>) = indexed.into_iter().unzip();
-    if sys.whirl_dependent() && !opt.assembly.undamped {
+    // the undamped problem drops the hysteretic terms, not a whirl table's stiffness and mass
+    let stiffness_over_whirl = || sys.model().connections.iter().any(|c| c.law.tables().iter().any(|(name, t)| t.whirl_dependent() && !name.starts_with('c')));
+    if sys.whirl_dependent() && (!opt.assembly.undamped || stiffness_over_whirl()) {
         let n = opt.lowest.unwrap_or(12).min(modes.len());
         let starts: Vec<(Mode, Vec<faer::c64>)> = modes.iter().zip(&index).take(n).map(|(m, &i)| (m.clone(), sol.pairs[i].vector())).collect();
         index.clear();
@@ -642,18 +633,20 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
             .then(|| solver::band::Band::new(sys.sparse_at(rpm, opt.assembly).k.pattern()))
             .filter(solver::follow::pays);
         let mut out: Vec<Mode> = Vec::with_capacity(n);
-        let mut first_roots = None;
         for (start, q) in &starts {
             let followed = band.as_ref().and_then(|b| whirl_iteration_followed(sys, rpm, opt, b, start, q, sol.scale, &out));
             let cur = match followed {
                 Some(m) => m,
-                None => whirl_iteration_solved(sys, rpm, opt, start, &out, &mut warnings, &mut first_roots)?,
+                None => whirl_iteration_solved(sys, rpm, opt, start, &out, &mut warnings)?,
             };
             out.push(cur);
         }
         out.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
+        for m in &out {
+            sys.model().note_whirl(m.frequency_cpm, &mut warnings);
+        }
+        // the overdamped roots stay the base pencil's, whichever way the modes were iterated
         modes = out;
-        roots = first_roots.unwrap_or(roots);
     }
     if let Some(k) = opt.lowest {
         if modes.len() < k && sol.pairs.len() >= sol.state_size / 2 {
@@ -859,6 +852,17 @@ mod tests {
             let mut opt = ModalOptions::default();
             opt.assembly.amplitude = amplitude;
             for rpm in [3000.0, 5800.0] {
+                // the following is what is tested: most of the lowest modes follow
+                let sol = solver::solve(&sys.at(rpm, opt.assembly), true).unwrap();
+                let (indexed, _, _) = indexed_modes_of(&sys, &sol, rpm).unwrap();
+                let band = solver::band::Band::new(sys.sparse_at(rpm, opt.assembly).k.pattern());
+                assert!(solver::follow::pays(&band));
+                let followed = indexed
+                    .iter()
+                    .take(12)
+                    .filter(|(md, i)| whirl_iteration_followed(&sys, rpm, opt, &band, md, &sol.pairs[*i].vector(), sol.scale, &[]).is_some())
+                    .count();
+                assert!(followed >= 6, "{rpm} rpm: only {followed} of the 12 lowest modes followed");
                 let (a, _, _) = analyze_keeping(&sys, rpm, opt, false, true).unwrap();
                 let (b, _, _) = analyze_keeping(&sys, rpm, opt, false, false).unwrap();
                 assert_eq!(a.modes.len(), b.modes.len());

@@ -169,6 +169,9 @@ pub fn response_at_ratio(
     let (lo, hi) = crate::analysis::modes::check_speed_grid(speeds)?;
     let mut warnings = model.check_range(lo, hi)?;
     let ratio = excitation * spin_ratio;
+    for &rpm in speeds {
+        model.note_whirl(ratio * rpm, &mut warnings);
+    }
     let one = |rpm: f64| -> crate::Result<Vec<[f64; 4]>> {
         let w = ratio * rpm_to_rad(rpm);
         let mats = sys.at_whirl(rpm, Default::default(), w);

@@ -226,6 +226,26 @@ impl Model {
         Ok(warnings)
     }
 
+    /// The notes of the whirl tables (`whirl_cpm`) read at the whirl frequency `whirl_cpm` (cpm,
+    /// its sign ignored) outside their whirl frequencies: held or extended as their connection's
+    /// policy says (a whirl table always has one, the reader checks), added to `notes` once.
+    pub fn note_whirl(&self, whirl_cpm: f64, notes: &mut Vec<String>) {
+        let w = whirl_cpm.abs();
+        for c in &self.connections {
+            for (coef, t) in c.law.tables() {
+                let Some((lo, hi)) = t.whirl_range() else { continue };
+                if (lo..=hi).contains(&w) {
+                    continue;
+                }
+                let how = if c.extrapolation == Extrapolation::Linear { "extended along its end slope" } else { "held at its end value" };
+                let note = format!("{} '{}': {coef} {how} outside its whirl frequencies {lo}..{hi} cpm", c.kind.as_str(), c.name);
+                if !notes.contains(&note) {
+                    notes.push(note);
+                }
+            }
+        }
+    }
+
     /// Check a whole speed range (both ends and every table point inside it).
     pub fn check_range(&self, lo: f64, hi: f64) -> crate::Result<Vec<String>> {
         let mut w = self.check_speed(lo)?;

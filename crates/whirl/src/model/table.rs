@@ -93,10 +93,21 @@ impl SpeedTable {
         SpeedTable::Table { speeds_rpm, values, slopes, extend }
     }
 
-    /// A coefficient over whirl frequencies `frequencies_cpm` (strictly increasing), each column
-    /// its table versus speed.
-    pub fn whirl(frequencies_cpm: Vec<f64>, columns: Vec<SpeedTable>, interpolation: Interpolation, extend: bool) -> SpeedTable {
-        SpeedTable::Whirl { frequencies_cpm, columns, interpolation, extend }
+    /// A coefficient over whirl frequencies `frequencies_cpm` (strictly increasing, finite, at
+    /// least one), each column its table versus speed (one a frequency, all constants or all on
+    /// the same speeds).
+    pub fn whirl(frequencies_cpm: Vec<f64>, columns: Vec<SpeedTable>, interpolation: Interpolation, extend: bool) -> crate::Result<SpeedTable> {
+        let bad = |why: &str| Err(crate::Error::invalid("whirl table", format!("{} frequencies, {} columns", frequencies_cpm.len(), columns.len()), why));
+        if frequencies_cpm.is_empty() || columns.len() != frequencies_cpm.len() {
+            return bad("at least one whirl frequency and one column of values a frequency");
+        }
+        if !frequencies_cpm.iter().all(|f| f.is_finite()) || frequencies_cpm.windows(2).any(|w| !(w[1] > w[0])) {
+            return bad("finite, strictly increasing whirl frequencies");
+        }
+        if columns.iter().any(|c| c.whirl_dependent() || c.speeds() != columns[0].speeds()) {
+            return bad("columns versus speed on the same speeds (or all constants)");
+        }
+        Ok(SpeedTable::Whirl { frequencies_cpm, columns, interpolation, extend })
     }
 
     /// Value at `rpm` and whirl frequency `whirl_cpm` (only a [`SpeedTable::Whirl`] depends on
@@ -108,6 +119,14 @@ impl SpeedTable {
                 SpeedTable::table(frequencies_cpm.clone(), values, *interpolation, *extend).at(whirl_cpm)
             }
             _ => self.at(rpm),
+        }
+    }
+
+    /// The whirl frequencies of a whirl table, cpm (`None` for any other).
+    pub fn whirl_range(&self) -> Option<(f64, f64)> {
+        match self {
+            SpeedTable::Whirl { frequencies_cpm: f, .. } => Some((f[0], f[f.len() - 1])),
+            _ => None,
         }
     }
 
@@ -277,7 +296,7 @@ mod tests {
         let (speeds, freqs) = (vec![0.0, 1000.0, 3000.0], vec![500.0, 2000.0, 6000.0, 9000.0]);
         let columns =
             freqs.iter().map(|&w| SpeedTable::table(speeds.clone(), speeds.iter().map(|&s| f(s, w)).collect(), Interpolation::Linear, true)).collect();
-        let t = SpeedTable::whirl(freqs.clone(), columns, Interpolation::Linear, true);
+        let t = SpeedTable::whirl(freqs.clone(), columns, Interpolation::Linear, true).unwrap();
         for (rpm, cpm) in [(200.0, 800.0), (2500.0, 7000.0), (3500.0, 100.0), (1000.0, 9500.0)] {
             assert!((t.at_whirl(rpm, cpm) - f(rpm, cpm)).abs() < 1e-12 * f(rpm, cpm), "{rpm} {cpm}");
         }
@@ -285,5 +304,11 @@ mod tests {
         assert!(t.whirl_dependent() && !SpeedTable::Constant(1.0).whirl_dependent());
         assert_eq!(t.range(), Some((0.0, 3000.0)));
         assert!((t.scaled(2.0).at_whirl(200.0, 800.0) - 2.0 * f(200.0, 800.0)).abs() < 1e-12);
+        assert_eq!(t.whirl_range(), Some((500.0, 9000.0)));
+        // what the constructor refuses
+        assert!(SpeedTable::whirl(vec![], vec![], Interpolation::Linear, true).is_err());
+        assert!(SpeedTable::whirl(vec![1.0, 1.0], vec![SpeedTable::Constant(1.0); 2], Interpolation::Linear, true).is_err());
+        let mixed = vec![SpeedTable::Constant(1.0), SpeedTable::table(vec![0.0, 1.0], vec![1.0, 2.0], Interpolation::Linear, false)];
+        assert!(SpeedTable::whirl(vec![1.0, 2.0], mixed, Interpolation::Linear, true).is_err());
     }
 }

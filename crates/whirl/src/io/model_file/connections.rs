@@ -297,7 +297,7 @@ impl Reader<'_> {
                     return self.err(c.span(), format!("{name} has {} values but whirl_cpm has {}; give one value per whirl frequency", vals.len(), wf.len()));
                 }
                 let columns = checked(vals)?.into_iter().map(SpeedTable::Constant).collect();
-                Ok(SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend))
+                SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend).or_else(|e| self.err(c.span(), format!("{name}: {e}")))
             }
             (Coef::Array(_), Some(sp), Some(wf)) => self.err(
                 c.span(),
@@ -322,7 +322,7 @@ impl Reader<'_> {
                 }
                 let rows = rows.iter().map(|r| checked(r)).collect::<Result<Vec<_>, _>>()?;
                 let columns = (0..wf.len()).map(|k| versus_speed(rows.iter().map(|r| r[k]).collect())).collect();
-                Ok(SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend))
+                SpeedTable::whirl(wf.clone(), columns, axes.interpolation, axes.extend).or_else(|e| self.err(c.span(), format!("{name}: {e}")))
             }
             (Coef::Grid(_), _, _) => self
                 .err(c.span(), format!("{name} has rows (one per speed, one value per whirl frequency): the connection needs both speeds_rpm and whirl_cpm")),
