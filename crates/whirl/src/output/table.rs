@@ -188,8 +188,21 @@ pub fn geometry_table(m: &Model) -> String {
     let lu = m.units.to_si(Quantity::Length);
     let ll = m.units.label(Quantity::Length);
     let _ = writeln!(o, "{}  (units: {:?})", m.title, m.units);
-    for sh in &m.shafts {
+    for (k, sh) in m.shafts.iter().enumerate() {
         let _ = writeln!(o, "shaft '{}': stations {}..{}, spin ratio {}, {:?}", sh.name, sh.stations.0, sh.stations.1, sh.spin_ratio, sh.theory);
+        // the elements' own options, where any differs from the shaft's
+        let els: Vec<&crate::model::Element> = m.elements.iter().filter(|e| e.shaft == k).collect();
+        let count = |f: &dyn Fn(&crate::model::Element) -> bool| els.iter().filter(|e| f(e)).count();
+        let notes = [
+            (count(&|e| e.effects.theory != sh.theory), "with their own beam theory"),
+            (count(&|e| !e.effects.rotary_inertia), "without rotary inertia"),
+            (count(&|e| !e.effects.gyroscopic), "without gyroscopic moments"),
+            (count(&|e| e.effects.axial_force != 0.0), "under an axial force"),
+            (count(&|e| e.rayleigh != crate::model::Rayleigh::default()), "with their own Rayleigh damping"),
+        ];
+        for (n, what) in notes.into_iter().filter(|(n, _)| *n > 0) {
+            let _ = writeln!(o, "  {n} of its {} finite elements {what}", els.len());
+        }
     }
     let _ = writeln!(o, "{:>8} {:>12} {:>8}", "station", format!("z ({ll})"), "shaft");
     for s in 1..=m.n_stations() {

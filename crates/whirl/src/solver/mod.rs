@@ -86,7 +86,8 @@ pub fn check_dense(n: usize) -> crate::Result<()> {
             problem: format!(
                 "it has {n} degrees of freedom after ties; every eigenvalue (the dense solver, used by this analysis) is available up to \
                  {max} (its state matrix alone would need {:.1} GB); the lowest modes of any size come from the sparse solver \
-                 (`whirl campbell`, `whirl modes --count`)",
+                 (`whirl campbell`, `whirl modes --count`), except for a model with whirl-dependent terms (a loss factor, a hysteretic \
+                 interface, a whirl table), whose modes are iterated with dense solves",
                 (2.0 * n as f64).powi(2) * 8.0 * 6.0 / 1e9
             ),
         });
