@@ -364,6 +364,9 @@ struct HarmonicArgs {
     probes: Option<String>,
     #[arg(long)]
     json: bool,
+    /// write the steady state over one revolution (traces, orbits, the joints' tilt) to this SVG
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Args)]

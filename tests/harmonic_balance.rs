@@ -157,6 +157,13 @@ fn the_command_line_gives_the_steady_state_and_refuses_what_has_none() {
         let o = whirl(&a);
         assert!(!o.status.success() && stderr(&o).contains(needle), "{a:?}: {}", stderr(&o));
     }
+    // and draws itself: the revolution's traces and orbits
+    let dir = Scratch::new("harmonic-balance-svg");
+    let svg = dir.join("steady.svg");
+    let o = whirl(&["harmonic-balance", "examples/friction/gravity_slipping_fit.toml", "--speed", "1000", "--gravity", "--svg", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("shaft angle (deg)") && text.contains("about its static value"), "the plot");
     let linear = whirl(&["harmonic-balance", "examples/friswell_5_9_1.toml", "--speed", "1000"]);
     assert!(!linear.status.success() && stderr(&linear).contains("whirl response"), "{}", stderr(&linear));
 }

@@ -78,7 +78,8 @@ pub fn harmonic_balance(a: HarmonicArgs) -> Result<(), Error> {
         ..whirl::analysis::harmonic_balance::HarmonicSettings::new(a.speed, a.harmonics)
     };
     let hb = whirl::analysis::harmonic_balance::harmonic_balance(&System::new(&m)?, &set)?;
-    emit(a.json, &a.model, m.units, &hb, || report::harmonic_balance_table(&hb, m.units))
+    emit(a.json, &a.model, m.units, &hb, || report::harmonic_balance_table(&hb, m.units))?;
+    svg_out(&a.svg, || plot::harmonic_balance_svg(&hb, m.units, title_or(&m, "harmonic balance")))
 }
 
 pub fn simulate(a: SimulateArgs) -> Result<(), Error> {

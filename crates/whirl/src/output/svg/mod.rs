@@ -31,7 +31,7 @@ pub use model::geometry_svg;
 pub use response::{bode_svg, deflected_shape_svg, polar_svg, response_orbits_svg};
 pub use study::study_svg;
 pub use test_data::{frf_svg, modal_damping_svg, runup_svg};
-pub use time::{simulation_svg, spectrum_svg, waterfall_svg};
+pub use time::{harmonic_balance_svg, simulation_svg, spectrum_svg, waterfall_svg};
 
 const FWD: &str = "#1f5fb4";
 const BWD: &str = "#c62828";

@@ -1,5 +1,5 @@
 //! The plots of a time simulation: traces and orbits, spectra and the waterfall of a run-up or
-//! coast-down.
+//! coast-down; and the periodic steady state of a harmonic balance over one revolution.
 
 use super::{Chart, FWD, PALETTE, grid, orbit_chart};
 
@@ -10,10 +10,15 @@ fn speed_text(s: &crate::analysis::simulate::Simulation) -> String {
 
 /// Time traces of several signals on one chart.
 fn trace_chart(title: &str, yl: &str, time: &[f64], traces: &[(String, Vec<f64>)]) -> Chart {
-    let t1 = time.last().copied().unwrap_or(1.0).max(1e-12);
+    traces_against(title, "time (s)", yl, time, traces)
+}
+
+/// Traces of several signals against the abscissa `at` (labelled `xl`) on one chart.
+fn traces_against(title: &str, xl: &str, yl: &str, at: &[f64], traces: &[(String, Vec<f64>)]) -> Chart {
+    let (time, t1) = (at, at.last().copied().unwrap_or(1.0).max(1e-12));
     let amax = traces.iter().flat_map(|(_, v)| v.iter().map(|x| x.abs())).fold(0.0f64, f64::max) * 1.1;
     let amax = if amax > 1e-290 { amax } else { 1.0 };
-    let mut c = Chart::new(title, "time (s)", yl, (0.0, t1), (-amax, amax), false);
+    let mut c = Chart::new(title, xl, yl, (0.0, t1), (-amax, amax), false);
     for (k, (name, v)) in traces.iter().enumerate() {
         let col = PALETTE[k % PALETTE.len()];
         let pts: Vec<(f64, f64)> = time.iter().zip(v).map(|(t, x)| (*t, *x)).collect();
@@ -167,4 +172,69 @@ pub(super) fn waterfall_chart(lines: &[crate::analysis::spectrum::WaterfallLine]
         }
     }
     c
+}
+
+/// The periodic steady state of a harmonic balance over one revolution, rebuilt from its
+/// harmonics: each probe's x and y against the shaft angle, and the orbits of the probes and of
+/// each joint's relative tilt about their static positions (harmonics 1 and up; the static
+/// part, gravity's sag turned by the joints, is printed on the chart).
+pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: crate::units::UnitSystem, title: &str) -> String {
+    let (vu, vf) = u.vibration();
+    let n = 256;
+    // the revolution as shaft angle in degrees (the traces' abscissa)
+    let angle: Vec<f64> = (0..=n).map(|j| 360.0 * j as f64 / n as f64).collect();
+    // x(φ) = Re Σ X_k e^{ikφ} from harmonic `from` up
+    let from_harmonic = |z: &[[f64; 2]], from: usize| -> Vec<f64> {
+        angle
+            .iter()
+            .map(|deg| {
+                let phi = deg.to_radians();
+                z.iter().enumerate().skip(from).map(|(k, c)| c[0] * (k as f64 * phi).cos() - c[1] * (k as f64 * phi).sin()).sum::<f64>()
+            })
+            .collect()
+    };
+    let series = |z: &[[f64; 2]]| from_harmonic(z, 0);
+    let dynamic = |z: &[[f64; 2]]| from_harmonic(z, 1);
+    let mut charts = Vec::new();
+    if !h.probes.is_empty() {
+        let traces: Vec<(String, Vec<f64>)> = h
+            .probes
+            .iter()
+            .flat_map(|p| {
+                [(format!("station {} x", p.station), series(&p.x)), (format!("station {} y", p.station), series(&p.y))]
+                    .map(|(name, v)| (name, v.iter().map(|x| x / vf).collect::<Vec<f64>>()))
+            })
+            .collect();
+        charts.push(traces_against(
+            &format!("{title}: steady state at {:.0} rpm, {} harmonics", h.speed_rpm, h.harmonics),
+            "shaft angle (deg)",
+            &format!("displacement ({vu})"),
+            &angle,
+            &traces,
+        ));
+        let orbits: Vec<(String, Vec<(f64, f64)>)> = h
+            .probes
+            .iter()
+            .map(|p| {
+                let (x, y) = (dynamic(&p.x), dynamic(&p.y));
+                (
+                    format!("station {} (static {:.3}, {:.3})", p.station, p.x[0][0] / vf, p.y[0][0] / vf),
+                    x.iter().zip(&y).map(|(a, b)| (a / vf, b / vf)).collect(),
+                )
+            })
+            .collect();
+        charts.push(orbit_chart("orbits about the static position, one revolution", &format!("x ({vu})"), &format!("y ({vu})"), &orbits));
+    }
+    let tilts: Vec<(String, Vec<(f64, f64)>)> = h
+        .joints
+        .iter()
+        .map(|j| {
+            let (tx, ty): (Vec<[f64; 2]>, Vec<[f64; 2]>) = j.relative.iter().map(|r| (r[2], r[3])).unzip();
+            (format!("{} (static {:.3e}, {:.3e} rad)", j.name, tx[0][0], ty[0][0]), dynamic(&tx).into_iter().zip(dynamic(&ty)).collect())
+        })
+        .collect();
+    if !tilts.is_empty() {
+        charts.push(orbit_chart("relative tilt across the joints about its static value", "θx (rad)", "θy (rad)", &tilts));
+    }
+    grid(charts, 2)
 }
