@@ -139,7 +139,6 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
     let h = set.harmonics;
     let n_samples = set.samples.unwrap_or_else(|| (32 * (2 * h + 1)).max(256));
     let omega = rpm_to_rad(set.rpm);
-    let period = 2.0 * std::f64::consts::PI / omega;
     let mut linear_model = model.clone();
     linear_model.connections.retain(|c| !c.law.amplitude_dependent());
     let sys = System::new(&linear_model)?;
@@ -222,7 +221,7 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
     let on_joints = |q: &[c64]| -> Vec<c64> { joints.iter().flat_map(|j| relative(q, j)).collect() };
     let u: Vec<Vec<c64>> = solved.iter().map(|(f, _)| on_joints(f)).collect();
     let g: Vec<Vec<Vec<c64>>> = solved.iter().map(|(_, cols)| cols.iter().map(|c| on_joints(c)).collect()).collect();
-    let aft = Aft { joints: &joints, h, n: n_samples, omega, rpm: set.rpm, period };
+    let aft = Aft::new(&joints, h, n_samples, omega, set.rpm);
     // unknowns: Δ_0 (m reals), then Re and Im of Δ_k, k = 1 … H
     let residual_and_tangents = |z: &[f64]| -> (Vec<f64>, Vec<JointPeriod>) {
         let delta = unpack(z, m, h);
@@ -246,9 +245,7 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
     // the Jacobian from the laws' tangents at the samples (each step's own, its slider state
     // held): ∂R_k/∂z = I + (B D_k⁻¹ Bᵀ) ∂G_k/∂z, ∂G_k/∂z the transform of
     // (∂g/∂Δ) ∂Δ/∂z + (∂g/∂Δ̇) ∂Δ̇/∂z
-    // e^{−ikΩt_s} and (sin, cos)(lΩt_s) at the samples, k, l = 0 … H
-    let twiddle: Vec<Vec<c64>> =
-        (0..=h).map(|k| (0..n_samples).map(|s| c64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * s) as f64 / n_samples as f64)).collect()).collect();
+    let twiddle = &aft.twiddle;
     let tangent_jacobian = |periods: &[JointPeriod]| -> Mat<f64> {
         let nz = m * (2 * h + 1);
         let mut jac = Mat::<f64>::identity(nz, nz);
@@ -284,7 +281,7 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
                 d.iter_mut().for_each(|x| *x *= f);
             }
             for k in 0..=h {
-                let row0 = if k == 0 { 0 } else { m + 2 * m * (k - 1) };
+                let row0 = offset(k, m);
                 for a in 0..m {
                     let v: c64 = (0..4).map(|c| g[k][4 * jj + c][a] * dg[k][c]).sum();
                     jac[(row0 + a, p)] += v.re;
@@ -495,11 +492,17 @@ fn pack(delta: &[Vec<c64>], m: usize, h: usize) -> Vec<f64> {
     z
 }
 
+/// Where harmonic k's real parts start among the real unknowns ([`pack`]; its imaginary parts
+/// follow, k ≥ 1).
+fn offset(k: usize, m: usize) -> usize {
+    if k == 0 { 0 } else { m + 2 * m * (k - 1) }
+}
+
 /// The harmonics of the real unknowns `z` ([`pack`]).
 fn unpack(z: &[f64], m: usize, h: usize) -> Vec<Vec<c64>> {
     let mut out = vec![z[..m].iter().map(|&v| c64::new(v, 0.0)).collect::<Vec<_>>()];
     for k in 1..=h {
-        let base = m + 2 * m * (k - 1);
+        let base = offset(k, m);
         out.push((0..m).map(|a| c64::new(z[base + a], z[base + m + a])).collect());
     }
     out
@@ -528,9 +531,16 @@ struct Aft<'a> {
     omega: f64,
     rpm: f64,
     period: f64,
+    /// `e^{−ikΩt_s}` at the samples `t_s = sT/N`, k = 0 … H
+    twiddle: Vec<Vec<c64>>,
 }
 
-impl Aft<'_> {
+impl<'a> Aft<'a> {
+    fn new(joints: &'a [Joint<'a>], h: usize, n: usize, omega: f64, rpm: f64) -> Aft<'a> {
+        let twiddle = (0..=h).map(|k| (0..n).map(|s| c64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * s) as f64 / n as f64)).collect()).collect();
+        Aft { joints, h, n, omega, rpm, period: 2.0 * std::f64::consts::PI / omega, twiddle }
+    }
+
     /// The harmonics `G_k` of the joints' forces less their reference part, and per joint the
     /// work of its moment on the rotor per period, its largest moment and whether its states
     /// repeated within [`MAX_PERIODS`] periods.
@@ -539,10 +549,10 @@ impl Aft<'_> {
         let m = 4 * self.joints.len();
         let times: Vec<f64> = (0..n).map(|j| j as f64 * self.period / n as f64).collect();
         // the motion at each sample
-        let sample = |t: f64| -> (Vec<f64>, Vec<f64>) {
+        let sample = |s: usize| -> (Vec<f64>, Vec<f64>) {
             let (mut d, mut v) = (vec![0.0; m], vec![0.0; m]);
             for (k, dk) in delta.iter().enumerate().take(h + 1) {
-                let e = c64::from_polar(1.0, k as f64 * w * t);
+                let e = self.twiddle[k][s].conj();
                 for a in 0..m {
                     let z = dk[a] * e;
                     d[a] += z.re;
@@ -552,7 +562,7 @@ impl Aft<'_> {
             }
             (d, v)
         };
-        let motion: Vec<(Vec<f64>, Vec<f64>)> = times.iter().map(|&t| sample(t)).collect();
+        let motion: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(sample).collect();
         let mut g = vec![vec![0.0; m]; n];
         let mut per_joint = Vec::with_capacity(self.joints.len());
         for (jj, j) in self.joints.iter().enumerate() {
@@ -599,7 +609,7 @@ impl Aft<'_> {
         let harmonics = (0..=h)
             .map(|k| {
                 let f = if k == 0 { 1.0 / n as f64 } else { 2.0 / n as f64 };
-                (0..m).map(|a| (0..n).map(|s| g[s][a] * c64::from_polar(1.0, -(k as f64) * w * times[s])).sum::<c64>() * f).collect()
+                (0..m).map(|a| (0..n).map(|s| g[s][a] * self.twiddle[k][s]).sum::<c64>() * f).collect()
             })
             .collect();
         (harmonics, per_joint)

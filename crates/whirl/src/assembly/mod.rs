@@ -241,25 +241,19 @@ impl System {
             let bm = e.matrices();
             let (xp, yp) = planes(e.left, e.right);
             let stiffness = bm.stiffness();
-            let mut cr = scaled(&bm.k, sh.rotating_damping);
+            let cr = scaled(&bm.k, sh.rotating_damping);
             let (alpha, beta) = (e.rayleigh.alpha, e.rayleigh.beta);
-            let fixed: [[f64; 4]; 4] = std::array::from_fn(|a| std::array::from_fn(|b| alpha * bm.m[a][b] + beta * stiffness[a][b]));
-            for (a, row) in cr.iter_mut().enumerate() {
-                for (b, x) in row.iter_mut().enumerate() {
-                    *x += fixed[a][b];
-                }
-            }
+            let damping: [[f64; 4]; 4] = std::array::from_fn(|a| std::array::from_fn(|b| cr[a][b] + alpha * bm.m[a][b] + beta * stiffness[a][b]));
             for p in [&xp, &yp] {
                 scatter(&self.reduction.map, &mut self.m, p, p, &bm.m);
                 scatter(&self.reduction.map, &mut self.k0, p, p, &stiffness);
-                scatter(&self.reduction.map, &mut self.c0, p, p, &cr);
+                scatter(&self.reduction.map, &mut self.c0, p, p, &damping);
             }
             scatter(&self.reduction.map, &mut self.g, &xp, &yp, &scaled(&bm.g, sh.spin_ratio));
             scatter(&self.reduction.map, &mut self.g, &yp, &xp, &scaled(&bm.g, -sh.spin_ratio));
             if sh.rotating_damping > 0.0 {
-                let rotating = scaled(&bm.k, sh.rotating_damping);
-                scatter(&self.reduction.map, &mut self.kcirc, &xp, &yp, &scaled(&rotating, sh.spin_ratio));
-                scatter(&self.reduction.map, &mut self.kcirc, &yp, &xp, &scaled(&rotating, -sh.spin_ratio));
+                scatter(&self.reduction.map, &mut self.kcirc, &xp, &yp, &scaled(&cr, sh.spin_ratio));
+                scatter(&self.reduction.map, &mut self.kcirc, &yp, &xp, &scaled(&cr, -sh.spin_ratio));
             }
         }
     }
