@@ -289,3 +289,45 @@ fn steady_state_in_time(b: divan::Bencher, (path, station, rpm, duration): (&str
     };
     b.bench(|| whirl::analysis::simulate::simulate(&sys, &set).unwrap());
 }
+
+/// The self-excited friction whirl by harmonic balance (from the describing function's limit
+/// cycle, its search included) and by a run in time from a small forward whirl long enough to
+/// settle (the runs `tests/harmonic_balance.rs` compares with): the tilting disk of
+/// `examples/friction/elliptical_whirl.toml` at 20 000 rpm (an ellipse: a stick–slip joint, an
+/// anisotropic support; 7 harmonics; 0.5 s at T/400 fixed steps, settled to 1e-4 by 0.3 s), and
+/// the run-up rotor `examples/friction/runup_through_fit.toml` at 3000 rpm (a massive shaft on
+/// anisotropic bearings, a Coulomb joint; 15 harmonics; 60 s at 1e-4 with the step control).
+const WHIRLS: [(&str, f64, usize); 2] = [("examples/friction/elliptical_whirl.toml", 20000.0, 7), ("examples/friction/runup_through_fit.toml", 3000.0, 15)];
+
+#[divan::bench(args = WHIRLS, sample_count = 5)]
+fn steady_whirl_harmonic_balance(b: divan::Bencher, (path, rpm, harmonics): (&str, f64, usize)) {
+    let sys = system(path);
+    let set =
+        whirl::analysis::harmonic_balance::HarmonicSettings { self_excited: true, ..whirl::analysis::harmonic_balance::HarmonicSettings::new(rpm, harmonics) };
+    b.bench(|| whirl::analysis::harmonic_balance::harmonic_balance(&sys, &set).unwrap());
+}
+
+#[divan::bench(args = WHIRLS, sample_count = 3)]
+fn steady_whirl_in_time(b: divan::Bencher, (path, rpm, _): (&str, f64, usize)) {
+    let sys = system(path);
+    let set = if path.contains("elliptical") {
+        let (a, w) = (7.27e-4, 2.0 * std::f64::consts::PI * 118.36);
+        whirl::analysis::simulate::SimulationSettings {
+            initial: vec![
+                whirl::analysis::simulate::Initial { station: 2, dof: 2, value: a, velocity: false },
+                whirl::analysis::simulate::Initial { station: 2, dof: 3, value: a * w, velocity: true },
+            ],
+            tolerance: None,
+            ..whirl::analysis::simulate::SimulationSettings::new(rpm, 0.5, 1.0 / 118.49 / 400.0)
+        }
+    } else {
+        whirl::analysis::simulate::SimulationSettings {
+            initial: vec![
+                whirl::analysis::simulate::Initial { station: 2, dof: 1, value: 3e-4, velocity: false },
+                whirl::analysis::simulate::Initial { station: 2, dof: 0, value: 0.04, velocity: true },
+            ],
+            ..whirl::analysis::simulate::SimulationSettings::new(rpm, 60.0, 1e-4)
+        }
+    };
+    b.bench(|| whirl::analysis::simulate::simulate(&sys, &set).unwrap());
+}

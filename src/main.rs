@@ -56,8 +56,9 @@ enum Cmd {
     /// Limit cycle of an amplitude-dependent (friction) interface by its describing function:
     /// the steady whirl amplitude and frequency at one speed
     LimitCycle(LimitCycleArgs),
-    /// The periodic steady response to unbalance and gravity of a rotor with friction joints, by
-    /// harmonic balance: each station's harmonics of the speed, each joint's work on the rotor
+    /// The periodic steady state of a rotor with friction joints by harmonic balance: the
+    /// response to unbalance and gravity (harmonics of the speed), or with --self-excited the
+    /// friction whirl (harmonics of its frequency); each joint's work on the rotor
     HarmonicBalance(HarmonicArgs),
     /// A friction interface's describing function over relative tilt amplitudes: in-phase
     /// stiffness, dissipating moment and energy per cycle, and where it starts and ends slipping
@@ -347,10 +348,10 @@ struct HarmonicArgs {
     model: PathBuf,
     #[arg(long)]
     speed: f64,
-    /// the highest harmonic of the speed kept
+    /// the highest harmonic of the fundamental (the speed, or the self-excited whirl) kept
     #[arg(long, default_value_t = 9)]
     harmonics: usize,
-    /// time samples a revolution for the friction laws (default 32 (2H + 1), at least 256)
+    /// time samples a period for the friction laws (default 32 (2H + 1), at least 256)
     #[arg(long)]
     samples: Option<usize>,
     /// unbalance STATION:MAGNITUDE:PHASE (kg·m or oz·in as the model's units; degrees), repeatable
@@ -364,7 +365,11 @@ struct HarmonicArgs {
     probes: Option<String>,
     #[arg(long)]
     json: bool,
-    /// write the steady state over one revolution (traces, orbits, the joints' tilt) to this SVG
+    /// the self-excited whirl (its frequency found, started from the describing function's
+    /// limit cycle) instead of the response forced at the speed; no --unbalance
+    #[arg(long)]
+    self_excited: bool,
+    /// write the steady state over one period (traces, orbits, the joints' tilt) to this SVG
     #[arg(long)]
     svg: Option<PathBuf>,
 }

@@ -164,6 +164,185 @@ fn the_command_line_gives_the_steady_state_and_refuses_what_has_none() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.contains("shaft angle (deg)") && text.contains("about its static value"), "the plot");
+    // the self-excited whirl: its frequency and the describing function's start
+    let ex = "examples/friction/elliptical_whirl.toml";
+    let o = whirl(&["harmonic-balance", ex, "--speed", "20000", "--self-excited", "--harmonics", "7", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j = json(&o);
+    assert_eq!(j["self_excited"], true);
+    let (f, df) = (j["frequency_hz"].as_f64().unwrap(), j["describing_function"]["frequency_hz"].as_f64().unwrap());
+    assert!((f - df).abs() < 0.01 * df && f != df, "{f} Hz against the describing function's {df}");
+    assert!(j["joints"][0]["tilt_amplitude"].as_f64().unwrap() > 0.0 && j["joints"][0]["work_per_period"].as_f64().unwrap() > 0.0);
+    for (args, needle) in [
+        (vec!["--speed", "20000", "--self-excited", "--unbalance", "2:1e-4:0"], "quasi-periodic"),
+        (vec!["--speed", "3000", "--self-excited"], "no limit cycle"),
+    ] {
+        let mut a = vec!["harmonic-balance", ex];
+        a.extend(args);
+        let o = whirl(&a);
+        assert!(!o.status.success() && stderr(&o).contains(needle), "{a:?}: {}", stderr(&o));
+    }
     let linear = whirl(&["harmonic-balance", "examples/friswell_5_9_1.toml", "--speed", "1000"]);
     assert!(!linear.status.success() && stderr(&linear).contains("whirl response"), "{}", stderr(&linear));
+}
+
+// ---- the self-excited whirl ----
+//
+// The tilting disk of `tests/limit_cycle.rs` (a disk of transverse inertia I_t on a massless
+// clamped–clamped shaft, external moment damping c_e) with a friction joint to ground above its
+// critical speed. Isotropic, its steady whirl is a circle, which the describing function solves
+// exactly: Coulomb `a* = M_s/(c_e ω_n)` at ω_n; Jenkins the upper root of
+// `M_s √(1 − (a_s/a)²) = c_e Ω(a) a` at `Ω(a) = √((k_θ + k_j (a_s/a)²)/I_t)`. Made anisotropic
+// (a moment stiffness about x alone), the whirl is an ellipse with harmonics, which a long run
+// in time gives independently.
+// (A self-excited whirl is periodic in the fixed frame even on an anisotropic rotor: every
+// friction law is isotropic in its rotating frame, so the equations are autonomous there.)
+
+use common::jeffcott::{ID as IT, jeffcott, tilt_stiffness};
+
+fn tilting_disk(joint: &str, ce: f64) -> whirl::Model {
+    jeffcott(
+        IT,
+        0.0,
+        &format!(
+            "[[interface]]\nname = \"fit\"\nstations = [2, 0]\n{joint}\n[[connection]]\nname = \"external\"\nstations = [2, 0]\nc = {{ axax = {ce:e}, ayay = {ce:e}, xx = 50.0, yy = 50.0 }}\n"
+        ),
+    )
+}
+
+fn self_excited(model: &whirl::Model, rpm: f64, harmonics: usize) -> whirl::analysis::harmonic_balance::HarmonicBalance {
+    let sys = whirl::assembly::System::new(model).unwrap();
+    let hb = harmonic_balance(&sys, &HarmonicSettings { self_excited: true, ..HarmonicSettings::new(rpm, harmonics) }).unwrap();
+    assert!(hb.self_excited && hb.residual <= 1e-9 && hb.warnings.is_empty(), "{hb:?}");
+    hb
+}
+
+/// The tilt harmonics of the joint other than the first, relative to the first.
+fn other_harmonics(j: &whirl::analysis::harmonic_balance::HarmonicJoint) -> f64 {
+    let size = |k: usize| (2..4).map(|c| j.relative[k][c][0].hypot(j.relative[k][c][1])).fold(0.0f64, f64::max);
+    (0..j.relative.len()).filter(|&k| k != 1).map(size).fold(0.0f64, f64::max) / size(1)
+}
+
+#[test]
+fn the_self_excited_whirl_of_an_isotropic_rotor_is_the_describing_functions_circle() {
+    let wn = (tilt_stiffness() / IT).sqrt();
+    let rpm = whirl::units::rad_to_rpm(2.5 * wn);
+    // Coulomb: a* = M_s/(c_e ω_n) at ω_n
+    let (ms, ce) = (2.0, 3.0);
+    let hb = self_excited(&tilting_disk(&format!("model = \"coulomb\"\nfriction_moment = {ms}"), ce), rpm, 5);
+    let j = &hb.joints[0];
+    assert_rel(j.tilt_amplitude, ms / (ce * wn), 1e-6, "Coulomb circle radius");
+    assert_rel(hb.frequency_hz * 2.0 * PI, wn, 1e-6, "Coulomb whirl at ω_n");
+    assert!(other_harmonics(j) <= 1e-8, "a circle has one harmonic: {:.2e}", other_harmonics(j));
+    // the joint feeds the motion what the external damper takes: −(work) = c_e ω² a² 2π/ω
+    assert_rel(j.work_per_period, ce * wn * (j.tilt_amplitude * j.tilt_amplitude) * 2.0 * PI, 1e-6, "work of the joint a period");
+    // Jenkins: the stable root of the energy balance, stiffened by the spring's in-phase part
+    let (ms, kj, ce) = (2.0, 6.0e3, 3.0);
+    let kt = tilt_stiffness();
+    let a_s = ms / kj;
+    let balance = |a: f64| ms * (1.0 - (a_s / a).powi(2)).sqrt() - ce * ((kt + kj * (a_s / a).powi(2)) / IT).sqrt() * a;
+    // the limit cycle: the root where the balance turns negative above its peak
+    let (mut lo, mut hi) = (a_s * 1.5, a_s * 1e3);
+    assert!(balance(lo) > 0.0 && balance(hi) < 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if balance(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    let a = 0.5 * (lo + hi);
+    let w = ((kt + kj * (a_s / a).powi(2)) / IT).sqrt();
+    let model = tilting_disk(&format!("model = \"stick-slip\"\nfriction_moment = {ms}\nmoment_stiffness = {kj}"), ce);
+    let sys = whirl::assembly::System::new(&model).unwrap();
+    let at = |samples: Option<usize>| {
+        let hb =
+            harmonic_balance(&sys, &HarmonicSettings { self_excited: true, samples, ..HarmonicSettings::new(whirl::units::rad_to_rpm(3.0 * wn), 5) }).unwrap();
+        assert!(hb.residual <= 1e-9 && hb.warnings.is_empty() && other_harmonics(&hb.joints[0]) <= 1e-8, "{hb:?}");
+        (hb.joints[0].tilt_amplitude, hb.frequency_hz * 2.0 * PI, hb.describing_function.unwrap())
+    };
+    // the law steps along the sampled circle's chords, second order in the samples (measured
+    // 1.7e-4 of a at the default 352 a period, 4.2e-5 at 704, 1.0e-5 at 1408)
+    let (a0, w0, df) = at(None);
+    assert_rel(df.tilt_amplitude, a, 1e-6, "the describing function's start");
+    assert_rel(a0, a, 3e-4, "Jenkins circle radius at the default samples");
+    assert_rel(w0, w, 3e-5, "Jenkins whirl frequency at the default samples");
+    let (a1, w1, _) = at(Some(704));
+    let (a2, w2, _) = at(Some(1408));
+    let ratio = (a1 - a) / (a2 - a);
+    assert!((3.5..4.5).contains(&ratio), "second order in the samples: the error falls by {ratio:.2} when they double");
+    // Richardson's extrapolation of the two removes the step's error
+    assert_rel((4.0 * a2 - a1) / 3.0, a, 1e-7, "Jenkins circle radius, extrapolated");
+    assert_rel((4.0 * w2 - w1) / 3.0, w, 1e-8, "Jenkins whirl frequency, extrapolated");
+}
+
+/// Anisotropic (the shipped `examples/friction/elliptical_whirl.toml`: this Jenkins rotor with a
+/// support 10 % stiffer in tilt about x), the steady whirl at 20 000 rpm is an ellipse with odd
+/// harmonics: a long run in time settles on the same orbit at the same frequency, which the
+/// describing function's circle misses (by 9 %).
+#[test]
+fn the_self_excited_whirl_of_an_anisotropic_rotor_equals_a_long_run_in_time() {
+    let rpm = 20000.0;
+    let model = parse(&std::fs::read_to_string(root().join("examples/friction/elliptical_whirl.toml")).unwrap());
+    let hb = self_excited(&model, rpm, 7);
+    let j = &hb.joints[0];
+    let w = hb.frequency_hz * 2.0 * PI;
+    // the orbit over a period from its harmonics: the largest θx and θy
+    let series =
+        |c: usize, t: f64| -> f64 { j.relative.iter().enumerate().map(|(k, z)| z[c][0] * (k as f64 * w * t).cos() - z[c][1] * (k as f64 * w * t).sin()).sum() };
+    let peak = |c: usize| (0..2000).map(|i| series(c, i as f64 / 2000.0 * 2.0 * PI / w).abs()).fold(0.0f64, f64::max);
+    let (px, py) = (peak(2), peak(3));
+    println!("harmonic balance: {:.6} Hz, peaks {px:.6e} {py:.6e}, describing function {:?}", hb.frequency_hz, hb.describing_function);
+    assert!((px - py).abs() > 0.03 * px, "an ellipse: {px:.3e} vs {py:.3e}");
+    // in time from the describing function's circle
+    let df = hb.describing_function.unwrap();
+    let wd = df.frequency_hz * 2.0 * PI;
+    let initial = vec![
+        whirl::analysis::simulate::Initial { station: 2, dof: 2, value: df.tilt_amplitude, velocity: false },
+        whirl::analysis::simulate::Initial { station: 2, dof: 3, value: df.tilt_amplitude * wd, velocity: true },
+    ];
+    let set = whirl::analysis::simulate::SimulationSettings { initial, ..whirl::analysis::simulate::SimulationSettings::new(rpm, 3.0, 2.0 * PI / w / 400.0) };
+    let run = whirl::analysis::simulate::simulate(&whirl::assembly::System::new(&model).unwrap(), &set).unwrap();
+    let lc = run.limit_cycle.as_ref().unwrap_or_else(|| panic!("{:?}", run.notes));
+    let tilt = &run.interface_tilt[0].1;
+    let from = run.time.last().unwrap() - 20.0 * 2.0 * PI / w;
+    let last = |c: usize| run.time.iter().zip(tilt).filter(|(t, _)| **t > from).map(|(_, v)| v[c].abs()).fold(0.0f64, f64::max);
+    let (sx, sy) = (last(0), last(1));
+    println!(
+        "in time: {:.6} Hz, peaks {sx:.6e} {sy:.6e}, RMS radius {:.6e} (balance {:.6e})",
+        lc.frequency_hz, lc.interfaces[0].tilt_amplitude, j.tilt_amplitude
+    );
+    // measured at steps of T/400: 1.6e-5, 6e-5, 4e-5, 5e-5 (at T/100, 0.3 %: the run's own error)
+    assert_rel(lc.frequency_hz, hb.frequency_hz, 1e-4, "whirl frequency in time");
+    assert_rel(sx, px, 1e-3, "largest θx in time");
+    assert_rel(sy, py, 1e-3, "largest θy in time");
+    // the run's RMS radius is the balance's tilt amplitude (its harmonics above the first small)
+    assert_rel(lc.interfaces[0].tilt_amplitude, j.tilt_amplitude, 1e-3, "tilt amplitude in time");
+    // the describing function's circle is further off
+    assert!((df.tilt_amplitude - j.tilt_amplitude).abs() > 3.0 * (lc.interfaces[0].tilt_amplitude - j.tilt_amplitude).abs());
+}
+
+/// The shipped run-up rotor (`examples/friction/runup_through_fit.toml`: a massive shaft on
+/// anisotropic damped bearings, a disk whose tilt a Coulomb joint holds) at 3000 rpm, above its
+/// critical: its self-excited whirl by harmonic balance equals a minute in time from a small
+/// forward whirl (the run settles slowly: its RMS radius still moves by 1e-4 over the last
+/// five seconds), and converges in the harmonics kept (the Coulomb moment's corners).
+#[test]
+fn a_real_rotors_self_excited_whirl_equals_a_minute_in_time() {
+    let model = parse(&std::fs::read_to_string(root().join("examples/friction/runup_through_fit.toml")).unwrap());
+    let (h7, h15) = (self_excited(&model, 3000.0, 7), self_excited(&model, 3000.0, 15));
+    let set = whirl::analysis::simulate::SimulationSettings {
+        initial: vec![
+            whirl::analysis::simulate::Initial { station: 2, dof: 1, value: 3e-4, velocity: false },
+            whirl::analysis::simulate::Initial { station: 2, dof: 0, value: 0.04, velocity: true },
+        ],
+        ..whirl::analysis::simulate::SimulationSettings::new(3000.0, 60.0, 1e-4)
+    };
+    let run = whirl::analysis::simulate::simulate(&whirl::assembly::System::new(&model).unwrap(), &set).unwrap();
+    let lc = run.limit_cycle.as_ref().unwrap_or_else(|| panic!("{:?}", run.notes));
+    let (a7, a15, at) = (h7.joints[0].tilt_amplitude, h15.joints[0].tilt_amplitude, lc.interfaces[0].tilt_amplitude);
+    println!("H = 7: {a7:.6e} rad {:.6} Hz; H = 15: {a15:.6e} rad {:.6} Hz; in time {at:.6e} rad {:.6} Hz", h7.frequency_hz, h15.frequency_hz, lc.frequency_hz);
+    // measured: 4e-5 and 1.5e-5 with 15 harmonics; 7 harmonics are 2.7e-3 short
+    assert_rel(a15, at, 1e-3, "tilt amplitude, 15 harmonics, against the run");
+    assert_rel(h15.frequency_hz, lc.frequency_hz, 1e-4, "whirl frequency against the run");
+    assert!((a7 - a15).abs() > 3.0 * (a15 - at).abs(), "more harmonics come closer to the run");
+    // the joint feeds the whirl what the bearings take: its work a period as the run's
+    assert_rel(h15.joints[0].work_per_period, lc.interfaces[0].work_per_cycle, 1e-2, "the joint's work a period");
 }

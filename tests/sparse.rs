@@ -12,7 +12,7 @@ use whirl::solver;
 
 /// Every shipped model file (the fit and study files are other formats), with the amplitude its
 /// friction laws are linearized at (a Coulomb joint has no small-amplitude linearization).
-const EXAMPLES: [(&str, Option<f64>); 16] = [
+const EXAMPLES: [(&str, Option<f64>); 17] = [
     ("examples/friswell_5_9_1.toml", None),
     ("examples/friswell_5_9_2.toml", None),
     ("examples/friswell_5_9_5.toml", None),
@@ -25,6 +25,7 @@ const EXAMPLES: [(&str, Option<f64>); 16] = [
     ("examples/jafri/two_disk_same_fit.toml", None),
     ("examples/jafri/vance_ying.toml", None),
     ("examples/friction/coulomb_tilting_disk.toml", Some(1e-4)),
+    ("examples/friction/elliptical_whirl.toml", Some(1e-4)),
     ("examples/friction/gravity_slipping_fit.toml", Some(1e-4)),
     ("examples/friction/runup_through_fit.toml", Some(1e-4)),
     ("examples/friction/seed_single_disk_fit.toml", Some(1e-4)),

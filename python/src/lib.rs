@@ -310,8 +310,9 @@ impl PyModel {
 
     /// The periodic steady response of a model with friction joints to `unbalance`
     /// (`[(station, kg·m, deg)]`) and, with `gravity`, its weight, by harmonic balance with
-    /// `harmonics` harmonics of the speed (`samples` a revolution for the friction laws).
-    #[pyo3(signature = (speed_rpm, unbalance = vec![], gravity = false, harmonics = 9, samples = None, probes = vec![]))]
+    /// `harmonics` harmonics of the speed (`samples` a period for the friction laws); with
+    /// `self_excited`, the friction whirl at its own frequency instead (no unbalance).
+    #[pyo3(signature = (speed_rpm, unbalance = vec![], gravity = false, harmonics = 9, samples = None, probes = vec![], self_excited = false))]
     #[allow(clippy::too_many_arguments)]
     fn harmonic_balance<'py>(
         &self,
@@ -322,11 +323,14 @@ impl PyModel {
         harmonics: usize,
         samples: Option<usize>,
         probes: Vec<usize>,
+        self_excited: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         use whirl::analysis::harmonic_balance::{HarmonicSettings, harmonic_balance};
         let ub = self.unbalances(&unbalance)?;
         let sys = self.system()?;
-        run(py, move || harmonic_balance(&sys, &HarmonicSettings { samples, unbalance: ub, gravity, probes, ..HarmonicSettings::new(speed_rpm, harmonics) }))
+        run(py, move || {
+            harmonic_balance(&sys, &HarmonicSettings { samples, unbalance: ub, gravity, probes, self_excited, ..HarmonicSettings::new(speed_rpm, harmonics) })
+        })
     }
 
     /// A journal bearing computed from its geometry (`name`, or `i-j`) at `speeds_rpm`:

@@ -334,7 +334,7 @@ def _same(py, cli, path="result"):
         assert py == cli, f"{path}: {py!r} against {cli!r}"
 
 
-@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing", "friction", "unbalance_threshold", "harmonic_balance"])
+@pytest.mark.parametrize("case", ["modes", "threshold", "response", "simulate", "free_free", "critical_map", "limit_cycle", "level1", "fit", "bearing", "friction", "unbalance_threshold", "harmonic_balance", "self_excited"])
 def test_every_result_equals_the_command_line_json(case):
     exe = os.path.join(ROOT, "target", "release", "whirl")
     if not os.path.exists(exe):
@@ -346,6 +346,7 @@ def test_every_result_equals_the_command_line_json(case):
     journal = os.path.join(ROOT, "examples", "bearings", "rigid_rotor_short_bearings.toml")
     micro = os.path.join(ROOT, "examples", "jafri", "single_disk_loose_microslip.toml")
     gravity_fit = os.path.join(ROOT, "examples", "friction", "gravity_slipping_fit.toml")
+    elliptical = os.path.join(ROOT, "examples", "friction", "elliptical_whirl.toml")
     # the run-up rotor's fit as a stick-slip joint (tests/disturbance.rs)
     jenkins = whirl.load(os.path.join(ROOT, "examples", "friction", "runup_through_fit.toml")).changed(
         {"interface.0.model": "stick-slip", "interface.0.moment_stiffness": 2000.0, "interface.0.friction_moment": 0.002})
@@ -359,6 +360,8 @@ def test_every_result_equals_the_command_line_json(case):
         "friction": (lambda: whirl.load(micro).friction("fit", 6000.0, (1e-5, 1e-2, 13)), ["friction", micro, "--name", "fit", "--speed", "6000", "--amplitudes", "1e-5:1e-2:13"]),
         "harmonic_balance": (lambda: whirl.load(gravity_fit).harmonic_balance(1000.0, [(2, 2e-4, 17.19)], gravity=True, harmonics=5),
                              ["harmonic-balance", gravity_fit, "--speed", "1000", "--unbalance", "2:2e-4:17.19", "--gravity", "--harmonics", "5"]),
+        "self_excited": (lambda: whirl.load(elliptical).harmonic_balance(20000.0, harmonics=7, self_excited=True),
+                         ["harmonic-balance", elliptical, "--speed", "20000", "--harmonics", "7", "--self-excited"]),
         "unbalance_threshold": (lambda: jenkins.unbalance_threshold(200.0, 4000.0, [(2, 2e-4, 0.0)], step=200.0), None),
         "modes": (lambda: m.modes(3000.0, n=4), ["modes", EXAMPLE, "--speed", "3000", "--modes", "4"]),
         "threshold": (lambda: j.changed({"interface.0.moment_damping": 1e5}).threshold(0, 15000, step=250), None),

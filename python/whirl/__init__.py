@@ -304,16 +304,21 @@ class Model:
         return Result(self._m.unbalance_threshold(float(lo_rpm), float(hi_rpm), ub, float(step)))
 
     def harmonic_balance(self, speed_rpm: float, unbalance=(), gravity: bool = False, harmonics: int = 9,
-                         samples: Optional[int] = None, probes: Iterable[int] = ()) -> Result:
+                         samples: Optional[int] = None, probes: Iterable[int] = (),
+                         self_excited: bool = False) -> Result:
         """The periodic steady response of a model with friction joints to ``unbalance``
         (``[(station, kg·m, deg)]``) and, with ``gravity``, its weight, by harmonic balance, as
         ``whirl harmonic-balance --json``: per probe ``x`` and ``y`` as ``[re, im]`` for each
-        harmonic 0 … ``harmonics`` of the speed (m), per joint its ``relative`` motion's
-        harmonics, ``work_per_period`` on the rotor (J; > 0 feeds the motion) and
-        ``peak_moment`` (N·m), with ``iterations`` and ``residual``."""
+        harmonic 0 … ``harmonics`` of the fundamental ``frequency_hz`` (m), per joint its
+        ``relative`` motion's harmonics, ``tilt_amplitude`` (rad), ``work_per_period`` on the
+        rotor (J; > 0 feeds the motion) and ``peak_moment`` (N·m), with ``iterations`` and
+        ``residual``. With ``self_excited`` (no unbalance), the friction whirl at its own
+        frequency, started from the describing function's limit cycle
+        (``describing_function``: its ``frequency_hz`` and ``tilt_amplitude``)."""
         ub = [(int(s), float(m), float(d)) for s, m, d in unbalance]
         return Result(self._m.harmonic_balance(float(speed_rpm), ub, bool(gravity), int(harmonics),
-                                               None if samples is None else int(samples), [int(p) for p in probes]))
+                                               None if samples is None else int(samples), [int(p) for p in probes],
+                                               bool(self_excited)))
 
     def friction(self, name: str, speed_rpm: float = 0.0, amplitudes_rad=None) -> Result:
         """The describing function of the friction interface ``name`` at ``speed_rpm``: in-phase

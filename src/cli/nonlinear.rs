@@ -75,6 +75,7 @@ pub fn harmonic_balance(a: HarmonicArgs) -> Result<(), Error> {
         unbalance: unbalances(&a.unbalance, &m)?,
         gravity: a.gravity,
         probes: station_list("--probes", a.probes.as_deref(), &m)?,
+        self_excited: a.self_excited,
         ..whirl::analysis::harmonic_balance::HarmonicSettings::new(a.speed, a.harmonics)
     };
     let hb = whirl::analysis::harmonic_balance::harmonic_balance(&System::new(&m)?, &set)?;

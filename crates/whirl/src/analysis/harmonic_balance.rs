@@ -1,36 +1,48 @@
-//! The periodic steady forced response of a rotor with friction joints, by harmonic balance
-//! with alternating frequency–time evaluation of the friction laws (theory manual §4.10).
+//! Periodic steady states of a rotor with friction joints by harmonic balance, with alternating
+//! frequency–time evaluation of the friction laws (theory manual §4.10): the response forced by
+//! unbalance and gravity, and the self-excited friction whirl.
 //!
-//! At a constant speed Ω the unbalance forces turn at Ω and gravity is constant; the friction
-//! laws act in their shafts' rotating frames, so that a joint's relative motion, periodic with
-//! `T = 2π/Ω` in the fixed frame, is periodic with T in its rotating frame too, and so is its
-//! moment: the steady response is periodic with T. Each coordinate is the truncated Fourier
-//! series `q(t) = Re Σ_{k=0}^{H} Q_k e^{ikΩt}` (Q_0 real).
+//! **Forced.** At a constant speed Ω the unbalance forces turn at Ω and gravity is constant; the
+//! friction laws act in their shafts' rotating frames, so that a joint's relative motion,
+//! periodic with `T = 2π/Ω` in the fixed frame, is periodic with T in its rotating frame too, and
+//! so is its moment: the steady response is periodic with T. Each coordinate is the truncated
+//! Fourier series `q(t) = Re Σ_{k=0}^{H} Q_k e^{ikwt}` (Q_0 real) with the fundamental w = Ω.
+//!
+//! **Self-excited.** Every friction law is isotropic in its rotating frame (turning the relative
+//! motion turns the moment alike), so its moment in the fixed frame does not depend on the
+//! shaft's angle and the rotor, anisotropic or not, is autonomous in the fixed frame: its
+//! friction whirl is periodic there at its own frequency w, an unknown, closed by a phase
+//! condition (`Im Δ_1[c] = 0` on the joint component largest at the start). No unbalance: a
+//! whirl forced at Ω too would have two base frequencies. Newton starts from the describing
+//! function's limit cycle ([`crate::analysis::limit_cycle`]), the whirling mode's shape scaled
+//! to the joint's amplitude.
 //!
 //! **Condensation on the joints.** With `B` the map from the reduced coordinates to the
 //! joints' relative motions `Δ = B q` (4 per joint, physical `(x, y, θx, θy)`) and
 //! `g(t) = f(Δ, Δ̇, s) − K_r Δ − C_r Δ̇` the joints' forces less a reference linear part (their
 //! laws' tangent stuck at rest, so that the linear part is the rotor with its joints held),
 //! harmonic k of the motion is
-//! `Q_k = D_k⁻¹ (F_k − Bᵀ G_k)`, `D_k = K − (kΩ)² M + ikΩ C + Bᵀ (K_r + ikΩ C_r) B`,
-//! with the rotor's matrices at Ω and its whirl-dependent terms at the frequency kΩ. Only the
+//! `Q_k = D_k⁻¹ (F_k − Bᵀ G_k)`, `D_k = K − (kw)² M + ikw C + Bᵀ (K_r + ikw C_r) B`,
+//! with the rotor's matrices at Ω and its whirl-dependent terms at the frequency kw. Only the
 //! joints' motions are unknowns: `R(Δ) = Δ_k − B D_k⁻¹ F_k + (B D_k⁻¹ Bᵀ) G_k(Δ) = 0` for
-//! k = 0 … H, 4 (2H + 1) real unknowns a joint.
+//! k = 0 … H, 4 (2H + 1) real unknowns a joint (and w, self-excited).
 //!
 //! **Alternating frequency–time.** `G_k(Δ)`: the motion sampled at N instants of a period, each
-//! joint's law stepped through the samples from its slider states at the period's end, period
-//! after period until the states repeat (its hysteresis loop closed), the forces of the last
-//! period transformed back (`G_0 = mean g`, `G_k = (2/N) Σ g_j e^{−ikΩt_j}`).
+//! joint's law stepped through the samples from its slider at rest, period after period with
+//! the time (and the joint's rotating frame) running on, until its forces in the fixed frame
+//! repeat (its hysteresis loop closed), the forces of the last period transformed back
+//! (`G_0 = mean g`, `G_k = (2/N) Σ g_j e^{−ikwt_j}`).
 //!
-//! **Newton.** From the held joints (`G = 0`), Newton's method on R with a backtracking line
-//! search, until `‖R‖ ≤ tol ‖Δ‖` (∞-norms over the unknowns). Its Jacobian comes from the laws'
-//! own tangents at the samples, transformed like the forces (one evaluation; each sample's
-//! slider state held, so it is exact where the joint sticks or slips steadily); after a step the
-//! line search had to cut, from finite differences (one evaluation an unknown).
+//! **Newton** ([`newton`]): a backtracking line search, until `‖R‖ ≤ tol ‖Δ‖` (∞-norms). Its
+//! Jacobian starts from the laws' own tangents at the samples, transformed like the forces (each
+//! sample's slider state held), is improved by Broyden's update after each full step, and is
+//! rebuilt by finite differences after a step the line search had to cut.
 //!
 //! Validated (`tests/harmonic_balance.rs`): joints that never slip give the linear unbalance
 //! response and static deflection of the rotor with the joints held, exactly; slipping joints
-//! give the steady state of a long `simulate` run, harmonic by harmonic.
+//! give the steady state of a long `simulate` run, harmonic by harmonic; the self-excited whirl
+//! of an isotropic rotor is the describing function's exact circle, that of anisotropic ones the
+//! ellipse a long run settles on.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -47,7 +59,7 @@ use crate::units::rpm_to_rad;
 pub struct HarmonicSettings {
     /// the constant speed, rpm (> 0)
     pub rpm: f64,
-    /// the highest harmonic H of the speed kept, 1 to 50
+    /// the highest harmonic H of the fundamental kept, 1 to 50
     pub harmonics: usize,
     /// time samples a period for the friction laws (`None`: 32 (2H + 1) rounded up to at least
     /// 256)
@@ -60,17 +72,20 @@ pub struct HarmonicSettings {
     pub probes: Vec<usize>,
     /// Newton's convergence: `‖R‖ ≤ tolerance ‖Δ‖`
     pub tolerance: f64,
+    /// the self-excited whirl instead of the forced response (module docs): no unbalance, the
+    /// whirl frequency an unknown, the start the describing function's limit cycle
+    pub self_excited: bool,
 }
 
 impl HarmonicSettings {
     /// At `rpm` with `harmonics` harmonics, no loads, default samples and probes, tolerance 1e-9.
     pub fn new(rpm: f64, harmonics: usize) -> HarmonicSettings {
-        HarmonicSettings { rpm, harmonics, samples: None, unbalance: Vec::new(), gravity: false, probes: Vec::new(), tolerance: 1e-9 }
+        HarmonicSettings { rpm, harmonics, samples: None, unbalance: Vec::new(), gravity: false, probes: Vec::new(), tolerance: 1e-9, self_excited: false }
     }
 }
 
 /// A station's steady motion: complex amplitudes `[re, im]` of each harmonic, k = 0 … H
-/// (`x(t) = Re Σ X_k e^{ikΩt}`), SI.
+/// (`x(t) = Re Σ X_k e^{ikwt}`, w the fundamental), SI.
 #[derive(Clone, Debug, Serialize)]
 pub struct HarmonicProbe {
     /// the station
@@ -88,6 +103,9 @@ pub struct HarmonicJoint {
     pub name: String,
     /// harmonics k = 0 … H of its relative motion `(x, y, θx, θy)`, each `[re, im]`, SI
     pub relative: Vec<[[f64; 2]; 4]>,
+    /// the size of its first harmonic's relative tilt, rad: `√((|Θx₁|² + |Θy₁|²)/2)`, the radius
+    /// of a circular whirl (the describing function's amplitude)
+    pub tilt_amplitude: f64,
     /// the work its moment does on the rotor per period, J: `−∫ f·Δ̇ dt` in the fixed frame,
     /// negative where it damps the motion, positive where the slipping joint feeds it (energy
     /// from the drive, through the joint's rotating frame: theory manual §4.5)
@@ -96,11 +114,26 @@ pub struct HarmonicJoint {
     pub peak_moment: f64,
 }
 
+/// The describing function's steady whirl ([`crate::analysis::limit_cycle`]).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DescribedCycle {
+    /// its frequency, Hz
+    pub frequency_hz: f64,
+    /// the joint's relative tilt amplitude, rad
+    pub tilt_amplitude: f64,
+}
+
 /// The periodic steady state ([`harmonic_balance`]).
 #[derive(Clone, Debug, Serialize)]
 pub struct HarmonicBalance {
     /// the speed, rpm
     pub speed_rpm: f64,
+    /// the self-excited whirl ([`HarmonicSettings::self_excited`]), or the forced response
+    pub self_excited: bool,
+    /// the fundamental frequency, Hz: the speed's (forced), or the whirl's (self-excited)
+    pub frequency_hz: f64,
+    /// the describing function's limit cycle the self-excited balance started from
+    pub describing_function: Option<DescribedCycle>,
     /// the harmonics kept
     pub harmonics: usize,
     /// time samples a period
@@ -132,245 +165,476 @@ struct Joint<'a> {
     c_ref: [[f64; 4]; 4],
 }
 
-/// The periodic steady forced response by harmonic balance (module docs).
-pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Result<HarmonicBalance> {
-    let model = sys_full.model();
-    let mut warnings = check(set, model)?;
-    let h = set.harmonics;
-    let n_samples = set.samples.unwrap_or_else(|| (32 * (2 * h + 1)).max(256));
-    let omega = rpm_to_rad(set.rpm);
-    let mut linear_model = model.clone();
-    linear_model.connections.retain(|c| !c.law.amplitude_dependent());
-    let sys = System::new(&linear_model)?;
-    crate::solver::check_dense(sys.n)?;
-    let joints: Vec<Joint> = model
-        .connections
-        .iter()
-        .filter(|c| c.law.amplitude_dependent())
-        .map(|c| {
-            let ratio = model.shafts[model.shaft_of_station(c.i)].spin_ratio;
-            let ctx = TimeContext { rpm: set.rpm, spin: ratio * omega, angle: 0.0, time: 0.0 };
-            let rest = vec![0.0; c.law.internal_states()];
-            let ft = c.law.force(&ctx, &[0.0; 4], &[0.0; 4], &rest, &mut rest.clone());
-            Joint { conn: c, ratio, k_ref: ft.stiffness, c_ref: ft.damping }
-        })
-        .collect();
-    let m = 4 * joints.len();
-    // Bᵀ's columns: the reduced force of a unit force on each joint component
-    let bt: Vec<Vec<f64>> = joints
-        .iter()
-        .flat_map(|j| {
-            (0..4).map(|a| {
-                let mut f = [0.0; 4];
-                f[a] = 1.0;
-                let mut r = vec![0.0; sys.n];
-                sys.add_connection_force(&mut r, j.conn.i, j.conn.j, &f);
-                r
+/// The rotor of a balance: its linear part (the model without its friction joints), the
+/// joints, and the map between them.
+struct Rotor<'a> {
+    sys: System,
+    joints: Vec<Joint<'a>>,
+    /// Bᵀ's columns: the reduced force of a unit force on each joint component
+    bt: Vec<Vec<f64>>,
+    /// the harmonics kept
+    h: usize,
+    /// the speed, rpm and rad/s
+    rpm: f64,
+    spin: f64,
+    /// the external loads' reduced forces: gravity (or zero) and the unbalances
+    gravity: Vec<f64>,
+    unbalance: Vec<Unbalance>,
+}
+
+/// The rotor condensed on its joints at one fundamental frequency w: per harmonic k the
+/// solves `D_k⁻¹ F_k` and `D_k⁻¹ Bᵀ`, and their joints' parts `u_k = B D_k⁻¹ F_k` and
+/// `B D_k⁻¹ Bᵀ` (column c: B of `D_k⁻¹ Bᵀ e_c`).
+struct Condensed {
+    w: f64,
+    solved: Vec<(Vec<c64>, Vec<Vec<c64>>)>,
+    u: Vec<Vec<c64>>,
+    g: Vec<Vec<Vec<c64>>>,
+}
+
+impl<'a> Rotor<'a> {
+    fn new(model: &'a crate::model::Model, set: &HarmonicSettings) -> crate::Result<Rotor<'a>> {
+        let spin = rpm_to_rad(set.rpm);
+        let mut linear_model = model.clone();
+        linear_model.connections.retain(|c| !c.law.amplitude_dependent());
+        let sys = System::new(&linear_model)?;
+        crate::solver::check_dense(sys.n)?;
+        let joints: Vec<Joint> = model
+            .connections
+            .iter()
+            .filter(|c| c.law.amplitude_dependent())
+            .map(|c| {
+                let ratio = model.shafts[model.shaft_of_station(c.i)].spin_ratio;
+                let ctx = TimeContext { rpm: set.rpm, spin: ratio * spin, angle: 0.0, time: 0.0 };
+                let rest = vec![0.0; c.law.internal_states()];
+                let ft = c.law.force(&ctx, &[0.0; 4], &[0.0; 4], &rest, &mut rest.clone());
+                Joint { conn: c, ratio, k_ref: ft.stiffness, c_ref: ft.damping }
             })
-        })
-        .collect();
-    let relative = |q: &[c64], j: &Joint| -> [c64; 4] {
+            .collect();
+        let bt: Vec<Vec<f64>> = joints
+            .iter()
+            .flat_map(|j| {
+                (0..4).map(|a| {
+                    let mut f = [0.0; 4];
+                    f[a] = 1.0;
+                    let mut r = vec![0.0; sys.n];
+                    sys.add_connection_force(&mut r, j.conn.i, j.conn.j, &f);
+                    r
+                })
+            })
+            .collect();
+        let gravity = if set.gravity { sys.gravity_load(crate::units::G0) } else { vec![0.0; sys.n] };
+        Ok(Rotor { sys, joints, bt, h: set.harmonics, rpm: set.rpm, spin, gravity, unbalance: set.unbalance.clone() })
+    }
+
+    /// The joints' unknowns: 4 relative components a joint.
+    fn m(&self) -> usize {
+        4 * self.joints.len()
+    }
+
+    /// The relative motions `(x, y, θx, θy)` of every joint in the complex amplitude `q`.
+    fn on_joints(&self, q: &[c64]) -> Vec<c64> {
         let (re, im): (Vec<f64>, Vec<f64>) = q.iter().map(|z| (z.re, z.im)).unzip();
-        let (a, b) = (sys.relative(&re, j.conn.i, j.conn.j), sys.relative(&im, j.conn.i, j.conn.j));
-        std::array::from_fn(|k| c64::new(a[k], b[k]))
-    };
-    // per harmonic: D_k⁻¹ F_k and D_k⁻¹ Bᵀ, and their joint components
-    let gravity = if set.gravity { sys.gravity_load(crate::units::G0) } else { vec![0.0; sys.n] };
-    let mut solved: Vec<(Vec<c64>, Vec<Vec<c64>>)> = Vec::with_capacity(h + 1);
-    for k in 0..=h {
-        let wk = k as f64 * omega;
-        let mats = sys.at_whirl(set.rpm, Default::default(), wk);
-        let mut d = Mat::<c64>::from_fn(sys.n, sys.n, |a, b| c64::new(mats.k[(a, b)] - wk * wk * mats.m[(a, b)], wk * mats.c[(a, b)]));
-        for (jj, j) in joints.iter().enumerate() {
-            for a in 0..4 {
-                for b in 0..4 {
-                    let v = c64::new(j.k_ref[a][b], wk * j.c_ref[a][b]);
-                    if v == c64::new(0.0, 0.0) {
-                        continue;
-                    }
-                    for r in 0..sys.n {
-                        let x = bt[4 * jj + a][r];
-                        if x == 0.0 {
+        self.joints
+            .iter()
+            .flat_map(|j| {
+                let (a, b) = (self.sys.relative(&re, j.conn.i, j.conn.j), self.sys.relative(&im, j.conn.i, j.conn.j));
+                std::array::from_fn::<c64, 4, _>(|k| c64::new(a[k], b[k]))
+            })
+            .collect()
+    }
+
+    /// The rotor condensed on its joints at the fundamental frequency w, rad/s: per harmonic
+    /// `D_k = K − (kw)² M + ikw C + Bᵀ (K_r + ikw C_r) B`, with the rotor's matrices at the
+    /// speed and its whirl-dependent terms at kw, and the load's harmonic k ([`load`]).
+    fn condense(&self, w: f64) -> crate::Result<Condensed> {
+        let (sys, m) = (&self.sys, self.m());
+        let mut solved: Vec<(Vec<c64>, Vec<Vec<c64>>)> = Vec::with_capacity(self.h + 1);
+        for k in 0..=self.h {
+            let wk = k as f64 * w;
+            let mats = sys.at_whirl(self.rpm, Default::default(), wk);
+            let mut d = Mat::<c64>::from_fn(sys.n, sys.n, |a, b| c64::new(mats.k[(a, b)] - wk * wk * mats.m[(a, b)], wk * mats.c[(a, b)]));
+            for (jj, j) in self.joints.iter().enumerate() {
+                for a in 0..4 {
+                    for b in 0..4 {
+                        let v = c64::new(j.k_ref[a][b], wk * j.c_ref[a][b]);
+                        if v == c64::new(0.0, 0.0) {
                             continue;
                         }
-                        for (s, y) in bt[4 * jj + b].iter().enumerate() {
-                            if *y != 0.0 {
-                                d[(r, s)] += v * (x * y);
+                        for r in 0..sys.n {
+                            let x = self.bt[4 * jj + a][r];
+                            if x == 0.0 {
+                                continue;
+                            }
+                            for (s, y) in self.bt[4 * jj + b].iter().enumerate() {
+                                if *y != 0.0 {
+                                    d[(r, s)] += v * (x * y);
+                                }
                             }
                         }
                     }
                 }
             }
-        }
-        let mut rhs = Mat::<c64>::zeros(sys.n, 1 + m);
-        let force = load(&sys, k, omega, &set.unbalance, &gravity);
-        for r in 0..sys.n {
-            rhs[(r, 0)] = force[r];
-            for (c, col) in bt.iter().enumerate() {
-                rhs[(r, 1 + c)] = c64::new(col[r], 0.0);
-            }
-        }
-        let x = d.partial_piv_lu().solve(&rhs);
-        if (0..sys.n).any(|r| (0..=m).any(|c| !(x[(r, c)].re.is_finite() && x[(r, c)].im.is_finite()))) {
-            return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: Some(set.rpm) });
-        }
-        let col = |c: usize| (0..sys.n).map(|r| x[(r, c)]).collect::<Vec<c64>>();
-        solved.push((col(0), (1..=m).map(col).collect()));
-    }
-    // the joints' parts: u_k = B D_k⁻¹ F_k, G_k = B D_k⁻¹ Bᵀ (column c: B of D_k⁻¹ Bᵀ e_c)
-    let on_joints = |q: &[c64]| -> Vec<c64> { joints.iter().flat_map(|j| relative(q, j)).collect() };
-    let u: Vec<Vec<c64>> = solved.iter().map(|(f, _)| on_joints(f)).collect();
-    let g: Vec<Vec<Vec<c64>>> = solved.iter().map(|(_, cols)| cols.iter().map(|c| on_joints(c)).collect()).collect();
-    let aft = Aft::new(&joints, h, n_samples, omega, set.rpm);
-    // unknowns: Δ_0 (m reals), then Re and Im of Δ_k, k = 1 … H
-    let residual_and_tangents = |z: &[f64]| -> (Vec<f64>, Vec<JointPeriod>) {
-        let delta = unpack(z, m, h);
-        let (forces, periods) = aft.forces(&delta);
-        let mut r = Vec::with_capacity(z.len());
-        for k in 0..=h {
-            let mut rk: Vec<c64> = (0..m).map(|a| delta[k][a] - u[k][a]).collect();
-            for (c, col) in g[k].iter().enumerate() {
-                for a in 0..m {
-                    rk[a] += col[a] * forces[k][c];
+            let mut rhs = Mat::<c64>::zeros(sys.n, 1 + m);
+            let force = load(sys, k, self.spin, &self.unbalance, &self.gravity);
+            for r in 0..sys.n {
+                rhs[(r, 0)] = force[r];
+                for (c, col) in self.bt.iter().enumerate() {
+                    rhs[(r, 1 + c)] = c64::new(col[r], 0.0);
                 }
             }
-            r.extend(rk.iter().map(|v| v.re));
-            if k > 0 {
-                r.extend(rk.iter().map(|v| v.im));
+            let x = d.partial_piv_lu().solve(&rhs);
+            if (0..sys.n).any(|r| (0..=m).any(|c| !(x[(r, c)].re.is_finite() && x[(r, c)].im.is_finite()))) {
+                return Err(crate::Error::Singular { part: crate::error::SingularPart::DynamicStiffness, speed_rpm: Some(self.rpm) });
+            }
+            let col = |c: usize| (0..sys.n).map(|r| x[(r, c)]).collect::<Vec<c64>>();
+            solved.push((col(0), (1..=m).map(col).collect()));
+        }
+        let u = solved.iter().map(|(f, _)| self.on_joints(f)).collect();
+        let g = solved.iter().map(|(_, cols)| cols.iter().map(|c| self.on_joints(c)).collect()).collect();
+        Ok(Condensed { w, solved, u, g })
+    }
+}
+
+/// The balance at one iterate: its residual, the joints over the last period, their forces'
+/// harmonics and the condensation it was evaluated with.
+struct Eval {
+    r: Vec<f64>,
+    periods: Vec<JointPeriod>,
+    forces: Vec<Vec<c64>>,
+    cond: std::rc::Rc<Condensed>,
+}
+
+/// The residual `R_k = Δ_k − u_k + (B D_k⁻¹ Bᵀ) G_k`, k = 0 … H, as reals ([`pack`]'s order).
+fn balance(cond: &Condensed, delta: &[Vec<c64>], forces: &[Vec<c64>]) -> Vec<f64> {
+    let m = delta[0].len();
+    let mut r = Vec::with_capacity(m * (2 * delta.len() - 1));
+    for (k, dk) in delta.iter().enumerate() {
+        let mut rk: Vec<c64> = (0..m).map(|a| dk[a] - cond.u[k][a]).collect();
+        for (c, col) in cond.g[k].iter().enumerate() {
+            for a in 0..m {
+                rk[a] += col[a] * forces[k][c];
             }
         }
-        (r, periods)
-    };
-    let residual = |z: &[f64]| residual_and_tangents(z).0;
-    // the Jacobian from the laws' tangents at the samples (each step's own, its slider state
-    // held): ∂R_k/∂z = I + (B D_k⁻¹ Bᵀ) ∂G_k/∂z, ∂G_k/∂z the transform of
-    // (∂g/∂Δ) ∂Δ/∂z + (∂g/∂Δ̇) ∂Δ̇/∂z
-    let twiddle = &aft.twiddle;
-    let tangent_jacobian = |periods: &[JointPeriod]| -> Mat<f64> {
-        let nz = m * (2 * h + 1);
-        let mut jac = Mat::<f64>::identity(nz, nz);
-        // unknown p: harmonic l, real (false) or imaginary part, component b
-        let unknowns: Vec<(usize, bool, usize)> =
-            (0..m).map(|b| (0, false, b)).chain((1..=h).flat_map(|l| (0..m).map(move |b| (l, false, b)).chain((0..m).map(move |b| (l, true, b))))).collect();
-        for (p, &(l, imag, b)) in unknowns.iter().enumerate() {
-            let (jj, bc) = (b / 4, b % 4);
-            let tangents = &periods[jj].tangents;
-            if tangents.iter().all(|(kt, ct)| (0..4).all(|c| kt[c][bc] == 0.0 && ct[c][bc] == 0.0)) {
+        r.extend(rk.iter().map(|v| v.re));
+        if k > 0 {
+            r.extend(rk.iter().map(|v| v.im));
+        }
+    }
+    r
+}
+
+/// The Jacobian `∂R/∂Δ` from the laws' tangents at the samples (each step's own, its slider
+/// state held): `∂R_k/∂z = I + (B D_k⁻¹ Bᵀ) ∂G_k/∂z`, `∂G_k/∂z` the transform of
+/// `(∂g/∂Δ) ∂Δ/∂z + (∂g/∂Δ̇) ∂Δ̇/∂z`, at the fundamental frequency `cond.w`.
+fn tangent_jacobian(cond: &Condensed, periods: &[JointPeriod], twiddle: &[Vec<c64>]) -> Mat<f64> {
+    let (h, m, w) = (cond.u.len() - 1, cond.u[0].len(), cond.w);
+    let n_samples = twiddle[0].len();
+    let nz = m * (2 * h + 1);
+    let mut jac = Mat::<f64>::identity(nz, nz);
+    // unknown p: harmonic l, real (false) or imaginary part, component b
+    let unknowns: Vec<(usize, bool, usize)> =
+        (0..m).map(|b| (0, false, b)).chain((1..=h).flat_map(|l| (0..m).map(move |b| (l, false, b)).chain((0..m).map(move |b| (l, true, b))))).collect();
+    for (p, &(l, imag, b)) in unknowns.iter().enumerate() {
+        let (jj, bc) = (b / 4, b % 4);
+        let tangents = &periods[jj].tangents;
+        if tangents.iter().all(|(kt, ct)| (0..4).all(|c| kt[c][bc] == 0.0 && ct[c][bc] == 0.0)) {
+            continue;
+        }
+        // ∂G_k[c]/∂z_p for the joint's four components c, k = 0 … H
+        let lw = l as f64 * w;
+        let mut dg = vec![[c64::new(0.0, 0.0); 4]; h + 1];
+        for (s, (kt, ct)) in tangents.iter().enumerate() {
+            // e^{ilwt_s} = conj of twiddle[l][s]: cos = re, sin = −im
+            let (cs, sn) = (twiddle[l][s].re, -twiddle[l][s].im);
+            let (phi, dphi) = if imag { (-sn, -lw * cs) } else { (cs, -lw * sn) };
+            let col: [f64; 4] = std::array::from_fn(|c| kt[c][bc] * phi + ct[c][bc] * dphi);
+            if col.iter().all(|&x| x == 0.0) {
                 continue;
             }
-            // ∂G_k[c]/∂z_p for the joint's four components c, k = 0 … H
-            let lw = l as f64 * omega;
-            let mut dg = vec![[c64::new(0.0, 0.0); 4]; h + 1];
-            for (s, (kt, ct)) in tangents.iter().enumerate() {
-                // e^{ilΩt_s} = conj of twiddle[l][s]: cos = re, sin = −im
-                let (cs, sn) = (twiddle[l][s].re, -twiddle[l][s].im);
-                let (phi, dphi) = if imag { (-sn, -lw * cs) } else { (cs, -lw * sn) };
-                let col: [f64; 4] = std::array::from_fn(|c| kt[c][bc] * phi + ct[c][bc] * dphi);
-                if col.iter().all(|&x| x == 0.0) {
-                    continue;
-                }
-                for (k, d) in dg.iter_mut().enumerate() {
-                    let e = twiddle[k][s];
-                    for c in 0..4 {
-                        d[c] += e * col[c];
-                    }
-                }
-            }
             for (k, d) in dg.iter_mut().enumerate() {
-                let f = if k == 0 { 1.0 } else { 2.0 } / n_samples as f64;
-                d.iter_mut().for_each(|x| *x *= f);
-            }
-            for k in 0..=h {
-                let row0 = offset(k, m);
-                for a in 0..m {
-                    let v: c64 = (0..4).map(|c| g[k][4 * jj + c][a] * dg[k][c]).sum();
-                    jac[(row0 + a, p)] += v.re;
-                    if k > 0 {
-                        jac[(row0 + m + a, p)] += v.im;
-                    }
+                let e = twiddle[k][s];
+                for c in 0..4 {
+                    d[c] += e * col[c];
                 }
             }
         }
-        jac
-    };
-    let inf = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    let mut z = pack(&u, m, h);
-    let (mut r, mut periods) = residual_and_tangents(&z);
+        for (k, d) in dg.iter_mut().enumerate() {
+            let f = if k == 0 { 1.0 } else { 2.0 } / n_samples as f64;
+            d.iter_mut().for_each(|x| *x *= f);
+        }
+        for (k, dgk) in dg.iter().enumerate() {
+            let row0 = offset(k, m);
+            for a in 0..m {
+                let v: c64 = (0..4).map(|c| cond.g[k][4 * jj + c][a] * dgk[c]).sum();
+                jac[(row0 + a, p)] += v.re;
+                if k > 0 {
+                    jac[(row0 + m + a, p)] += v.im;
+                }
+            }
+        }
+    }
+    jac
+}
+
+/// The ∞-norm.
+fn inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+/// The Jacobian of the balance at an iterate and its evaluation ([`newton`]).
+type JacobianOf<'a> = dyn Fn(&[f64], &Eval) -> crate::Result<Mat<f64>> + 'a;
+
+/// Newton's method on the balance from `z` until `‖R‖∞ ≤ tol ‖z[..nd]‖∞` (the joints' motions'
+/// size), with a backtracking line search. The Jacobian starts from `jacobian` (the laws'
+/// tangents with each sample's slider held, which misses how the slider's history moves with
+/// the motion) and is improved by Broyden's update after each full step (superlinear where the
+/// tangents alone converge linearly); after a step the search had to cut, it is rebuilt by
+/// finite differences (one evaluation an unknown). Returns the solution, its evaluation and the
+/// iterations taken.
+fn newton(
+    mut z: Vec<f64>,
+    nd: usize,
+    tol: f64,
+    eval: &dyn Fn(&[f64]) -> crate::Result<Eval>,
+    jacobian: &JacobianOf,
+    warnings: &mut Vec<String>,
+) -> crate::Result<(Vec<f64>, Eval, usize)> {
+    let scale = |z: &[f64]| inf(&z[..nd]).max(1e-300);
+    let mut e = eval(&z)?;
     let mut iterations = 0;
-    let scale = |z: &[f64]| inf(z).max(1e-300);
-    // the laws' tangents make a Jacobian of one evaluation; where their held slider states make
-    // it too poor for the line search, one by finite differences (one evaluation an unknown)
     let mut by_differences = false;
-    while inf(&r) > set.tolerance * scale(&z) {
+    let mut kept: Option<Mat<f64>> = None;
+    let nz = z.len();
+    while inf(&e.r) > tol * scale(&z) {
         if iterations == MAX_ITERATIONS {
-            warnings.push(format!("Newton's method stopped after {MAX_ITERATIONS} iterations at ‖R‖/‖Δ‖ = {:.2e}", inf(&r) / scale(&z)));
+            warnings.push(format!("Newton's method stopped after {MAX_ITERATIONS} iterations at ‖R‖/‖Δ‖ = {:.2e}", inf(&e.r) / scale(&z)));
             break;
         }
         iterations += 1;
-        let nz = z.len();
-        let jac = if by_differences {
-            let step = 1e-7 * scale(&z);
-            let mut jac = Mat::<f64>::zeros(nz, nz);
-            for c in 0..nz {
-                let mut zc = z.clone();
-                zc[c] += step;
-                let rc = residual(&zc);
-                for a in 0..nz {
-                    jac[(a, c)] = (rc[a] - r[a]) / step;
+        let jac = match kept.take() {
+            Some(j) => j,
+            None if by_differences => {
+                let mut jac = Mat::<f64>::zeros(nz, nz);
+                for c in 0..nz {
+                    let step = 1e-7 * z[c].abs().max(scale(&z));
+                    let mut zc = z.clone();
+                    zc[c] += step;
+                    let rc = eval(&zc)?.r;
+                    for a in 0..nz {
+                        jac[(a, c)] = (rc[a] - e.r[a]) / step;
+                    }
                 }
+                jac
             }
-            jac
-        } else {
-            tangent_jacobian(&periods)
+            None => jacobian(&z, &e)?,
         };
-        let rhs = Mat::<f64>::from_fn(nz, 1, |a, _| -r[a]);
+        let rhs = Mat::<f64>::from_fn(nz, 1, |a, _| -e.r[a]);
         let dz = jac.partial_piv_lu().solve(&rhs);
-        let before = inf(&r);
+        let before = inf(&e.r);
         let mut t = 1.0;
-        let mut improved = false;
+        let mut accepted = None;
         while t >= 1e-4 {
             let trial: Vec<f64> = (0..nz).map(|a| z[a] + t * dz[(a, 0)]).collect();
-            let (rt, pt) = residual_and_tangents(&trial);
-            if inf(&rt) < before {
-                (z, r, periods, improved) = (trial, rt, pt, true);
-                break;
+            if trial.iter().all(|v| v.is_finite()) {
+                let et = eval(&trial)?;
+                if inf(&et.r) < before {
+                    accepted = Some((trial, et));
+                    break;
+                }
             }
             t *= 0.5;
         }
-        if !improved {
+        let Some((trial, et)) = accepted else {
             if by_differences {
-                warnings.push(format!("Newton's method made no progress at ‖R‖/‖Δ‖ = {:.2e}", inf(&r) / scale(&z)));
+                warnings.push(format!("Newton's method made no progress at ‖R‖/‖Δ‖ = {:.2e}", inf(&e.r) / scale(&z)));
                 break;
             }
             by_differences = true;
+            continue;
+        };
+        if t == 1.0 {
+            // Broyden: J += (Δr − J Δz) Δzᵀ / (Δzᵀ Δz)
+            let mut jac = jac;
+            let step: Vec<f64> = (0..nz).map(|a| dz[(a, 0)]).collect();
+            let norm2: f64 = step.iter().map(|x| x * x).sum();
+            if norm2 > 0.0 {
+                for a in 0..nz {
+                    let js: f64 = (0..nz).map(|b| jac[(a, b)] * step[b]).sum();
+                    let miss = (et.r[a] - e.r[a] - js) / norm2;
+                    for b in 0..nz {
+                        jac[(a, b)] += miss * step[b];
+                    }
+                }
+            }
+            kept = Some(jac);
+            by_differences = false;
         } else {
-            // a full step keeps the cheap Jacobian; a cut one asks for the exact one
-            by_differences = t < 1.0;
+            by_differences = true;
         }
-        if !z.iter().all(|v| v.is_finite()) {
-            return Err(crate::Error::invalid(
-                "harmonic balance",
-                "diverged",
-                "a speed and loads at which the steady state exists; try more harmonics or samples",
-            ));
-        }
+        (z, e) = (trial, et);
     }
+    Ok((z, e, iterations))
+}
+
+/// The forced steady state: the fundamental the speed, Newton from the held joints.
+fn forced(rotor: &Rotor, aft: &Aft, tol: f64, warnings: &mut Vec<String>) -> crate::Result<(Vec<Vec<c64>>, Eval, usize)> {
+    let (m, h) = (rotor.m(), rotor.h);
+    let cond = std::rc::Rc::new(rotor.condense(rotor.spin)?);
+    let eval = |z: &[f64]| -> crate::Result<Eval> {
+        let delta = unpack(z, m, h);
+        let (forces, periods) = aft.forces(&delta, cond.w);
+        Ok(Eval { r: balance(&cond, &delta, &forces), periods, forces, cond: cond.clone() })
+    };
+    let jacobian = |_: &[f64], e: &Eval| Ok(tangent_jacobian(&e.cond, &e.periods, &aft.twiddle));
+    let (z, e, iterations) = newton(pack(&cond.u, m, h), m * (2 * h + 1), tol, &eval, &jacobian, warnings)?;
+    Ok((unpack(&z, m, h), e, iterations))
+}
+
+/// The self-excited whirl: the unknowns the joints' harmonics and the fundamental w, closed by
+/// the phase condition `Im Δ_1[c] = 0` on the component c largest in the start; Newton from the
+/// describing function's limit cycle (its mode's shape scaled to the joint's amplitude, at its
+/// frequency), the static part from the held joints. The Jacobian's column in w by a finite
+/// difference.
+fn self_excited(
+    sys_full: &System,
+    rotor: &Rotor,
+    aft: &Aft,
+    tol: f64,
+    warnings: &mut Vec<String>,
+) -> crate::Result<(Vec<Vec<c64>>, Eval, usize, DescribedCycle)> {
+    use crate::analysis::limit_cycle::{LimitCycleSettings, limit_cycle, whirl_mode};
+    let (m, h) = (rotor.m(), rotor.h);
+    let nd = m * (2 * h + 1);
+    let lc = limit_cycle(sys_full, &LimitCycleSettings::new(rotor.rpm))?;
+    let Some(cycle) = lc.limit_cycle else {
+        return Err(crate::Error::NoResult {
+            analysis: "harmonic balance",
+            why: format!("the describing function finds no limit cycle at {} rpm to start the self-excited whirl from ({})", rotor.rpm, lc.notes.join("; ")),
+        });
+    };
+    let a = cycle.interfaces[0].tilt_amplitude;
+    let mode = whirl_mode(sys_full, rotor.rpm, a)?;
+    let start = DescribedCycle { frequency_hz: mode.frequency_hz, tilt_amplitude: a };
+    // the mode's joint motion, scaled to the tilt amplitude a: a circle's √((|Θx|² + |Θy|²)/2)
+    let model = sys_full.model();
+    let node = |s: usize, k: usize| -> c64 {
+        if s == 0 {
+            return c64::new(0.0, 0.0);
+        }
+        let v = mode.vector[4 * model.node_of_station(s) + k];
+        c64::new(v[0], v[1])
+    };
+    let conn = rotor.joints[0].conn;
+    let shape: [c64; 4] = std::array::from_fn(|k| node(conn.i, k) - node(conn.j, k));
+    let size = ((shape[2].norm_sqr() + shape[3].norm_sqr()) / 2.0).sqrt();
+    if !(size > 0.0) {
+        return Err(crate::Error::NoResult { analysis: "harmonic balance", why: format!("the whirling mode does not tilt the joint '{}'", conn.name) });
+    }
+    let phase = (0..4).max_by(|&x, &y| shape[x].norm().total_cmp(&shape[y].norm())).unwrap_or(2);
+    let turn = shape[phase].conj() / shape[phase].norm();
+    let phase_at = offset(1, m) + m + phase;
+    // the condensations met, by w (a finite-difference column in Δ keeps w)
+    let cache: std::cell::RefCell<Vec<std::rc::Rc<Condensed>>> = Default::default();
+    let condensed = |w: f64| -> crate::Result<std::rc::Rc<Condensed>> {
+        if let Some(c) = cache.borrow().iter().find(|c| c.w == w) {
+            return Ok(c.clone());
+        }
+        let c = std::rc::Rc::new(rotor.condense(w)?);
+        let mut kept = cache.borrow_mut();
+        kept.insert(0, c.clone());
+        kept.truncate(3);
+        Ok(c)
+    };
+    let mut delta = vec![vec![c64::new(0.0, 0.0); m]; h + 1];
+    delta[0] = condensed(mode.eigenvalue[1])?.u[0].clone();
+    for (d, s) in delta[1].iter_mut().zip(shape) {
+        *d = s * turn * (a / size);
+    }
+    let mut z = pack(&delta, m, h);
+    z.push(mode.eigenvalue[1]);
+    let eval = |z: &[f64]| -> crate::Result<Eval> {
+        let w = z[nd];
+        if !(w.is_finite() && w > 0.0) {
+            return Err(crate::Error::NoResult {
+                analysis: "harmonic balance",
+                why: "the whirl frequency fell to zero: no self-excited whirl at this speed".into(),
+            });
+        }
+        let cond = condensed(w)?;
+        let delta = unpack(&z[..nd], m, h);
+        let (forces, periods) = aft.forces(&delta, w);
+        let mut r = balance(&cond, &delta, &forces);
+        r.push(z[phase_at]);
+        Ok(Eval { r, periods, forces, cond })
+    };
+    let jacobian = |z: &[f64], e: &Eval| -> crate::Result<Mat<f64>> {
+        let inner = tangent_jacobian(&e.cond, &e.periods, &aft.twiddle);
+        let mut jac = Mat::<f64>::zeros(nd + 1, nd + 1);
+        for a in 0..nd {
+            for b in 0..nd {
+                jac[(a, b)] = inner[(a, b)];
+            }
+        }
+        let step = 1e-7 * z[nd];
+        let mut zw = z.to_vec();
+        zw[nd] += step;
+        let rw = eval(&zw)?.r;
+        for a in 0..=nd {
+            jac[(a, nd)] = (rw[a] - e.r[a]) / step;
+        }
+        jac[(nd, phase_at)] = 1.0;
+        Ok(jac)
+    };
+    let (z, e, iterations) = newton(z, nd, tol, &eval, &jacobian, warnings)?;
+    let delta = unpack(&z[..nd], m, h);
+    let found = ((delta[1][2].norm_sqr() + delta[1][3].norm_sqr()) / 2.0).sqrt();
+    if !(found > 1e-6 * a) {
+        return Err(crate::Error::NoResult {
+            analysis: "harmonic balance",
+            why: format!(
+                "from the describing function's limit cycle ({a:.3e} rad at {:.3} Hz) the balance fell to rest: no self-excited whirl found",
+                start.frequency_hz
+            ),
+        });
+    }
+    Ok((delta, e, iterations, start))
+}
+
+/// The periodic steady state by harmonic balance (module docs).
+pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Result<HarmonicBalance> {
+    let model = sys_full.model();
+    let mut warnings = check(set, model)?;
+    let h = set.harmonics;
+    let n_samples = set.samples.unwrap_or_else(|| (32 * (2 * h + 1)).max(256));
+    let rotor = Rotor::new(model, set)?;
+    let (m, sys, joints) = (rotor.m(), &rotor.sys, &rotor.joints);
+    let aft = Aft::new(joints, h, n_samples, rotor.spin, set.rpm);
+    let (delta, e, iterations, start) = if set.self_excited {
+        let (d, e, i, s) = self_excited(sys_full, &rotor, &aft, set.tolerance, &mut warnings)?;
+        (d, e, i, Some(s))
+    } else {
+        let (d, e, i) = forced(&rotor, &aft, set.tolerance, &mut warnings)?;
+        (d, e, i, None)
+    };
+    let w = e.cond.w;
+    let cpm = crate::units::rad_to_rpm(w);
     for k in 0..=h {
-        model.note_whirl(k as f64 * set.rpm, &mut warnings);
+        model.note_whirl(k as f64 * cpm, &mut warnings);
     }
-    let delta = unpack(&z, m, h);
-    let (forces, per_joint) = aft.forces(&delta);
-    for (j, _) in joints.iter().zip(&per_joint).filter(|(_, p)| !p.closed) {
+    for (j, _) in joints.iter().zip(&e.periods).filter(|(_, p)| !p.closed) {
         warnings.push(format!(
-            "the slider states of '{}' had not repeated after {MAX_PERIODS} periods of the steady motion: its hysteresis loop is not closed (a slow drift); the result is its {MAX_PERIODS}th period",
+            "the forces of '{}' had not repeated after {MAX_PERIODS} periods of the steady motion: its hysteresis loop is not closed (a slow drift); the result is its {MAX_PERIODS}th period",
             j.conn.name
         ));
     }
+    let nd = m * (2 * h + 1);
+    let residual = inf(&e.r) / inf(&pack(&delta, m, h)[..nd]).max(1e-300);
     // the stations' motion: Q_k = D_k⁻¹ F_k − D_k⁻¹ Bᵀ G_k
     let q: Vec<Vec<c64>> = (0..=h)
         .map(|k| {
-            let (f, cols) = &solved[k];
-            (0..sys.n).map(|r| f[r] - cols.iter().zip(&forces[k]).map(|(c, gk)| c[r] * gk).sum::<c64>()).collect()
+            let (f, cols) = &e.cond.solved[k];
+            (0..sys.n).map(|r| f[r] - cols.iter().zip(&e.forces[k]).map(|(c, gk)| c[r] * gk).sum::<c64>()).collect()
         })
         .collect();
     // default probes: the disks', or without disks the joints' stations
@@ -398,16 +662,20 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
         .map(|(jj, j)| HarmonicJoint {
             name: j.conn.name.clone(),
             relative: (0..=h).map(|k| std::array::from_fn(|a| [delta[k][4 * jj + a].re, delta[k][4 * jj + a].im])).collect(),
-            work_per_period: per_joint[jj].work,
-            peak_moment: per_joint[jj].peak,
+            tilt_amplitude: ((delta[1][4 * jj + 2].norm_sqr() + delta[1][4 * jj + 3].norm_sqr()) / 2.0).sqrt(),
+            work_per_period: e.periods[jj].work,
+            peak_moment: e.periods[jj].peak,
         })
         .collect();
     Ok(HarmonicBalance {
         speed_rpm: set.rpm,
+        self_excited: set.self_excited,
+        frequency_hz: w / (2.0 * std::f64::consts::PI),
+        describing_function: start,
         harmonics: h,
         samples: n_samples,
         iterations,
-        residual: inf(&r) / scale(&z),
+        residual,
         probes,
         joints: joints_out,
         warnings,
@@ -441,7 +709,14 @@ fn check(set: &HarmonicSettings, model: &crate::model::Model) -> crate::Result<V
             "unbalances on shafts of spin ratio 1: the steady state's period is one revolution of the speed",
         ));
     }
-    for c in model.connections.iter().filter(|c| c.law.amplitude_dependent()) {
+    if set.self_excited && !set.unbalance.is_empty() {
+        return Err(crate::Error::invalid(
+            "unbalance",
+            "with the self-excited whirl",
+            "no unbalance: a self-excited whirl forced at the speed as well is quasi-periodic (two base frequencies), which one fundamental cannot hold",
+        ));
+    }
+    for c in model.connections.iter().filter(|c| c.law.amplitude_dependent() && !set.self_excited) {
         let r = model.shafts[model.shaft_of_station(c.i)].spin_ratio;
         if r.fract() != 0.0 {
             return Err(crate::Error::InvalidModel {
@@ -528,26 +803,30 @@ struct Aft<'a> {
     joints: &'a [Joint<'a>],
     h: usize,
     n: usize,
-    omega: f64,
+    /// the speed, rad/s and rpm: the joints' frames turn at their spin ratio times it
+    spin: f64,
     rpm: f64,
-    period: f64,
-    /// `e^{−ikΩt_s}` at the samples `t_s = sT/N`, k = 0 … H
+    /// `e^{−2πiks/N}` at the samples s of a period, k = 0 … H
     twiddle: Vec<Vec<c64>>,
 }
 
 impl<'a> Aft<'a> {
-    fn new(joints: &'a [Joint<'a>], h: usize, n: usize, omega: f64, rpm: f64) -> Aft<'a> {
+    fn new(joints: &'a [Joint<'a>], h: usize, n: usize, spin: f64, rpm: f64) -> Aft<'a> {
         let twiddle = (0..=h).map(|k| (0..n).map(|s| c64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * s) as f64 / n as f64)).collect()).collect();
-        Aft { joints, h, n, omega, rpm, period: 2.0 * std::f64::consts::PI / omega, twiddle }
+        Aft { joints, h, n, spin, rpm, twiddle }
     }
 
-    /// The harmonics `G_k` of the joints' forces less their reference part, and per joint the
-    /// work of its moment on the rotor per period, its largest moment and whether its states
-    /// repeated within [`MAX_PERIODS`] periods.
-    fn forces(&self, delta: &[Vec<c64>]) -> (Vec<Vec<c64>>, Vec<JointPeriod>) {
-        let (h, n, w) = (self.h, self.n, self.omega);
+    /// The harmonics `G_k` of the joints' forces less their reference part for the motion of
+    /// fundamental frequency w (rad/s), and per joint the work of its moment on the rotor per
+    /// period, its largest moment, whether its forces repeated within [`MAX_PERIODS`] periods,
+    /// and its tangents at the samples. Time runs on from period to period, the joints' frames
+    /// turning with it: a self-excited whirl's period is not a revolution's, and the slider
+    /// states in the rotating frame need not repeat where the forces in the fixed frame do.
+    fn forces(&self, delta: &[Vec<c64>], w: f64) -> (Vec<Vec<c64>>, Vec<JointPeriod>) {
+        let (h, n) = (self.h, self.n);
         let m = 4 * self.joints.len();
-        let times: Vec<f64> = (0..n).map(|j| j as f64 * self.period / n as f64).collect();
+        let period = 2.0 * std::f64::consts::PI / w;
+        let dt = period / n as f64;
         // the motion at each sample
         let sample = |s: usize| -> (Vec<f64>, Vec<f64>) {
             let (mut d, mut v) = (vec![0.0; m], vec![0.0; m]);
@@ -556,47 +835,22 @@ impl<'a> Aft<'a> {
                 for a in 0..m {
                     let z = dk[a] * e;
                     d[a] += z.re;
-                    // d/dt Re(Δ e^{ikΩt}) = Re(ikΩ Δ e^{ikΩt})
+                    // d/dt Re(Δ e^{ikwt}) = Re(ikw Δ e^{ikwt})
                     v[a] -= k as f64 * w * z.im;
                 }
             }
             (d, v)
         };
-        let motion: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(sample).collect();
+        let at_samples: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(sample).collect();
         let mut g = vec![vec![0.0; m]; n];
         let mut per_joint = Vec::with_capacity(self.joints.len());
         for (jj, j) in self.joints.iter().enumerate() {
-            let law = &j.conn.law;
-            let mut state = vec![0.0; law.internal_states()];
-            let mut next = state.clone();
-            let mut forces = vec![[0.0; 4]; n];
-            let mut tangents = vec![([[0.0; 4]; 4], [[0.0; 4]; 4]); n];
-            let mut closed = false;
-            for _ in 0..MAX_PERIODS {
-                let start = state.clone();
-                for (s, &t) in times.iter().enumerate() {
-                    // (time 0: the fit at the start, as in every analysis but a run in time)
-                    let ctx = TimeContext { rpm: self.rpm, spin: j.ratio * w, angle: j.ratio * w * t, time: 0.0 };
-                    let d: [f64; 4] = std::array::from_fn(|a| motion[s].0[4 * jj + a]);
-                    let v: [f64; 4] = std::array::from_fn(|a| motion[s].1[4 * jj + a]);
-                    let ft = law.force(&ctx, &d, &v, &state, &mut next);
-                    forces[s] = ft.force;
-                    tangents[s] = (
-                        std::array::from_fn(|a| std::array::from_fn(|b| ft.stiffness[a][b] - j.k_ref[a][b])),
-                        std::array::from_fn(|a| std::array::from_fn(|b| ft.damping[a][b] - j.c_ref[a][b])),
-                    );
-                    std::mem::swap(&mut state, &mut next);
-                }
-                let big = start.iter().chain(&state).fold(0.0f64, |a, x| a.max(x.abs()));
-                if start.iter().zip(&state).all(|(a, b)| (a - b).abs() <= 1e-12 * big.max(1e-300)) {
-                    closed = true;
-                    break;
-                }
-            }
+            let stepped = self.step_law(j, jj, &at_samples, dt);
+            let Stepped { forces, tangents, closed } = stepped;
             let (mut work, mut peak) = (0.0, 0.0f64);
             for s in 0..n {
-                let (d, v) = (&motion[s].0[4 * jj..4 * jj + 4], &motion[s].1[4 * jj..4 * jj + 4]);
-                work -= (0..4).map(|a| forces[s][a] * v[a]).sum::<f64>() * self.period / n as f64;
+                let (d, v) = (&at_samples[s].0[4 * jj..4 * jj + 4], &at_samples[s].1[4 * jj..4 * jj + 4]);
+                work -= (0..4).map(|a| forces[s][a] * v[a]).sum::<f64>() * dt;
                 peak = peak.max(forces[s][2].hypot(forces[s][3]));
                 for a in 0..4 {
                     let reference: f64 = (0..4).map(|b| j.k_ref[a][b] * d[b] + j.c_ref[a][b] * v[b]).sum();
@@ -614,4 +868,50 @@ impl<'a> Aft<'a> {
             .collect();
         (harmonics, per_joint)
     }
+
+    /// Joint `j` (the `jj`th) stepped through the motion at the samples (`dt` apart) period
+    /// after period from its slider at rest until its forces repeat: its forces and tangents
+    /// less the reference ones at the samples of the last period.
+    fn step_law(&self, j: &Joint, jj: usize, motion: &[(Vec<f64>, Vec<f64>)], dt: f64) -> Stepped {
+        let n = self.n;
+        let law = &j.conn.law;
+        let mut state = vec![0.0; law.internal_states()];
+        let mut next = state.clone();
+        let mut forces = vec![[0.0; 4]; n];
+        let mut tangents = vec![([[0.0; 4]; 4], [[0.0; 4]; 4]); n];
+        let mut closed = false;
+        for p in 0..MAX_PERIODS {
+            let (mut change, mut big) = (0.0f64, 0.0f64);
+            for (s, (dm, vm)) in motion.iter().enumerate() {
+                let t = (p * n + s) as f64 * dt;
+                // (time 0: the fit at the start, as in every analysis but a run in time)
+                let ctx = TimeContext { rpm: self.rpm, spin: j.ratio * self.spin, angle: j.ratio * self.spin * t, time: 0.0 };
+                let d: [f64; 4] = std::array::from_fn(|a| dm[4 * jj + a]);
+                let v: [f64; 4] = std::array::from_fn(|a| vm[4 * jj + a]);
+                let ft = law.force(&ctx, &d, &v, &state, &mut next);
+                std::mem::swap(&mut state, &mut next);
+                for (f, was) in ft.force.iter().zip(&forces[s]) {
+                    change = change.max((f - was).abs());
+                    big = big.max(f.abs());
+                }
+                forces[s] = ft.force;
+                tangents[s] = (
+                    std::array::from_fn(|a| std::array::from_fn(|b| ft.stiffness[a][b] - j.k_ref[a][b])),
+                    std::array::from_fn(|a| std::array::from_fn(|b| ft.damping[a][b] - j.c_ref[a][b])),
+                );
+            }
+            if law.internal_states() == 0 || (p > 0 && change <= 1e-12 * big.max(1e-300)) {
+                closed = true;
+                break;
+            }
+        }
+        Stepped { forces, tangents, closed }
+    }
+}
+
+/// A joint's law stepped through a period ([`Aft::step_law`]).
+struct Stepped {
+    forces: Vec<[f64; 4]>,
+    tangents: Vec<(Block, Block)>,
+    closed: bool,
 }

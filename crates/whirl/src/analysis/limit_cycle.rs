@@ -101,11 +101,10 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
             expected: "0 < low < high and 3 to 10000 points".into(),
         });
     }
-    let opt = |a: f64| ModalOptions { assembly: AssemblyOptions { amplitude: Some(a), ..Default::default() }, lowest: Some(6) };
     // a root whirling with the interface's own spin is a stuck joint ([`modes::stuck_spins`])
-    let stuck = modes::stuck_spins(sys, set.rpm, opt(1.0));
+    let stuck = modes::stuck_spins(sys, set.rpm, options(1.0));
     let g = |a: f64| {
-        modes::eigenvalues(sys, set.rpm, opt(a)).map(|mut s| {
+        modes::eigenvalues(sys, set.rpm, options(a)).map(|mut s| {
             s.roots.retain(|&(_, w)| !modes::is_stuck(w, &stuck));
             s.margin()
         })
@@ -134,13 +133,7 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
         Some(j) => Some(refine(j - 1, j)?),
         None => None,
     };
-    let r = modes::analyze(sys, set.rpm, opt(a_star))?;
-    let m = r
-        .modes
-        .iter()
-        .filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck))
-        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
-        .ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })?;
+    let m = whirl_mode(sys, set.rpm, a_star)?;
     out.limit_cycle = Some(Cycle {
         frequency_hz: m.frequency_hz,
         whirl: m.whirl,
@@ -149,6 +142,24 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     });
     Ok(out)
 }
+/// The mode that whirls at the interface amplitude `a` (rad): the least stable of the rotor
+/// linearized at a, leaving out the roots of a stuck joint turning with its shaft — at the limit
+/// cycle's amplitude, the steady whirl itself (its frequency, direction and shape).
+pub fn whirl_mode(sys: &System, rpm: f64, a: f64) -> crate::Result<modes::Mode> {
+    let stuck = modes::stuck_spins(sys, rpm, options(1.0));
+    modes::analyze(sys, rpm, options(a))?
+        .modes
+        .into_iter()
+        .filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck))
+        .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+        .ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })
+}
+
+/// The modal options of the rotor linearized at the interface amplitude `a`: its six lowest modes.
+fn options(a: f64) -> ModalOptions {
+    ModalOptions { assembly: AssemblyOptions { amplitude: Some(a), ..Default::default() }, lowest: Some(6) }
+}
+
 /// `n` (≥ 2) relative tilt amplitudes spaced logarithmically from `lo` to `hi`, both ends
 /// included: the scan of a friction law's amplitude-dependent analyses.
 pub fn amplitude_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {

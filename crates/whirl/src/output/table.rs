@@ -615,10 +615,22 @@ pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::uni
 /// revolution and its largest moment (force·length).
 pub fn harmonic_balance_table(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: UnitSystem) -> String {
     let mut o = String::new();
+    if let Some(df) = h.describing_function {
+        let _ = writeln!(
+            o,
+            "self-excited whirl at {:.1} rpm: {:.4} Hz ({:.1} cpm), the joints' tilt amplitude {}; the describing function's circle {:.4} Hz, {:.4e} rad",
+            h.speed_rpm,
+            h.frequency_hz,
+            h.frequency_hz * 60.0,
+            h.joints.iter().map(|j| format!("'{}' {:.4e} rad", j.name, j.tilt_amplitude)).collect::<Vec<_>>().join(", "),
+            df.frequency_hz,
+            df.tilt_amplitude
+        );
+    }
     let _ = writeln!(
         o,
-        "steady state at {:.1} rpm: {} harmonics, {} samples a revolution, {} Newton iterations, residual {:.1e}",
-        h.speed_rpm, h.harmonics, h.samples, h.iterations, h.residual
+        "steady state at {:.1} rpm: {} harmonics of {:.4} Hz, {} samples a period, {} Newton iterations, residual {:.1e}",
+        h.speed_rpm, h.harmonics, h.frequency_hz, h.samples, h.iterations, h.residual
     );
     let (vu, vf) = u.vibration();
     let _ = writeln!(o, "{:>8} {:>4} {:>14} {:>9} {:>14} {:>9}", "station", "k", format!("|x| ({vu})"), "x (deg)", format!("|y| ({vu})"), "y (deg)");
@@ -633,9 +645,15 @@ pub fn harmonic_balance_table(h: &crate::analysis::harmonic_balance::HarmonicBal
     let mu = ks.trim_end_matches("/rad");
     let m = |x: f64| u.from_si(Quantity::MomentStiffness, x);
     for j in &h.joints {
+        let _ = writeln!(o, "joint '{}': relative tilt {:>4} {:>14} {:>9} {:>14} {:>9}", j.name, "k", "|θx| (rad)", "θx (deg)", "|θy| (rad)", "θy (deg)");
+        for (k, r) in j.relative.iter().enumerate() {
+            let deg = |z: &[f64; 2]| z[1].atan2(z[0]).to_degrees();
+            let _ =
+                writeln!(o, "{:>30} {:>4} {:>14.5e} {:>9.2} {:>14.5e} {:>9.2}", "", k, r[2][0].hypot(r[2][1]), deg(&r[2]), r[3][0].hypot(r[3][1]), deg(&r[3]));
+        }
         let _ = writeln!(
             o,
-            "joint '{}': work of its moment on the rotor {:.4e} {mu} a revolution ({}), largest moment {:.4e} {mu}",
+            "joint '{}': work of its moment on the rotor {:.4e} {mu} a period ({}), largest moment {:.4e} {mu}",
             j.name,
             m(j.work_per_period),
             if j.work_per_period > 0.0 { "feeds the motion" } else { "damps it" },

@@ -1,6 +1,9 @@
 //! The steady whirl of a run (theory manual §4.7): over the last quarter of the samples the
-//! relative tilt across each interface is measured; when its amplitude is steady (within 2 %)
-//! and has not decayed, it is the limit cycle, with the frequency of its zero crossings and the
+//! relative tilt across each interface is measured; when its envelope is steady (the largest
+//! and the smallest radius of the quarter's two halves within 1 % of the largest: a circle of
+//! constant radius, or an ellipse whose radius swings alike every cycle) and has not decayed,
+//! it is the limit cycle, its amplitude the RMS radius (`√((A² + B²)/2)` for an ellipse of
+//! semi-axes A and B, a circle's radius), with the frequency of its zero crossings and the
 //! work the friction moment does on the rotor per cycle, `W = ∮ −f · dΔ` (J; positive: it feeds
 //! the whirl; Jafri 2007, eq. 21), from the trapezoidal work integral of the run.
 
@@ -16,21 +19,26 @@ pub(super) fn steady_whirl(sim: &Simulation, spin_hz: f64, notes: &mut Vec<Strin
     let mut amplitudes = Vec::new();
     for (name, tr) in &sim.interface_tilt {
         let amp: Vec<f64> = tr[from..].iter().map(|x| x[0].hypot(x[1])).collect();
-        let (lo, hi) = amp.iter().fold((f64::INFINITY, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
+        let range = |a: &[f64]| a.iter().fold((f64::INFINITY, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
+        let (halves, hi) = ([range(&amp[..amp.len() / 2]), range(&amp[amp.len() / 2..])], range(&amp).1);
         let start = tr.iter().take(n / 20 + 1).map(|x| x[0].hypot(x[1])).fold(0.0, f64::max);
         if hi <= 1e-3 * start || hi == 0.0 {
             notes.push(format!("interface '{name}': the relative tilt decayed to {} rad", crate::error::num(hi)));
             return None;
         }
-        if hi - lo > 0.02 * hi {
+        let [(lo1, hi1), (lo2, hi2)] = halves;
+        if (hi1 - hi2).abs() > 0.01 * hi || (lo1 - lo2).abs() > 0.01 * hi {
             notes.push(format!(
-                "interface '{name}': the relative tilt varies from {} to {} rad over the last quarter: not (yet) a steady whirl",
-                crate::error::num(lo),
-                crate::error::num(hi)
+                "interface '{name}': the relative tilt's envelope moves over the last quarter (from {} … {} to {} … {} rad): not (yet) a steady whirl",
+                crate::error::num(lo1),
+                crate::error::num(hi1),
+                crate::error::num(lo2),
+                crate::error::num(hi2)
             ));
             return None;
         }
-        amplitudes.push((name.clone(), 0.5 * (lo + hi)));
+        let rms = (amp.iter().map(|r| r * r).sum::<f64>() / amp.len() as f64).sqrt();
+        amplitudes.push((name.clone(), rms));
     }
     // frequency from the zero crossings of θx over the window
     let tr = &sim.interface_tilt[0].1;

@@ -266,7 +266,8 @@ impl ConnectionLaw for MicroSlipInterface {
     }
 
     fn internal_states(&self) -> usize {
-        2 * self.slices.len()
+        // each slice's slider, then the relative tilt in the rotating frame at the last step
+        2 * self.slices.len() + 2
     }
 
     fn circle_moments(&self, a: f64, spin: f64) -> Option<(f64, f64)> {
@@ -291,8 +292,12 @@ impl ConnectionLaw for MicroSlipInterface {
         let x = to_rotating_frame(ctx.angle, d);
         let ms = self.friction_moment.at_time(ctx.spin, ctx.time);
         let (mut m, mut t) = ([0.0; 2], [[0.0; 2]; 2]);
+        let last = 2 * self.slices.len();
+        let x0 = [state[last], state[last + 1]];
+        next[last..last + 2].copy_from_slice(&x);
         for (i, s) in self.slices.iter().enumerate() {
-            let (mi, slider, ti) = jenkins_step(s.stiffness, s.share * ms, [s.gain * x[0], s.gain * x[1]], [state[2 * i], state[2 * i + 1]]);
+            let (mi, slider, ti) =
+                jenkins_step(s.stiffness, s.share * ms, [s.gain * x0[0], s.gain * x0[1]], [s.gain * x[0], s.gain * x[1]], [state[2 * i], state[2 * i + 1]]);
             next[2 * i..2 * i + 2].copy_from_slice(&slider);
             for p in 0..2 {
                 m[p] += mi[p];
@@ -335,13 +340,13 @@ mod tests {
             let (m, j) = (micro.describing(a, 100.0, 30.0), jenkins.describing(a, 100.0, 30.0));
             assert!((m.0 - j.0).abs() <= 1e-12 * j.0 && (m.1 - j.1).abs() <= 1e-12 * j.1.max(1e-300), "a/a_s = {}: {m:?} vs {j:?}", a / a_s);
         }
-        let (mut sm, mut sj) = (vec![0.0; micro.internal_states()], [0.0; 2]);
+        let (mut sm, mut sj) = (vec![0.0; micro.internal_states()], [0.0; 4]);
         for k in 0..2000 {
             let t = k as f64 * 1e-4;
             // an elliptical, growing relative tilt that slips and sticks again
             let d = [0.0, 0.0, 3.0 * a_s * (t * 60.0).sin() * (t * 7.0).sin(), 1.5 * a_s * (t * 45.0).cos()];
             let ctx = TimeContext { rpm: 0.0, spin: 80.0, angle: 80.0 * t, time: t };
-            let (mut nm, mut nj) = (vec![0.0; sm.len()], [0.0; 2]);
+            let (mut nm, mut nj) = (vec![0.0; sm.len()], [0.0; 4]);
             let (fm, fj) = (micro.force(&ctx, &d, &[0.0; 4], &sm, &mut nm), jenkins.force(&ctx, &d, &[0.0; 4], &sj, &mut nj));
             for a in 2..4 {
                 assert!((fm.force[a] - fj.force[a]).abs() <= 1e-9 * ms, "step {k}: {:?} vs {:?}", fm.force, fj.force);

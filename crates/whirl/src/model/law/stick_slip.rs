@@ -14,10 +14,11 @@
 //! tangential, dissipating part `M_s √(1 − (a_s/a)²)`:
 //! `K_eq = k_j (a_s/a)²`, `C_eq = M_s √(1 − (a_s/a)²) / (a |Ω − ω|)` (a rotating damping).
 //!
-//! **Time domain**: a return map (backward Euler of the slider): the trial deflection
-//! `e* = x − p_old` is kept when `k_j |e*| ≤ M_s`; otherwise it is scaled back to length `a_s`
-//! and the slider moves to `x − e`. Exact for any step in the stuck and the steadily slipping
-//! state; its tangent is `k_j I` (stuck) or `k_j (a_s/|e*|)(I − êêᵀ)` (slipping).
+//! **Time domain**: each step follows the straight path from the last accepted relative tilt
+//! to the new one, exactly (the spring stretches while stuck, and the stretch turns towards the
+//! path as a tractrix once it reaches `a_s`: [`super::jenkins`]), so that a curved path taken
+//! as its chords is second order in the step; the state is the slider and the tilt at the last
+//! step. The tangent is `k_j I` stuck and the path's own derivative slipping.
 
 use super::jenkins::{circle_moments, jenkins_step, moment_to_fixed_frame, to_rotating_frame, translational_force};
 use super::{
@@ -98,7 +99,8 @@ impl ConnectionLaw for StickSlipInterface {
     }
 
     fn internal_states(&self) -> usize {
-        2
+        // the slider, the relative tilt in the rotating frame at the last step
+        4
     }
 
     fn circle_moments(&self, a: f64, spin: f64) -> Option<(f64, f64)> {
@@ -122,8 +124,9 @@ impl ConnectionLaw for StickSlipInterface {
         let mut ft = translational_force(self.translational_stiffness, self.translational_damping, d, v);
         let x = to_rotating_frame(ctx.angle, d);
         let ms = self.friction_moment.at_time(ctx.spin, ctx.time);
-        let (m, slider, t) = jenkins_step(self.moment_stiffness, ms, x, [state[0], state[1]]);
+        let (m, slider, t) = jenkins_step(self.moment_stiffness, ms, [state[2], state[3]], x, [state[0], state[1]]);
         next[..2].copy_from_slice(&slider);
+        next[2..4].copy_from_slice(&x);
         moment_to_fixed_frame(ctx.angle, m, t, &mut ft);
         ft
     }

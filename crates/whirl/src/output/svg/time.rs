@@ -181,7 +181,8 @@ pub(super) fn waterfall_chart(lines: &[crate::analysis::spectrum::WaterfallLine]
 pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: crate::units::UnitSystem, title: &str) -> String {
     let (vu, vf) = u.vibration();
     let n = 256;
-    // the revolution as shaft angle in degrees (the traces' abscissa)
+    // the period as its phase in degrees (the traces' abscissa): a revolution's shaft angle
+    // for the forced response
     let angle: Vec<f64> = (0..=n).map(|j| 360.0 * j as f64 / n as f64).collect();
     // x(φ) = Re Σ X_k e^{ikφ} from harmonic `from` up
     let from_harmonic = |z: &[[f64; 2]], from: usize| -> Vec<f64> {
@@ -195,8 +196,16 @@ pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalan
     };
     let series = |z: &[[f64; 2]]| from_harmonic(z, 0);
     let dynamic = |z: &[[f64; 2]]| from_harmonic(z, 1);
+    let (what, abscissa, period) = if h.self_excited {
+        (format!("whirl at {:.2} Hz", h.frequency_hz), "phase of the whirl (deg)", "one whirl period")
+    } else {
+        ("steady state".to_string(), "shaft angle (deg)", "one revolution")
+    };
+    let heading = format!("{title}: {what} at {:.0} rpm, {} harmonics", h.speed_rpm, h.harmonics);
     let mut charts = Vec::new();
-    if !h.probes.is_empty() {
+    // (a disk that only tilts has no displacement to draw)
+    let moving = h.probes.iter().any(|p| p.x.iter().chain(&p.y).any(|z| z[0].hypot(z[1]) > 1e-30));
+    if moving {
         let traces: Vec<(String, Vec<f64>)> = h
             .probes
             .iter()
@@ -205,13 +214,7 @@ pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalan
                     .map(|(name, v)| (name, v.iter().map(|x| x / vf).collect::<Vec<f64>>()))
             })
             .collect();
-        charts.push(traces_against(
-            &format!("{title}: steady state at {:.0} rpm, {} harmonics", h.speed_rpm, h.harmonics),
-            "shaft angle (deg)",
-            &format!("displacement ({vu})"),
-            &angle,
-            &traces,
-        ));
+        charts.push(traces_against(&heading, abscissa, &format!("displacement ({vu})"), &angle, &traces));
         let orbits: Vec<(String, Vec<(f64, f64)>)> = h
             .probes
             .iter()
@@ -223,18 +226,26 @@ pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalan
                 )
             })
             .collect();
-        charts.push(orbit_chart("orbits about the static position, one revolution", &format!("x ({vu})"), &format!("y ({vu})"), &orbits));
+        charts.push(orbit_chart(&format!("orbits about the static position, {period}"), &format!("x ({vu})"), &format!("y ({vu})"), &orbits));
     }
-    let tilts: Vec<(String, Vec<(f64, f64)>)> = h
-        .joints
-        .iter()
-        .map(|j| {
-            let (tx, ty): (Vec<[f64; 2]>, Vec<[f64; 2]>) = j.relative.iter().map(|r| (r[2], r[3])).unzip();
-            (format!("{} (static {:.3e}, {:.3e} rad)", j.name, tx[0][0], ty[0][0]), dynamic(&tx).into_iter().zip(dynamic(&ty)).collect())
-        })
-        .collect();
-    if !tilts.is_empty() {
-        charts.push(orbit_chart("relative tilt across the joints about its static value", "θx (rad)", "θy (rad)", &tilts));
+    if !h.joints.is_empty() {
+        type Trace = (String, Vec<f64>);
+        type Orbit = (String, Vec<(f64, f64)>);
+        let (traces, tilts): (Vec<[Trace; 2]>, Vec<Orbit>) = h
+            .joints
+            .iter()
+            .map(|j| {
+                let (tx, ty): (Vec<[f64; 2]>, Vec<[f64; 2]>) = j.relative.iter().map(|r| (r[2], r[3])).unzip();
+                (
+                    [(format!("{} θx", j.name), series(&tx)), (format!("{} θy", j.name), series(&ty))],
+                    (format!("{} (static {:.3e}, {:.3e} rad)", j.name, tx[0][0], ty[0][0]), dynamic(&tx).into_iter().zip(dynamic(&ty)).collect()),
+                )
+            })
+            .unzip();
+        let traces: Vec<(String, Vec<f64>)> = traces.into_iter().flatten().collect();
+        let name = if moving { "relative tilt across the joints".to_string() } else { heading.clone() };
+        charts.push(traces_against(&name, abscissa, "relative tilt (rad)", &angle, &traces));
+        charts.push(orbit_chart(&format!("relative tilt across the joints about its static value, {period}"), "θx (rad)", "θy (rad)", &tilts));
     }
     grid(charts, 2)
 }
