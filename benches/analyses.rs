@@ -292,11 +292,12 @@ fn steady_state_in_time(b: divan::Bencher, (path, station, rpm, duration): (&str
 
 /// The self-excited friction whirl by harmonic balance (from the describing function's limit
 /// cycle, its search included) and by a run in time from a small forward whirl long enough to
-/// settle (the runs `tests/harmonic_balance.rs` compares with): the tilting disk of
+/// settle: the tilting disk of
 /// `examples/friction/elliptical_whirl.toml` at 20 000 rpm (an ellipse: a stick–slip joint, an
 /// anisotropic support; 7 harmonics; 0.5 s at T/400 fixed steps, settled to 1e-4 by 0.3 s), and
 /// the run-up rotor `examples/friction/runup_through_fit.toml` at 3000 rpm (a massive shaft on
-/// anisotropic bearings, a Coulomb joint; 15 harmonics; 60 s at 1e-4 with the step control).
+/// anisotropic bearings, a Coulomb joint; 15 harmonics; 60 s at fixed steps of 1e-4 s, the run
+/// `tests/harmonic_balance.rs` compares with).
 const WHIRLS: [(&str, f64, usize); 2] = [("examples/friction/elliptical_whirl.toml", 20000.0, 7), ("examples/friction/runup_through_fit.toml", 3000.0, 15)];
 
 #[divan::bench(args = WHIRLS, sample_count = 5)]

@@ -1,12 +1,12 @@
 //! The threshold as the rotor's own unbalance sets the friction's amplitude
 //! (`whirl threshold --unbalance`, theory manual §4.9), on the shipped run-up rotor
 //! (`examples/friction/runup_through_fit.toml`: a disk off centre on anisotropic bearings, so
-//! that its synchronous orbit is an ellipse) with its fit a stick–slip joint of spring
-//! 2000 N·m/rad.
+//! that its synchronous orbit is an ellipse) with its Coulomb fit, and with the fit a stick–slip
+//! joint of spring 2000 N·m/rad; each against runs in time.
 mod common;
 
 use whirl::analysis::response::{Unbalance, relative_tilt};
-use whirl::analysis::threshold::{ThresholdSettings, instability, versus_amplitude};
+use whirl::analysis::threshold::ThresholdSettings;
 
 fn rotor(ms: f64) -> whirl::Model {
     let text = std::fs::read_to_string(common::root().join("examples/friction/runup_through_fit.toml")).unwrap();
@@ -54,47 +54,100 @@ fn the_slip_of_the_response_is_the_simulated_one() {
     assert!((sim.backward - o.backward).abs() <= 1e-3 * o.backward, "backward circle");
 }
 
-/// With a slip moment small enough (a_s = 1e-6 rad) the rotor has a window of amplitudes at
-/// which the describing function makes it unstable; the unbalance response's backward slip
-/// enters it above the critical. The threshold found is where the rotor, linearized at the slip
-/// the response puts across the joint, turns unstable: stable 0.2 rpm below, unstable at it
-/// (each checked with the response and the stability margin computed here), and the rotor held
-/// at that slip amplitude has its own threshold no higher (`threshold --amplitude`).
+/// The amplitude of the Hann-windowed spectrum of the relative tilt `θx + iθy` over
+/// `[t0, t1]` at `f` Hz (a circle of radius r whirling at f gives r).
+fn spectrum_at(s: &whirl::analysis::simulate::Simulation, t0: f64, t1: f64, f: f64) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * f;
+    let (mut sum, mut re, mut im) = (0.0, 0.0, 0.0);
+    for (&t, p) in s.time.iter().zip(&s.interface_tilt[0].1).filter(|(t, _)| **t >= t0 && **t <= t1) {
+        let h = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * (t - t0) / (t1 - t0)).cos();
+        let (c, sn) = ((w * t).cos(), (w * t).sin());
+        // (θx + iθy) e^{−iwt}
+        re += h * (p[0] * c + p[1] * sn);
+        im += h * (p[1] * c - p[0] * sn);
+        sum += h;
+    }
+    re.hypot(im) / sum
+}
+
+/// The largest whirl in the first mode's band (15–25 Hz) away from the 1X (by 1.5 Hz, where the
+/// window's leakage of the 1X is below 1e-3 of it), in `[t0, t0 + 5 s]`.
+fn first_mode_whirl(s: &whirl::analysis::simulate::Simulation, rpm: f64, t0: f64) -> f64 {
+    (0..=200).map(|k| 15.0 + 0.05 * k as f64).filter(|f| (f - rpm / 60.0).abs() > 1.5).map(|f| spectrum_at(s, t0, t0 + 5.0, f)).fold(0.0f64, f64::max)
+}
+
+/// That whirl at 5–10 s and at 25–30 s of a 30 s run from rest with the unbalance, and the 1X
+/// at 25–30 s.
+fn whirl_in_time(sys: &whirl::assembly::System, rpm: f64) -> (f64, f64, f64) {
+    let set =
+        whirl::analysis::simulate::SimulationSettings { unbalance: UNBALANCE.to_vec(), ..whirl::analysis::simulate::SimulationSettings::new(rpm, 30.0, 1e-4) };
+    let s = whirl::analysis::simulate::simulate(sys, &set).unwrap();
+    (first_mode_whirl(&s, rpm, 5.0), first_mode_whirl(&s, rpm, 25.0), spectrum_at(&s, 25.0, 30.0, rpm / 60.0))
+}
+
+/// The shipped run-up rotor with its Coulomb fit: the joint slips in the unbalance response at
+/// every speed (a Coulomb joint has no stuck state to respond with), the response is harmonic
+/// balance's, and the rotor is unstable where, with the joint its tangent averaged over the
+/// response's period, a mode's damping is negative. Independently, runs in time from rest with
+/// the unbalance: 30 rpm below the threshold found the first mode's whirl the start rang up
+/// decays to nothing; 30 rpm above, it grows to a whirl as large as the 1X, and at 1600 rpm too;
+/// at 1000 rpm there is none. The slip reported is harmonic balance's at that speed.
 #[test]
-fn the_threshold_is_where_the_responses_slip_destabilizes() {
+fn a_coulomb_fits_threshold_is_where_a_whirl_grows_in_time() {
+    let text = std::fs::read_to_string(common::root().join("examples/friction/runup_through_fit.toml")).unwrap();
+    let sys = whirl::assembly::System::new(&common::parse(&text)).unwrap();
+    let set = ThresholdSettings { step: 200.0, ..ThresholdSettings::new(200.0, 4000.0) };
+    let t = whirl::analysis::disturbance::versus_unbalance(&sys, &set, &UNBALANCE).unwrap();
+    assert!(t.slipping.iter().all(|&s| s), "a Coulomb joint slips in every response");
+    let at = t.threshold_rpm.expect("a threshold above the critical");
+    println!("threshold {at:.2} rpm at slip {:?}", t.slip_amplitude_at_threshold);
+    assert!((1300.0..1600.0).contains(&at), "{at}");
+    let hb = whirl::analysis::harmonic_balance::harmonic_balance(
+        &sys,
+        &whirl::analysis::harmonic_balance::HarmonicSettings {
+            unbalance: UNBALANCE.to_vec(),
+            ..whirl::analysis::harmonic_balance::HarmonicSettings::new(at, whirl::analysis::disturbance::RESPONSE_HARMONICS)
+        },
+    )
+    .unwrap();
+    let r = &hb.joints[0].relative[1];
+    common::assert_rel(t.slip_amplitude_at_threshold.unwrap(), whirl::analysis::modes::Orbit::of(r[2], r[3]).backward, 1e-12, "the slip reported");
+    for (rpm, grows) in [(1000.0, false), (at - 30.0, false), (at + 30.0, true), (1600.0, true)] {
+        let (early, late, one) = whirl_in_time(&sys, rpm);
+        println!("{rpm:.1} rpm: the first mode's whirl {early:.3e} at 5–10 s, {late:.3e} at 25–30 s; 1X {one:.3e}");
+        if grows {
+            assert!(late > 0.3 * one && late >= 0.9 * early, "{rpm} rpm: a whirl grows ({early:.3e}, then {late:.3e}, against the 1X {one:.3e})");
+        } else {
+            // decaying, or already gone (below 1e-3 of the 1X: the window's leakage)
+            assert!(late < 0.2 * early || late < 1e-3 * one, "{rpm} rpm: the whirl decays ({early:.3e}, then {late:.3e}; 1X {one:.3e})");
+        }
+    }
+}
+
+/// The same rotor with a stick–slip fit of small slip moment (a_s = 1e-6 rad) slips in the
+/// response around the critical and is stable throughout: in time, at 2000 rpm, the whirl the
+/// start rang up decays (halving in ten seconds).
+#[test]
+fn a_slipping_stick_slip_fit_is_stable_as_in_time() {
     let m = rotor(0.002);
     let sys = whirl::assembly::System::new(&m).unwrap();
     let set = ThresholdSettings { step: 200.0, ..ThresholdSettings::new(200.0, 4000.0) };
     let t = whirl::analysis::disturbance::versus_unbalance(&sys, &set, &UNBALANCE).unwrap();
-    let at = t.threshold_rpm.expect("a threshold in the window");
-    println!("threshold {at:.2} rpm at slip {:?}", t.slip_amplitude_at_threshold);
-    let margin = |rpm: f64| {
-        let a = relative_tilt(&sys, rpm, 1.0, &UNBALANCE, 2, 0).unwrap().backward;
-        let mut opt = whirl::analysis::modes::ModalOptions::default();
-        opt.assembly.amplitude = Some(a);
-        (a, instability(&sys, rpm, opt).unwrap().0)
+    assert!(t.slipping.iter().any(|&s| s) && t.slipping.iter().any(|&s| !s), "{:?}", t.slipping);
+    assert!(t.threshold_rpm.is_none(), "{:?}", t.threshold_rpm);
+    let set = whirl::analysis::simulate::SimulationSettings {
+        unbalance: UNBALANCE.to_vec(),
+        ..whirl::analysis::simulate::SimulationSettings::new(2000.0, 30.0, 1e-4)
     };
-    let (a, u) = margin(at);
-    assert!(u > 0.0, "unstable at the threshold: {u}");
-    common::assert_rel(a, t.slip_amplitude_at_threshold.unwrap(), 1e-12, "the slip reported");
-    assert!(margin(at - 0.2).1 <= 0.0, "stable just below");
-    // held at that slip amplitude, the rotor is unstable by the threshold speed too (its own
-    // threshold at a fixed amplitude, searched beyond, is no higher)
-    let fixed = versus_amplitude(&sys, &ThresholdSettings { step: 50.0, ..ThresholdSettings::new(200.0, at + 500.0) }, &[a]).unwrap();
-    assert!(fixed[0].threshold_rpm.is_some_and(|r| r <= at + 0.1), "{fixed:?}");
-    // a larger unbalance slips the joint past the window: stable throughout
-    let big = [Unbalance { magnitude: 3e-3, ..UNBALANCE[0] }];
-    assert!(whirl::analysis::disturbance::versus_unbalance(&sys, &set, &big).unwrap().threshold_rpm.is_none());
+    let s = whirl::analysis::simulate::simulate(&sys, &set).unwrap();
+    let (early, late) = (first_mode_whirl(&s, 2000.0, 10.0), first_mode_whirl(&s, 2000.0, 25.0));
+    println!("sub-synchronous whirl at 2000 rpm: {early:.3e} at 10–15 s, {late:.3e} at 25–30 s");
+    assert!(late < 0.7 * early, "it decays");
 }
 
-/// A Coulomb joint has no stuck linearization for the response, and a model without a friction
-/// joint has no amplitude to set: both refused with what would be valid.
+/// A model without a friction joint has no amplitude to set: refused with what would be valid.
 #[test]
 fn what_it_refuses() {
-    let text = std::fs::read_to_string(common::root().join("examples/friction/runup_through_fit.toml")).unwrap();
-    let sys = whirl::assembly::System::new(&common::parse(&text)).unwrap();
-    let e = whirl::analysis::disturbance::versus_unbalance(&sys, &ThresholdSettings::new(200.0, 4000.0), &UNBALANCE).unwrap_err().to_string();
-    assert!(e.contains("no stuck linearization") && e.contains("stick-slip or micro-slip"), "{e}");
     let sys = whirl::assembly::System::new(&common::load("examples/friswell_5_9_1.toml")).unwrap();
     let e = whirl::analysis::disturbance::versus_unbalance(&sys, &ThresholdSettings::new(200.0, 4000.0), &[Unbalance { station: 3, ..UNBALANCE[0] }])
         .unwrap_err()

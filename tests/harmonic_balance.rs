@@ -196,7 +196,8 @@ fn the_command_line_gives_the_steady_state_and_refuses_what_has_none() {
 // (a moment stiffness about x alone), the whirl is an ellipse with harmonics, which a long run
 // in time gives independently.
 // (A self-excited whirl is periodic in the fixed frame even on an anisotropic rotor: every
-// friction law is isotropic in its rotating frame, so the equations are autonomous there.)
+// friction law is isotropic in its rotating frame, so the equations in the fixed frame are
+// autonomous.)
 
 use common::jeffcott::{ID as IT, jeffcott, tilt_stiffness};
 
@@ -234,8 +235,21 @@ fn the_self_excited_whirl_of_an_isotropic_rotor_is_the_describing_functions_circ
     assert_rel(j.tilt_amplitude, ms / (ce * wn), 1e-6, "Coulomb circle radius");
     assert_rel(hb.frequency_hz * 2.0 * PI, wn, 1e-6, "Coulomb whirl at ω_n");
     assert!(other_harmonics(j) <= 1e-8, "a circle has one harmonic: {:.2e}", other_harmonics(j));
-    // the joint feeds the motion what the external damper takes: −(work) = c_e ω² a² 2π/ω
+    // the joint feeds the motion what the external damper takes a period: c_e (ω a)² 2π/ω
     assert_rel(j.work_per_period, ce * wn * (j.tilt_amplitude * j.tilt_amplitude) * 2.0 * PI, 1e-6, "work of the joint a period");
+    // the law's tangent averaged over the circle: M_s/|s| across the slip s, none along it, so
+    // a damping c = M_s/(2|s|) on each axis and the rotating frame's c Ω J (|s| = a |ω − Ω|)
+    let spin = 2.5 * wn;
+    let c = ms / (2.0 * j.tilt_amplitude * (spin - wn));
+    for (got, want, what) in [
+        (j.mean_damping[2][2], c, "C̄ θxθx"),
+        (j.mean_damping[3][3], c, "C̄ θyθy"),
+        (j.mean_stiffness[2][3], c * spin, "K̄ θxθy"),
+        (j.mean_stiffness[3][2], -c * spin, "K̄ θyθx"),
+    ] {
+        assert_rel(got, want, 1e-6, what);
+    }
+    assert!(j.mean_damping[2][3].abs() <= 1e-9 * c && j.mean_stiffness[2][2].abs() <= 1e-9 * c * spin);
     // Jenkins: the stable root of the energy balance, stiffened by the spring's in-phase part
     let (ms, kj, ce) = (2.0, 6.0e3, 3.0);
     let kt = tilt_stiffness();

@@ -296,8 +296,9 @@ impl PyModel {
         run_reporting(py, progress, || threshold::threshold(&sys, &threshold::ThresholdSettings { step, ..threshold::ThresholdSettings::new(lo, hi) }))
     }
 
-    /// The threshold in `[lo_rpm, hi_rpm]` (scanned every `step` rpm) with the friction interface
-    /// linearized at the slip the response to `unbalance` (`(station, kg·m, deg)`) puts across it.
+    /// The threshold in `[lo_rpm, hi_rpm]` (scanned every `step` rpm) set by the steady response
+    /// to `unbalance` (`(station, kg·m, deg)`): the first speed where it is unstable to a small
+    /// whirl (theory manual §4.9).
     #[pyo3(signature = (lo_rpm, hi_rpm, unbalance, step = 100.0))]
     fn unbalance_threshold<'py>(&self, py: Python<'py>, lo_rpm: f64, hi_rpm: f64, unbalance: Vec<(usize, f64, f64)>, step: f64) -> PyResult<Bound<'py, PyAny>> {
         let (lo, hi) = (speed("lo_rpm", lo_rpm)?, speed("hi_rpm", hi_rpm)?);

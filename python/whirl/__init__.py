@@ -295,11 +295,12 @@ class Model:
         return Result(self._m.bearing(str(name), [float(s) for s in speeds_rpm]))
 
     def unbalance_threshold(self, lo_rpm: float, hi_rpm: float, unbalance, step: float = 100.0) -> Result:
-        """The threshold with the friction interface linearized at the slip the steady response to
-        ``unbalance`` (``[(station, kg·m, deg)]``) puts across it, as ``whirl threshold
-        --unbalance``: ``threshold_rpm`` (None: stable), ``slip_amplitude_at_threshold`` and per
-        scan speed ``forward_tilt``, ``backward_tilt``, ``slip_amplitude``, ``first_slip``,
-        ``instability`` (rad; ``−min ζ``)."""
+        """The threshold set by the steady response to ``unbalance`` (``[(station, kg·m, deg)]``):
+        the first speed where that response is unstable to a small whirl, the friction interface
+        stuck or, where it slips, its tangent averaged over the response (by harmonic balance), as
+        ``whirl threshold --unbalance``: ``threshold_rpm`` (None: stable),
+        ``slip_amplitude_at_threshold`` and per scan speed ``forward_tilt``, ``backward_tilt``,
+        ``slip_amplitude``, ``first_slip`` (rad), ``slipping``, ``instability`` (``−min ζ``)."""
         ub = [(int(s), float(m), float(d)) for s, m, d in unbalance]
         return Result(self._m.unbalance_threshold(float(lo_rpm), float(hi_rpm), ub, float(step)))
 

@@ -28,12 +28,12 @@
 //! k = 0 … H, 4 (2H + 1) real unknowns a joint (and w, self-excited).
 //!
 //! **Alternating frequency–time.** `G_k(Δ)`: the motion sampled at N instants of a period, each
-//! joint's law stepped through the samples from its slider at rest, period after period with
-//! the time (and the joint's rotating frame) running on, until its forces in the fixed frame
-//! repeat (its hysteresis loop closed), the forces of the last period transformed back
-//! (`G_0 = mean g`, `G_k = (2/N) Σ g_j e^{−ikwt_j}`).
+//! joint's law stepped through the samples period after period with the time (and the joint's
+//! rotating frame) running on, from where the last accepted iterate's loop ended (from rest at
+//! the start), until its forces in the fixed frame repeat (its hysteresis loop closed), the
+//! forces of the last period transformed back (`G_0 = mean g`, `G_k = (2/N) Σ g_j e^{−ikwt_j}`).
 //!
-//! **Newton** ([`newton`]): a backtracking line search, until `‖R‖ ≤ tol ‖Δ‖` (∞-norms). Its
+//! **Newton**: a backtracking line search, until `‖R‖ ≤ tol ‖Δ‖` (∞-norms). Its
 //! Jacobian starts from the laws' own tangents at the samples, transformed like the forces (each
 //! sample's slider state held), is improved by Broyden's update after each full step, and is
 //! rebuilt by finite differences after a step the line search had to cut.
@@ -75,12 +75,24 @@ pub struct HarmonicSettings {
     /// the self-excited whirl instead of the forced response (module docs): no unbalance, the
     /// whirl frequency an unknown, the start the describing function's limit cycle
     pub self_excited: bool,
+    /// the most Newton iterations (then a warning, and the residual says how far it got)
+    pub max_iterations: usize,
 }
 
 impl HarmonicSettings {
     /// At `rpm` with `harmonics` harmonics, no loads, default samples and probes, tolerance 1e-9.
     pub fn new(rpm: f64, harmonics: usize) -> HarmonicSettings {
-        HarmonicSettings { rpm, harmonics, samples: None, unbalance: Vec::new(), gravity: false, probes: Vec::new(), tolerance: 1e-9, self_excited: false }
+        HarmonicSettings {
+            rpm,
+            harmonics,
+            samples: None,
+            unbalance: Vec::new(),
+            gravity: false,
+            probes: Vec::new(),
+            tolerance: 1e-9,
+            self_excited: false,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -112,6 +124,12 @@ pub struct HarmonicJoint {
     pub work_per_period: f64,
     /// the largest moment it transmits over the period, N·m
     pub peak_moment: f64,
+    /// its law's tangents averaged over the period, `K̄ = ⟨∂f/∂Δ⟩` and `C̄ = ⟨∂f/∂Δ̇⟩` (rows and
+    /// columns over `(x, y, θx, θy)`, SI): the linear joint a small disturbance of the steady
+    /// state sees, averaged over the period (theory manual §4.9)
+    pub mean_stiffness: [[f64; 4]; 4],
+    /// (see `mean_stiffness`)
+    pub mean_damping: [[f64; 4]; 4],
 }
 
 /// The describing function's steady whirl ([`crate::analysis::limit_cycle`]).
@@ -150,10 +168,7 @@ pub struct HarmonicBalance {
     pub warnings: Vec<String>,
 }
 
-/// Most Newton iterations.
-const MAX_ITERATIONS: usize = 60;
-
-/// Most periods a law is stepped through for its states to repeat.
+/// Most periods a law is stepped through for its forces to repeat.
 const MAX_PERIODS: usize = 40;
 
 /// A friction joint of the run: its connection, its shaft's spin ratio and its reference
@@ -392,23 +407,26 @@ type JacobianOf<'a> = dyn Fn(&[f64], &Eval) -> crate::Result<Mat<f64>> + 'a;
 /// tangents alone converge linearly); after a step the search had to cut, it is rebuilt by
 /// finite differences (one evaluation an unknown). Returns the solution, its evaluation and the
 /// iterations taken.
+#[allow(clippy::too_many_arguments)]
 fn newton(
     mut z: Vec<f64>,
     nd: usize,
-    tol: f64,
+    (tol, max_iterations): (f64, usize),
     eval: &dyn Fn(&[f64]) -> crate::Result<Eval>,
     jacobian: &JacobianOf,
+    aft: &Aft,
     warnings: &mut Vec<String>,
 ) -> crate::Result<(Vec<f64>, Eval, usize)> {
     let scale = |z: &[f64]| inf(&z[..nd]).max(1e-300);
     let mut e = eval(&z)?;
+    aft.commit(&e.periods);
     let mut iterations = 0;
     let mut by_differences = false;
     let mut kept: Option<Mat<f64>> = None;
     let nz = z.len();
     while inf(&e.r) > tol * scale(&z) {
-        if iterations == MAX_ITERATIONS {
-            warnings.push(format!("Newton's method stopped after {MAX_ITERATIONS} iterations at ‖R‖/‖Δ‖ = {:.2e}", inf(&e.r) / scale(&z)));
+        if iterations == max_iterations {
+            warnings.push(format!("Newton's method stopped after {max_iterations} iterations at ‖R‖/‖Δ‖ = {:.2e}", inf(&e.r) / scale(&z)));
             break;
         }
         iterations += 1;
@@ -436,12 +454,14 @@ fn newton(
         let mut accepted = None;
         while t >= 1e-4 {
             let trial: Vec<f64> = (0..nz).map(|a| z[a] + t * dz[(a, 0)]).collect();
-            if trial.iter().all(|v| v.is_finite()) {
-                let et = eval(&trial)?;
-                if inf(&et.r) < before {
-                    accepted = Some((trial, et));
-                    break;
-                }
+            // (a trial the balance cannot evaluate — a whirl frequency through zero, a singular
+            // dynamic stiffness — is a step too long)
+            if trial.iter().all(|v| v.is_finite())
+                && let Ok(et) = eval(&trial)
+                && inf(&et.r) < before
+            {
+                accepted = Some((trial, et));
+                break;
             }
             t *= 0.5;
         }
@@ -473,12 +493,13 @@ fn newton(
             by_differences = true;
         }
         (z, e) = (trial, et);
+        aft.commit(&e.periods);
     }
     Ok((z, e, iterations))
 }
 
 /// The forced steady state: the fundamental the speed, Newton from the held joints.
-fn forced(rotor: &Rotor, aft: &Aft, tol: f64, warnings: &mut Vec<String>) -> crate::Result<(Vec<Vec<c64>>, Eval, usize)> {
+fn forced(rotor: &Rotor, aft: &Aft, tol: (f64, usize), warnings: &mut Vec<String>) -> crate::Result<(Vec<Vec<c64>>, Eval, usize)> {
     let (m, h) = (rotor.m(), rotor.h);
     let cond = std::rc::Rc::new(rotor.condense(rotor.spin)?);
     let eval = |z: &[f64]| -> crate::Result<Eval> {
@@ -487,7 +508,7 @@ fn forced(rotor: &Rotor, aft: &Aft, tol: f64, warnings: &mut Vec<String>) -> cra
         Ok(Eval { r: balance(&cond, &delta, &forces), periods, forces, cond: cond.clone() })
     };
     let jacobian = |_: &[f64], e: &Eval| Ok(tangent_jacobian(&e.cond, &e.periods, &aft.twiddle));
-    let (z, e, iterations) = newton(pack(&cond.u, m, h), m * (2 * h + 1), tol, &eval, &jacobian, warnings)?;
+    let (z, e, iterations) = newton(pack(&cond.u, m, h), m * (2 * h + 1), tol, &eval, &jacobian, aft, warnings)?;
     Ok((unpack(&z, m, h), e, iterations))
 }
 
@@ -500,38 +521,34 @@ fn self_excited(
     sys_full: &System,
     rotor: &Rotor,
     aft: &Aft,
-    tol: f64,
+    tol: (f64, usize),
     warnings: &mut Vec<String>,
 ) -> crate::Result<(Vec<Vec<c64>>, Eval, usize, DescribedCycle)> {
-    use crate::analysis::limit_cycle::{LimitCycleSettings, limit_cycle, whirl_mode};
+    use crate::analysis::limit_cycle::{LimitCycleSettings, limit_cycle_and_mode};
     let (m, h) = (rotor.m(), rotor.h);
     let nd = m * (2 * h + 1);
-    let lc = limit_cycle(sys_full, &LimitCycleSettings::new(rotor.rpm))?;
-    let Some(cycle) = lc.limit_cycle else {
+    let (lc, mode) = limit_cycle_and_mode(sys_full, &LimitCycleSettings::new(rotor.rpm))?;
+    let (Some(cycle), Some(mode)) = (lc.limit_cycle, mode) else {
         return Err(crate::Error::NoResult {
             analysis: "harmonic balance",
             why: format!("the describing function finds no limit cycle at {} rpm to start the self-excited whirl from ({})", rotor.rpm, lc.notes.join("; ")),
         });
     };
     let a = cycle.interfaces[0].tilt_amplitude;
-    let mode = whirl_mode(sys_full, rotor.rpm, a)?;
     let start = DescribedCycle { frequency_hz: mode.frequency_hz, tilt_amplitude: a };
-    // the mode's joint motion, scaled to the tilt amplitude a: a circle's √((|Θx|² + |Θy|²)/2)
-    let model = sys_full.model();
-    let node = |s: usize, k: usize| -> c64 {
-        if s == 0 {
-            return c64::new(0.0, 0.0);
-        }
-        let v = mode.vector[4 * model.node_of_station(s) + k];
-        c64::new(v[0], v[1])
+    // the mode's joint motion, scaled to the tilt amplitude a
+    let at = |s: usize| -> [c64; 4] {
+        mode.shape.iter().find(|st| st.station == s).map_or([c64::new(0.0, 0.0); 4], |st| [st.x, st.y, st.theta_x, st.theta_y].map(|v| c64::new(v[0], v[1])))
     };
     let conn = rotor.joints[0].conn;
-    let shape: [c64; 4] = std::array::from_fn(|k| node(conn.i, k) - node(conn.j, k));
-    let size = ((shape[2].norm_sqr() + shape[3].norm_sqr()) / 2.0).sqrt();
+    let (si, sj) = (at(conn.i), at(conn.j));
+    let shape: [c64; 4] = std::array::from_fn(|k| si[k] - sj[k]);
+    let size = tilt_size(shape[2], shape[3]);
     if !(size > 0.0) {
         return Err(crate::Error::NoResult { analysis: "harmonic balance", why: format!("the whirling mode does not tilt the joint '{}'", conn.name) });
     }
-    let phase = (0..4).max_by(|&x, &y| shape[x].norm().total_cmp(&shape[y].norm())).unwrap_or(2);
+    // the phase fixed on the larger tilt component, the one the friction acts on
+    let phase = if shape[3].norm() > shape[2].norm() { 3 } else { 2 };
     let turn = shape[phase].conj() / shape[phase].norm();
     let phase_at = offset(1, m) + m + phase;
     // the condensations met, by w (a finite-difference column in Δ keeps w)
@@ -546,15 +563,19 @@ fn self_excited(
         kept.truncate(3);
         Ok(c)
     };
+    let w0 = mode.eigenvalue[1];
     let mut delta = vec![vec![c64::new(0.0, 0.0); m]; h + 1];
-    delta[0] = condensed(mode.eigenvalue[1])?.u[0].clone();
+    delta[0] = condensed(w0)?.u[0].clone();
     for (d, s) in delta[1].iter_mut().zip(shape) {
         *d = s * turn * (a / size);
     }
+    // the frequency's unknown scaled to the joint's amplitude, so that the unknowns are of one
+    // size for the line search's norm and Broyden's update: z_w = w a / w0
+    let scale = a / w0;
     let mut z = pack(&delta, m, h);
-    z.push(mode.eigenvalue[1]);
+    z.push(w0 * scale);
     let eval = |z: &[f64]| -> crate::Result<Eval> {
-        let w = z[nd];
+        let w = z[nd] / scale;
         if !(w.is_finite() && w > 0.0) {
             return Err(crate::Error::NoResult {
                 analysis: "harmonic balance",
@@ -586,9 +607,9 @@ fn self_excited(
         jac[(nd, phase_at)] = 1.0;
         Ok(jac)
     };
-    let (z, e, iterations) = newton(z, nd, tol, &eval, &jacobian, warnings)?;
+    let (z, e, iterations) = newton(z, nd, tol, &eval, &jacobian, aft, warnings)?;
     let delta = unpack(&z[..nd], m, h);
-    let found = ((delta[1][2].norm_sqr() + delta[1][3].norm_sqr()) / 2.0).sqrt();
+    let found = tilt_size(delta[1][2], delta[1][3]);
     if !(found > 1e-6 * a) {
         return Err(crate::Error::NoResult {
             analysis: "harmonic balance",
@@ -611,10 +632,10 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
     let (m, sys, joints) = (rotor.m(), &rotor.sys, &rotor.joints);
     let aft = Aft::new(joints, h, n_samples, rotor.spin, set.rpm);
     let (delta, e, iterations, start) = if set.self_excited {
-        let (d, e, i, s) = self_excited(sys_full, &rotor, &aft, set.tolerance, &mut warnings)?;
+        let (d, e, i, s) = self_excited(sys_full, &rotor, &aft, (set.tolerance, set.max_iterations), &mut warnings)?;
         (d, e, i, Some(s))
     } else {
-        let (d, e, i) = forced(&rotor, &aft, set.tolerance, &mut warnings)?;
+        let (d, e, i) = forced(&rotor, &aft, (set.tolerance, set.max_iterations), &mut warnings)?;
         (d, e, i, None)
     };
     let w = e.cond.w;
@@ -662,9 +683,11 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
         .map(|(jj, j)| HarmonicJoint {
             name: j.conn.name.clone(),
             relative: (0..=h).map(|k| std::array::from_fn(|a| [delta[k][4 * jj + a].re, delta[k][4 * jj + a].im])).collect(),
-            tilt_amplitude: ((delta[1][4 * jj + 2].norm_sqr() + delta[1][4 * jj + 3].norm_sqr()) / 2.0).sqrt(),
+            tilt_amplitude: tilt_size(delta[1][4 * jj + 2], delta[1][4 * jj + 3]),
             work_per_period: e.periods[jj].work,
             peak_moment: e.periods[jj].peak,
+            mean_stiffness: mean_tangent(&e.periods[jj].tangents, &j.k_ref, |t| &t.0),
+            mean_damping: mean_tangent(&e.periods[jj].tangents, &j.c_ref, |t| &t.1),
         })
         .collect();
     Ok(HarmonicBalance {
@@ -682,10 +705,17 @@ pub fn harmonic_balance(sys_full: &System, set: &HarmonicSettings) -> crate::Res
     })
 }
 
+/// A tangent averaged over the samples: the reference `base` plus the mean of the samples'
+/// differences from it (`part` picks the stiffness or the damping).
+fn mean_tangent(tangents: &[(Block, Block)], base: &Block, part: impl Fn(&(Block, Block)) -> &Block) -> Block {
+    let n = tangents.len().max(1) as f64;
+    std::array::from_fn(|a| std::array::from_fn(|b| base[a][b] + tangents.iter().map(|t| part(t)[a][b]).sum::<f64>() / n))
+}
+
 /// The settings and the model checked; the model's notes on the speed (a table held or extended).
 fn check(set: &HarmonicSettings, model: &crate::model::Model) -> crate::Result<Vec<String>> {
     if !(set.rpm.is_finite() && set.rpm > 0.0) {
-        return Err(crate::Error::invalid("speed", crate::error::num(set.rpm), "a positive speed in rpm (the period of the steady state is one revolution)"));
+        return Err(crate::Error::invalid("speed", crate::error::num(set.rpm), "a positive speed in rpm"));
     }
     if !(1..=50).contains(&set.harmonics) {
         return Err(crate::Error::invalid("harmonics", set.harmonics, "from 1 to 50"));
@@ -694,6 +724,9 @@ fn check(set: &HarmonicSettings, model: &crate::model::Model) -> crate::Result<V
         && !(2 * set.harmonics + 2..=1 << 16).contains(&n)
     {
         return Err(crate::Error::invalid("samples", n, format!("from {} (twice the harmonics and more) to 65536", 2 * set.harmonics + 2)));
+    }
+    if !(1..=10_000).contains(&set.max_iterations) {
+        return Err(crate::Error::invalid("max_iterations", set.max_iterations, "from 1 to 10000"));
     }
     if !(set.tolerance > 0.0 && set.tolerance < 1e-2) {
         return Err(crate::Error::invalid("tolerance", crate::error::num(set.tolerance), "a relative residual between 0 and 0.01"));
@@ -716,7 +749,7 @@ fn check(set: &HarmonicSettings, model: &crate::model::Model) -> crate::Result<V
             "no unbalance: a self-excited whirl forced at the speed as well is quasi-periodic (two base frequencies), which one fundamental cannot hold",
         ));
     }
-    for c in model.connections.iter().filter(|c| c.law.amplitude_dependent() && !set.self_excited) {
+    for c in model.connections.iter().filter(|c| c.law.amplitude_dependent()).take_while(|_| !set.self_excited) {
         let r = model.shafts[model.shaft_of_station(c.i)].spin_ratio;
         if r.fract() != 0.0 {
             return Err(crate::Error::InvalidModel {
@@ -756,6 +789,12 @@ fn load(sys: &System, k: usize, omega: f64, unbalance: &[Unbalance], gravity: &[
     f
 }
 
+/// The size of a first harmonic's relative tilt `(Θx, Θy)`: `√((|Θx|² + |Θy|²)/2)`, the radius
+/// of a circular whirl (the describing function's amplitude).
+fn tilt_size(tx: c64, ty: c64) -> f64 {
+    ((tx.norm_sqr() + ty.norm_sqr()) / 2.0).sqrt()
+}
+
 /// The real unknowns of harmonics `delta[k][a]` (Δ_0 real).
 fn pack(delta: &[Vec<c64>], m: usize, h: usize) -> Vec<f64> {
     let mut z = Vec::with_capacity(m * (2 * h + 1));
@@ -792,10 +831,12 @@ struct JointPeriod {
     work: f64,
     /// its largest moment, N·m
     peak: f64,
-    /// whether its slider states repeated
+    /// whether its forces repeated
     closed: bool,
     /// at each sample its law's tangents less the reference ones, `∂g/∂Δ` and `∂g/∂Δ̇`
     tangents: Vec<(Block, Block)>,
+    /// its slider states and the time at the end
+    end: SliderEnd,
 }
 
 /// The alternating frequency–time evaluation of the joints' forces (module docs).
@@ -808,12 +849,21 @@ struct Aft<'a> {
     rpm: f64,
     /// `e^{−2πiks/N}` at the samples s of a period, k = 0 … H
     twiddle: Vec<Vec<c64>>,
+    /// per joint, its slider states and the time at the end of the last accepted evaluation
+    /// ([`Aft::commit`]), where the next one starts (none: at rest, at time 0)
+    warm: std::cell::RefCell<Vec<Option<SliderEnd>>>,
 }
 
 impl<'a> Aft<'a> {
     fn new(joints: &'a [Joint<'a>], h: usize, n: usize, spin: f64, rpm: f64) -> Aft<'a> {
         let twiddle = (0..=h).map(|k| (0..n).map(|s| c64::from_polar(1.0, -2.0 * std::f64::consts::PI * (k * s) as f64 / n as f64)).collect()).collect();
-        Aft { joints, h, n, spin, rpm, twiddle }
+        Aft { joints, h, n, spin, rpm, twiddle, warm: std::cell::RefCell::new(vec![None; joints.len()]) }
+    }
+
+    /// Start the next evaluations from where `periods` (an accepted iterate's) ended: the
+    /// hysteresis loops of a nearby motion close in a period or two, not from rest.
+    fn commit(&self, periods: &[JointPeriod]) {
+        *self.warm.borrow_mut() = periods.iter().map(|p| Some(p.end.clone())).collect();
     }
 
     /// The harmonics `G_k` of the joints' forces less their reference part for the motion of
@@ -845,8 +895,8 @@ impl<'a> Aft<'a> {
         let mut g = vec![vec![0.0; m]; n];
         let mut per_joint = Vec::with_capacity(self.joints.len());
         for (jj, j) in self.joints.iter().enumerate() {
-            let stepped = self.step_law(j, jj, &at_samples, dt);
-            let Stepped { forces, tangents, closed } = stepped;
+            let start = self.warm.borrow()[jj].clone();
+            let Stepped { forces, tangents, closed, end } = self.step_law(j, jj, &at_samples, dt, start);
             let (mut work, mut peak) = (0.0, 0.0f64);
             for s in 0..n {
                 let (d, v) = (&at_samples[s].0[4 * jj..4 * jj + 4], &at_samples[s].1[4 * jj..4 * jj + 4]);
@@ -857,7 +907,7 @@ impl<'a> Aft<'a> {
                     g[s][4 * jj + a] = forces[s][a] - reference;
                 }
             }
-            per_joint.push(JointPeriod { work, peak, closed, tangents });
+            per_joint.push(JointPeriod { work, peak, closed, tangents, end });
         }
         // back to harmonics
         let harmonics = (0..=h)
@@ -872,18 +922,20 @@ impl<'a> Aft<'a> {
     /// Joint `j` (the `jj`th) stepped through the motion at the samples (`dt` apart) period
     /// after period from its slider at rest until its forces repeat: its forces and tangents
     /// less the reference ones at the samples of the last period.
-    fn step_law(&self, j: &Joint, jj: usize, motion: &[(Vec<f64>, Vec<f64>)], dt: f64) -> Stepped {
+    fn step_law(&self, j: &Joint, jj: usize, motion: &[(Vec<f64>, Vec<f64>)], dt: f64, start: Option<SliderEnd>) -> Stepped {
         let n = self.n;
         let law = &j.conn.law;
-        let mut state = vec![0.0; law.internal_states()];
+        let (mut state, t0) = start.unwrap_or_else(|| (vec![0.0; law.internal_states()], 0.0));
+        let mut periods = 0;
         let mut next = state.clone();
         let mut forces = vec![[0.0; 4]; n];
         let mut tangents = vec![([[0.0; 4]; 4], [[0.0; 4]; 4]); n];
         let mut closed = false;
         for p in 0..MAX_PERIODS {
+            periods = p + 1;
             let (mut change, mut big) = (0.0f64, 0.0f64);
             for (s, (dm, vm)) in motion.iter().enumerate() {
-                let t = (p * n + s) as f64 * dt;
+                let t = t0 + (p * n + s) as f64 * dt;
                 // (time 0: the fit at the start, as in every analysis but a run in time)
                 let ctx = TimeContext { rpm: self.rpm, spin: j.ratio * self.spin, angle: j.ratio * self.spin * t, time: 0.0 };
                 let d: [f64; 4] = std::array::from_fn(|a| dm[4 * jj + a]);
@@ -905,13 +957,17 @@ impl<'a> Aft<'a> {
                 break;
             }
         }
-        Stepped { forces, tangents, closed }
+        Stepped { forces, tangents, closed, end: (state, t0 + (periods * n) as f64 * dt) }
     }
 }
+
+/// A joint's slider states and the time where an evaluation ended.
+type SliderEnd = (Vec<f64>, f64);
 
 /// A joint's law stepped through a period ([`Aft::step_law`]).
 struct Stepped {
     forces: Vec<[f64; 4]>,
     tangents: Vec<(Block, Block)>,
     closed: bool,
+    end: SliderEnd,
 }

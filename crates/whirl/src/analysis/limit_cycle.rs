@@ -85,6 +85,12 @@ pub struct LimitCycle {
 
 /// Find the limit cycle (module docs).
 pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<LimitCycle> {
+    Ok(limit_cycle_and_mode(sys, set)?.0)
+}
+
+/// [`limit_cycle`] with the mode that whirls in the limit cycle (its frequency, direction and
+/// shape; `None` without a limit cycle).
+pub fn limit_cycle_and_mode(sys: &System, set: &LimitCycleSettings) -> crate::Result<(LimitCycle, Option<modes::Mode>)> {
     let model = sys.model();
     let nl: Vec<usize> = (0..model.connections.len()).filter(|&i| model.connections[i].law.amplitude_dependent()).collect();
     let [ci] = nl[..] else {
@@ -115,11 +121,11 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
     let mut out = LimitCycle { speed_rpm: set.rpm, limit_cycle: None, scan, notes: Vec::new() };
     if margins[margins.len() - 1] > 0.0 {
         out.notes.push(format!("the motion still grows at the largest amplitude searched, {} rad: no limit cycle within the range", crate::error::num(hi)));
-        return Ok(out);
+        return Ok((out, None));
     }
     let Some(k) = (1..margins.len()).rev().find(|&k| margins[k - 1] > 0.0 && margins[k] <= 0.0) else {
         out.notes.push("the motion decays at every amplitude searched: no limit cycle".into());
-        return Ok(out);
+        return Ok((out, None));
     };
     // Illinois in ln a between the growing and the decaying amplitude
     let f = |la: f64| g(la.exp());
@@ -133,24 +139,25 @@ pub fn limit_cycle(sys: &System, set: &LimitCycleSettings) -> crate::Result<Limi
         Some(j) => Some(refine(j - 1, j)?),
         None => None,
     };
-    let m = whirl_mode(sys, set.rpm, a_star)?;
+    let m = least_stable(sys, set.rpm, a_star, &stuck)?;
     out.limit_cycle = Some(Cycle {
         frequency_hz: m.frequency_hz,
         whirl: m.whirl,
         interfaces: vec![InterfaceAmplitude { id: model.connections[ci].name.clone(), tilt_amplitude: a_star }],
         threshold_amplitude,
     });
-    Ok(out)
+    Ok((out, Some(m)))
 }
+
 /// The mode that whirls at the interface amplitude `a` (rad): the least stable of the rotor
-/// linearized at a, leaving out the roots of a stuck joint turning with its shaft — at the limit
-/// cycle's amplitude, the steady whirl itself (its frequency, direction and shape).
-pub fn whirl_mode(sys: &System, rpm: f64, a: f64) -> crate::Result<modes::Mode> {
-    let stuck = modes::stuck_spins(sys, rpm, options(1.0));
+/// linearized at a, leaving out the roots of a stuck joint turning with its shaft (`stuck`, their
+/// spins) — at the limit cycle's amplitude, the steady whirl itself (its frequency, direction and
+/// shape).
+fn least_stable(sys: &System, rpm: f64, a: f64, stuck: &[f64]) -> crate::Result<modes::Mode> {
     modes::analyze(sys, rpm, options(a))?
         .modes
         .into_iter()
-        .filter(|m| !modes::is_stuck(m.eigenvalue[1], &stuck))
+        .filter(|m| !modes::is_stuck(m.eigenvalue[1], stuck))
         .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
         .ok_or_else(|| crate::Error::NoResult { analysis: "limit-cycle", why: "no mode at the limit cycle".into() })
 }

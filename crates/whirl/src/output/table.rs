@@ -611,8 +611,9 @@ pub fn simulation_table(s: &crate::analysis::simulate::Simulation, u: crate::uni
 
 /// The periodic steady state by harmonic balance
 /// ([`crate::analysis::harmonic_balance::HarmonicBalance`]), vibration in the model's units:
-/// per probe and harmonic the amplitude and phase of x and y, per joint its work on the rotor a
-/// revolution and its largest moment (force·length).
+/// the self-excited whirl's frequency beside the describing function's; per probe and harmonic the
+/// amplitude and phase of x and y, per joint those of its relative tilt, its work on the rotor a
+/// period and its largest moment (force·length).
 pub fn harmonic_balance_table(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: UnitSystem) -> String {
     let mut o = String::new();
     if let Some(df) = h.describing_function {

@@ -27,11 +27,15 @@ pub(super) fn circle_moments(k: f64, ms: f64, a: f64) -> (f64, f64) {
 /// moves along e, so that e turns towards the path's direction d̂ as a tractrix,
 /// `tan(ψ/2) = tan(ψ*/2) e^{−ℓ/a_s}` with ψ the angle from d̂ to e and ℓ the path length slipped,
 /// `ℓ = (1 − τ*) |d|`. A curved path (a circle in the rotating frame) taken as its chords is
-/// then second order in the step; the radial return `e = a_s (x − s)/|x − s|`, which puts the
-/// whole step's slip at its end, is first order — its slider lags the path by half a step.
+/// then second order in the step (a radial return, `e = a_s (x − s)/|x − s|`, putting the
+/// whole step's slip at its end, would be first order: its slider lags the path by half a step).
 /// A stretch beyond a limit that has fallen since the last step (a heated fit) slips onto it
 /// at the start of the step.
 pub(super) fn jenkins_step(k: f64, ms: f64, x0: [f64; 2], x: [f64; 2], slider: [f64; 2]) -> ([f64; 2], [f64; 2], [[f64; 2]; 2]) {
+    if !(ms > 0.0) {
+        // a limit of zero (a fit that has lost contact) holds nothing: the slider follows
+        return ([0.0; 2], x, [[0.0; 2]; 2]);
+    }
     let a_s = ms / k;
     let a2 = a_s * a_s;
     let mut e0 = [x0[0] - slider[0], x0[1] - slider[1]];
@@ -41,15 +45,21 @@ pub(super) fn jenkins_step(k: f64, ms: f64, x0: [f64; 2], x: [f64; 2], slider: [
     if len0 <= a2 && e_end[0] * e_end[0] + e_end[1] * e_end[1] <= a2 {
         return ([k * e_end[0], k * e_end[1]], slider, [[k, 0.0], [0.0, k]]);
     }
+    let d = [x[0] - x0[0], x[1] - x0[1]];
     if len0 > a2 {
         let len0 = len0.sqrt();
         e0 = [a_s * e0[0] / len0, a_s * e0[1] / len0];
-        let e_end = [e0[0] + x[0] - x0[0], e0[1] + x[1] - x0[1]];
+        if d == [0.0, 0.0] {
+            // no motion: the slip onto the fallen limit alone, its tangent the radial return's
+            let n = [e0[0] / a_s, e0[1] / a_s];
+            let t = [[k * (1.0 - n[0] * n[0]), -k * n[0] * n[1]], [-k * n[0] * n[1], k * (1.0 - n[1] * n[1])]];
+            return ([k * e0[0], k * e0[1]], [x[0] - e0[0], x[1] - e0[1]], t);
+        }
+        let e_end = [e0[0] + d[0], e0[1] + d[1]];
         if e_end[0].hypot(e_end[1]) <= a_s {
             return ([k * e_end[0], k * e_end[1]], [x[0] - e_end[0], x[1] - e_end[1]], [[k, 0.0], [0.0, k]]);
         }
     }
-    let d = [x[0] - x0[0], x[1] - x0[1]];
     let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
     let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
     let dd = dot(d, d);
@@ -165,6 +175,28 @@ mod tests {
             }
             assert!(m1[0].hypot(m1[1]) <= MS * (1.0 + 1e-12));
         }
+    }
+
+    /// A limit that has fallen below the stretch slips the element onto it at the start of the
+    /// step: with no motion, onto the circle along the stretch; moving, from there.
+    #[test]
+    fn a_fallen_limit_slips_onto_the_circle() {
+        let (x, slider) = ([3.0e-4, 4.0e-4], [0.0, 0.0]);
+        let (m, s, t) = jenkins_step(K, MS, x, x, slider);
+        let a_s = MS / K;
+        assert!((m[0] - MS * 0.6).abs() <= 1e-12 * MS && (m[1] - MS * 0.8).abs() <= 1e-12 * MS, "{m:?}");
+        assert!((s[0] - (x[0] - 0.6 * a_s)).abs() <= 1e-15 && t.iter().flatten().all(|v| v.is_finite()));
+        let (m, _, _) = jenkins_step(K, MS, x, [x[0] + 1e-6, x[1]], slider);
+        assert!(m.iter().all(|v| v.is_finite()) && m[0].hypot(m[1]) <= MS * (1.0 + 1e-12));
+    }
+
+    /// A limit of zero (a fit that has lost contact) holds nothing, without a NaN.
+    #[test]
+    fn a_zero_limit_holds_nothing() {
+        let (m, s, t) = jenkins_step(K, 0.0, [1e-4, 0.0], [2e-4, 1e-4], [0.0, 0.0]);
+        assert_eq!(m, [0.0; 2]);
+        assert_eq!(s, [2e-4, 1e-4]);
+        assert!(t.iter().flatten().all(|v| *v == 0.0));
     }
 
     /// The tangent `∂M/∂x` against central differences, stuck, slipping from the start and

@@ -1,5 +1,5 @@
 //! The plots of a time simulation: traces and orbits, spectra and the waterfall of a run-up or
-//! coast-down; and the periodic steady state of a harmonic balance over one revolution.
+//! coast-down; and the periodic steady state of a harmonic balance over one period.
 
 use super::{Chart, FWD, PALETTE, grid, orbit_chart};
 
@@ -174,10 +174,11 @@ pub(super) fn waterfall_chart(lines: &[crate::analysis::spectrum::WaterfallLine]
     c
 }
 
-/// The periodic steady state of a harmonic balance over one revolution, rebuilt from its
-/// harmonics: each probe's x and y against the shaft angle, and the orbits of the probes and of
-/// each joint's relative tilt about their static positions (harmonics 1 and up; the static
-/// part, gravity's sag turned by the joints, is printed on the chart).
+/// The periodic steady state of a harmonic balance over one period (a revolution, or the
+/// self-excited whirl's), rebuilt from its harmonics: each probe's x and y (when they move) and
+/// each joint's relative tilt against the period's phase, and their orbits about their static
+/// positions (harmonics 1 and up; the static part, gravity's sag turned by the joints, is
+/// printed on the chart).
 pub fn harmonic_balance_svg(h: &crate::analysis::harmonic_balance::HarmonicBalance, u: crate::units::UnitSystem, title: &str) -> String {
     let (vu, vf) = u.vibration();
     let n = 256;
