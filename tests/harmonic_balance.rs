@@ -182,6 +182,8 @@ fn the_command_line_gives_the_steady_state_and_refuses_what_has_none() {
         let o = whirl(&a);
         assert!(!o.status.success() && stderr(&o).contains(needle), "{a:?}: {}", stderr(&o));
     }
+    let two = whirl(&["harmonic-balance", "examples/friction/seed_two_disk_fit.toml", "--speed", "6000", "--self-excited"]);
+    assert!(!two.status.success() && stderr(&two).contains("one friction joint"), "{}", stderr(&two));
     let linear = whirl(&["harmonic-balance", "examples/friswell_5_9_1.toml", "--speed", "1000"]);
     assert!(!linear.status.success() && stderr(&linear).contains("whirl response"), "{}", stderr(&linear));
 }

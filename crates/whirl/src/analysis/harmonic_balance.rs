@@ -742,6 +742,14 @@ fn check(set: &HarmonicSettings, model: &crate::model::Model) -> crate::Result<V
             "unbalances on shafts of spin ratio 1: the steady state's period is one revolution of the speed",
         ));
     }
+    let friction = model.connections.iter().filter(|c| c.law.amplitude_dependent()).count();
+    if set.self_excited && friction > 1 {
+        return Err(crate::Error::invalid(
+            "self-excited whirl",
+            format!("a model with {friction} friction joints"),
+            "a model with one friction joint (the balance starts from the describing function's limit cycle, which handles one)",
+        ));
+    }
     if set.self_excited && !set.unbalance.is_empty() {
         return Err(crate::Error::invalid(
             "unbalance",
