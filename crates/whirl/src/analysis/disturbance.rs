@@ -128,7 +128,7 @@ pub fn versus_unbalance(sys: &System, set: &ThresholdSettings, unbalance: &[Unba
     }
     let speeds = scan_grid(set)?;
     let mut warnings = model.check_range(set.lo, set.hi)?;
-    let (notes, balance_notes) = (std::sync::Mutex::new(Vec::new()), std::sync::Mutex::new(Vec::<String>::new()));
+    let (notes, balance_notes) = (std::sync::Mutex::new(Vec::new()), std::sync::Mutex::new(Vec::<(f64, String)>::new()));
     let unresolved = std::sync::Mutex::new(Vec::<(f64, f64)>::new());
     let at = |rpm: f64| -> crate::Result<Point> {
         let first_slip = joint.law.slip_summary(crate::units::rpm_to_rad(rpm) * joint_spin).map_or(0.0, |s| s.first_slip);
@@ -152,8 +152,8 @@ pub fn versus_unbalance(sys: &System, set: &ThresholdSettings, unbalance: &[Unba
                 )?;
                 // (the model's own notes on the speed are the range's, reported once)
                 let model_notes = model.check_speed(rpm)?;
-                let news: Vec<String> =
-                    hb.warnings.iter().filter(|w| !model_notes.contains(w)).map(|w| format!("the slipping response at {rpm:.1} rpm: {w}")).collect();
+                let news: Vec<(f64, String)> =
+                    hb.warnings.iter().filter(|w| !model_notes.contains(w)).map(|w| (rpm, format!("the slipping response at {rpm:.1} rpm: {w}"))).collect();
                 balance_notes.lock().unwrap_or_else(|e| e.into_inner()).extend(news);
                 match (hb.residual <= RESPONSE_TOLERANCE, linear) {
                     (true, _) => {
@@ -231,8 +231,10 @@ pub fn versus_unbalance(sys: &System, set: &ThresholdSettings, unbalance: &[Unba
             unresolved.iter().map(|u| u.1).fold(0.0, f64::max)
         ));
     }
-    // (Newton's own notes are in the summary above)
-    warnings.extend(balance_notes.into_inner().unwrap_or_else(|e| e.into_inner()).into_iter().filter(|w| !w.contains("Newton's method")));
+    // by speed, whichever core ran them (Newton's own notes are in the summary above)
+    let mut balance_notes = balance_notes.into_inner().unwrap_or_else(|e| e.into_inner());
+    balance_notes.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+    warnings.extend(balance_notes.into_iter().map(|(_, w)| w).filter(|w| !w.contains("Newton's method")));
     Ok(DisturbanceThreshold {
         interface: joint.name.clone(),
         threshold_rpm,
