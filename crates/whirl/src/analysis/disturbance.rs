@@ -163,8 +163,7 @@ pub fn versus_unbalance(sys: &System, set: &ThresholdSettings, unbalance: &[Unba
                         let mut held = model.clone();
                         let c = held.connections.iter_mut().find(|c| c.name == joint.name).expect("the joint");
                         c.law = std::sync::Arc::new(averaged(&hj.mean_stiffness, &hj.mean_damping));
-                        let opt = ModalOptions { assembly: crate::assembly::AssemblyOptions { amplitude: None, ..set.modal.assembly }, ..set.modal };
-                        (Orbit::of(r[2], r[3]), instability(&System::new(&held)?, rpm, opt)?.0)
+                        (Orbit::of(r[2], r[3]), instability(&System::new(&held)?, rpm, amplitude_options(0.0))?.0)
                     }
                     (false, Some(o)) => {
                         unresolved.lock().unwrap_or_else(|e| e.into_inner()).push((rpm, hb.residual));
