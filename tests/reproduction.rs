@@ -29,8 +29,8 @@ fn calibrate_single_disk_loose_to_5800_rpm() {
     assert!((th.threshold_rpm.unwrap() - 5800.0).abs() <= 10.0);
     // more damping, lower threshold (the sensitivity's sign)
     assert!(v["threshold_sensitivity"].as_f64().unwrap() < 0.0);
-    // the README's figure: 149 455 lbf·in·s/rad (the bisection stops within 0.5 rpm of 5800)
-    assert!((c_us - 149_455.0).abs() < 0.002 * 149_455.0, "{c_us}");
+    // the README's figure: 149 461 lbf·in·s/rad (the root stops within 0.5 rpm of 5800)
+    assert!((c_us - 149_461.0).abs() < 0.002 * 149_461.0, "{c_us}");
 }
 
 /// A frequency target the interface cannot reach is an error that says how close it came.
@@ -42,6 +42,40 @@ fn calibrate_with_an_unreachable_frequency_target_fails_and_says_why() {
     let e = stderr(&out);
     assert!(e.contains("frequency target 3100 cpm not reached") && e.contains("closest"), "{e}");
     assert!(out.stdout.is_empty());
+}
+
+/// A reachable frequency target: C and K together put the threshold at 5800 rpm and its mode at
+/// 3530 cpm, checked by an independent threshold search on the calibrated model.
+#[test]
+fn calibrate_to_a_threshold_and_its_frequency() {
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let s = whirl::calibrate::Settings { range: (0.0, 20000.0), step: 100.0, c_min: 1e-3, c_max: 1e9, tol_rpm: 0.5 };
+    let c = whirl::calibrate::calibrate(&m, "6-14", 5800.0, Some(3530.0), s).unwrap();
+    let mut fitted = m.clone();
+    let i = fitted.connection_index("6-14").unwrap();
+    fitted.connections[i].law = fitted.connections[i].law.with_moment_coefficients(c.moment_damping, c.moment_stiffness).unwrap();
+    let sys = whirl::assembly::System::new(&fitted).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 20000.0)).unwrap();
+    assert!((t.threshold_rpm.unwrap() - 5800.0).abs() <= 1.0, "{:?}", t.threshold_rpm);
+    let f = t.unstable_mode.unwrap().frequency_cpm;
+    assert!((f - 3530.0).abs() <= 1.0, "{f} cpm");
+}
+
+/// The floor of the threshold over C is the lowest threshold any C gives, not the locked
+/// interface's (stable) rotor: the Vance–Ying rotor's own C gives 4465 rpm, so no C reaching
+/// 3000 rpm is reported with a floor at or below that.
+#[test]
+fn calibrate_reports_the_floor_below_the_models_own_threshold() {
+    let m = common::load("examples/jafri/vance_ying.toml");
+    let own =
+        whirl::analysis::threshold::threshold(&whirl::assembly::System::new(&m).unwrap(), &whirl::analysis::threshold::ThresholdSettings::new(0.0, 10000.0))
+            .unwrap()
+            .threshold_rpm
+            .unwrap();
+    let s = whirl::calibrate::Settings { range: (0.0, 10000.0), step: 100.0, c_min: 1e-3, c_max: 1e8, tol_rpm: 0.5 };
+    let e = whirl::calibrate::calibrate(&m, "fit-3-12,fit-4-13,fit-8-17,fit-9-18", 3000.0, None, s).unwrap_err();
+    let whirl::Error::Calibration { failure: whirl::error::CalibrationFailure::FloorAboveTarget { lowest_rpm, .. }, .. } = e else { panic!("{e}") };
+    assert!(lowest_rpm > 3000.0 && lowest_rpm <= own + 1e-6, "floor {lowest_rpm}, the model's own threshold {own}");
 }
 
 #[test]

@@ -181,3 +181,58 @@ fn the_unbalance_response_peak_gives_stiffness_and_damping() {
     common::assert_rel(r.parameters[0].value, KXX, 1e-5, "kxx from the peak");
     common::assert_rel(r.parameters[1].value, CXX, 1e-4, "cxx from the peak's height");
 }
+
+/// One parameter and one target make a root: the bearing's kxx from the x mode's frequency
+/// alone, found from another start to a hundredth of the target's uncertainty, with the
+/// sensitivity of the closed form `f = √(k/M − c²/4M²)/2π`, `df/dk = 1/(8π²Mf)`.
+#[test]
+fn one_parameter_and_one_target_is_a_root() {
+    let base = model(1e5, 1e6, CXX, "");
+    let (fx, ..) = measured();
+    let file = format!(
+        "[[parameter]]\npath = \"bearing.0.kxx\"\nmin = 1e4\nmax = 1e7\n[[target]]\nkind = \"frequency\"\nname = \"x mode\"\nvalue = {fx:e}\nuncertainty = 1e-3\n"
+    );
+    let r = update(&problem(&base, &file)).unwrap();
+    assert!(r.targets[0].normalized_residual.abs() <= whirl::update::ROOT_TOLERANCE, "{r:#?}");
+    common::assert_rel(r.parameters[0].value, KXX, 1e-5, "kxx");
+    let dfdk = 1.0 / (8.0 * PI * PI * M * fx);
+    common::assert_rel(r.sensitivity[0][0], dfdk, 1e-3, "df/dkxx");
+    assert!(r.evaluations < 20, "{} evaluations", r.evaluations);
+}
+
+/// A built model's parameters are an interface's moment coefficients; anything else is refused
+/// by name.
+#[test]
+fn a_built_model_takes_moment_coefficients_of_an_interface() {
+    use whirl::update::{Base, Parameter, Problem, Scale, Search, Target, TargetKind};
+    let m = common::load("examples/jafri/single_disk_loose.toml");
+    let p = |path: &str| Problem {
+        base: Base::Built(m.clone()),
+        units: whirl::units::UnitSystem::Si,
+        parameters: vec![Parameter { path: path.into(), name: "C".into(), min: 1e3, max: 1e6, scale: Scale::Log, start: None }],
+        choices: Vec::new(),
+        targets: vec![Target {
+            name: "threshold".into(),
+            set: Vec::new(),
+            kind: TargetKind::Threshold(Search { range: (0.0, 15000.0), step: 100.0 }),
+            value: 5800.0,
+            uncertainty: 1.0,
+        }],
+        starts: 1,
+        max_iterations: 40,
+        root_tolerance: 0.5,
+    };
+    let e = update(&p("connection.coupling-end.moment_damping")).unwrap_err().to_string();
+    assert!(e.contains("coupling-end") && e.contains("without a moment damping"), "{e}");
+    let e = update(&p("bearing.0.kxx")).unwrap_err().to_string();
+    assert!(e.contains("connection.KEY.moment_damping"), "{e}");
+    // the calibration's own problem: the root C for 5800 rpm, checked by an independent threshold search
+    let r = update(&p("connection.6-14.moment_damping")).unwrap();
+    let mut fitted = m.clone();
+    let i = fitted.connection_index("6-14").unwrap();
+    let (_, k) = fitted.connections[i].law.moment_coefficients().unwrap();
+    fitted.connections[i].law = fitted.connections[i].law.with_moment_coefficients(r.parameters[0].value, k).unwrap();
+    let sys = whirl::assembly::System::new(&fitted).unwrap();
+    let t = whirl::analysis::threshold::threshold(&sys, &whirl::analysis::threshold::ThresholdSettings::new(0.0, 15000.0)).unwrap();
+    assert!((t.threshold_rpm.unwrap() - 5800.0).abs() <= 0.5, "{:?}", t.threshold_rpm);
+}

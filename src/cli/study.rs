@@ -67,13 +67,13 @@ pub fn update(a: UpdateArgs) -> Result<(), Error> {
     let problem = whirl::io::update_file::load(&a.model, &a.update)?;
     let r = whirl::update::update(&problem)?;
     super::output::emit(a.json, &a.model, problem.units, &r, || whirl::output::table::update_table(&r))?;
-    if let Some(out) = &a.out {
+    if let (Some(out), whirl::update::Base::File { text: base_text, .. }) = (&a.out, &problem.base) {
         let head = format!("# {} updated by whirl update {} (chi2 = {:.4}; docs/model-format.md)\n", a.model.display(), a.update.display(), r.chi2);
-        let text = match whirl::io::study_file::edited(&problem.base_text, &r.changes) {
+        let text = match whirl::io::study_file::edited(base_text, &r.changes) {
             Some(t) => format!("{head}{t}"),
             None => {
                 eprintln!("note: a change adds a key, so the updated model is written anew, without the base file's comments");
-                format!("{head}{}", whirl::io::study_file::changed(&a.model, &problem.base_text, &r.changes)?.0)
+                format!("{head}{}", whirl::io::study_file::changed(&a.model, base_text, &r.changes)?.0)
             }
         };
         write_atomic(out, &text)?;

@@ -2,13 +2,19 @@
 //! frequency), the workflow the dissertation did "by trial and error until the simulated results match
 //! the experimental values" (ch. VIII).
 //!
-//! For a target threshold Ω*, the interface's moment damping C is found by bracketing and
-//! bisection in log C of `Ω_th(C) − Ω*`, where Ω_th is [`crate::analysis::threshold::threshold`] (a
-//! stable model counts as Ω_th = +∞). More friction lowers the threshold, down to a floor near
-//! the first forward critical speed: as C grows, the interface locks and the rotor whirls
-//! without slipping, so a target below that floor is unreachable and is reported as such.
-//! With a target frequency as well, the moment stiffness K is found by the secant method in
-//! log K on the unstable mode's frequency, calibrating C at every K.
+//! A calibration is model updating ([`crate::update`]) with one or two targets. For a target
+//! threshold Ω*, the interface's moment damping C (a log scale over `[c_min, c_max]`) is the
+//! root of `Ω_th(C) − Ω*`, where Ω_th is [`crate::analysis::threshold::threshold`]: bracketed from
+//! the model's C and closed by regula falsi (the update's one-parameter root; a stable model
+//! counts as Ω_th = +∞, and each search stops at the scan speed past Ω*), within `tol_rpm`.
+//! More friction lowers the threshold, down to a floor near the first forward critical speed:
+//! as C grows, the interface locks and the rotor whirls without slipping, so a target below
+//! that floor is unreachable and is reported as such. With a target frequency as well, C is
+//! first found so at the model's moment stiffness K (10³ N·m/rad where it has none), then C and
+//! K together by the update's Levenberg–Marquardt on the threshold (±1 rpm) and the unstable
+//! mode's frequency (±1 cpm); a frequency left more than 1 % off is reported as out of reach,
+//! with the frequencies the stiffnesses tried gave. The threshold's sensitivity dΩ/dC is the
+//! update's, at the solution.
 //!
 //! [`modal_damping`] calibrates C to a measured modal damping instead (a rap test's ζ, App. B).
 
@@ -18,9 +24,11 @@ use serde::Serialize;
 pub mod modal_damping;
 
 use crate::analysis::modes::Whirl;
-use crate::analysis::threshold::{ThresholdSettings, threshold};
+use crate::analysis::threshold::ThresholdSettings;
 use crate::assembly::System;
 use crate::model::{ConnectionKind, Model};
+use crate::units::UnitSystem;
+use crate::update::{Base, Parameter, Problem, Scale, Search, Target, TargetKind, update};
 
 /// A calibrated interface.
 #[derive(Clone, Debug, Serialize)]
@@ -74,6 +82,8 @@ fn moments(model: &Model, i: usize) -> Option<(f64, f64)> {
     model.connections[i].law.moment_coefficients()
 }
 
+/// The model with moment damping `c_si` (and stiffness `k_si`, else each law's own) on the
+/// interfaces `idx`.
 fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> Model {
     let mut m = model.clone();
     for &i in idx {
@@ -85,113 +95,10 @@ fn set_interface(model: &Model, idx: &[usize], c_si: f64, k_si: Option<f64>) -> 
     m
 }
 
-/// Threshold (rpm), unstable-mode frequency (cpm) and whirl of one evaluation.
-type Outcome = (Option<f64>, Option<f64>, Option<Whirl>);
-
-/// A calibration's C and K (SI) with the [`Outcome`] they give.
-type Calibrated = (f64, f64, Option<f64>, Option<f64>, Option<Whirl>);
-
-struct Evaluator<'a> {
-    model: &'a Model,
-    idx: Vec<usize>,
-    s: Settings,
-    history: Vec<(f64, Option<f64>)>,
-    evals: usize,
-    /// progress, counted in threshold evaluations (a typical calibration takes 20 to 40)
-    task: crate::progress::Task,
-}
-
-impl Evaluator<'_> {
-    /// Threshold (rpm) and unstable-mode frequency for C, K in SI, searched up to the first scan
-    /// speed past `target` (rpm) when one is given: whether the threshold is above or below the
-    /// target is all the bisection asks, the scan grid is the full range's (same start and
-    /// step, so a threshold at or below the target is found exactly as the full search finds
-    /// it), and a threshold beyond is reported as none, i.e. above.
-    fn eval_upto(&mut self, c: f64, k: Option<f64>, target: Option<f64>) -> crate::Result<Outcome> {
-        self.task.set(self.evals);
-        let m = set_interface(self.model, &self.idx, c, k);
-        let sys = System::new(&m)?;
-        let (lo, step) = (self.s.range.0, self.s.step);
-        let hi = target.map_or(self.s.range.1, |t| (lo + step * (((t - lo) / step).floor() + 1.0)).min(self.s.range.1));
-        let t = threshold(&sys, &ThresholdSettings { step, ..ThresholdSettings::new(lo, hi) })?;
-        self.evals += 1;
-        self.history.push((c, t.threshold_rpm));
-        let um = t.unstable_mode.as_ref();
-        Ok((t.threshold_rpm, um.map(|m| m.frequency_cpm), um.map(|m| m.whirl)))
-    }
-
-    /// C (SI) giving the target threshold at stiffness k, with its result.
-    fn calibrate_c(&mut self, target: f64, k: Option<f64>, c_start: f64) -> crate::Result<(f64, Outcome)> {
-        let (c_min, c_max) = (self.s.c_min, self.s.c_max);
-        let above = |t: Option<f64>| t.is_none_or(|t| t > target);
-        let mut c = c_start.clamp(c_min, c_max);
-        let upto = Some(target);
-        let mut r = self.eval_upto(c, k, upto)?;
-        let (mut lo, mut hi);
-        if above(r.0) {
-            // too little friction: grow C
-            lo = c;
-            loop {
-                if c >= c_max {
-                    // the searches stopped at the target: the full range tells the lowest threshold
-                    self.eval_upto(c, k, None)?;
-                    let best = self.history.iter().filter_map(|h| h.1).fold(f64::INFINITY, f64::min);
-                    return Err(crate::Error::Calibration {
-                        target_rpm: target,
-                        failure: match best.is_finite() {
-                            true => CalibrationFailure::FloorAboveTarget { lowest_rpm: best, max_damping: c_max },
-                            false => CalibrationFailure::StableThroughout { range_rpm: self.s.range, max_damping: c_max },
-                        },
-                    });
-                }
-                c = (c * 4.0).min(c_max);
-                r = self.eval_upto(c, k, upto)?;
-                if !above(r.0) {
-                    hi = c;
-                    break;
-                }
-                lo = c;
-            }
-        } else {
-            hi = c;
-            loop {
-                if c <= c_min {
-                    return Err(crate::Error::Calibration {
-                        target_rpm: target,
-                        failure: CalibrationFailure::BelowTargetAtMinimum { threshold_rpm: r.0.unwrap_or(f64::NAN), min_damping: c_min },
-                    });
-                }
-                c = (c / 4.0).max(c_min);
-                r = self.eval_upto(c, k, upto)?;
-                if above(r.0) {
-                    lo = c;
-                    break;
-                }
-                hi = c;
-            }
-        }
-        // bisection in log C: lo is above the target (or stable), hi below
-        let mut best = (hi, self.eval_upto(hi, k, upto)?);
-        for _ in 0..60 {
-            if best.1.0.is_some_and(|t| (t - target).abs() <= self.s.tol_rpm) {
-                break;
-            }
-            let mid = (lo * hi).sqrt();
-            let rm = self.eval_upto(mid, k, upto)?;
-            if above(rm.0) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-            if rm.0.is_some_and(|t| (t - target).abs() < best.1.0.map_or(f64::INFINITY, |b| (b - target).abs())) {
-                best = (mid, rm);
-            }
-            if hi / lo < 1.0 + 1e-12 {
-                break;
-            }
-        }
-        Ok(best)
-    }
+/// The updating problem of a calibration: `parameters` of the built `model`, the `targets`, a
+/// root accepted within `tol` of the target's 1 rpm uncertainty.
+fn problem(model: Model, parameters: Vec<Parameter>, targets: Vec<Target>, tol: f64) -> Problem {
+    Problem { base: Base::Built(model), units: UnitSystem::Si, parameters, choices: Vec::new(), targets, starts: 1, max_iterations: 40, root_tolerance: tol }
 }
 
 /// Calibrate the interface(s) `key` — a name or `i-j`, or several separated by commas, which
@@ -199,33 +106,129 @@ impl Evaluator<'_> {
 pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f64>, s: Settings) -> crate::Result<Calibration> {
     let idx = calibrated_interfaces(model, key)?;
     check_settings(target_rpm, target_cpm, &s)?;
-    let (c_given, k0) = moments(model, idx[0]).unwrap_or_default();
+    let (c_given, k_given) = moments(model, idx[0]).unwrap_or_default();
     let c0 = if c_given > 0.0 { c_given } else { s.c_min.max(1.0).min(s.c_max) };
     let names: Vec<String> = idx.iter().map(|&i| model.connections[i].name.clone()).collect();
-    let mut ev = Evaluator { model, idx, s, history: Vec::new(), evals: 0, task: crate::progress::Task::start("calibrate", 40) };
-    let (c, k, t, f, w) = match target_cpm {
-        None => {
-            let (c, (t, f, w)) = ev.calibrate_c(target_rpm, None, c0)?;
-            (c, k0, t, f, w)
-        }
-        Some(fstar) => ev.calibrate_ck(target_rpm, fstar, k0, c0)?,
+    let key = key.split(',').map(str::trim).collect::<Vec<_>>().join(",");
+    let path = |what: &str| format!("connection.{key}.{what}");
+    let search = Search { range: s.range, step: s.step };
+    let threshold = Target { name: "threshold (rpm)".into(), set: Vec::new(), kind: TargetKind::Threshold(search), value: target_rpm, uncertainty: 1.0 };
+    let damping = |start: f64| Parameter {
+        path: path("moment_damping"),
+        name: "moment damping (N·m·s/rad)".into(),
+        min: s.c_min,
+        max: s.c_max,
+        scale: Scale::Log,
+        start: Some(start),
     };
-    let (sens, elas) = ev.sensitivity(c, target_cpm.map(|_| k), t, target_rpm)?;
+    // with a frequency target, C is first found at the starting K
+    let k0 = match target_cpm {
+        Some(_) if k_given <= 0.0 => 1e3,
+        _ => k_given,
+    };
+    let base = if k0 != k_given { set_interface(model, &idx, c0, Some(k0)) } else { model.clone() };
+    let first = match update(&problem(base.clone(), vec![damping(c0)], vec![threshold.clone()], s.tol_rpm)) {
+        Ok(u) => u,
+        Err(e) => return Err(unreached(&base, &path("moment_damping"), target_rpm, &s, c0).unwrap_or(e)),
+    };
+    let r = first.targets[0].normalized_residual;
+    if r.abs() > s.tol_rpm {
+        let at = first.targets[0].model;
+        return Err(crate::Error::Calibration {
+            target_rpm,
+            failure: match r > 0.0 {
+                true => CalibrationFailure::FloorAboveTarget { lowest_rpm: at, max_damping: s.c_max },
+                false => CalibrationFailure::BelowTargetAtMinimum { threshold_rpm: at, min_damping: s.c_min },
+            },
+        });
+    }
+    let mut fitted = first;
+    if let Some(fstar) = target_cpm {
+        let stiffness = Parameter {
+            path: path("moment_stiffness"),
+            name: "moment stiffness (N·m/rad)".into(),
+            min: k0 * 1e-6,
+            max: k0 * 1e6,
+            scale: Scale::Log,
+            start: Some(k0),
+        };
+        let frequency = Target {
+            name: "unstable mode's frequency (Hz)".into(),
+            kind: TargetKind::ThresholdFrequency(search),
+            value: fstar / 60.0,
+            uncertainty: 1.0 / 60.0,
+            ..threshold.clone()
+        };
+        let c1 = fitted.parameters[0].value;
+        let second = update(&problem(model.clone(), vec![damping(c1), stiffness], vec![threshold.clone(), frequency], s.tol_rpm))?;
+        let reached = second.targets[1].model * 60.0;
+        if !((reached - fstar).abs() <= 0.01 * fstar) {
+            let tried: Vec<(f64, f64)> = second.history.iter().filter_map(|(x, y)| Some((x[1], y.as_ref()?[1] * 60.0))).collect();
+            let span = |f: fn(&(f64, f64)) -> f64| tried.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| (a.0.min(v), a.1.max(v)));
+            return Err(crate::Error::Calibration {
+                target_rpm,
+                failure: CalibrationFailure::FrequencyOutOfReach {
+                    target_cpm: fstar,
+                    stiffness_range: span(|p| p.0),
+                    frequency_range_cpm: span(|p| p.1),
+                    closest_cpm: reached,
+                },
+            });
+        }
+        fitted.history.extend(second.history);
+        fitted.evaluations += second.evaluations;
+        fitted.parameters = second.parameters;
+        fitted.sensitivity = second.sensitivity;
+    }
+    let c = fitted.parameters[0].value;
+    let k = fitted.parameters.get(1).map_or(k0, |p| p.value);
+    // the calibrated model's own threshold over the whole range, with its unstable mode
+    let m = set_interface(model, &idx, c, Some(k));
+    let t = crate::analysis::threshold::threshold(&System::new(&m)?, &ThresholdSettings { step: s.step, ..ThresholdSettings::new(s.range.0, s.range.1) })?;
+    let um = t.unstable_mode.as_ref();
+    let sens = fitted.sensitivity[0][0];
     Ok(Calibration {
         connection: names.join(","),
         moment_damping: c,
         moment_stiffness: k,
-        threshold_rpm: t,
-        frequency_cpm: f,
-        whirl: w,
+        threshold_rpm: t.threshold_rpm,
+        frequency_cpm: um.map(|m| m.frequency_cpm),
+        whirl: um.map(|m| m.whirl),
         target_threshold_rpm: target_rpm,
         target_frequency_cpm: target_cpm,
-        threshold_sensitivity: sens,
-        threshold_elasticity: elas,
-        history: ev.history,
-        threshold_evaluations: ev.evals,
+        threshold_sensitivity: sens.is_finite().then_some(sens),
+        threshold_elasticity: t.threshold_rpm.map(|t| sens * c / t).filter(|e| e.is_finite()),
+        history: fitted.history.iter().map(|(x, y)| (x[0], y.as_ref().map(|y| y[0]).filter(|t| t.is_finite()))).collect(),
+        threshold_evaluations: fitted.evaluations + 1,
         notes: Vec::new(),
     })
+}
+
+/// Why no moment damping could be found, when it is that the target is out of reach: over a
+/// grid of C a decade apart across the bounds (and C's own start), each threshold searched over
+/// the whole range, the model is stable at every C, or its lowest threshold (the floor) is
+/// above the target. (The floor is not at the largest C: a locked interface feeds no whirl.)
+fn unreached(base: &Model, path: &str, target_rpm: f64, s: &Settings, c0: f64) -> Option<crate::Error> {
+    let decades = (s.c_max / s.c_min).log10().ceil() as i32;
+    let grid = (0..=decades).map(|k| (s.c_min * 10f64.powi(k)).min(s.c_max)).chain([c0]);
+    let mut lowest: Option<f64> = None;
+    for c in grid {
+        let mut m = base.clone();
+        crate::update::set_moment(&mut m, path, &toml::Value::Float(c)).ok()?;
+        let t =
+            crate::analysis::threshold::threshold(&System::new(&m).ok()?, &ThresholdSettings { step: s.step, ..ThresholdSettings::new(s.range.0, s.range.1) })
+                .ok()?;
+        lowest = match (lowest, t.threshold_rpm) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+    }
+    let failure = match lowest {
+        None => CalibrationFailure::StableThroughout { range_rpm: s.range, max_damping: s.c_max },
+        Some(lowest) if lowest > target_rpm => CalibrationFailure::FloorAboveTarget { lowest_rpm: lowest, max_damping: s.c_max },
+        Some(_) => return None,
+    };
+    Some(crate::Error::Calibration { target_rpm, failure })
 }
 
 /// The interfaces named by `key` (comma-separated names or `i-j`), each an `[[interface]]`
@@ -273,74 +276,4 @@ fn check_settings(target_rpm: f64, target_cpm: Option<f64>, s: &Settings) -> cra
         return Err(bad("c_max", s.c_max, &format!("the upper bound of the moment damping must be finite and above c_min = {}", s.c_min)));
     }
     Ok(())
-}
-
-impl Evaluator<'_> {
-    /// C and K for a threshold and an unstable-mode frequency `fstar` (cpm): for each K the C
-    /// that gives the threshold ([`Evaluator::calibrate_c`]), K by the secant in log K on the
-    /// frequency error, until within 1 cpm (an error when 1 % is not reached, saying what range
-    /// the frequency moves over).
-    fn calibrate_ck(&mut self, target_rpm: f64, fstar: f64, k0: f64, c0: f64) -> crate::Result<Calibrated> {
-        let mut k_a = if k0 > 0.0 { k0 } else { 1e3 };
-        let (mut c, (mut t, mut f, mut w)) = self.calibrate_c(target_rpm, Some(k_a), c0)?;
-        let mut e_a = f.unwrap_or(f64::NAN) - fstar;
-        let mut k_b = k_a * 2.0;
-        let mut out = (c, k_a, t, f, w);
-        let mut seen: Vec<(f64, f64)> = f.map(|x| vec![(k_a, x)]).unwrap_or_default();
-        for _ in 0..12 {
-            if e_a.abs() <= 1.0 {
-                break;
-            }
-            (c, (t, f, w)) = self.calibrate_c(target_rpm, Some(k_b), c)?;
-            if let Some(x) = f {
-                seen.push((k_b, x));
-            }
-            let e_b = f.unwrap_or(f64::NAN) - fstar;
-            if e_b.abs() < (out.3.unwrap_or(f64::NAN) - fstar).abs() {
-                out = (c, k_b, t, f, w);
-            }
-            if e_b.abs() <= 1.0 || !(e_b.is_finite() && e_a.is_finite()) || e_b == e_a {
-                break;
-            }
-            let (la, lb) = (k_a.ln(), k_b.ln());
-            let ln = (lb - e_b * (lb - la) / (e_b - e_a)).clamp(lb - 4.6, lb + 4.6);
-            (k_a, e_a) = (k_b, e_b);
-            k_b = ln.exp();
-        }
-        if out.3.is_none_or(|fr| (fr - fstar).abs() > 0.01 * fstar) {
-            let (lo, hi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-            let (klo, khi) = seen.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-            return Err(crate::Error::Calibration {
-                target_rpm,
-                failure: CalibrationFailure::FrequencyOutOfReach {
-                    target_cpm: fstar,
-                    stiffness_range: (klo, khi),
-                    frequency_range_cpm: (lo, hi),
-                    closest_cpm: out.3.unwrap_or(f64::NAN),
-                },
-            });
-        }
-        Ok(out)
-    }
-
-    /// The threshold's sensitivity dΩ/dC and elasticity d ln Ω / d ln C at C (with K when
-    /// given), by central differences of ±2 % in C, each threshold searched to 25 % past the
-    /// target first and over the whole range if it lies beyond.
-    fn sensitivity(&mut self, c: f64, k: Option<f64>, t: Option<f64>, target_rpm: f64) -> crate::Result<(Option<f64>, Option<f64>)> {
-        let mut near = |c: f64| -> crate::Result<Option<f64>> {
-            match self.eval_upto(c, k, Some(target_rpm * 1.25))?.0 {
-                Some(t) => Ok(Some(t)),
-                None => Ok(self.eval_upto(c, k, None)?.0),
-            }
-        };
-        let tp = near(c * 1.02)?;
-        let tm = near(c / 1.02)?;
-        Ok(match (tp, tm, t) {
-            (Some(a), Some(b), Some(t0)) => {
-                let d = (a - b) / (c * 1.02 - c / 1.02);
-                (Some(d), Some(d * c / t0))
-            }
-            _ => (None, None),
-        })
-    }
 }

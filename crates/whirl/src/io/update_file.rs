@@ -285,13 +285,13 @@ pub fn parse(base: &Path, base_text: &str, file: &Path, text: &str) -> Result<Pr
         }
     }
     Ok(Problem {
-        base: base.to_path_buf(),
+        base: crate::update::Base::File { path: base.to_path_buf(), text: base_text.to_string() },
         units: model.units,
-        base_text: base_text.to_string(),
         parameters,
         choices,
         targets,
         starts: settings.and_then(|s| s.starts).unwrap_or(1),
         max_iterations: settings.and_then(|s| s.max_iterations).unwrap_or(40),
+        root_tolerance: crate::update::ROOT_TOLERANCE,
     })
 }

@@ -43,8 +43,15 @@
 //! log₁₀ for `scale = "log"`); the weighted residuals `r_i = (y_i(u) − y_i*)/σ_i` are
 //! minimized by Levenberg–Marquardt (Marquardt 1963, with the diagonal of JᵀJ as the damping's
 //! scale) on a Jacobian of forward differences (10⁻⁴ in u), each step projected onto the bounds;
-//! it stops when the cost ½Σr² changes by less than 1e-10 (1 + cost), the step is below 1e-9, or
-//! after `max_iterations`. The first start is each parameter's `start`, else the model's own
+//! it stops when the cost ½Σr² changes by less than 1e-10 (1 + cost), the step is below 1e-9,
+//! after `max_iterations`, or, with as many targets as parameters, when every |r_i| is within
+//! 10⁻² (the targets met to a hundredth of their uncertainties). One parameter and one target make a root instead: from the start,
+//! steps of 0.05, 0.1, 0.2, … in u alternately up and down until r changes sign (a threshold
+//! above its range counting as +∞, each threshold searched only to the scan speed past its
+//! measured value), then regula falsi (Illinois' variant; bisection while an end is infinite)
+//! until |r| ≤ 10⁻²; with no change of sign within the bounds, the point of smallest |r| (what
+//! [`crate::calibrate`] uses, where a threshold is undefined over part of the range and
+//! Levenberg–Marquardt could not start). The first start is each parameter's `start`, else the model's own
 //! value (clamped into the bounds; a parameter the model lacks starts mid-range), the others the
 //! Halton sequence (bases 2, 3, 5, …). Every combination of the choices is fitted so; the best χ² = Σr² wins, and every
 //! combination's χ² is reported, so that choices the data cannot tell apart show as χ² within
@@ -201,13 +208,29 @@ pub struct Target {
     pub uncertainty: f64,
 }
 
+/// The model an update changes.
+#[derive(Clone, Debug)]
+pub enum Base {
+    /// a model file and its text: parameters, choices and the targets' `set` are dotted paths
+    /// into it, as a study case's changes, in the file's units
+    File {
+        /// the file
+        path: PathBuf,
+        /// its text
+        text: String,
+    },
+    /// a built model: the parameters are an interface law's moment coefficients,
+    /// `connection.KEY.moment_damping` and `connection.KEY.moment_stiffness` (KEY a connection's
+    /// name or stations `i-j`, several separated by commas sharing the one value), SI; no
+    /// choices, no targets' `set` (what [`crate::calibrate`] fits)
+    Built(Model),
+}
+
 /// An updating problem (module docs).
 #[derive(Clone, Debug)]
 pub struct Problem {
-    /// the base model file
-    pub base: PathBuf,
-    /// its text
-    pub base_text: String,
+    /// the model it changes
+    pub base: Base,
     /// its units (the parameters', targets' and report's)
     pub units: crate::units::UnitSystem,
     /// the continuous parameters
@@ -220,7 +243,14 @@ pub struct Problem {
     pub starts: usize,
     /// iterations per run
     pub max_iterations: usize,
+    /// a problem of one parameter and one target is a root, found when |r| is below this
+    /// ([`ROOT_TOLERANCE`] by default)
+    pub root_tolerance: f64,
 }
+
+/// Where the root of a one-parameter, one-target problem is accepted: |r| = |y − y*|/σ below
+/// a hundredth of the target's uncertainty.
+pub const ROOT_TOLERANCE: f64 = 1e-2;
 
 /// A fitted parameter.
 #[derive(Clone, Debug, Serialize)]
@@ -295,17 +325,30 @@ pub struct Update {
     pub undetermined: Vec<Undetermined>,
     /// every combination of the choices tried
     pub combinations: Vec<Combination>,
+    /// each target's sensitivity to each parameter at the solution, `∂y_i/∂x_k` in the targets'
+    /// and the parameters' own units (rows the targets, columns the parameters)
+    pub sensitivity: Vec<Vec<f64>>,
     /// model evaluations used
     pub evaluations: usize,
     /// the changes that make the updated model, as (path, TOML value)
     #[serde(skip)]
     pub changes: Vec<(String, Value)>,
+    /// every point evaluated, in order: the parameters (their own units) and the targets' values
+    /// there (`None`: one could not be computed; +∞: a threshold above the range searched)
+    #[serde(skip)]
+    pub history: Vec<(Vec<f64>, Option<Vec<f64>>)>,
 }
 
 /// The value of one target on a model; the analyses of a point shared between its targets.
 struct Evaluator<'a> {
     problem: &'a Problem,
     evaluations: usize,
+    history: Vec<(Vec<f64>, Option<Vec<f64>>)>,
+    /// solving a root ([`Evaluator::root`]): a threshold target above its range is +∞, and is
+    /// searched only to the scan speed past its measured value
+    root_mode: bool,
+    /// progress, counted in evaluations
+    task: crate::progress::Task,
 }
 
 /// The index in `cache` of the value for `key`, made by `make` the first time it is asked for.
@@ -321,6 +364,29 @@ fn no(what: &str, why: String) -> crate::Error {
     crate::Error::NoResult { analysis: "update", why: format!("target \"{what}\": {why}") }
 }
 
+/// Set an interface law's moment damping or stiffness on a built model: `path` is
+/// `connection.KEY.moment_damping` or `connection.KEY.moment_stiffness` ([`Base::Built`]), SI.
+pub(crate) fn set_moment(model: &mut Model, path: &str, v: &Value) -> crate::Result<()> {
+    let bad = |why: String| crate::Error::invalid("parameter", path, why);
+    let value = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).ok_or_else(|| bad(format!("a number, not {v}")))?;
+    let form = || bad("connection.KEY.moment_damping or connection.KEY.moment_stiffness".into());
+    let (keys, which) = path.strip_prefix("connection.").and_then(|r| r.rsplit_once('.')).ok_or_else(form)?;
+    if !matches!(which, "moment_damping" | "moment_stiffness") {
+        return Err(form());
+    }
+    for key in keys.split(',').map(str::trim) {
+        let i = model.connection_index(key)?;
+        let law = &model.connections[i].law;
+        let changed = law.moment_coefficients().and_then(|(c, k)| match which {
+            "moment_damping" => law.with_moment_coefficients(value, k),
+            _ => law.with_moment_coefficients(c, value),
+        });
+        model.connections[i].law =
+            changed.ok_or_else(|| bad(format!("connection '{key}' has the {} law, without a moment damping and stiffness of its own", law.name())))?;
+    }
+    Ok(())
+}
+
 impl Evaluator<'_> {
     /// The model with `choice` values and parameters `x` (file units) put in place.
     fn changes(&self, choice: &[usize], x: &[f64]) -> Vec<(String, Value)> {
@@ -330,8 +396,30 @@ impl Evaluator<'_> {
         ch
     }
 
-    /// Every target's value at (choice, x), or the first that cannot be computed.
+    /// The model the changes make.
+    fn model(&self, changes: &[(String, Value)]) -> crate::Result<Model> {
+        match &self.problem.base {
+            Base::File { path, text } => Ok(crate::io::study_file::changed(path, text, changes)?.1),
+            Base::Built(model) => {
+                let mut m = model.clone();
+                for (path, v) in changes {
+                    set_moment(&mut m, path, v)?;
+                }
+                Ok(m)
+            }
+        }
+    }
+
+    /// Every target's value at (choice, x), or the first that cannot be computed; recorded in
+    /// the history.
     fn values(&mut self, choice: &[usize], x: &[f64]) -> crate::Result<Vec<f64>> {
+        let y = self.compute(choice, x);
+        self.history.push((x.to_vec(), y.as_ref().ok().cloned()));
+        y
+    }
+
+    fn compute(&mut self, choice: &[usize], x: &[f64]) -> crate::Result<Vec<f64>> {
+        self.task.set(self.evaluations);
         self.evaluations += 1;
         let p = self.problem;
         let common = self.changes(choice, x);
@@ -343,7 +431,7 @@ impl Evaluator<'_> {
         for t in &p.targets {
             let vi = cached(&mut variants, t.set.as_slice(), || {
                 let all: Vec<(String, Value)> = common.iter().chain(&t.set).cloned().collect();
-                Ok(crate::io::study_file::changed(&p.base, &p.base_text, &all)?.1)
+                self.model(&all)
             })?;
             let model = &variants[vi].1;
             let v = match &t.kind {
@@ -380,12 +468,22 @@ impl Evaluator<'_> {
                     if matches!(t.kind, TargetKind::ResponsePeak(_)) { p.speed_rpm } else { model.units.from_si(crate::units::Quantity::Length, p.major_axis) }
                 }
                 TargetKind::Threshold(sr) | TargetKind::ThresholdFrequency(sr) => {
-                    let i = cached(&mut thresholds, (vi, sr.range.0.to_bits(), sr.range.1.to_bits(), sr.step.to_bits()), || {
-                        threshold(&System::new(model)?, &ThresholdSettings { step: sr.step, ..ThresholdSettings::new(sr.range.0, sr.range.1) })
+                    let root = self.root_mode && matches!(t.kind, TargetKind::Threshold(_));
+                    // a root asks only whether the threshold is above its value beyond the scan
+                    // speed past it (the scan grid is the full range's, so a threshold below is
+                    // found exactly as the full search finds it)
+                    let (lo, top) = sr.range;
+                    let hi = match root {
+                        true => (lo + sr.step * (((t.value - lo) / sr.step).floor() + 1.0)).max(lo + sr.step).min(top),
+                        false => sr.range.1,
+                    };
+                    let i = cached(&mut thresholds, (vi, lo.to_bits(), hi.to_bits(), sr.step.to_bits()), || {
+                        threshold(&System::new(model)?, &ThresholdSettings { step: sr.step, ..ThresholdSettings::new(lo, hi) })
                     })?;
                     let th = &thresholds[i].1;
                     match (&t.kind, th.threshold_rpm, &th.unstable_mode) {
                         (TargetKind::Threshold(_), Some(r), _) => r,
+                        (TargetKind::Threshold(_), None, _) if root => f64::INFINITY,
                         (TargetKind::ThresholdFrequency(_), Some(_), Some(m)) => m.frequency_hz,
                         _ => return Err(no(&t.name, format!("the model is stable over {}..{} rpm", sr.range.0, sr.range.1))),
                     }
@@ -442,6 +540,9 @@ impl Evaluator<'_> {
     /// Levenberg–Marquardt from u0 (module docs): (u, residuals, Jacobian there).
     fn fit(&mut self, choice: &[usize], u0: Vec<f64>) -> crate::Result<Fit> {
         use faer::linalg::solvers::Solve;
+        if u0.len() == 1 && self.problem.targets.len() == 1 {
+            return self.root(choice, u0[0]);
+        }
         let cost = |r: &[f64]| 0.5 * r.iter().map(|v| v * v).sum::<f64>();
         let mut u = u0;
         let mut r = self.residuals(choice, &u)?;
@@ -449,7 +550,8 @@ impl Evaluator<'_> {
         let n = u.len();
         let mut lambda = 1e-3;
         for _ in 0..self.problem.max_iterations {
-            if n == 0 {
+            // no parameter, or a square problem's targets all met to within the root tolerance
+            if n == 0 || (r.len() == n && r.iter().all(|v| v.abs() <= self.problem.root_tolerance)) {
                 break;
             }
             let jtj = j.transpose() * &j;
@@ -501,6 +603,147 @@ impl Evaluator<'_> {
     }
 }
 
+/// A point of a root search: u and the residual there.
+type Point = (f64, f64);
+
+impl Evaluator<'_> {
+    /// The root in u of a problem of one parameter and one target (module docs), with the
+    /// Jacobian there (of a full-range threshold search).
+    fn root(&mut self, choice: &[usize], u0: f64) -> crate::Result<Fit> {
+        self.root_mode = true;
+        let mut search = RootSearch { tol: self.problem.root_tolerance, ev: &mut *self, choice, seen: Vec::new(), failure: None };
+        let found = search.run(u0);
+        let seen = std::mem::take(&mut search.seen);
+        self.root_mode = false;
+        let (u, r) = found?;
+        let j = match self.jacobian(choice, &[u], &[r]) {
+            Ok(j) if j[(0, 0)].is_finite() => j,
+            // the neighbour cannot be computed: the secant to the nearest point evaluated
+            _ => {
+                let near = seen.iter().filter(|p| p.0 != u && p.1.is_finite()).min_by(|a, b| (a.0 - u).abs().total_cmp(&(b.0 - u).abs()));
+                let Some(&(v, rv)) = near else {
+                    return Err(no(&self.problem.targets[0].name, "its sensitivity to the parameter cannot be computed next to the solution".into()));
+                };
+                faer::Mat::from_fn(1, 1, |_, _| (rv - r) / (v - u))
+            }
+        };
+        Ok(Fit { u: vec![u], r: vec![r], j, chi2: r * r })
+    }
+}
+
+/// The search of [`Evaluator::root`] (module docs): a bracket, then regula falsi.
+struct RootSearch<'e, 'a> {
+    ev: &'e mut Evaluator<'a>,
+    choice: &'e [usize],
+    tol: f64,
+    /// every point computed
+    seen: Vec<Point>,
+    /// the last point that could not be
+    failure: Option<crate::Error>,
+}
+
+impl RootSearch<'_, '_> {
+    /// The residual at u (`None`: it cannot be computed).
+    fn eval(&mut self, u: f64) -> Option<f64> {
+        match self.ev.residuals(self.choice, &[u]) {
+            Ok(r) if !r[0].is_nan() => {
+                self.seen.push((u, r[0]));
+                Some(r[0])
+            }
+            Ok(_) => None,
+            Err(e) => {
+                self.failure = Some(e);
+                None
+            }
+        }
+    }
+
+    fn met(&self, r: Option<f64>) -> bool {
+        r.is_some_and(|r| r.abs() <= self.tol)
+    }
+
+    /// The root from u0, or with no change of sign within the bounds the point of smallest |r|.
+    fn run(&mut self, u0: f64) -> crate::Result<Point> {
+        let r0 = self.eval(u0);
+        if !self.met(r0)
+            && let Some((a, b)) = self.bracket(u0, r0)
+        {
+            self.refine(a, b);
+        }
+        let best = self.seen.iter().filter(|p| p.1.is_finite()).min_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).copied();
+        let target = &self.ev.problem.targets[0].name;
+        match best {
+            Some(p) => Ok(p),
+            None if self.seen.is_empty() => Err(self.failure.take().unwrap_or_else(|| no(target, "it cannot be computed".into()))),
+            None => {
+                Err(no(target, format!("the model is stable up to the target's value at every {} tried over its bounds", self.ev.problem.parameters[0].name)))
+            }
+        }
+    }
+
+    /// Steps of 0.05, 0.1, 0.2, … in u from u0 alternately up and down, until the residual
+    /// changes sign between two points of one way (`None`: the target met on the way, or no
+    /// change of sign within the bounds).
+    fn bracket(&mut self, u0: f64, r0: Option<f64>) -> Option<(Point, Point)> {
+        // the last point each way, and whether that way has reached its bound
+        let mut last = [(u0, r0), (u0, r0)];
+        let mut ended = [u0 >= 1.0, u0 <= 0.0];
+        let mut d = 0.05;
+        while !(ended[0] && ended[1]) {
+            for (w, dir) in [(0, 1.0), (1, -1.0)] {
+                if ended[w] {
+                    continue;
+                }
+                let u = (u0 + dir * d).clamp(0.0, 1.0);
+                ended[w] = u <= 0.0 || u >= 1.0;
+                let r = self.eval(u);
+                if self.met(r) {
+                    return None;
+                }
+                if let (Some(a), Some(b)) = (last[w].1, r)
+                    && a.signum() != b.signum()
+                {
+                    return Some(((last[w].0, a), (u, b)));
+                }
+                last[w] = (u, r);
+            }
+            d *= 2.0;
+        }
+        None
+    }
+
+    /// Regula falsi in Illinois' variant on a bracket (bisection while an end is infinite),
+    /// until |r| is within the tolerance, the bracket below 1e-12 or a point cannot be computed.
+    fn refine(&mut self, (mut a, mut ra): Point, (mut b, mut rb): Point) {
+        let mut side = 0;
+        for _ in 0..100 {
+            if (b - a).abs() < 1e-12 {
+                return;
+            }
+            let secant = b - rb * (b - a) / (rb - ra);
+            let inside = secant.is_finite() && (secant - a) * (secant - b) < 0.0;
+            let m = if ra.is_finite() && rb.is_finite() && inside { secant } else { 0.5 * (a + b) };
+            let Some(rm) = self.eval(m) else { return };
+            if rm.abs() <= self.tol {
+                return;
+            }
+            if rm.signum() == rb.signum() {
+                (b, rb) = (m, rm);
+                if side == -1 {
+                    ra *= 0.5;
+                }
+                side = -1;
+            } else {
+                (a, ra) = (m, rm);
+                if side == 1 {
+                    rb *= 0.5;
+                }
+                side = 1;
+            }
+        }
+    }
+}
+
 /// A fit: the point in u, the weighted residuals and the Jacobian there, and Σ r².
 struct Fit {
     u: Vec<f64>,
@@ -528,14 +771,23 @@ fn halton(k: usize, n: usize) -> Vec<f64> {
 
 /// Fit the problem (module docs).
 pub fn update(problem: &Problem) -> crate::Result<Update> {
-    let mut ev = Evaluator { problem, evaluations: 0 };
     let p = problem;
+    if matches!(p.base, Base::Built(_)) && (!p.choices.is_empty() || p.targets.iter().any(|t| !t.set.is_empty())) {
+        return Err(crate::Error::invalid(
+            "update",
+            "choices or a target's set on a built model",
+            "a model file for them (their dotted paths are the file's); a built model takes moment-coefficient parameters only",
+        ));
+    }
+    // progress: a typical fit takes about 20 evaluations a start
+    let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
+    let task = crate::progress::Task::start("update", 20 * p.starts * combos);
+    let mut ev = Evaluator { problem, evaluations: 0, history: Vec::new(), root_mode: false, task };
     let n = p.parameters.len();
     // the start, clamped into the bounds; a value the map cannot take (≤ 0 on a log scale) or
     // none at all starts mid-range
     let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map(|x| q.to_u(x)).filter(|u| u.is_finite()).map_or(0.5, |u| u.clamp(0.0, 1.0))).collect();
     // every combination of the choices, the first index varying fastest
-    let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
     // the best fit: its combination's index and choices, and the fit
     let mut best: Option<(usize, Vec<usize>, Fit)> = None;
     let mut combinations = Vec::new();
@@ -612,6 +864,7 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
         })
         .collect();
     let changes = ev.changes(&choice, &x);
+    let sensitivity = (0..p.targets.len()).map(|i| (0..n).map(|k| j[(i, k)] * p.targets[i].uncertainty / p.parameters[k].dx_du(u[k])).collect()).collect();
     Ok(Update {
         choices: combinations[best_k].choices.clone(),
         parameters,
@@ -622,8 +875,10 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
         singular_values,
         undetermined,
         combinations,
+        sensitivity,
         evaluations: ev.evaluations,
         changes,
+        history: ev.history,
     })
 }
 
