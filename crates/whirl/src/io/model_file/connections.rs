@@ -9,7 +9,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
 use super::{Reader, S, in_range, out_of_range, renamed};
 use crate::error::InputError;
-use crate::model::law::{AnnularSeal, FilmModel, JournalBearing, SlipMoment, Tabulated};
+use crate::model::law::{AnnularSeal, FilmModel, JournalBearing, Pad, SlipMoment, Tabulated};
 use crate::model::{AXES, Connection, ConnectionKind, Extrapolation, Interpolation, SpeedTable};
 use crate::units::Quantity as Q;
 
@@ -129,6 +129,22 @@ pub(super) struct JournalIn {
     viscosity: S<f64>,
     load: S<f64>,
     load_angle_deg: Option<S<f64>>,
+    /// the pads of a bore of several, each an arc with its pivot
+    pads: Option<S<Vec<S<PadIn>>>>,
+    /// the pads tilt about their pivots (a tilting-pad bearing)
+    tilting: Option<S<bool>>,
+}
+
+/// One pad of `pads = [...]` in `[bearing.journal]` ([`crate::model::law::Pad`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PadIn {
+    /// the pivot (least clearance), degrees from x towards y
+    angle_deg: S<f64>,
+    /// the arc the pad covers, degrees
+    arc_deg: S<f64>,
+    preload: Option<S<f64>>,
+    offset: Option<S<f64>>,
 }
 
 /// `[bearing.seal]`: a plain annular liquid seal from its geometry ([`crate::model::law::AnnularSeal`]).
@@ -475,7 +491,59 @@ impl Reader<'_> {
             Some(a) => return self.err(a.span(), "load_angle_deg must be finite (degrees from x towards y; −90 is downward)"),
             None => -std::f64::consts::FRAC_PI_2,
         };
-        Ok(Connection::new(name, ConnectionKind::Bearing, i, j, JournalBearing::new(model, diameter, length, clearance, viscosity, load, angle)))
+        let bearing = JournalBearing::new(model, diameter, length, clearance, viscosity, load, angle);
+        let bearing = match &jr.pads {
+            None => bearing,
+            Some(pads) if model == FilmModel::Short => {
+                return self.err(pads.span(), "pads need the finite film: leave out model or give model = \"finite\"");
+            }
+            Some(pads) => bearing.with_pads(self.pads(pads)?, jr.tilting.as_ref().is_some_and(|t| *t.get_ref())),
+        };
+        if let (Some(t), None) = (&jr.tilting, &jr.pads) {
+            return self.err(t.span(), "tilting needs pads: give the pads = [...] that tilt");
+        }
+        Ok(Connection::new(name, ConnectionKind::Bearing, i, j, bearing))
+    }
+
+    /// The `pads` of a `[bearing.journal]`: each arc within (0°, 360°], preload in [0, 1), offset
+    /// in [0, 1], no two overlapping.
+    fn pads(&self, pads: &S<Vec<S<PadIn>>>) -> Result<Vec<Pad>, InputError> {
+        if pads.get_ref().is_empty() {
+            return self.err(pads.span(), "pads is empty: give at least one pad, or leave pads out for the plain 360° bore");
+        }
+        let mut out: Vec<Pad> = Vec::new();
+        for (n, pd) in pads.get_ref().iter().enumerate() {
+            let p = pd.get_ref();
+            let (angle, arc) = (*p.angle_deg.get_ref(), *p.arc_deg.get_ref());
+            if !angle.is_finite() {
+                return self.err(p.angle_deg.span(), format!("pad {n}: angle_deg must be finite (the pivot, degrees from x towards y)"));
+            }
+            if !(arc > 0.0 && arc <= 360.0) {
+                return self.err(p.arc_deg.span(), format!("pad {n}: arc_deg = {arc} must lie in (0, 360] degrees"));
+            }
+            let preload = p.preload.as_ref().map_or(0.0, |v| *v.get_ref());
+            if !(0.0..1.0).contains(&preload) {
+                return self.err(
+                    p.preload.as_ref().unwrap().span(),
+                    format!("pad {n}: preload = {preload} must lie in [0, 1) (1 − bearing clearance / pad clearance)"),
+                );
+            }
+            let offset = p.offset.as_ref().map_or(0.5, |v| *v.get_ref());
+            if !(0.0..=1.0).contains(&offset) {
+                return self.err(
+                    p.offset.as_ref().unwrap().span(),
+                    format!("pad {n}: offset = {offset} must lie in [0, 1] (the pivot's place along the arc from its leading edge)"),
+                );
+            }
+            let pad = Pad { pivot: angle.to_radians(), arc: arc.to_radians(), preload, offset };
+            // two arcs overlap when one's leading edge lies inside the other, on the circle
+            let inside = |a: &Pad, b: &Pad| (b.leading() - a.leading()).rem_euclid(std::f64::consts::TAU) < a.arc - 1e-12;
+            if let Some(m) = out.iter().position(|q| inside(q, &pad) || inside(&pad, q)) {
+                return self.err(pd.span(), format!("pad {n} overlaps pad {m}: the pads' arcs must not share any part of the bore"));
+            }
+            out.push(pad);
+        }
+        Ok(out)
     }
 
     pub(super) fn build_support(&mut self, s: &S<SupportIn>, n: usize) -> Result<Connection, InputError> {

@@ -38,8 +38,8 @@ pub const COEFFICIENT_TOLERANCE: f64 = 1e-2;
 pub const TABLE_STEP: f64 = 0.25;
 
 /// The grid levels ([`grid`]): the first is only the coarse end of the first comparison.
-const FIRST_LEVEL: usize = 1;
-const LAST_LEVEL: usize = 6;
+pub(super) const FIRST_LEVEL: usize = 1;
+pub(super) const LAST_LEVEL: usize = 6;
 
 /// The reference film the table is computed for: D = 1 m, c = 1 m, μ = 1 Pa·s, ω = 1 rad/s
 /// (any consistent set: only L/D matters).
@@ -72,6 +72,14 @@ pub(super) fn table(l_over_d: f64) -> Arc<FilmTable> {
     tables.entry(l_over_d.to_bits()).or_insert_with(|| Arc::new(FilmTable { l_over_d, nodes: Mutex::new(BTreeMap::new()) })).clone()
 }
 
+/// The grid at refinement level `l` of a bearing of length-to-diameter ratio `l_over_d`
+/// ([`FilmTable::grid`]).
+pub(super) fn grid(l: usize, l_over_d: f64) -> Grid {
+    let circumferential = 24 << l;
+    let square = (circumferential as f64 * l_over_d / (2.0 * std::f64::consts::TAU)).round() as usize;
+    Grid { circumferential, axial: square.min(circumferential / 6).max(1 << l) }
+}
+
 /// `t = ln(ε/(1−ε))`.
 pub(super) fn logit(eps: f64) -> f64 {
     (eps / (1.0 - eps)).ln()
@@ -93,9 +101,7 @@ impl FilmTable {
     /// around (a long bearing's cells then grow from the ends towards the mid-plane,
     /// [`super::reynolds`]); both double from level to level.
     pub fn grid(&self, l: usize) -> Grid {
-        let circumferential = 24 << l;
-        let square = (circumferential as f64 * self.l_over_d / (2.0 * std::f64::consts::TAU)).round() as usize;
-        Grid { circumferential, axial: square.min(circumferential / 6).max(1 << l) }
+        grid(l, self.l_over_d)
     }
 
     /// Node n (module docs): computed once, its grid refined from the coarsest until two grids

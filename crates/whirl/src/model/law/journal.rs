@@ -29,8 +29,8 @@
 
 use std::sync::{Arc, Mutex};
 
-use super::film_table::{self, FilmTable, TABLE_STEP, eps_of, lagrange, logit};
-use super::reynolds::{FilmPoint, Grid};
+use super::film_table::{self, COEFFICIENT_TOLERANCE, FIRST_LEVEL, FilmTable, GRID_TOLERANCE, LAST_LEVEL, TABLE_STEP, eps_of, lagrange, logit};
+use super::reynolds::{self, Film, FilmPoint, Grid, Pad};
 use super::{Coefficients, ConnectionLaw, LinearContext};
 
 /// Which film the bearing solves (module docs).
@@ -59,8 +59,16 @@ pub struct JournalBearing {
     pub load_angle: f64,
     /// the film solved
     pub model: FilmModel,
+    /// the pads of a bore of several (fixed-geometry: two axial grooves, lemon, partial arc;
+    /// or tilting; theory manual §3.4.3); empty for the plain 360° bore
+    pub pads: Vec<Pad>,
+    /// the pads tilt about their pivots (a tilting-pad bearing)
+    pub tilting: bool,
     /// the last few states by journal speed
     cache: Mutex<Cache>,
+    /// a bore of pads' table over the Sommerfeld number, by sense of rotation and node (shared
+    /// by every bearing of the same dimensionless bore, [`pad_table`])
+    pad_nodes: Arc<PadTable>,
     /// the finite film's table for this bearing's L/D (shared with every bearing of that ratio)
     table: Option<Arc<FilmTable>>,
 }
@@ -139,7 +147,31 @@ impl JournalBearing {
     /// A bearing of the given geometry, oil and load (SI; `load_angle` in rad) and film.
     pub fn new(model: FilmModel, diameter: f64, length: f64, clearance: f64, viscosity: f64, load: f64, load_angle: f64) -> JournalBearing {
         let table = (model == FilmModel::Finite).then(|| film_table::table(length / diameter));
-        JournalBearing { diameter, length, clearance, viscosity, load, load_angle, model, cache: Mutex::new(Cache::default()), table }
+        JournalBearing {
+            diameter,
+            length,
+            clearance,
+            viscosity,
+            load,
+            load_angle,
+            model,
+            pads: Vec::new(),
+            tilting: false,
+            cache: Mutex::new(Cache::default()),
+            pad_nodes: Arc::default(),
+            table,
+        }
+    }
+
+    /// The same bearing with its bore made of `pads`, fixed or `tilting` about their pivots
+    /// (the finite film; `clearance` is then the bearing's set clearance, at the pads' pivots).
+    pub fn with_pads(mut self, pads: Vec<Pad>, tilting: bool) -> JournalBearing {
+        self.table = None;
+        self.model = FilmModel::Finite;
+        self.pad_nodes = pad_table(self.length / self.diameter, self.load_angle, tilting, &pads);
+        self.pads = pads;
+        self.tilting = tilting;
+        self
     }
 
     /// The film pressure integrated over the length, `P(α) = −(μL³/h³) G(α)` where it is
@@ -226,6 +258,9 @@ impl JournalBearing {
     fn solve(&self, omega: f64) -> Result<JournalState, String> {
         if !(omega.abs() > 0.0 && omega.is_finite()) {
             return Err("a plain journal bearing carries no load at rest (no film pressure without journal rotation)".into());
+        }
+        if !self.pads.is_empty() {
+            return self.pad_state(omega);
         }
         let start = self.closed_form_eccentricity(omega);
         let (eps, point, grid) = match self.model {
@@ -418,6 +453,445 @@ impl JournalBearing {
     }
 }
 
+/// The pads' film: the grid at a refinement level, the tilting pads' tilts, their force, and
+/// force with K and C (theory manual §3.4.3).
+impl JournalBearing {
+    fn film(&self) -> Film {
+        Film { radius: self.diameter / 2.0, length: self.length, clearance: self.clearance, viscosity: self.viscosity }
+    }
+
+    /// Pad `pad`'s grid at level `l`: the plain film's axial cells, and cells around in
+    /// proportion to its arc (at least 8).
+    fn pad_grid(&self, l: usize, pad: &Pad) -> Grid {
+        let whole = film_table::grid(l, self.length / self.diameter);
+        Grid { circumferential: ((whole.circumferential as f64 * pad.arc / std::f64::consts::TAU).round() as usize).max(8), axial: whole.axial }
+    }
+
+    /// Where pad `n`'s film sees the journal: at `q` on a fixed pad; on a tilting pad at
+    /// `q + s t̂`, the pad's tilt s (its surface's turn about the pivot times the pivot's radius,
+    /// a fraction of the clearance) solved so that the pad's force passes through its pivot,
+    /// `t̂ · F(q + s t̂) = 0` (t̂ the tangent at the pivot), from and into `tilts[n]`: steps that
+    /// double until the tangential force changes sign, then regula falsi (Illinois).
+    fn seen_at(&self, l: usize, n: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<[f64; 2], String> {
+        if !self.tilting {
+            return Ok(q);
+        }
+        let pad = &self.pads[n];
+        let (film, grid, t) = (self.film(), self.pad_grid(l, pad), pad.tangent());
+        let at = |s: f64| [q[0] + s * t[0], q[1] + s * t[1]];
+        // a tilt at which the pad carries no pressure at all counts as +∞: the pad turns on,
+        // towards the converging film whose pressure balances about the pivot (an unloaded pad
+        // otherwise floats at any tilt)
+        let g = |s: f64| -> Result<Option<f64>, String> {
+            if pad.least_thickness(at(s)) <= 1e-3 {
+                return Ok(None);
+            }
+            let f = reynolds::pad_force(&film, grid, pad, at(s), omega)?;
+            Ok(Some(if f[0] == 0.0 && f[1] == 0.0 { f64::INFINITY } else { f[0] * t[0] + f[1] * t[1] }))
+        };
+        let tol = 1e-10 * self.load;
+        // the last tilt, or turned back until the film opens there
+        let mut start = None;
+        for k in 0..24 {
+            let s = tilts[n][0] - if k == 0 { 0.0 } else { 0.01 * 2f64.powi(k - 1) };
+            if let Some(v) = g(s)? {
+                start = Some((s, v));
+                break;
+            }
+        }
+        let (mut a, mut ga) = start.ok_or_else(|| "the journal touches a tilting pad at every tilt".to_string())?;
+        if ga.abs() <= tol {
+            return Ok(at(a));
+        }
+        // secant steps from the last tilt with the last slope (the tilt moves little between
+        // evaluations); where they fail, the bracket below
+        let mut slope = tilts[n][1];
+        if ga.is_finite() && slope < 0.0 {
+            let (mut x0, mut g0) = (a, ga);
+            for _ in 0..8 {
+                let x1 = x0 - g0 / slope;
+                let Some(g1) = g(x1)?.filter(|v| v.is_finite()) else { break };
+                if g1.abs() <= tol {
+                    tilts[n] = [x1, slope];
+                    return Ok(at(x1));
+                }
+                let secant = (g1 - g0) / (x1 - x0);
+                if !(secant < 0.0) {
+                    break;
+                }
+                (slope, x0, g0) = (secant, x1, g1);
+            }
+        }
+        // t̂ · F falls as s grows (the film closes on the side the force pushes away from)
+        let dir = ga.signum();
+        let (mut b, mut gb, mut d) = (a, ga, 0.02);
+        for _ in 0..60 {
+            let s = a + dir * d;
+            match g(s)? {
+                None => d *= 0.5,
+                Some(v) if v.signum() == dir && v.abs() > tol => {
+                    (a, ga) = (s, v);
+                    d *= 2.0;
+                }
+                Some(v) => {
+                    (b, gb) = (s, v);
+                    break;
+                }
+            }
+        }
+        if gb.signum() == ga.signum() && gb.abs() > tol {
+            return Err("a tilting pad's tilt found no position where its force passes through its pivot".into());
+        }
+        let mut side = 0;
+        for _ in 0..200 {
+            if gb.abs() <= tol || (b - a).abs() < 1e-14 {
+                break;
+            }
+            let m = if ga.is_finite() && gb.is_finite() { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
+            let Some(gm) = g(m)? else { return Err("the journal touches a tilting pad".into()) };
+            if gm.signum() == gb.signum() {
+                (b, gb) = (m, gm);
+                if side == -1 {
+                    ga *= 0.5;
+                }
+                side = -1;
+            } else {
+                (a, ga) = (m, gm);
+                if side == 1 {
+                    gb *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        let secant = (gb - ga) / (b - a);
+        tilts[n] = [b, if secant < 0.0 && secant.is_finite() { secant } else { slope }];
+        Ok(at(b))
+    }
+
+    /// Every pad's force summed, the journal at `q` (fractions of the clearance).
+    fn pads_force(&self, l: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<[f64; 2], String> {
+        let film = self.film();
+        let mut f = [0.0; 2];
+        for (n, pad) in self.pads.iter().enumerate() {
+            let seen = self.seen_at(l, n, q, omega, tilts)?;
+            let fp = reynolds::pad_force(&film, self.pad_grid(l, pad), pad, seen, omega)?;
+            f = [f[0] + fp[0], f[1] + fp[1]];
+        }
+        Ok(f)
+    }
+
+    /// Every pad's force, K and C summed, and the largest pressure, the journal at `q`; a
+    /// tilting pad's reduced to the journal (module docs), and the static stiffness (a tilting
+    /// pad's reduced at zero whirl) for the equilibrium's Newton steps.
+    fn pads_point(&self, l: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<(FilmPoint, [[f64; 2]; 2]), String> {
+        let film = self.film();
+        let mut sum = FilmPoint { force: [0.0; 2], k: [[0.0; 2]; 2], c: [[0.0; 2]; 2], peak_pressure: 0.0 };
+        let mut stiffness = [[0.0; 2]; 2];
+        for (n, pad) in self.pads.iter().enumerate() {
+            let seen = self.seen_at(l, n, q, omega, tilts)?;
+            let p = reynolds::solve_pad(&film, self.pad_grid(l, pad), pad, seen, omega)?;
+            let ((k, c), k0) = match self.tilting {
+                true => (reduced(&p.k, &p.c, pad.tangent(), omega.abs()), reduced(&p.k, &[[0.0; 2]; 2], pad.tangent(), 0.0).0),
+                false => ((p.k, p.c), p.k),
+            };
+            for i in 0..2 {
+                sum.force[i] += p.force[i];
+                for j in 0..2 {
+                    sum.k[i][j] += k[i][j];
+                    sum.c[i][j] += c[i][j];
+                    stiffness[i][j] += k0[i][j];
+                }
+            }
+            sum.peak_pressure = sum.peak_pressure.max(p.peak_pressure);
+        }
+        Ok((sum, stiffness))
+    }
+
+    /// The least film thickness over the pads, a fraction of the clearance (the tilting pads at
+    /// `tilts`).
+    fn least_film(&self, q: [f64; 2], tilts: &[[f64; 2]]) -> f64 {
+        let seen = |n: usize| match self.tilting {
+            true => {
+                let t = self.pads[n].tangent();
+                [q[0] + tilts[n][0] * t[0], q[1] + tilts[n][0] * t[1]]
+            }
+            false => q,
+        };
+        self.pads.iter().enumerate().map(|(n, p)| p.least_thickness(seen(n))).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The journal's equilibrium on the pads at grid level `l` from `start` (fractions of the
+    /// clearance, and the tilting pads' tilts): Newton's method on `F(q) + W = 0` with the
+    /// film's own static stiffness, each step halved until the residual falls and the film
+    /// stays open.
+    fn pad_equilibrium(
+        &self,
+        l: usize,
+        omega: f64,
+        start: [f64; 2],
+        tilts: &mut Vec<[f64; 2]>,
+        jacobian: Option<[[f64; 2]; 2]>,
+    ) -> Result<PadEquilibrium, String> {
+        let (c, w) = (self.clearance, [self.load * self.load_angle.cos(), self.load * self.load_angle.sin()]);
+        let residual = |f: [f64; 2]| (f[0] + w[0]).hypot(f[1] + w[1]);
+        let mut q = start;
+        // the chord method: the stiffness of the start (or of a coarser grid's solution) until
+        // a step fails to halve the residual
+        let (mut k, mut fresh) = match jacobian {
+            Some(k) => (k, false),
+            None => (self.pads_point(l, q, omega, tilts)?.1, true),
+        };
+        let mut f = self.pads_force(l, q, omega, tilts)?;
+        for _ in 0..80 {
+            if residual(f) <= 1e-9 * self.load {
+                let (p, k0) = self.pads_point(l, q, omega, tilts)?;
+                return Ok((q, p, k0));
+            }
+            let r = [f[0] + w[0], f[1] + w[1]];
+            // F(q + d) ≈ F(q) − K d c: the step d = K⁻¹ r / c
+            let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+            let d = [(k[1][1] * r[0] - k[0][1] * r[1]) / (det * c), (k[0][0] * r[1] - k[1][0] * r[0]) / (det * c)];
+            let mut t = 1.0;
+            let moved = loop {
+                if t < 1e-6 || !d[0].is_finite() || !d[1].is_finite() {
+                    break None;
+                }
+                let next = [q[0] + t * d[0], q[1] + t * d[1]];
+                let mut trial = tilts.clone();
+                if self.least_film(next, &trial) > 1e-3
+                    && let Ok(ft) = self.pads_force(l, next, omega, &mut trial)
+                    && residual(ft) < residual(f)
+                {
+                    *tilts = trial;
+                    break Some((next, ft));
+                }
+                t *= 0.5;
+            };
+            match moved {
+                Some((next, ft)) => {
+                    let slow = residual(ft) > 0.5 * residual(f);
+                    (q, f) = (next, ft);
+                    fresh = false;
+                    if slow {
+                        k = self.pads_point(l, q, omega, tilts)?.1;
+                        fresh = true;
+                    }
+                }
+                None if !fresh => {
+                    k = self.pads_point(l, q, omega, tilts)?.1;
+                    fresh = true;
+                }
+                None => break,
+            }
+        }
+        Err(self.no_pad_equilibrium(omega))
+    }
+
+    fn no_pad_equilibrium(&self, omega: f64) -> String {
+        format!(
+            "no film equilibrium on the pads with a film thicker than {:.0} % of the clearance at {:.1} rpm (the pads cannot carry the load {} N; raise the speed, the viscosity or the length, or lower the clearance)",
+            100.0 * (1.0 - MAX_ECCENTRICITY),
+            omega * 30.0 / std::f64::consts::PI,
+            self.load
+        )
+    }
+
+    /// The bearing on its pads at journal speed ω: the equilibrium on grids refined until the
+    /// position changes by less than [`GRID_TOLERANCE`] (of its size, or of a twentieth of the
+    /// clearance if less) and K and C by less than [`COEFFICIENT_TOLERANCE`], from the short
+    /// plain bearing's eccentricity along the load, the tilting pads untilted.
+    fn pad_solve(&self, omega: f64) -> Result<JournalState, String> {
+        let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
+        let mut tilts = vec![[0.0; 2]; self.pads.len()];
+        let mut e = self.closed_form_eccentricity(omega).min(0.5);
+        while self.least_film([e * ux, e * uy], &tilts) < 0.2 && e > 1e-3 {
+            e *= 0.5;
+        }
+        let norm = |m: &[[f64; 2]; 2]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+        let diff = |a: &[[f64; 2]; 2], b: &[[f64; 2]; 2]| {
+            let d = [[a[0][0] - b[0][0], a[0][1] - b[0][1]], [a[1][0] - b[1][0], a[1][1] - b[1][1]]];
+            norm(&d) / norm(b)
+        };
+        let mut previous: Option<([f64; 2], FilmPoint)> = None;
+        let mut q = [e * ux, e * uy];
+        let mut jacobian = None;
+        for l in FIRST_LEVEL..=LAST_LEVEL {
+            let (qn, p, k0) = self.pad_equilibrium(l, omega, q, &mut tilts, jacobian)?;
+            jacobian = Some(k0);
+            if let Some((qp, pp)) = &previous {
+                let moved = (qn[0] - qp[0]).hypot(qn[1] - qp[1]) / qn[0].hypot(qn[1]).max(0.05);
+                let coefficients = diff(&pp.k, &p.k).max(diff(&pp.c, &p.c));
+                if moved < GRID_TOLERANCE && coefficients < COEFFICIENT_TOLERANCE {
+                    let least = self.least_film(qn, &tilts);
+                    if least < 1.0 - MAX_ECCENTRICITY {
+                        return Err(self.no_pad_equilibrium(omega));
+                    }
+                    let cells = self.pads.iter().map(|pad| self.pad_grid(l, pad).circumferential).sum();
+                    let grid = Grid { circumferential: cells, axial: self.pad_grid(l, &self.pads[0]).axial };
+                    return Ok(self.pad_frame(omega, qn, least, &p, (grid, moved.max(coefficients))));
+                }
+            }
+            previous = Some((qn, p));
+            q = qn;
+        }
+        Err(format!("the pads' film did not converge on the finest grid at {:.1} rpm (the film is too thin)", omega * 30.0 / std::f64::consts::PI))
+    }
+
+    /// The bearing on its pads at journal speed ω from its table over the Sommerfeld number
+    /// (module docs of [`PadNode`]): the cubic through the four nodes around ln S. Where a node
+    /// cannot be solved, the speed is solved directly (and says why not, if it cannot be either).
+    fn pad_state(&self, omega: f64) -> Result<JournalState, String> {
+        let s = self.sommerfeld(omega);
+        let t = s.ln();
+        let n = (t / PAD_TABLE_STEP).floor() as i32;
+        let mut nodes = Vec::with_capacity(4);
+        for m in n - 1..=n + 2 {
+            match self.pad_node(omega > 0.0, m, omega.abs() * (m as f64 * PAD_TABLE_STEP - t).exp()) {
+                Ok(node) => nodes.push(node),
+                Err(_) => return self.pad_solve(omega),
+            }
+        }
+        let ts: Vec<f64> = (n - 1..=n + 2).map(|m| m as f64 * PAD_TABLE_STEP).collect();
+        let at = |f: &dyn Fn(&PadNode) -> f64| lagrange(&ts, &nodes.iter().map(f).collect::<Vec<_>>(), t);
+        let q = [at(&|p| p.q[0]), at(&|p| p.q[1])];
+        let (w, c) = (self.load, self.clearance);
+        let mut point = FilmPoint { force: [0.0; 2], k: [[0.0; 2]; 2], c: [[0.0; 2]; 2], peak_pressure: at(&|p| p.peak) * w / (self.length * self.diameter) };
+        for i in 0..2 {
+            for j in 0..2 {
+                point.k[i][j] = at(&|p| p.k[i][j]) * w / c;
+                point.c[i][j] = at(&|p| p.c[i][j]) * w / (c * omega.abs());
+            }
+        }
+        let nearest = &nodes[((t / PAD_TABLE_STEP).round() as i32 - (n - 1)).clamp(0, 3) as usize];
+        let change = nodes.iter().map(|p| p.change).fold(0.0, f64::max);
+        Ok(self.pad_frame(omega, q, at(&|p| p.least), &point, (nearest.grid, change)))
+    }
+
+    /// `S = μ N L D / W (R/c)²`, N in rev/s.
+    fn sommerfeld(&self, omega: f64) -> f64 {
+        let (r, n) = (self.diameter / 2.0, omega.abs() / std::f64::consts::TAU);
+        self.viscosity * n * self.length * self.diameter / self.load * (r / self.clearance).powi(2)
+    }
+
+    /// Node `m` of the pad table for the journal turning x towards y (`forward`) or back,
+    /// solved at |ω| = `speed` (whose Sommerfeld number is the node's) the first time it is
+    /// needed.
+    fn pad_node(&self, forward: bool, m: i32, speed: f64) -> Result<PadNode, String> {
+        let cell = match self.pad_nodes.lock() {
+            Ok(mut nodes) => nodes.entry((forward, m)).or_default().clone(),
+            Err(_) => Arc::default(),
+        };
+        cell.get_or_init(|| self.solve_pad_node(forward, speed)).clone()
+    }
+
+    /// A pad table's node, solved at |ω| = `speed` ([`JournalBearing::pad_node`]).
+    fn solve_pad_node(&self, forward: bool, speed: f64) -> Result<PadNode, String> {
+        let omega = if forward { speed } else { -speed };
+        let st = self.pad_solve(omega)?;
+        let (w, c) = (self.load, self.clearance);
+        let mut node = PadNode {
+            q: [st.position[0] / c, st.position[1] / c],
+            k: [[0.0; 2]; 2],
+            c: [[0.0; 2]; 2],
+            peak: st.peak_pressure * self.length * self.diameter / w,
+            least: st.min_film / c,
+            grid: st.grid.map_or(Grid { circumferential: 0, axial: 0 }, |g| g.0),
+            change: st.grid.map_or(0.0, |g| g.1),
+        };
+        for i in 0..2 {
+            for j in 0..2 {
+                node.k[i][j] = st.k[i][j] * c / w;
+                node.c[i][j] = st.c[i][j] * c * speed / w;
+            }
+        }
+        Ok(node)
+    }
+
+    /// The state of the journal at `q` on its pads (the film's frame is the bearing's), the
+    /// least film `least` (a fraction of the clearance).
+    fn pad_frame(&self, omega: f64, q: [f64; 2], least: f64, p: &FilmPoint, grid: (Grid, f64)) -> JournalState {
+        let c = self.clearance;
+        let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
+        let attitude = (ux * q[1] - uy * q[0]).atan2(ux * q[0] + uy * q[1]) * omega.signum();
+        let (r, n) = (self.diameter / 2.0, omega.abs() / std::f64::consts::TAU);
+        JournalState {
+            omega,
+            eccentricity: q[0].hypot(q[1]),
+            attitude,
+            position: [q[0] * c, q[1] * c],
+            sommerfeld: self.viscosity * n * self.length * self.diameter / self.load * (r / c) * (r / c),
+            min_film: c * least,
+            peak_pressure: p.peak_pressure,
+            k: p.k,
+            c: p.c,
+            grid: Some(grid),
+        }
+    }
+}
+
+/// A pad equilibrium: the journal's position (fractions of the clearance), the film there, and
+/// its static stiffness (the tilting pads' reduced at zero whirl).
+type PadEquilibrium = ([f64; 2], FilmPoint, [[f64; 2]; 2]);
+
+/// A pad bearing's table: its nodes by sense of rotation and index.
+/// A node is solved once: whoever asks for it while it is being solved waits for it.
+type PadTable = Mutex<std::collections::BTreeMap<(bool, i32), Arc<std::sync::OnceLock<Result<PadNode, String>>>>>;
+
+/// The table of the bore with these dimensionless parameters — L/D, the load's direction,
+/// tilting or not, every pad's pivot, arc, preload and offset — shared by every bearing of this
+/// process that has them (what the dimensionless film depends on; [`PadNode`]).
+fn pad_table(l_over_d: f64, load_angle: f64, tilting: bool, pads: &[Pad]) -> Arc<PadTable> {
+    static TABLES: std::sync::OnceLock<Mutex<std::collections::HashMap<Vec<u64>, Arc<PadTable>>>> = std::sync::OnceLock::new();
+    let mut key = vec![l_over_d.to_bits(), load_angle.to_bits(), tilting as u64];
+    key.extend(pads.iter().flat_map(|p| [p.pivot.to_bits(), p.arc.to_bits(), p.preload.to_bits(), p.offset.to_bits()]));
+    let mut tables = TABLES.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    tables.entry(key).or_default().clone()
+}
+
+/// The spacing of the pad table's nodes in ln S.
+const PAD_TABLE_STEP: f64 = 0.25;
+
+/// A node of a pad bearing's table. An isothermal film's equilibrium under a load W depends on
+/// the Sommerfeld number S alone (the film is linear in μω), and so do `q/c`, `K c/W`,
+/// `C c|ω|/W`, `p L D/W` and the least film over c: each pad bearing tabulates them at nodes
+/// 0.25 apart in ln S, per sense of rotation (a bore of pads need not be its own mirror image),
+/// each node on the grid its convergence rule chose, the first time a speed needs it; every
+/// speed interpolates the cubic through the four nodes around.
+#[derive(Clone, Copy, Debug)]
+struct PadNode {
+    q: [f64; 2],
+    k: [[f64; 2]; 2],
+    c: [[f64; 2]; 2],
+    peak: f64,
+    least: f64,
+    grid: Grid,
+    change: f64,
+}
+
+/// A tilting pad's K and C reduced to the journal at whirl frequency ν (theory manual §3.4.3):
+/// the pad's tilt s sees the journal's film as a journal displacement `s t̂`, so its dynamic
+/// stiffness on (q, s) is `[Z, Z t̂; t̂ᵀ Z, t̂ᵀ Z t̂]` with `Z = K + iνC`, and with the pad's
+/// inertia left out the tilt follows the journal: `Z_red = Z − Z t̂ t̂ᵀ Z / (t̂ᵀ Z t̂)`, whose real
+/// part and imaginary part over ν are the reduced K and C (at ν = 0, K alone reduced).
+fn reduced(k: &[[f64; 2]; 2], c: &[[f64; 2]; 2], t: [f64; 2], nu: f64) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+    use faer::c64;
+    let z = |i: usize, j: usize| c64::new(k[i][j], nu * c[i][j]);
+    let zt = [z(0, 0) * t[0] + z(0, 1) * t[1], z(1, 0) * t[0] + z(1, 1) * t[1]];
+    let tz = [z(0, 0) * t[0] + z(1, 0) * t[1], z(0, 1) * t[0] + z(1, 1) * t[1]];
+    let tzt = tz[0] * t[0] + tz[1] * t[1];
+    let (mut kr, mut cr) = (*k, *c);
+    if tzt.norm() > 0.0 {
+        for i in 0..2 {
+            for j in 0..2 {
+                let v = z(i, j) - zt[i] * tz[j] / tzt;
+                kr[i][j] = v.re;
+                cr[i][j] = if nu > 0.0 { v.im / nu } else { c[i][j] };
+            }
+        }
+    }
+    (kr, cr)
+}
+
 /// `R M Rᵀ`, R the turn by `angle` (a 2 × 2 tensor of the film in a turned frame).
 fn turned(m: &[[f64; 2]; 2], angle: f64) -> [[f64; 2]; 2] {
     let (s, co) = angle.sin_cos();
@@ -563,6 +1037,184 @@ mod tests {
         assert!(b.state(0.0).unwrap_err().contains("at rest"));
         let heavy = bearing(5e6);
         assert!(heavy.state(10.0).unwrap_err().contains("no film equilibrium"));
+    }
+}
+
+#[cfg(test)]
+mod pad_tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// The short-film force of the pads (Ocvirk on each arc: `P(θ) = −(μL³/h³)(ω/2)∂h/∂θ` where
+    /// positive, `F = −R ∫ P (cos θ, sin θ) dθ` over the arc), by Gauss–Legendre quadrature.
+    fn short_pads_force(b: &JournalBearing, q: [f64; 2], omega: f64) -> [f64; 2] {
+        let (r, c, mu, l) = (b.diameter / 2.0, b.clearance, b.viscosity, b.length);
+        let mut f = [0.0; 2];
+        for pad in &b.pads {
+            let cp = c / (1.0 - pad.preload);
+            let panels = 64;
+            for n in 0..panels {
+                let width = pad.arc / panels as f64;
+                let mid = pad.leading() + (n as f64 + 0.5) * width;
+                for &(t, w) in rule() {
+                    let th = mid + 0.5 * width * t;
+                    let h = pad.thickness(q, th) * c;
+                    let dh = (cp - c) * (th - pad.pivot).sin() + c * (q[0] * th.sin() - q[1] * th.cos());
+                    let p = (-(mu * l * l * l / (h * h * h)) * 0.5 * omega * dh).max(0.0);
+                    f[0] -= 0.5 * width * w * r * p * th.cos();
+                    f[1] -= 0.5 * width * w * r * p * th.sin();
+                }
+            }
+        }
+        f
+    }
+
+    /// As L/D → 0 the pads' finite film tends to the short film on each arc: 3.2 %, 0.89 % and
+    /// 0.30 % apart at L/D = 0.1, 0.05, 0.025 (a lemon bore, the journal off centre), the
+    /// difference falling about threefold each time L/D halves (the finite film's pressure falls
+    /// to zero at the pads' edges, the short film's does not: a layer about L wide, where the
+    /// preloaded pads' pressure is small).
+    #[test]
+    fn short_pads_are_the_limit_of_the_finite_film() {
+        let pads = vec![
+            Pad { pivot: PI / 2.0, arc: 150f64.to_radians(), preload: 0.5, offset: 0.5 },
+            Pad { pivot: 1.5 * PI, arc: 150f64.to_radians(), preload: 0.5, offset: 0.6 },
+        ];
+        let omega = 300.0;
+        let q = [0.35, -0.55];
+        let mut differences = Vec::new();
+        for l_over_d in [0.1, 0.05, 0.025] {
+            let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.1 * l_over_d, 1e-4, 0.02, 1000.0, -PI / 2.0).with_pads(pads.clone(), false);
+            let short = short_pads_force(&b, q, omega);
+            let finite = b.pads_force(4, q, omega, &mut [[0.0; 2]; 2]).unwrap();
+            let d = (finite[0] - short[0]).hypot(finite[1] - short[1]) / short[0].hypot(short[1]);
+            eprintln!("L/D {l_over_d}: finite {finite:?}, short {short:?}, difference {d:.2e}");
+            differences.push(d);
+        }
+        assert!(differences[0] < 0.04, "{differences:?}");
+        for w in differences.windows(2) {
+            assert!(w[1] < 0.45 * w[0], "the difference falls faster than L/D: {differences:?}");
+        }
+    }
+
+    /// The equilibrium balances the load, and the film there is the pads' film on the grid the
+    /// state reports, whichever way the journal turns (a mirror-symmetric bore: the mirror image).
+    #[test]
+    fn pad_equilibrium_balances_the_load_both_ways() {
+        let pads = vec![
+            Pad { pivot: PI / 2.0, arc: 150f64.to_radians(), preload: 0.3, offset: 0.5 },
+            Pad { pivot: 1.5 * PI, arc: 150f64.to_radians(), preload: 0.3, offset: 0.5 },
+        ];
+        let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads, false);
+        let fwd = b.pad_solve(400.0).unwrap();
+        let back = b.pad_solve(-400.0).unwrap();
+        // mirrored in x: x → −x, so kxy and cxy change sign, and the attitude is the same
+        assert!((fwd.position[0] + back.position[0]).abs() < 1e-6 * b.clearance && (fwd.position[1] - back.position[1]).abs() < 1e-6 * b.clearance);
+        assert!((fwd.attitude - back.attitude).abs() < 1e-6 && fwd.attitude > 0.0);
+        assert!((fwd.k[0][1] + back.k[0][1]).abs() < 1e-4 * fwd.k[1][1].abs());
+        let q = [fwd.position[0] / b.clearance, fwd.position[1] / b.clearance];
+        let level = (FIRST_LEVEL..=LAST_LEVEL)
+            .find(|&l| b.pads.iter().map(|p| b.pad_grid(l, p).circumferential).sum::<usize>() == fwd.grid.unwrap().0.circumferential)
+            .unwrap();
+        let f = b.pads_force(level, q, 400.0, &mut [[0.0; 2]; 2]).unwrap();
+        assert!((f[0]).abs() < 1e-8 * b.load && (f[1] - b.load).abs() < 1e-8 * b.load, "{f:?}");
+    }
+}
+
+#[cfg(test)]
+mod pad_table_tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Between the pad table's nodes the interpolated state is the direct solution at that
+    /// speed within the grids' own tolerances (the nodes and the direct solution each choose
+    /// their grid: measured 2–3e-4 of the clearance in position, 2e-3 in K and 4e-3 in C):
+    /// the position within [`GRID_TOLERANCE`] of the clearance, K and C within
+    /// [`COEFFICIENT_TOLERANCE`] of their norms, fixed and tilting.
+    #[test]
+    fn the_pad_table_interpolates_the_direct_solution() {
+        let pads: Vec<Pad> =
+            [45.0f64, 135.0, 225.0, 315.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 80f64.to_radians(), preload: 0.3, offset: 0.6 }).collect();
+        for tilting in [false, true] {
+            let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads.clone(), tilting);
+            for rpm in [1234.0, 4321.0] {
+                let omega = rpm * PI / 30.0;
+                let (t, d) = (b.state(omega).unwrap(), b.pad_solve(omega).unwrap());
+                let norm = |m: &[[f64; 2]; 2]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+                let gap =
+                    |a: &[[f64; 2]; 2], m: &[[f64; 2]; 2]| norm(&[[a[0][0] - m[0][0], a[0][1] - m[0][1]], [a[1][0] - m[1][0], a[1][1] - m[1][1]]]) / norm(m);
+                let moved = (t.position[0] - d.position[0]).hypot(t.position[1] - d.position[1]) / b.clearance;
+                eprintln!("tilting {tilting}, {rpm} rpm: position {moved:.1e} c, K {:.1e}, C {:.1e}", gap(&t.k, &d.k), gap(&t.c, &d.c));
+                assert!(
+                    moved < GRID_TOLERANCE && gap(&t.k, &d.k) < COEFFICIENT_TOLERANCE && gap(&t.c, &d.c) < COEFFICIENT_TOLERANCE,
+                    "tilting {tilting}, {rpm} rpm: {t:?} against {d:?}"
+                );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tilting_tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn four_pads(preload: f64) -> Vec<Pad> {
+        [45.0f64, 135.0, 225.0, 315.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 80f64.to_radians(), preload, offset: 0.5 }).collect()
+    }
+
+    /// A tilting pad without inertia takes no load across its pivot: its reduced K and C are
+    /// `k u uᵀ` along the pivot's radius u. Four pads with the load between the lower two
+    /// (load between pads): the journal sinks straight along the load (attitude 0), no
+    /// cross-coupling, and `K = k (u₁u₁ᵀ + u₂u₂ᵀ) + …` is isotropic, kxx = kyy, the pads being
+    /// a quarter turn apart.
+    #[test]
+    fn four_tilting_pads_load_between_pads_are_isotropic() {
+        let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(four_pads(0.3), true);
+        let s = b.state(3000.0 * PI / 30.0).unwrap();
+        let kn = s.k[0][0].abs();
+        let cn = s.c[0][0].abs();
+        assert!(s.attitude.abs() < 1e-6, "attitude {}", s.attitude);
+        assert!(s.k[0][1].abs() < 1e-6 * kn && s.k[1][0].abs() < 1e-6 * kn, "{:?}", s.k);
+        assert!(s.c[0][1].abs() < 1e-6 * cn && s.c[1][0].abs() < 1e-6 * cn, "{:?}", s.c);
+        assert!((s.k[0][0] - s.k[1][1]).abs() < 1e-6 * kn && (s.c[0][0] - s.c[1][1]).abs() < 1e-6 * cn, "{:?} {:?}", s.k, s.c);
+        // the same pads fixed carry the load with an attitude and cross-coupling
+        let fixed = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(four_pads(0.3), false);
+        let f = fixed.state(3000.0 * PI / 30.0).unwrap();
+        assert!(f.attitude > 0.2 && (f.k[0][1] - f.k[1][0]).abs() > 0.1 * f.k[0][0].abs(), "{f:?}");
+    }
+
+    /// The reduced static stiffness is the journal's: differences of the pads' force with each
+    /// tilting pad's tilt solved again at every displaced position (the pads following the
+    /// journal, as the reduction assumes) give K to 1e-3, on a geometry without symmetry.
+    #[test]
+    fn reduced_stiffness_is_that_of_the_pads_following_the_journal() {
+        let pads = vec![
+            Pad { pivot: 200f64.to_radians(), arc: 70f64.to_radians(), preload: 0.2, offset: 0.6 },
+            Pad { pivot: 290f64.to_radians(), arc: 70f64.to_radians(), preload: 0.4, offset: 0.55 },
+            Pad { pivot: 20f64.to_radians(), arc: 60f64.to_radians(), preload: 0.3, offset: 0.5 },
+            Pad { pivot: 110f64.to_radians(), arc: 70f64.to_radians(), preload: 0.3, offset: 0.5 },
+        ];
+        let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -1.3).with_pads(pads, true);
+        let omega = 400.0;
+        let l = 3;
+        let mut tilts = vec![[0.0; 2]; 4];
+        let (q, _, _) = b.pad_equilibrium(l, omega, [0.1, -0.4], &mut tilts, None).unwrap();
+        let (_, k0) = b.pads_point(l, q, omega, &mut tilts.clone()).unwrap();
+        let h = 1e-4;
+        for j in 0..2 {
+            let mut qp = q;
+            let mut qm = q;
+            qp[j] += h;
+            qm[j] -= h;
+            let fp = b.pads_force(l, qp, omega, &mut tilts.clone()).unwrap();
+            let fm = b.pads_force(l, qm, omega, &mut tilts.clone()).unwrap();
+            for i in 0..2 {
+                let kd = -(fp[i] - fm[i]) / (2.0 * h * b.clearance);
+                let scale = k0[0][0].abs().max(k0[1][1].abs());
+                assert!((kd - k0[i][j]).abs() < 1e-3 * scale, "K{i}{j}: differences {kd:.6e}, reduced {:.6e}", k0[i][j]);
+            }
+        }
     }
 }
 

@@ -42,6 +42,49 @@ pub struct Grid {
     pub axial: usize,
 }
 
+/// One pad (land) of a bore of several: the arc its film covers and the shape of its surface
+/// (theory manual §3.4.3). With the bearing's clearance c (its set clearance, at the pivot) and
+/// preload m, the pad's own clearance is `c_p = c/(1 − m)` and its film
+/// `h(θ) = c_p − (c_p − c) cos(θ − θ_p) − x cos θ − y sin θ`, for θ from the leading edge
+/// `θ_p − a β` to the trailing edge `θ_p + (1 − a) β` (a the offset, β the arc; leading and
+/// trailing for a journal turning x towards y), the pressure zero at both edges (fed there).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pad {
+    /// θ_p: the pivot, where the pad's clearance is least, from x towards y, rad
+    pub pivot: f64,
+    /// β: the arc the pad covers, rad
+    pub arc: f64,
+    /// m: the preload, 0 ≤ m < 1
+    pub preload: f64,
+    /// a: where the pivot sits along the arc, as a fraction of it from the leading edge
+    pub offset: f64,
+}
+
+impl Pad {
+    /// The leading edge's angle, rad.
+    pub fn leading(&self) -> f64 {
+        self.pivot - self.offset * self.arc
+    }
+
+    /// `h/c` at θ for the journal centre at `q` (fractions of c).
+    pub fn thickness(&self, q: [f64; 2], theta: f64) -> f64 {
+        let cp = 1.0 / (1.0 - self.preload);
+        cp - (cp - 1.0) * (theta - self.pivot).cos() - q[0] * theta.cos() - q[1] * theta.sin()
+    }
+
+    /// The unit tangent at the pivot, in the direction of the journal's turning `(−sin θ_p,
+    /// cos θ_p)`: a tilt of the pad about its pivot changes its film as a journal displacement
+    /// along it would (theory manual §3.4.3).
+    pub fn tangent(&self) -> [f64; 2] {
+        [-self.pivot.sin(), self.pivot.cos()]
+    }
+
+    /// The least `h/c` over the pad for the journal at `q`.
+    pub fn least_thickness(&self, q: [f64; 2]) -> f64 {
+        (0..=720).map(|i| self.thickness(q, self.leading() + self.arc * i as f64 / 720.0)).fold(f64::INFINITY, f64::min)
+    }
+}
+
 /// A bearing's film geometry and oil, SI.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Film {
@@ -72,18 +115,35 @@ struct Thickness {
 }
 
 impl Thickness {
-    /// `f(h/c, θ)` at the nodes and the faces: `f = h̄` gives the film, `f = 3 h̄² ∂h̄/∂q` its
-    /// derivative's cube.
-    fn new(n: usize, f: impl Fn(f64) -> f64) -> Thickness {
-        let dth = std::f64::consts::TAU / n as f64;
-        Thickness { node: (0..n).map(|i| f(i as f64 * dth)).collect(), face: (0..n).map(|i| f((i as f64 + 0.5) * dth)).collect() }
+    /// `f(θ)` at the operator's nodes and at the faces between them (of a pad, the face past
+    /// its trailing edge, which no pressure crosses, repeats the last one inside).
+    fn new(op: &Operator, f: impl Fn(f64) -> f64) -> Thickness {
+        let n = op.columns;
+        let node = (0..n).map(|i| f(op.angle(i as f64))).collect();
+        let mut face: Vec<f64> = (0..n).map(|i| f(op.angle(i as f64 + 0.5))).collect();
+        if op.pad.is_some() {
+            face[n - 1] = face[n - 2];
+        }
+        Thickness { node, face }
     }
 }
 
-/// The discrete film operator of one grid (module docs), with the right-hand sides it needs.
+/// The discrete film operator of one grid (module docs), with the right-hand sides it needs:
+/// on the whole circle, periodic, or on one pad's arc, its edge columns held at zero.
 struct Operator<'a> {
     film: &'a Film,
     grid: Grid,
+    /// the pad whose arc the film covers (`None`: the whole circle)
+    pad: Option<&'a Pad>,
+    /// node columns around: the grid's cells on the circle, one more on an arc (both edges)
+    columns: usize,
+    /// the angle of column 0 and the angular step, rad
+    theta0: f64,
+    dth: f64,
+    /// the columns that carry no pressure: on the circle the one where the film is fed (the
+    /// line of maximum thickness, θ = π for the journal at (e, 0), which cuts the film open),
+    /// on an arc its two edges
+    fixed: [usize; 2],
     /// the axial width of node k's control volume (from the mid-plane at k = 0), m
     width: Vec<f64>,
     /// `R Δθ / (z_{k+1} − z_k)`: the axial conductance of the face between node k and k + 1
@@ -94,23 +154,32 @@ struct Operator<'a> {
 }
 
 impl<'a> Operator<'a> {
-    fn new(film: &'a Film, grid: Grid) -> Operator<'a> {
+    fn new(film: &'a Film, grid: Grid, pad: Option<&'a Pad>) -> Operator<'a> {
         let (nt, nz) = (grid.circumferential, grid.axial);
-        let dx = film.radius * std::f64::consts::TAU / nt as f64;
+        let (columns, theta0, dth, fixed) = match pad {
+            None => (nt, 0.0, std::f64::consts::TAU / nt as f64, [nt / 2; 2]),
+            Some(p) => (nt + 1, p.leading(), p.arc / nt as f64, [0, nt]),
+        };
+        let dx = film.radius * dth;
         let z = axial_nodes(0.5 * film.length, nz, 2.0 * dx);
         let width = (0..nz).map(|k| 0.5 * (z[k + 1] - z[k]) + if k > 0 { 0.5 * (z[k] - z[k - 1]) } else { 0.0 }).collect();
         let axial = (0..nz).map(|k| dx / (z[k + 1] - z[k])).collect();
-        Operator { film, grid, width, axial, dx }
+        Operator { film, grid, pad, columns, theta0, dth, fixed, width, axial, dx }
     }
 
     fn nodes(&self) -> usize {
-        self.grid.circumferential * self.grid.axial
+        self.columns * self.grid.axial
+    }
+
+    /// The angle of (fractional) column i, rad.
+    fn angle(&self, i: f64) -> f64 {
+        self.theta0 + i * self.dth
     }
 
     /// `y = 𝓛_u p` over the whole film for the face and node values `u` of the film's cube (or
     /// its derivative), p on the nodes (column by column, k fastest; 0 beyond the ends).
     fn apply(&self, u: &Thickness, p: &[f64]) -> Vec<f64> {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
+        let (nt, nz) = (self.columns, self.grid.axial);
         let mut y = vec![0.0; p.len()];
         for i in 0..nt {
             let (ip, im) = ((i + 1) % nt, (i + nt - 1) % nt);
@@ -128,8 +197,7 @@ impl<'a> Operator<'a> {
     /// The Couette right-hand side `b = −12 μ (ω/2) ∂h̄/∂θ R Δθ w_k` for the face values of `h̄` (or
     /// of its derivative), divided by c² (the operator is on h̄³).
     fn couette(&self, h: &Thickness, omega: f64) -> Vec<f64> {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
-        let dth = std::f64::consts::TAU / nt as f64;
+        let (nt, nz, dth) = (self.columns, self.grid.axial, self.dth);
         let scale = -12.0 * self.film.viscosity * 0.5 * omega / (self.film.clearance * self.film.clearance) * self.dx;
         (0..nt * nz).map(|n| (n / nz, n % nz)).map(|(i, k)| scale * (h.face[i] - h.face[(i + nt - 1) % nt]) / dth * self.width[k]).collect()
     }
@@ -137,21 +205,19 @@ impl<'a> Operator<'a> {
     /// The squeeze right-hand side for the journal moving at unit speed along `(cos φ, sin φ)`:
     /// `∂h/∂t = −cos(θ − φ)`, so `b = 12 μ cos(θ − φ) R Δθ w_k / c³`.
     fn squeeze(&self, phi: f64) -> Vec<f64> {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
-        let dth = std::f64::consts::TAU / nt as f64;
+        let (nt, nz) = (self.columns, self.grid.axial);
         let c = self.film.clearance;
         let scale = 12.0 * self.film.viscosity / (c * c * c) * self.dx;
-        (0..nt * nz).map(|n| (n / nz, n % nz)).map(|(i, k)| scale * (i as f64 * dth - phi).cos() * self.width[k]).collect()
+        (0..nt * nz).map(|n| (n / nz, n % nz)).map(|(i, k)| scale * (self.angle(i as f64) - phi).cos() * self.width[k]).collect()
     }
 
     /// The force `F = −2 ∫∫ p (cos θ, sin θ) R dθ dz` (both halves) of nodal pressures p.
     fn force(&self, p: &[f64]) -> [f64; 2] {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
-        let dth = std::f64::consts::TAU / nt as f64;
+        let (nt, nz) = (self.columns, self.grid.axial);
         let mut f = [0.0; 2];
         for i in 0..nt {
             let line: f64 = (0..nz).map(|k| p[i * nz + k] * self.width[k]).sum();
-            let (s, co) = (i as f64 * dth).sin_cos();
+            let (s, co) = self.angle(i as f64).sin_cos();
             f[0] -= 2.0 * line * co * self.dx;
             f[1] -= 2.0 * line * s * self.dx;
         }
@@ -161,7 +227,7 @@ impl<'a> Operator<'a> {
     /// The band Cholesky factor of the operator on the `active` nodes, the film cut open at
     /// column `cut` (module docs).
     fn factor(&self, u: &Thickness, active: &[bool], cut: usize) -> Result<BandCholesky, String> {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
+        let (nt, nz) = (self.columns, self.grid.axial);
         let columns: Vec<usize> = (1..nt).map(|s| (cut + s) % nt).collect();
         let mut band = BandCholesky::zeros(columns.len() * nz, nz);
         for (pos, &i) in columns.iter().enumerate() {
@@ -190,7 +256,7 @@ impl<'a> Operator<'a> {
     /// Solve the factored system for the right-hand side `b` on the active nodes (zero on the
     /// others), in the whole film's node order.
     fn solve(&self, band: &BandCholesky, active: &[bool], cut: usize, b: &[f64]) -> Vec<f64> {
-        let (nt, nz) = (self.grid.circumferential, self.grid.axial);
+        let (nt, nz) = (self.columns, self.grid.axial);
         let columns: Vec<usize> = (1..nt).map(|s| (cut + s) % nt).collect();
         let mut x: Vec<f64> = columns.iter().flat_map(|&i| (0..nz).map(move |k| i * nz + k)).map(|n| if active[n] { b[n] } else { 0.0 }).collect();
         band.solve_in_place(&mut x);
@@ -242,32 +308,36 @@ struct Pressure {
 /// `v` (m/s), turning at `omega`, with the Reynolds condition (module docs); `start` is the
 /// active set of a nearby solve on the same grid, if any.
 fn pressure(op: &Operator, q: [f64; 2], v: [f64; 2], omega: f64, start: Option<&[bool]>) -> Result<Pressure, String> {
-    let (nt, nz) = (op.grid.circumferential, op.grid.axial);
-    let cube = Thickness::new(nt, |t| (1.0 - q[0] * t.cos() - q[1] * t.sin()).powi(3));
-    let h = Thickness::new(nt, |t| 1.0 - q[0] * t.cos() - q[1] * t.sin());
+    let nz = op.grid.axial;
+    let thickness = |t: f64| match op.pad {
+        None => 1.0 - q[0] * t.cos() - q[1] * t.sin(),
+        Some(pad) => pad.thickness(q, t),
+    };
+    let h = Thickness::new(op, thickness);
     if h.node.iter().chain(&h.face).any(|&h| h <= 0.0) {
         return Err("the journal touches the bearing (film thickness zero)".into());
     }
+    let cube = Thickness { node: h.node.iter().map(|h| h.powi(3)).collect(), face: h.face.iter().map(|h| h.powi(3)).collect() };
     let speed = v[0].hypot(v[1]);
     let squeeze = if speed > 0.0 { op.squeeze(v[1].atan2(v[0])) } else { vec![0.0; op.nodes()] };
     let b: Vec<f64> = op.couette(&h, omega).iter().zip(&squeeze).map(|(c, s)| c + speed * s).collect();
-    // the film is fed at the line of maximum thickness, θ = π (the equilibrium's): no pressure there
-    let cut = nt / 2;
+    let cut = op.fixed[0];
+    let hold = |active: &mut [bool]| {
+        for col in op.fixed {
+            active[col * nz..(col + 1) * nz].fill(false);
+        }
+    };
     let mut active: Vec<bool> = match start {
         Some(s) if s.len() == op.nodes() => s.to_vec(),
         _ => b.iter().map(|&v| v > 0.0).collect(),
     };
-    for k in 0..nz {
-        active[cut * nz + k] = false;
-    }
+    hold(&mut active);
     for _ in 0..MAX_ACTIVE_SET_STEPS {
         let band = op.factor(&cube, &active, cut)?;
         let p = op.solve(&band, &active, cut, &b);
         let residual = op.apply(&cube, &p);
         let mut next: Vec<bool> = (0..op.nodes()).map(|n| if active[n] { p[n] > 0.0 } else { residual[n] - b[n] < 0.0 }).collect();
-        for k in 0..nz {
-            next[cut * nz + k] = false;
-        }
+        hold(&mut next);
         if next == active {
             let force = op.force(&p);
             return Ok(Pressure { p, active, force });
@@ -280,17 +350,37 @@ fn pressure(op: &Operator, q: [f64; 2], v: [f64; 2], omega: f64, start: Option<&
 /// The film with the journal at `(eps c, 0)`, turning at `omega`: its force and largest pressure,
 /// and K and C by central differences of the force (module docs).
 pub(super) fn solve(film: &Film, grid: Grid, eps: f64, omega: f64) -> Result<FilmPoint, String> {
-    let op = Operator::new(film, grid);
-    let Pressure { p, active, force } = pressure(&op, [eps, 0.0], [0.0; 2], omega, None)?;
+    differenced(&Operator::new(film, grid, None), [eps, 0.0], STEP * eps.min(1.0 - eps), omega)
+}
+
+/// One pad's film with the journal centre at `q` (fractions of the clearance), turning at
+/// `omega`: its force, K and C by central differences of a step of [`STEP`] times the least
+/// film thickness (at most a tenth of the clearance), and its largest pressure.
+pub(super) fn solve_pad(film: &Film, grid: Grid, pad: &Pad, q: [f64; 2], omega: f64) -> Result<FilmPoint, String> {
+    let step = STEP * pad.least_thickness(q).clamp(0.0, 0.1);
+    differenced(&Operator::new(film, grid, Some(pad)), q, step, omega)
+}
+
+/// One pad's film force on the journal at `q` (fractions of the clearance), turning at `omega`.
+pub(super) fn pad_force(film: &Film, grid: Grid, pad: &Pad, q: [f64; 2], omega: f64) -> Result<[f64; 2], String> {
+    pressure(&Operator::new(film, grid, Some(pad)), q, [0.0; 2], omega, None).map(|p| p.force)
+}
+
+/// The film of `op` at `q`, with K and C by central differences of `step` (a fraction of the
+/// clearance; times the clearance and the speed for C), each difference's film started from
+/// the active set of the film at q.
+fn differenced(op: &Operator, q: [f64; 2], step: f64, omega: f64) -> Result<FilmPoint, String> {
+    let film = op.film;
+    let Pressure { p, active, force } = pressure(op, q, [0.0; 2], omega, None)?;
     let mut k = [[0.0; 2]; 2];
     let mut c = [[0.0; 2]; 2];
-    let (dq, dv) = (STEP * eps.min(1.0 - eps), STEP * eps.min(1.0 - eps) * film.clearance * omega.abs());
+    let (dq, dv) = (step, step * film.clearance * omega.abs());
     for j in 0..2 {
         let mut e = [0.0; 2];
         e[j] = 1.0;
-        let at = |q: [f64; 2], v: [f64; 2]| pressure(&op, q, v, omega, Some(&active)).map(|r| r.force);
-        let (fp, fm) = (at([eps + dq * e[0], dq * e[1]], [0.0; 2])?, at([eps - dq * e[0], -dq * e[1]], [0.0; 2])?);
-        let (gp, gm) = (at([eps, 0.0], [dv * e[0], dv * e[1]])?, at([eps, 0.0], [-dv * e[0], -dv * e[1]])?);
+        let at = |x: [f64; 2], v: [f64; 2]| pressure(op, x, v, omega, Some(&active)).map(|r| r.force);
+        let (fp, fm) = (at([q[0] + dq * e[0], q[1] + dq * e[1]], [0.0; 2])?, at([q[0] - dq * e[0], q[1] - dq * e[1]], [0.0; 2])?);
+        let (gp, gm) = (at(q, [dv * e[0], dv * e[1]])?, at(q, [-dv * e[0], -dv * e[1]])?);
         for i in 0..2 {
             k[i][j] = -(fp[i] - fm[i]) / (2.0 * dq * film.clearance);
             c[i][j] = -(gp[i] - gm[i]) / (2.0 * dv);
@@ -369,6 +459,33 @@ impl BandCholesky {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A single pad of 360° fed at θ = π is the plain film with the journal at (e, 0), which is
+    /// fed at its line of maximum thickness θ = π: the same nodes, the same discrete film, so
+    /// the same force, K and C to rounding, with or without preload's pivot (m = 0).
+    #[test]
+    fn a_whole_circle_pad_is_the_plain_film() {
+        let film = Film { radius: 0.05, length: 0.04, clearance: 1e-4, viscosity: 0.02 };
+        let grid = Grid { circumferential: 96, axial: 8 };
+        let pad = Pad { pivot: 0.3, arc: std::f64::consts::TAU, preload: 0.0, offset: (0.3 + std::f64::consts::PI) / std::f64::consts::TAU };
+        assert!((pad.leading() + std::f64::consts::PI).abs() < 1e-15);
+        for eps in [0.2, 0.6, 0.9] {
+            let omega = 300.0;
+            let plain = solve(&film, grid, eps, omega).unwrap();
+            // the same differences' step as the plain film's
+            let op = Operator::new(&film, grid, Some(&pad));
+            let on_pad = differenced(&op, [eps, 0.0], STEP * eps.min(1.0 - eps), omega).unwrap();
+            let scale = plain.force[0].hypot(plain.force[1]);
+            for i in 0..2 {
+                assert!((on_pad.force[i] - plain.force[i]).abs() < 1e-11 * scale, "ε {eps}: {:?} against {:?}", on_pad.force, plain.force);
+                for j in 0..2 {
+                    assert!((on_pad.k[i][j] - plain.k[i][j]).abs() < 1e-9 * plain.k[i][i].abs().max(plain.k[1 - i][1 - i].abs()));
+                    assert!((on_pad.c[i][j] - plain.c[i][j]).abs() < 1e-9 * plain.c[i][i].abs().max(plain.c[1 - i][1 - i].abs()));
+                }
+            }
+            assert!((on_pad.peak_pressure - plain.peak_pressure).abs() < 1e-11 * plain.peak_pressure);
+        }
+    }
 
     #[test]
     fn band_cholesky_solves_a_band_system() {
