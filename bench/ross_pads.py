@@ -250,23 +250,381 @@ def ross_references(cases, speeds, models, grid, check_grid, fd_check=False, log
     return result
 
 
+
+# --------------------------------------------------------------------------------------------- #
+# Tilting pads (`--tilting`): ross.TiltingPad on the same engine, isoviscous, laminar, rigid      #
+# pivots, massless pads, synchronous reduction. See TILTING_NOTES (written into the JSON).       #
+# --------------------------------------------------------------------------------------------- #
+TILT_CASES = {
+    "tilting_lbp": dict(pivot_deg=[45.0, 135.0, 225.0, 315.0], arc_deg=[80.0] * 4, preload=[0.3] * 4,
+                        offset=[0.5] * 4),
+    "tilting_lop_offset": dict(pivot_deg=[270.0, 342.0, 54.0, 126.0, 198.0], arc_deg=[60.0] * 5,
+                               preload=[0.25] * 5, offset=[0.6] * 5),
+}
+PAD_T = 0.02  # radial pad thickness, m: sets ROSS's tilt arms (below); no other effect here
+RHO_FILM = D / 2 + CB + PAD_T  # ROSS's film:   h −= RHO_FILM·δ·sin(θ − θ_p)
+RHO_MOMENT = D / 2 + PAD_T  # ROSS's moment (and its tilt perturbation solves): M = −RHO_MOMENT ∫p sin(θ − θ_p) dA
+TILT_GRID, TILT_CHECK_GRID = "160x80", "80x40"  # per pad; see the docstring
+TILT_MARGIN = 0.01 * CB / RHO_FILM  # an unloaded pad is held this far inside its no-pressure range, rad
+TILTING_NOTES = (
+    "ROSS tilt angle delta (rad): film h = Cp - x cos(th) - y sin(th) - m Cp cos(th - th_p) - (R + Cb + t_pad) "
+    "delta sin(th - th_p); delta > 0 closes the trailing edge. whirl's tilt s (fraction of Cb, journal seen at "
+    "q + s t, t = (-sin th_p, cos th_p)) is s = (R + Cb + t_pad) delta / Cb ('tilt_whirl'). Pivot moment "
+    "M = -(R + t_pad) int p sin(th - th_p) dA = (R + t_pad) t.F_pad; 'moment_residual' is M/(R + t_pad) in N "
+    "(= t.F_pad, whirl's tilt condition). Reduction (coefficients.dynamic_reduction): Z = Kuu + i nu Cuu - "
+    "sum_p (K_up + i nu C_up)(K_pu + i nu C_pu)/(K_pp + i nu C_pp - nu^2 I_p + k_rot), nu = whirl = running speed "
+    "(excitation_ratio 1), I_p = rho_pad t L_arc L (t^2 + L_arc^2)/12 (set to 0 by pad_density=0), k_rot = 0, "
+    "rigid pivots (deform_type None; pivot flexibility only with the pivot deform types). A pad with no pressure "
+    "has K_pp = C_pp = 0 and makes ROSS's reduction NaN ('ross_output'); 'K'/'C' here are the same reduction "
+    "with those pads left out (they carry nothing); 'whirl_form' is sum_p Z_p - Z_p t t^T Z_p/(t^T Z_p t) "
+    "from ROSS's per-pad journal blocks."
+)
+
+
+def _tilt_engine():
+    """Install (once) three thin hooks on ROSS's engine, inert unless a hold is set:
+    hydrodynamics.tilt_angle_range returns [δ, δ] for a held tilt δ (the engine's bisection then
+    evaluates exactly δ, one pressure solve per pad), hydrodynamics.moment and
+    hydrodynamics.forces record each pad's pivot moment and force, and
+    coefficients.dynamic_reduction records the unreduced stiffness and damping blocks it is given."""
+    ross()
+    from ross.bearings.fluid_film import coefficients as coef, hydrodynamics as hyd
+    if getattr(hyd, "_whirl_hooks", None) is not None:
+        return hyd._whirl_hooks
+    hooks = {"hold": None, "rec": {}}
+    orig_range, orig_moment, orig_forces, orig_red = (hyd.tilt_angle_range, hyd.moment, hyd.forces,
+                                                      coef.dynamic_reduction)
+
+    def tilt_angle_range(pad_index, *a, **k):
+        if hooks["hold"] is None:
+            return orig_range(pad_index, *a, **k)
+        t = float(hooks["hold"][pad_index])
+        return t, t
+
+    def moment(mesh, operating, pad_index, *a, **k):
+        m, back = orig_moment(mesh, operating, pad_index, *a, **k)
+        hooks["rec"].setdefault("moment", {})[pad_index] = float(m)
+        return m, back
+
+    def forces(*a, **k):
+        out = orig_forces(*a, **k)
+        hooks["rec"]["fxi"], hooks["rec"]["fyi"] = np.array(out["fx_hydroi"]), np.array(out["fy_hydroi"])
+        return out
+
+    def dynamic_reduction(total_pads, stiffness, damping_block, *a, **k):
+        hooks["rec"]["K"], hooks["rec"]["C"] = stiffness, damping_block
+        return orig_red(total_pads, stiffness, damping_block, *a, **k)
+
+    hyd.tilt_angle_range, hyd.moment, hyd.forces, coef.dynamic_reduction = (tilt_angle_range, moment, forces,
+                                                                           dynamic_reduction)
+    hyd._whirl_hooks = hooks
+    return hooks
+
+
+def tilt_film_min(geom, p, x, y, tilt):
+    """Pad p's least film (m) with the journal at (x, y) m and the pad tilted by `tilt` rad (ROSS's film)."""
+    piv, arc, m, a = (np.radians(geom["pivot_deg"][p]), np.radians(geom["arc_deg"][p]), geom["preload"][p],
+                      geom["offset"][p])
+    cp = CB / (1.0 - m)
+    th = piv + arc * np.linspace(-a, 1.0 - a, 2001)
+    h = cp - x * np.cos(th) - y * np.sin(th) - m * cp * np.cos(th - piv) - RHO_FILM * tilt * np.sin(th - piv)
+    return float(h.min())
+
+
+def float_limit(geom, p, x, y):
+    """The largest tilt (whirl's s, fraction of CB) at which pad p's film diverges everywhere (journal at
+    (x, y) m): under Swift–Stieber an unloaded pad floats at any tilt up to it and takes pressure above it."""
+    piv, arc, m, a = (np.radians(geom["pivot_deg"][p]), np.radians(geom["arc_deg"][p]), geom["preload"][p],
+                      geom["offset"][p])
+    cp = CB / (1.0 - m)
+    th = piv + arc * np.linspace(-a, 1.0 - a, 4001)
+    return float(((x * np.sin(th) - y * np.cos(th) + m * cp * np.sin(th - piv)) / (CB * np.cos(th - piv))).min())
+
+
+def _blocks(b, n):
+    """ROSS's unreduced blocks as plain arrays: journal 2×2, per pad (2×1 force per tilt, 1×2 moment per
+    journal displacement, tilt-tilt, per-pad journal 2×2); rows force x, y (moment), K = −∂(F, M)/∂(q, δ')."""
+    return {
+        "uu": [[float(b.xx), float(b.xy)], [float(b.yx), float(b.yy)]],
+        "u_tilt": [[float(b.xdelta[p]), float(b.ydelta[p])] for p in range(n)],
+        "tilt_u": [[float(b.deltax[p]), float(b.deltay[p])] for p in range(n)],
+        "tilt_tilt": [float(b.deltadelta[p]) for p in range(n)],
+        "pad_uu": [[[float(b.xxi[p]), float(b.xyi[p])], [float(b.yxi[p]), float(b.yyi[p])]] for p in range(n)],
+    }
+
+
+def tilt_reductions(kb, cb, nu, geom, loaded):
+    """ROSS's synchronous reduction, massless pads, over the loaded pads only; and whirl's per-pad form."""
+    zuu = np.array(kb["uu"]) + 1j * nu * np.array(cb["uu"])
+    schur, wform = zuu.copy(), np.zeros((2, 2), complex)
+    for p, on in enumerate(loaded):
+        zp = np.array(kb["pad_uu"][p]) + 1j * nu * np.array(cb["pad_uu"][p])
+        if not on:
+            wform += zp  # zero on a pad without pressure
+            continue
+        a1 = np.array(kb["u_tilt"][p]) + 1j * nu * np.array(cb["u_tilt"][p])
+        a4 = np.array(kb["tilt_u"][p]) + 1j * nu * np.array(cb["tilt_u"][p])
+        a3 = kb["tilt_tilt"][p] + 1j * nu * cb["tilt_tilt"][p]
+        schur -= np.outer(a1, a4) / a3
+        th = math.radians(geom["pivot_deg"][p])
+        t = np.array([-math.sin(th), math.cos(th)])
+        wform += zp - np.outer(zp @ t, t @ zp) / (t @ zp @ t)
+    split = lambda z: ([[float(v) for v in row] for row in z.real], [[float(v) for v in row] for row in z.imag / nu])
+    return split(schur), split(wform)
+
+
+def ross_tilt_solve(geom, rpm, nx, nz, model, equilibrium, position, tilts=None, ny=NY):
+    """One ROSS TiltingPad case; position in fractions of CB (the start, or the held point); `tilts`
+    (rad, per pad) holds the pads' tilts, else the engine bisects each pad's moment to zero."""
+    n = len(geom["pivot_deg"])
+    x, y = position[0] * CB, position[1] * CB
+    spacing = film_min(geom, x, y) / ny  # the engine's 3-D node matching sees the untilted film
+    if spacing < 2e-6:
+        raise ValueError(f"cross-film spacing {spacing:.2e} m at the start would overrun ROSS's node matching")
+    if tilts is not None:
+        # a held tilt that closes the film would spin the engine's bisection forever
+        least = min(tilt_film_min(geom, p, x, y, tilts[p]) for p in range(n))
+        if least <= 1e-9:
+            raise ValueError(f"held tilts {list(tilts)} close the film ({least:.2e} m)")
+    hooks = _tilt_engine()
+    hooks["hold"] = None if tilts is None else [float(t) for t in tilts]
+    hooks["rec"] = {}
+    t0 = time.perf_counter()
+    try:
+        b = ross().TiltingPad(
+            n=0, speed=[rpm * math.pi / 30.0], journal_diameter=D, radial_clearance=CB, pad_thickness=PAD_T,
+            pivot_angle=np.radians(geom["pivot_deg"]), pad_arc=np.radians(geom["arc_deg"]),
+            pad_axial_length=[L] * n, preload=geom["preload"], offset=geom["offset"], lubricant=lubricant(ny),
+            oil_supply_temperature=T_SUPPLY, oil_flow_v=1e-4, fxs_load=0.0, fys_load=-W, thermal_type=None,
+            deform_type=None, pad_density=0.0, excitation_ratio=1.0, bearing_type="conventional_tilting_pad",
+            operating_type=MODELS[model], ambient_pressure_1=0.0, ambient_pressure_2=0.0,
+            re_laminar=1e9, re_turbulent=2e9, equilibrium_type=equilibrium, xj=float(position[0]),
+            yj=float(position[1]), total_ex_film=nx, total_ey_film=ny, total_ez_film=nz, total_ey_pad=2)
+    finally:
+        hooks["hold"] = None
+    dt = time.perf_counter() - t0
+    rec = hooks["rec"]
+    o = b._results.outputs[0]
+    pfield = np.asarray(b._results.pressure_fields[0])
+    out = {k: float(o[k][0]) for k in KEYS}
+    out.update(x_cb=float(o["xj_cb"][0]), y_cb=float(o["yj_cb"][0]), fx=float(o["fx_hydro"][0]),
+               fy=float(o["fy_hydro"][0]), pmax=float(o["y_max_p"][0]),
+               h_min=[float(v) for v in o["h_min"][0]], tilt=[float(v) for v in o["tilt_angle"][0]],
+               pad_pmax=[float(pfield[p].max()) for p in range(n)],
+               moment=[rec["moment"][p] for p in range(n)],
+               pad_force=[[float(rec["fxi"][p]), float(rec["fyi"][p])] for p in range(n)],
+               kblocks=_blocks(rec["K"], n), cblocks=_blocks(rec["C"], n), seconds=dt)
+    out["loaded"] = [v > 0.0 for v in out["pad_pmax"]]
+    return out
+
+
+def tilt_residual(r, loaded):
+    """Force residual (N) and each loaded pad's moment over RHO_MOMENT (N, t̂·F_pad)."""
+    return np.array([r["fx"], r["fy"] - W] + [r["moment"][p] / RHO_MOMENT for p, on in enumerate(loaded) if on])
+
+
+def tilt_jacobian(r, loaded):
+    """∂(residual)/∂(x/CB, y/CB, δ_loaded) from ROSS's own blocks (K = −∂(F, M)/∂(q, δ'), δ' the tilt of
+    ROSS's perturbation solves, whose film arm is RHO_MOMENT where its film's is RHO_FILM)."""
+    kb, idx = r["kblocks"], [p for p, on in enumerate(loaded) if on]
+    m = 2 + len(idx)
+    jac = np.zeros((m, m))
+    jac[:2, :2] = -np.array(kb["uu"]) * CB
+    arm = RHO_FILM / RHO_MOMENT
+    for i, p in enumerate(idx):
+        jac[:2, 2 + i] = -np.array(kb["u_tilt"][p]) * arm
+        jac[2 + i, :2] = -np.array(kb["tilt_u"][p]) * CB / RHO_MOMENT
+        jac[2 + i, 2 + i] = -kb["tilt_tilt"][p] * arm / RHO_MOMENT
+    return jac
+
+
+def ross_tilt_point(geom, rpm, nx, nz, model, tol=TOL):
+    """ROSS's match_load result and its polished equilibrium (journal and every loaded pad's tilt)."""
+    n = len(geom["pivot_deg"])
+    raw = ross_tilt_solve(geom, rpm, nx, nz, model, "match_load", START)
+    loaded = list(raw["loaded"])
+    q = np.array([raw["x_cb"], raw["y_cb"]])
+    # an unloaded pad floats: any tilt of its no-pressure range (below the bisection's, where its film
+    # opens further) balances it; hold it inside that range so the polishing steps cannot load it
+    tilts = np.array([t if on else t - TILT_MARGIN for t, on in zip(raw["tilt"], loaded)])
+    seconds, steps = raw["seconds"], 0
+    while True:
+        r = ross_tilt_solve(geom, rpm, nx, nz, model, "match_eccentricity", q, tilts)
+        seconds += r["seconds"]
+        steps += 1
+        if r["loaded"] != loaded:
+            raise RuntimeError(f"pad loading changed while polishing: {loaded} -> {r['loaded']}")
+        res = tilt_residual(r, loaded)
+        if math.hypot(res[0], res[1]) < tol * W and np.all(np.abs(res[2:]) < tol * W):
+            break
+        if steps >= 25:
+            raise RuntimeError(f"tilting polishing did not converge: residual {res} at {q}, {tilts}")
+        dz = -np.linalg.solve(tilt_jacobian(r, loaded), res)
+        for _ in range(30):  # halve a step that would close a film
+            qn, tn = q + dz[:2], tilts.copy()
+            tn[[p for p, on in enumerate(loaded) if on]] += dz[2:]
+            if min(tilt_film_min(geom, p, qn[0] * CB, qn[1] * CB, tn[p]) for p in range(n)) > 1e-9:
+                break
+            dz *= 0.5
+        q, tilts = qn, tn
+    r["residual"] = [float(v) for v in res]
+    # ROSS's own tilts (its bisection) at the polished journal position, for the record
+    bis = ross_tilt_solve(geom, rpm, nx, nz, model, "match_eccentricity", q)
+    seconds += bis["seconds"]
+    return raw, r, bis, {"match_load_s": raw["seconds"], "total_s": seconds, "polish_steps": steps}
+
+
+def _finite(v):
+    return v if math.isfinite(v) else None
+
+
+def tilt_whirl_frame(r, geom, rpm, bisected=None):
+    """A tilting-pad result in whirl's conventions (frame and signs as for the fixed pads)."""
+    x, y = r["x_cb"] * CB, r["y_cb"] * CB
+    att = (math.degrees(math.atan2(y, x)) + 90.0 + 180.0) % 360.0 - 180.0
+    nu = rpm * math.pi / 30.0
+    (k, c), (kw, cw) = tilt_reductions(r["kblocks"], r["cblocks"], nu, geom, r["loaded"])
+    n = len(geom["pivot_deg"])
+    out = {
+        "eps": math.hypot(x, y) / CB, "attitude_deg": att, "x": x, "y": y, "K": k, "C": c,
+        **{key: (k if key[0] == "k" else c)[int(key[1] == "y")][int(key[2] == "y")] for key in KEYS},
+        "peak_pressure": r["pmax"], "h_min_per_pad": r["h_min"],
+        "tilt_rad": r["tilt"], "tilt_whirl": [RHO_FILM * t / CB for t in r["tilt"]],
+        "pad_loaded": r["loaded"], "pad_peak_pressure": r["pad_pmax"], "pad_force": r["pad_force"],
+        "tilt_whirl_float_limit": [None if on else float_limit(geom, p, x, y) for p, on in enumerate(r["loaded"])],
+        "force_residual": [r["fx"], r["fy"] - W],
+        "moment_residual": [r["moment"][p] / RHO_MOMENT for p in range(n)],
+        "reduction": {
+            "ross_output": {"K": [[_finite(r["kxx"]), _finite(r["kxy"])], [_finite(r["kyx"]), _finite(r["kyy"])]],
+                            "C": [[_finite(r["cxx"]), _finite(r["cxy"])], [_finite(r["cyx"]), _finite(r["cyy"])]]},
+            "whirl_form": {"K": kw, "C": cw},
+        },
+        "blocks": {"K": r["kblocks"], "C": r["cblocks"]},
+    }
+    scale = lambda a, b: max(abs(v - w) for ra, rb in zip(a, b) for v, w in zip(ra, rb)) / max(
+        abs(v) for ra in a for v in ra)
+    out["reduction"]["whirl_form_change"] = {"K": scale(kw, k), "C": scale(cw, c)}
+    if all(r["loaded"]):
+        ro = out["reduction"]["ross_output"]
+        out["reduction"]["ross_output_change"] = {"K": scale(ro["K"], k), "C": scale(ro["C"], c)}
+    if bisected is not None:
+        out["ross_bisection_tilt_rad"] = bisected["tilt"]
+        out["ross_bisection_tilt_whirl"] = [RHO_FILM * t / CB for t in bisected["tilt"]]
+    return out
+
+
+def tilt_fd_jacobian(geom, rpm, nx, nz, model, r, tilts, step=1e-3, tilt_step=1e-6):
+    """Central differences of ROSS's held force and moments against tilt_jacobian (ROSS's blocks)."""
+    loaded = r["loaded"]
+    q0 = np.array([r["x_cb"], r["y_cb"]])
+    idx = [p for p, on in enumerate(loaded) if on]
+    cols = []
+    for j in range(2 + len(idx)):
+        pair = []
+        for sgn in (1, -1):
+            q, t = q0.copy(), np.array(tilts, float)
+            if j < 2:
+                q[j] += sgn * step
+            else:
+                t[idx[j - 2]] += sgn * tilt_step
+            pair.append(tilt_residual(ross_tilt_solve(geom, rpm, nx, nz, model, "match_eccentricity", q, t), loaded))
+        cols.append((pair[0] - pair[1]) / (2.0 * (step if j < 2 else tilt_step)))
+    fd = np.array(cols).T
+    an = tilt_jacobian(r, loaded)
+    return {"fd": fd.tolist(), "ross_blocks": an.tolist(),
+            "max_change_of_column_max": float(max(np.abs(fd[:, j] - an[:, j]).max() / np.abs(fd[:, j]).max()
+                                                  for j in range(fd.shape[1])))}
+
+
+def tilt_grid_change(main, check):
+    out = grid_change(main, check)
+    for key, v in (("tilt_whirl", None),):
+        out["relative"][key] = [abs(a - b) / abs(a) for a, b, on in zip(main[key], check[key], main["pad_loaded"]) if on]
+    return out
+
+
+def ross_tilt_case(name, rpm, grid, check_grid, model="flooded", fd_check=False):
+    """ROSS's tilting-pad reference numbers for one case, speed and cavitation model, in whirl's frame."""
+    geom = TILT_CASES[name]
+    raw, ref, bis, seconds = ross_tilt_point(geom, rpm, *grid, model)
+    out = {"reference": tilt_whirl_frame(ref, geom, rpm, bis), "ross_match_load": tilt_whirl_frame(raw, geom, rpm),
+           "seconds": {"grid": seconds}}
+    if check_grid:
+        _, chk, _, s2 = ross_tilt_point(geom, rpm, *check_grid, model)
+        out["check_grid"] = tilt_whirl_frame(chk, geom, rpm)
+        out["seconds"]["check_grid"] = s2
+        out["grid_change"] = tilt_grid_change(out["reference"], out["check_grid"])
+    if fd_check:
+        out["fd_jacobian"] = tilt_fd_jacobian(geom, rpm, *grid, model, ref, ref["tilt"])
+    return out
+
+
+def ross_tilt_references(cases, speeds, models, grid, check_grid, fd_check=False, log=print):
+    rs = ross()
+    result = {
+        "meta": {
+            "ross_version": rs.__version__, "element": "ross.TiltingPad (bearing_type conventional_tilting_pad)",
+            "bearing": {"diameter": D, "pad_length": L, "radial_clearance": CB, "viscosity": MU,
+                        "load": [0.0, -W], "speeds_rpm": list(speeds), "pad_thickness": PAD_T},
+            "viscosity_passed_to_ross": lubricant()["liquid_viscosity1"], "effective_viscosity": MU,
+            "total_ey_film": NY,
+            "grid": {"total_ex_film": grid[0], "total_ez_film": grid[1]},
+            "check_grid": None if not check_grid else {"total_ex_film": check_grid[0], "total_ez_film": check_grid[1]},
+            "models": {m: f"operating_type={MODELS[m]!r}" for m in models},
+            "pads": "rigid pivots (deform_type None), pad_density 0 (no pad inertia), k_rotate 0, "
+                    "excitation_ratio 1 (synchronous), thermal_type None, laminar (re_laminar 1e9)",
+            "conventions": "whirl's frame = ROSS's frame: theta from +x to +y, rotation towards +theta, "
+                           "load -y; K = -dF/dq, C = -dF/dqdot, rows force x/y; attitude from -y towards "
+                           "the rotation; lengths m, forces N, K N/m, C N s/m, pressure Pa",
+            "tilting": TILTING_NOTES,
+        },
+        "cases": {},
+    }
+    for name in cases:
+        result["cases"][name] = {"geometry": TILT_CASES[name], "speeds": {}}
+        for rpm in speeds:
+            entry = {}
+            for model in models:
+                entry[model] = r = ross_tilt_case(name, rpm, grid, check_grid, model, fd_check)
+                ref = r["reference"]
+                change = max(r["grid_change"]["of_matrix_max"].values()) if check_grid else float("nan")
+                log(f"{name:18s} {rpm:6.0f} rpm {model:10s} eps {ref['eps']:.5f} att {ref['attitude_deg']:7.3f}°"
+                    f"  K {ref['kxx']:.4e} {ref['kxy']:.4e} {ref['kyx']:.4e} {ref['kyy']:.4e}"
+                    f"  C {ref['cxx']:.4e} {ref['cxy']:.4e} {ref['cyx']:.4e} {ref['cyy']:.4e}"
+                    f"  pmax {ref['peak_pressure']:.4e}  s {' '.join(f'{s:+.4f}' for s in ref['tilt_whirl'])}"
+                    f"  grid Δ {change:.1e}  {r['seconds']['grid']['total_s']:.1f}s", flush=True)
+            result["cases"][name]["speeds"][f"{rpm:g}"] = entry
+    return result
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--out", default="/tmp/ross_pads.json")
-    ap.add_argument("--cases", default=",".join(CASES))
+    ap.add_argument("--tilting", action="store_true",
+                    help="the tilting-pad cases (ross.TiltingPad) instead of the fixed-geometry ones")
+    ap.add_argument("--out", default=None, help="default /tmp/ross_pads.json, or /tmp/ross_pads_tilting.json")
+    ap.add_argument("--cases", default=None)
     ap.add_argument("--speeds", default=",".join(f"{s:g}" for s in SPEEDS))
-    ap.add_argument("--models", default=",".join(MODELS))
-    ap.add_argument("--grid", default="320x80", help="total_ex_film x total_ez_film, per pad")
-    ap.add_argument("--check-grid", default="160x40", help="a second grid for the convergence check, or 'none'")
+    ap.add_argument("--models", default=None, help="default flooded,clamp_only, or flooded with --tilting")
+    ap.add_argument("--grid", default=None, help="total_ex_film x total_ez_film, per pad (default 320x80, "
+                                                 "or TILT_GRID with --tilting)")
+    ap.add_argument("--check-grid", default=None, help="a second grid for the convergence check, or 'none' "
+                                                       "(default 160x40, or TILT_CHECK_GRID with --tilting)")
     ap.add_argument("--fd-check", action="store_true", help="also difference ROSS's force for K")
     args = ap.parse_args()
-    grid = tuple(int(v) for v in args.grid.split("x"))
-    check = None if args.check_grid == "none" else tuple(int(v) for v in args.check_grid.split("x"))
-    res = ross_references(args.cases.split(","), [float(s) for s in args.speeds.split(",")],
-                          args.models.split(","), grid, check, args.fd_check)
-    with open(args.out, "w") as f:
+    tilting = args.tilting
+    out = args.out or ("/tmp/ross_pads_tilting.json" if tilting else "/tmp/ross_pads.json")
+    cases = args.cases or ",".join(TILT_CASES if tilting else CASES)
+    models = args.models or ("flooded" if tilting else ",".join(MODELS))
+    grid_s = args.grid or (TILT_GRID if tilting else "320x80")
+    check_s = args.check_grid or (TILT_CHECK_GRID if tilting else "160x40")
+    grid = tuple(int(v) for v in grid_s.split("x"))
+    check = None if check_s == "none" else tuple(int(v) for v in check_s.split("x"))
+    run = ross_tilt_references if tilting else ross_references
+    res = run(cases.split(","), [float(s) for s in args.speeds.split(",")], models.split(","), grid, check,
+              args.fd_check)
+    with open(out, "w") as f:
         json.dump(res, f, indent=1)
-    print(f"wrote {args.out}")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

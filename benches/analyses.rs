@@ -214,7 +214,27 @@ fn computed_and_tabulated(path: &str, speeds: &[f64]) -> (System, System) {
     (System::new(&m).unwrap(), System::new(&tab).unwrap())
 }
 
-const COMPUTED: [&str; 2] = ["examples/bearings/flexible_rotor_fitted_hub.toml", "examples/seals/pump_rotor_seals.toml"];
+const COMPUTED: [&str; 3] =
+    ["examples/bearings/flexible_rotor_fitted_hub.toml", "examples/seals/pump_rotor_seals.toml", "examples/bearings/rigid_rotor_pad_bearings.toml"];
+
+/// One speed of a bore of pads from cold: the four nodes of its table around the speed solved,
+/// each on its converged grid (theory manual §3.4.3); lemon pads fixed, or the four pads of a
+/// tilting-pad bearing. Every sample is a fresh bore (its length changed by a part in 10⁹, so a
+/// table of its own).
+#[divan::bench(args = [false, true], sample_count = 3, sample_size = 1)]
+fn pad_bearing_cold_speed(b: divan::Bencher, tilting: bool) {
+    use whirl::model::law::{FilmModel, JournalBearing, Pad};
+    let pads: Vec<Pad> = match tilting {
+        false => [90.0f64, 270.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 150f64.to_radians(), preload: 0.5, offset: 0.5 }).collect(),
+        true => [45.0f64, 135.0, 225.0, 315.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 80f64.to_radians(), preload: 0.3, offset: 0.5 }).collect(),
+    };
+    let n = std::sync::atomic::AtomicU32::new(0);
+    b.bench(|| {
+        let k = n.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        let bearing = JournalBearing::new(FilmModel::Finite, 0.1, 0.05 * (1.0 + 1e-9 * k as f64), 1e-4, 0.02, 5000.0, -std::f64::consts::FRAC_PI_2);
+        bearing.with_pads(pads.clone(), tilting).state(3000.0 * std::f64::consts::PI / 30.0).unwrap()
+    });
+}
 
 /// Campbell diagram, 101 speeds 1000–11 000 rpm, 8 modes, with the bearings computed (the finite
 /// film's table built before timing, as after a process's first speed) …

@@ -12,6 +12,9 @@ use crate::Model;
 pub struct BearingSweep {
     /// the bearing's name
     pub bearing: String,
+    /// its bore's outline, fractions of the clearance (a polyline per pad; for the plot)
+    #[serde(skip)]
+    pub bore: Vec<Vec<[f64; 2]>>,
     /// its radial clearance, m
     pub radial_clearance: f64,
     /// the speeds, rpm
@@ -88,6 +91,8 @@ pub struct SealSweep {
 /// What [`sweep`] computes: a journal bearing's film or a seal's flow.
 #[derive(Clone, Debug, Serialize)]
 #[serde(untagged)]
+// one result, built once a command: the variants' sizes do not matter
+#[allow(clippy::large_enum_variant)]
 pub enum Sweep {
     /// a `[bearing.journal]`
     Journal(BearingSweep),
@@ -167,8 +172,8 @@ pub fn bearing_sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Re
     let col = |f: &dyn Fn(&crate::model::law::JournalState) -> f64| st.iter().map(|(_, s)| f(s)).collect();
     Ok(BearingSweep {
         bearing: c.name.clone(),
-        // c = h_min / (1 − ε), as the film defines them
-        radial_clearance: st.last().map_or(f64::NAN, |(_, s)| s.min_film / (1.0 - s.eccentricity)),
+        radial_clearance: st.last().map_or(f64::NAN, |(_, s)| s.clearance),
+        bore: c.law.bore(),
         speeds_rpm: speeds_rpm.to_vec(),
         eccentricity: col(&|s| s.eccentricity),
         attitude_deg: col(&|s| s.attitude.to_degrees()),

@@ -712,35 +712,19 @@ impl RootSearch<'_, '_> {
         None
     }
 
-    /// Regula falsi in Illinois' variant on a bracket (bisection while an end is infinite),
-    /// until |r| is within the tolerance, the bracket below 1e-12 or a point cannot be computed.
-    fn refine(&mut self, (mut a, mut ra): Point, (mut b, mut rb): Point) {
-        let mut side = 0;
-        for _ in 0..100 {
-            if (b - a).abs() < 1e-12 {
-                return;
-            }
-            let secant = b - rb * (b - a) / (rb - ra);
-            let inside = secant.is_finite() && (secant - a) * (secant - b) < 0.0;
-            let m = if ra.is_finite() && rb.is_finite() && inside { secant } else { 0.5 * (a + b) };
-            let Some(rm) = self.eval(m) else { return };
-            if rm.abs() <= self.tol {
-                return;
-            }
-            if rm.signum() == rb.signum() {
-                (b, rb) = (m, rm);
-                if side == -1 {
-                    ra *= 0.5;
-                }
-                side = -1;
-            } else {
-                (a, ra) = (m, rm);
-                if side == 1 {
-                    rb *= 0.5;
-                }
-                side = 1;
-            }
-        }
+    /// Regula falsi in Illinois' variant on a bracket ([`crate::root::illinois`]; bisection
+    /// while an end is infinite), until |r| is within the tolerance, the bracket below 1e-12 or
+    /// a point cannot be computed.
+    fn refine(&mut self, a: Point, b: Point) {
+        let (neg, pos) = if a.1 > 0.0 { (b, a) } else { (a, b) };
+        let (tol, last) = (self.tol, std::cell::Cell::new(f64::INFINITY));
+        let step = |u: f64| {
+            let r = self.eval(u).ok_or(())?;
+            last.set(r.abs());
+            Ok::<f64, ()>(r)
+        };
+        // a point that cannot be computed ends the search: the best point seen is the answer
+        let _ = crate::root::illinois(step, neg, pos, |a, b| last.get() <= tol || (b - a).abs() < 1e-12, 100);
     }
 }
 

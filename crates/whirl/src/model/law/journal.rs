@@ -103,6 +103,8 @@ pub struct JournalState {
     /// the finite film's grid, and the largest relative change of the position, K and C from
     /// the grid half as fine (`None` for the short film)
     pub grid: Option<(Grid, f64)>,
+    /// the bearing's radial clearance c (a bore of pads: its set clearance, at the pivots), m
+    pub clearance: f64,
 }
 
 /// The largest eccentricity ratio the film is solved at: beyond it the film is thinner than
@@ -431,6 +433,7 @@ impl JournalBearing {
             k: turned(&p.k, beta),
             c: turned(&p.c, beta),
             grid,
+            clearance: c,
         }
     }
 
@@ -542,30 +545,20 @@ impl JournalBearing {
         if gb.signum() == ga.signum() && gb.abs() > tol {
             return Err("a tilting pad's tilt found no position where its force passes through its pivot".into());
         }
-        let mut side = 0;
-        for _ in 0..200 {
-            if gb.abs() <= tol || (b - a).abs() < 1e-14 {
-                break;
-            }
-            let m = if ga.is_finite() && gb.is_finite() { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
-            let Some(gm) = g(m)? else { return Err("the journal touches a tilting pad".into()) };
-            if gm.signum() == gb.signum() {
-                (b, gb) = (m, gm);
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
-            } else {
-                (a, ga) = (m, gm);
-                if side == 1 {
-                    gb *= 0.5;
-                }
-                side = 1;
-            }
-        }
-        let secant = (gb - ga) / (b - a);
-        tilts[n] = [b, if secant < 0.0 && secant.is_finite() { secant } else { slope }];
-        Ok(at(b))
+        // regula falsi on the bracket (bisection while an end carries no pressure, +∞), the last
+        // two points kept for the slope of the next call
+        let (neg, pos) = if ga > 0.0 { ((b, gb), (a, ga)) } else { ((a, ga), (b, gb)) };
+        let last = std::cell::Cell::new([(a, ga), (b, gb)]);
+        let step = |s: f64| -> Result<f64, String> {
+            let v = g(s)?.ok_or_else(|| "the journal touches a tilting pad".to_string())?;
+            last.set([last.get()[1], (s, v)]);
+            Ok(v)
+        };
+        crate::root::illinois(step, neg, pos, |a, b| last.get()[1].1.abs() <= tol || (b - a).abs() < 1e-14, 200)?;
+        let [(s0, g0), (s1, g1)] = last.get();
+        let secant = (g1 - g0) / (s1 - s0);
+        tilts[n] = [s1, if secant < 0.0 && secant.is_finite() { secant } else { slope }];
+        Ok(at(s1))
     }
 
     /// Every pad's force summed, the journal at `q` (fractions of the clearance).
@@ -825,6 +818,7 @@ impl JournalBearing {
             k: p.k,
             c: p.c,
             grid: Some(grid),
+            clearance: c,
         }
     }
 }
@@ -946,6 +940,17 @@ impl ConnectionLaw for JournalBearing {
 
     fn film_state(&self, spin: f64) -> Option<Result<JournalState, String>> {
         Some(self.state(spin))
+    }
+
+    fn bore(&self) -> Vec<Vec<[f64; 2]>> {
+        let circle = |from: f64, arc: f64, r: &dyn Fn(f64) -> f64| -> Vec<[f64; 2]> {
+            (0..=180).map(|i| from + arc * i as f64 / 180.0).map(|t| [r(t) * t.cos(), r(t) * t.sin()]).collect()
+        };
+        match self.pads.is_empty() {
+            true => vec![circle(0.0, std::f64::consts::TAU, &|_| 1.0)],
+            // the journal centre at ρ u(θ) touches pad n at θ where h(θ) = 0: ρ = h(θ)/c at q = 0
+            false => self.pads.iter().map(|p| circle(p.leading(), p.arc, &|t| p.thickness([0.0, 0.0], t))).collect(),
+        }
     }
 }
 

@@ -267,6 +267,13 @@ pub trait ConnectionLaw: Debug + Send + Sync {
         None
     }
 
+    /// The outline of a film bearing's bore for a plot of the journal's locus: where the journal
+    /// centre touches the bore, in fractions of the clearance, one polyline per pad (the circle
+    /// ε = 1 for a plain bore); empty for a law without a film.
+    fn bore(&self) -> Vec<Vec<[f64; 2]>> {
+        Vec::new()
+    }
+
     /// What the law is computed from when it is computed from a bearing's or seal's geometry
     /// (the commands that show such a law's film or flow ask this), `None` otherwise.
     fn computed_from(&self) -> Option<Geometry> {

@@ -47,10 +47,17 @@ pub fn bearing_svg(b: &BearingSweep, u: UnitSystem, title: &str) -> String {
         &[("cxx", &b.cxx), ("cxy", &b.cxy), ("cyx", &b.cyx), ("cyy", &b.cyy)],
         |x| u.from_si(Quantity::Damping, x),
     );
-    let mut locus = Chart::new("journal locus in the clearance (ε = 1 on the circle)", "x / c", "y / c", (-1.1, 1.1), (-1.1, 1.1), false);
-    let circle: Vec<(f64, f64)> = (0..=180).map(|i| (i as f64 * std::f64::consts::PI / 90.0).sin_cos()).map(|(s, c)| (c, s)).collect();
-    locus.svg.polyline(&locus.clip(&circle), "#888888", 1.0, None);
     let pts: Vec<(f64, f64)> = b.x.iter().zip(&b.y).map(|(x, y)| (x / clearance, y / clearance)).collect();
+    // the bore's outline (the circle ε = 1, or the pads' surfaces), the locus inside
+    let reach = b.bore.iter().flatten().map(|p| p[0].abs().max(p[1].abs())).chain(pts.iter().map(|p| p.0.abs().max(p.1.abs()))).fold(1.0, f64::max) * 1.1;
+    let plain = b.bore.len() == 1 && b.bore[0].first().zip(b.bore[0].last()).is_some_and(|(a, z)| (a[0] - z[0]).hypot(a[1] - z[1]) < 1e-9);
+    let name =
+        if plain { "journal locus in the clearance (ε = 1 on the circle)" } else { "journal locus among the pads (grey: where the journal touches a pad)" };
+    let mut locus = Chart::new(name, "x / c", "y / c", (-reach, reach), (-reach, reach), false);
+    for outline in &b.bore {
+        let line: Vec<(f64, f64)> = outline.iter().map(|p| (p[0], p[1])).collect();
+        locus.svg.polyline(&locus.clip(&line), "#888888", 1.0, None);
+    }
     locus.svg.polyline(&locus.clip(&pts), PALETTE[0], 1.6, None);
     for (k, (p, s)) in pts.iter().zip(&b.speeds_rpm).enumerate() {
         if k == 0 || k + 1 == pts.len() {
