@@ -45,11 +45,57 @@ Grid: `total_ex_film` × `total_ez_film` elements per pad (circumferential × ax
 and a check grid; the JSON gives every coefficient's change between them, relative to itself
 and to the largest entry of its matrix.
 
+Tilting pads (`--tilting`, written to /tmp/ross_pads_tilting.json): `ross.TiltingPad` (bearing_type
+"conventional_tilting_pad") on the same engine and bearing, isoviscous and laminar as above, rigid
+pivots (deform_type None), no pad inertia (pad_density 0), no pivot rotational stiffness, whirl
+at the running speed (excitation_ratio 1). Pads (pivot θ_p, arc, preload m, offset):
+  tilting_lbp         45°, 135°, 225°, 315°,        80°, m 0.3,  offset 0.5
+  tilting_lop_offset  270°, 342°, 54°, 126°, 198°,  60°, m 0.25, offset 0.6
+What the engine does, read from it and checked numerically:
+  * Tilt. Pad p's film is h = Cp − x cos θ − y sin θ − m Cp cos(θ − θ_p) − (R + C_b + t_pad) δ_p sin(θ − θ_p):
+    δ > 0 closes the trailing edge. whirl's tilt s (journal seen at q + s t̂, t̂ = (−sin θ_p, cos θ_p),
+    a fraction of C_b) is s = (R + C_b + t_pad) δ / C_b; both are written ("tilt_whirl", "tilt_rad").
+    The pivot moment is M = −(R + t_pad)∫p sin(θ − θ_p) dA = (R + t_pad) t̂·F_pad, so M = 0 is whirl's
+    t̂·F_pad = 0 (the script writes M/(R + t_pad), N). The engine finds each pad's tilt by bisection
+    (bracket: an edge touching with the preload ignored; stops at a 1e-8 rad bracket, i.e. a film
+    error of ~7e-10 m — far from a 1e-9 W force balance), for every journal position it tries.
+  * Reduction (coefficients.dynamic_reduction): with ROSS's unreduced K, C (journal 2 × 2 and, per
+    pad, force per tilt, moment per displacement, moment per tilt; all by perturbed Reynolds solves,
+    K = −∂(F, M)/∂(q, δ)) Z = Kuu + iνCuu − Σ_p (K_up + iνC_up)(K_pu + iνC_pu)/(K_pp + iνC_pp − ν² I_p),
+    K = Re Z, C = Im Z/ν at ν = excitation_ratio × speed: the synchronous reduction with massless
+    pads once I_p = ρ_pad t_pad L_arc L (t_pad² + L_arc²)/12 is zeroed (pad_density 0; the default
+    7830 kg/m³ would add about 1e-4 of K_pp at 6000 rpm). The tilt blocks are exactly a journal
+    displacement along t̂ (K_up = (R + t_pad) K_p t̂ ...), so this is whirl's per-pad Z − Z t̂ t̂ᵀZ/(t̂ᵀZ t̂)
+    summed over pads (checked to 1e-15: "whirl_form"). Pivot flexibility enters only with the
+    pivot deform types (dynamic_reduction_pivot, not used here). The tilt perturbation uses the
+    arm R + t_pad where the film uses R + C_b + t_pad: a rescaling of the tilt, which the reduction
+    cancels and the polishing below allows for.
+  * Unloaded pads. A pad with no pressure has K_pp = C_pp = 0 and ROSS's reduction returns NaN
+    for the whole bearing ("ross_output"). The engine's own unloaded-pad rule (film set to Cp,
+    blocks dropped) exists only for operating_type axial_flow / high_ambient_pressure and only for
+    a negative net pivot force, which needs a back pressure — never here. The script's K and C
+    are ROSS's reduction with the pads without pressure left out (they carry nothing).
+    "flooded" also zeroes a pad whose thinnest film is at its leading edge, which for a free pad
+    decides its tilt: the bisection stops where the film's minimum leaves the leading edge, while
+    under Swift–Stieber the pad takes pressure up to "tilt_whirl_float_limit", the largest tilt
+    at which its film diverges everywhere; "clamp_only" drops that rule (and narrows the tilt
+    bracket by 0.9, which the hold below undoes). Loaded pads: the two models agree.
+  * Equilibrium. ROSS's match_load (kept, "ross_match_load", with its bisected tilts) is polished
+    by Newton steps on (x, y, the loaded pads' tilts) with ROSS's force, pivot moments and
+    unreduced stiffness blocks at held positions and held tilts (a hook makes the bisection
+    bracket [δ, δ]), until the force residual and every loaded pad's M/(R + t_pad) are < 1e-9 W.
+    An unloaded pad is held 0.01 C_b (film) inside its no-pressure range (any tilt there balances
+    it); "ross_bisection_tilt_*" are the engine's own tilts at the polished journal position.
+
 Set-up (Python >= 3.12):  pip install ross-rotordynamics==3.1.0
 Run:  python bench/ross_pads.py [--out /tmp/ross_pads.json] [--grid 320x80] [--check-grid 160x40]
       [--cases lemon,...] [--speeds 3000,6000] [--models flooded,clamp_only] [--fd-check]
 (10–15 minutes on one core with the defaults, 15 with --fd-check: 20–40 s per case, speed and model
 on 320x80, 2–6 s on 160x40; one Python process, no worker pool).
+      python bench/ross_pads.py --tilting [--grid 160x80] [--check-grid 80x40] [--models flooded,clamp_only]
+      [--fd-check]   (about 20 minutes with the defaults: 130–140 s per case, speed and model on
+      160x80, of which ~80 % is ROSS's own match_load with its bisected tilts, 15–20 s on 80x40;
+      --fd-check differences ROSS's held force and moments against its blocks).
 """
 import argparse
 import json
@@ -282,23 +328,24 @@ TILTING_NOTES = (
 
 
 def _tilt_engine():
-    """Install (once) three thin hooks on ROSS's engine, inert unless a hold is set:
+    """Install (once) thin hooks on ROSS's engine, inert unless a hold is set:
     hydrodynamics.tilt_angle_range returns [δ, δ] for a held tilt δ (the engine's bisection then
-    evaluates exactly δ, one pressure solve per pad), hydrodynamics.moment and
+    evaluates exactly δ, one pressure solve per pad; for high_ambient_pressure the engine scales
+    the bracket by 0.9 afterwards, so the hook returns δ/0.9), hydrodynamics.moment and
     hydrodynamics.forces record each pad's pivot moment and force, and
     coefficients.dynamic_reduction records the unreduced stiffness and damping blocks it is given."""
     ross()
     from ross.bearings.fluid_film import coefficients as coef, hydrodynamics as hyd
     if getattr(hyd, "_whirl_hooks", None) is not None:
         return hyd._whirl_hooks
-    hooks = {"hold": None, "rec": {}}
+    hooks = {"hold": None, "scale": 1.0, "rec": {}}
     orig_range, orig_moment, orig_forces, orig_red = (hyd.tilt_angle_range, hyd.moment, hyd.forces,
                                                       coef.dynamic_reduction)
 
     def tilt_angle_range(pad_index, *a, **k):
         if hooks["hold"] is None:
             return orig_range(pad_index, *a, **k)
-        t = float(hooks["hold"][pad_index])
+        t = float(hooks["hold"][pad_index]) * hooks["scale"]
         return t, t
 
     def moment(mesh, operating, pad_index, *a, **k):
@@ -388,6 +435,8 @@ def ross_tilt_solve(geom, rpm, nx, nz, model, equilibrium, position, tilts=None,
             raise ValueError(f"held tilts {list(tilts)} close the film ({least:.2e} m)")
     hooks = _tilt_engine()
     hooks["hold"] = None if tilts is None else [float(t) for t in tilts]
+    # the engine narrows the tilt bracket by 0.9 for these operating types (after the range call)
+    hooks["scale"] = 1.0 / 0.9 if MODELS[model] in ("axial_flow", "high_ambient_pressure") else 1.0
     hooks["rec"] = {}
     t0 = time.perf_counter()
     try:
@@ -415,6 +464,8 @@ def ross_tilt_solve(geom, rpm, nx, nz, model, equilibrium, position, tilts=None,
                pad_force=[[float(rec["fxi"][p]), float(rec["fyi"][p])] for p in range(n)],
                kblocks=_blocks(rec["K"], n), cblocks=_blocks(rec["C"], n), seconds=dt)
     out["loaded"] = [v > 0.0 for v in out["pad_pmax"]]
+    if tilts is not None and max(abs(u - v) for u, v in zip(out["tilt"], tilts)) > 1e-15:
+        raise RuntimeError(f"the engine evaluated tilts {out['tilt']}, not the held {list(tilts)}")
     return out
 
 
@@ -604,7 +655,7 @@ def main():
     ap.add_argument("--out", default=None, help="default /tmp/ross_pads.json, or /tmp/ross_pads_tilting.json")
     ap.add_argument("--cases", default=None)
     ap.add_argument("--speeds", default=",".join(f"{s:g}" for s in SPEEDS))
-    ap.add_argument("--models", default=None, help="default flooded,clamp_only, or flooded with --tilting")
+    ap.add_argument("--models", default=None, help="default flooded,clamp_only")
     ap.add_argument("--grid", default=None, help="total_ex_film x total_ez_film, per pad (default 320x80, "
                                                  "or TILT_GRID with --tilting)")
     ap.add_argument("--check-grid", default=None, help="a second grid for the convergence check, or 'none' "
@@ -614,7 +665,7 @@ def main():
     tilting = args.tilting
     out = args.out or ("/tmp/ross_pads_tilting.json" if tilting else "/tmp/ross_pads.json")
     cases = args.cases or ",".join(TILT_CASES if tilting else CASES)
-    models = args.models or ("flooded" if tilting else ",".join(MODELS))
+    models = args.models or ",".join(MODELS)
     grid_s = args.grid or (TILT_GRID if tilting else "320x80")
     check_s = args.check_grid or (TILT_CHECK_GRID if tilting else "160x40")
     grid = tuple(int(v) for v in grid_s.split("x"))

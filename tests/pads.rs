@@ -131,3 +131,48 @@ fn pads_input_is_checked() {
     let e = err("pads = [{ angle_deg = 270, arc = 150 }]");
     assert!(e.contains("arc"), "{e}");
 }
+
+/// With `tilt_reduction = "whirl"` each mode sees the tilting pads reduced at its own whirl
+/// frequency: a rigid rotor of mass M on two such bearings (four pads, load between them, so
+/// K = kI and C = cI) whirls where `M λ² + 2c(ν)λ + 2k(ν) = 0` with ν = Im λ, which the test
+/// solves by its own fixed-point iteration on ν with the law's reduced coefficients; whirl's
+/// mode equals that root (1e-6), and differs from the synchronously reduced one.
+#[test]
+fn tilting_pads_are_reduced_at_each_modes_whirl() {
+    let pads: Vec<Pad> =
+        [45.0f64, 135.0, 225.0, 315.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 80f64.to_radians(), preload: 0.3, offset: 0.5 }).collect();
+    let text = std::fs::read_to_string(common::root().join("examples/bearings/rigid_rotor_pad_bearings.toml")).unwrap();
+    let four = "pads = [{ angle_deg = 45, arc_deg = 80, preload = 0.3 }, { angle_deg = 135, arc_deg = 80, preload = 0.3 }, { angle_deg = 225, arc_deg = 80, preload = 0.3 }, { angle_deg = 315, arc_deg = 80, preload = 0.3 }]\ntilting = true\ntilt_reduction = \"whirl\"";
+    let lemon = "pads = [{ angle_deg = 90, arc_deg = 150, preload = 0.5 }, { angle_deg = 270, arc_deg = 150, preload = 0.5 }]";
+    assert!(text.contains(lemon));
+    let m = common::parse(&text.replace(lemon, four));
+    let (rpm, mass) = (3000.0, 1019.716);
+    let omega = rpm * PI / 30.0;
+    let law = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads, true);
+    let root = |nu: f64| {
+        let (k, c) = law.reduced_at_whirl(omega, nu).unwrap();
+        // M λ² + 2cλ + 2k = 0, the root with Im λ > 0
+        let (a, b) = (2.0 * c[0][0] / mass, 2.0 * k[0][0] / mass);
+        let re = -0.5 * a;
+        let im = (b - re * re).sqrt();
+        (re, im)
+    };
+    let mut nu = (2.0 * law.state(omega).unwrap().k[0][0] / mass).sqrt();
+    for _ in 0..60 {
+        nu = root(nu).1;
+    }
+    let (re, im) = root(nu);
+    let synchronous = root(omega);
+    assert!(
+        (synchronous.1 - im).abs() > 1e-3 * im,
+        "the whirl frequency {im} is close to the running speed {omega}: the test would not tell the reductions apart"
+    );
+    eprintln!("whirl-reduced root {re} ± {im}i, synchronously reduced {:?}", synchronous);
+    let res = whirl::analysis::modes::analyze(&whirl::assembly::System::new(&m).unwrap(), rpm, Default::default()).unwrap();
+    let mode = res.modes.iter().min_by(|a, b| (a.eigenvalue[1].abs() - im).abs().total_cmp(&(b.eigenvalue[1].abs() - im).abs())).unwrap();
+    let (got_re, got_im) = (mode.eigenvalue[0], mode.eigenvalue[1].abs());
+    assert!(
+        (got_re - re).abs() < 1e-6 * im && (got_im - im).abs() < 1e-6 * im,
+        "whirl's mode {got_re} ± {got_im}i against {re} ± {im}i (synchronous {synchronous:?})"
+    );
+}

@@ -133,6 +133,8 @@ pub(super) struct JournalIn {
     pads: Option<S<Vec<S<PadIn>>>>,
     /// the pads tilt about their pivots (a tilting-pad bearing)
     tilting: Option<S<bool>>,
+    /// where the tilting pads are reduced: "synchronous" (default) or "whirl"
+    tilt_reduction: Option<S<String>>,
 }
 
 /// One pad of `pads = [...]` in `[bearing.journal]` ([`crate::model::law::Pad`]).
@@ -502,6 +504,17 @@ impl Reader<'_> {
         if let (Some(t), None) = (&jr.tilting, &jr.pads) {
             return self.err(t.span(), "tilting needs pads: give the pads = [...] that tilt");
         }
+        let bearing = match jr.tilt_reduction.as_ref().map(|r| (r, r.get_ref().as_str())) {
+            None | Some((_, "synchronous")) => bearing,
+            Some((_, "whirl")) if bearing.tilting => bearing.with_whirl_reduction(),
+            Some((r, "whirl")) => return self.err(r.span(), "tilt_reduction applies to tilting pads: give tilting = true"),
+            Some((r, o)) => {
+                return self.err(
+                    r.span(),
+                    format!("tilt_reduction = \"{o}\": valid values are \"synchronous\" (the pads' tilts reduced at the running speed, the default) and \"whirl\" (at each mode's own whirl frequency)"),
+                );
+            }
+        };
         Ok(Connection::new(name, ConnectionKind::Bearing, i, j, bearing))
     }
 

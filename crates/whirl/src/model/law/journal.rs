@@ -64,6 +64,8 @@ pub struct JournalBearing {
     pub pads: Vec<Pad>,
     /// the pads tilt about their pivots (a tilting-pad bearing)
     pub tilting: bool,
+    /// the tilting pads reduced at each mode's own whirl frequency, not at the running speed
+    pub whirl_reduction: bool,
     /// the last few states by journal speed
     cache: Mutex<Cache>,
     /// a bore of pads' table over the Sommerfeld number, by sense of rotation and node (shared
@@ -159,10 +161,19 @@ impl JournalBearing {
             model,
             pads: Vec::new(),
             tilting: false,
+            whirl_reduction: false,
             cache: Mutex::new(Cache::default()),
             pad_nodes: Arc::default(),
             table,
         }
+    }
+
+    /// The same tilting-pad bearing with its pads reduced at each mode's own whirl frequency
+    /// (theory manual §3.4.3): the law then depends on the whirl, so that every mode is iterated
+    /// on its own frequency and a run in time refuses it.
+    pub fn with_whirl_reduction(mut self) -> JournalBearing {
+        self.whirl_reduction = self.tilting;
+        self
     }
 
     /// The same bearing with its bore made of `pads`, fixed or `tilting` about their pivots
@@ -576,13 +587,15 @@ impl JournalBearing {
     /// Every pad's force, K and C summed, and the largest pressure, the journal at `q`; a
     /// tilting pad's reduced to the journal (module docs), and the static stiffness (a tilting
     /// pad's reduced at zero whirl) for the equilibrium's Newton steps.
-    fn pads_point(&self, l: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<(FilmPoint, [[f64; 2]; 2]), String> {
+    fn pads_point(&self, l: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<PadsPoint, String> {
         let film = self.film();
         let mut sum = FilmPoint { force: [0.0; 2], k: [[0.0; 2]; 2], c: [[0.0; 2]; 2], peak_pressure: 0.0 };
         let mut stiffness = [[0.0; 2]; 2];
+        let mut parts = Vec::with_capacity(self.pads.len());
         for (n, pad) in self.pads.iter().enumerate() {
             let seen = self.seen_at(l, n, q, omega, tilts)?;
             let p = reynolds::solve_pad(&film, self.pad_grid(l, pad), pad, seen, omega)?;
+            parts.push((p.k, p.c));
             let ((k, c), k0) = match self.tilting {
                 true => (reduced(&p.k, &p.c, pad.tangent(), omega.abs()), reduced(&p.k, &[[0.0; 2]; 2], pad.tangent(), 0.0).0),
                 false => ((p.k, p.c), p.k),
@@ -597,7 +610,7 @@ impl JournalBearing {
             }
             sum.peak_pressure = sum.peak_pressure.max(p.peak_pressure);
         }
-        Ok((sum, stiffness))
+        Ok((sum, stiffness, parts))
     }
 
     /// The least film thickness over the pads, a fraction of the clearance (the tilting pads at
@@ -637,8 +650,8 @@ impl JournalBearing {
         let mut f = self.pads_force(l, q, omega, tilts)?;
         for _ in 0..80 {
             if residual(f) <= 1e-9 * self.load {
-                let (p, k0) = self.pads_point(l, q, omega, tilts)?;
-                return Ok((q, p, k0));
+                let (p, k0, parts) = self.pads_point(l, q, omega, tilts)?;
+                return Ok((q, p, k0, parts));
             }
             let r = [f[0] + w[0], f[1] + w[1]];
             // F(q + d) ≈ F(q) − K d c: the step d = K⁻¹ r / c
@@ -693,7 +706,7 @@ impl JournalBearing {
     /// position changes by less than [`GRID_TOLERANCE`] (of its size, or of a twentieth of the
     /// clearance if less) and K and C by less than [`COEFFICIENT_TOLERANCE`], from the short
     /// plain bearing's eccentricity along the load, the tilting pads untilted.
-    fn pad_solve(&self, omega: f64) -> Result<JournalState, String> {
+    fn pad_solve(&self, omega: f64) -> Result<(JournalState, Vec<Part>), String> {
         let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
         let mut tilts = vec![[0.0; 2]; self.pads.len()];
         let mut e = self.closed_form_eccentricity(omega).min(0.5);
@@ -709,7 +722,7 @@ impl JournalBearing {
         let mut q = [e * ux, e * uy];
         let mut jacobian = None;
         for l in FIRST_LEVEL..=LAST_LEVEL {
-            let (qn, p, k0) = self.pad_equilibrium(l, omega, q, &mut tilts, jacobian)?;
+            let (qn, p, k0, parts) = self.pad_equilibrium(l, omega, q, &mut tilts, jacobian)?;
             jacobian = Some(k0);
             if let Some((qp, pp)) = &previous {
                 let moved = (qn[0] - qp[0]).hypot(qn[1] - qp[1]) / qn[0].hypot(qn[1]).max(0.05);
@@ -721,7 +734,7 @@ impl JournalBearing {
                     }
                     let cells = self.pads.iter().map(|pad| self.pad_grid(l, pad).circumferential).sum();
                     let grid = Grid { circumferential: cells, axial: self.pad_grid(l, &self.pads[0]).axial };
-                    return Ok(self.pad_frame(omega, qn, least, &p, (grid, moved.max(coefficients))));
+                    return Ok((self.pad_frame(omega, qn, least, &p, (grid, moved.max(coefficients))), parts));
                 }
             }
             previous = Some((qn, p));
@@ -734,6 +747,12 @@ impl JournalBearing {
     /// (module docs of [`PadNode`]): the cubic through the four nodes around ln S. Where a node
     /// cannot be solved, the speed is solved directly (and says why not, if it cannot be either).
     fn pad_state(&self, omega: f64) -> Result<JournalState, String> {
+        self.pad_interpolated(omega).map(|(state, _)| state)
+    }
+
+    /// [`JournalBearing::pad_state`] with each pad's own K and C (not reduced) at the seen
+    /// position.
+    fn pad_interpolated(&self, omega: f64) -> Result<(JournalState, Vec<Part>), String> {
         let s = self.sommerfeld(omega);
         let t = s.ln();
         let n = (t / PAD_TABLE_STEP).floor() as i32;
@@ -755,9 +774,38 @@ impl JournalBearing {
                 point.c[i][j] = at(&|p| p.c[i][j]) * w / (c * omega.abs());
             }
         }
+        let parts = (0..self.pads.len())
+            .map(|n| {
+                let mut part = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        part.0[i][j] = at(&|p| p.parts[n].0[i][j]) * w / c;
+                        part.1[i][j] = at(&|p| p.parts[n].1[i][j]) * w / (c * omega.abs());
+                    }
+                }
+                part
+            })
+            .collect();
         let nearest = &nodes[((t / PAD_TABLE_STEP).round() as i32 - (n - 1)).clamp(0, 3) as usize];
         let change = nodes.iter().map(|p| p.change).fold(0.0, f64::max);
-        Ok(self.pad_frame(omega, q, at(&|p| p.least), &point, (nearest.grid, change)))
+        Ok((self.pad_frame(omega, q, at(&|p| p.least), &point, (nearest.grid, change)), parts))
+    }
+
+    /// The tilting pads' K and C reduced at the whirl frequency ν (rad/s) instead of the
+    /// running speed (theory manual §3.4.3), the journal turning at ω.
+    pub fn reduced_at_whirl(&self, omega: f64, nu: f64) -> Result<Part, String> {
+        let (_, parts) = self.pad_interpolated(omega)?;
+        let (mut k, mut c) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
+        for (pad, (kp, cp)) in self.pads.iter().zip(&parts) {
+            let (kr, cr) = if self.tilting { reduced(kp, cp, pad.tangent(), nu.abs()) } else { (*kp, *cp) };
+            for i in 0..2 {
+                for j in 0..2 {
+                    k[i][j] += kr[i][j];
+                    c[i][j] += cr[i][j];
+                }
+            }
+        }
+        Ok((k, c))
     }
 
     /// `S = μ N L D / W (R/c)²`, N in rev/s.
@@ -780,9 +828,22 @@ impl JournalBearing {
     /// A pad table's node, solved at |ω| = `speed` ([`JournalBearing::pad_node`]).
     fn solve_pad_node(&self, forward: bool, speed: f64) -> Result<PadNode, String> {
         let omega = if forward { speed } else { -speed };
-        let st = self.pad_solve(omega)?;
+        let (st, parts) = self.pad_solve(omega)?;
         let (w, c) = (self.load, self.clearance);
         let mut node = PadNode {
+            parts: parts
+                .iter()
+                .map(|(kp, cp)| {
+                    let mut part = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
+                    for i in 0..2 {
+                        for j in 0..2 {
+                            part.0[i][j] = kp[i][j] * c / w;
+                            part.1[i][j] = cp[i][j] * c * speed / w;
+                        }
+                    }
+                    part
+                })
+                .collect(),
             q: [st.position[0] / c, st.position[1] / c],
             k: [[0.0; 2]; 2],
             c: [[0.0; 2]; 2],
@@ -825,7 +886,14 @@ impl JournalBearing {
 
 /// A pad equilibrium: the journal's position (fractions of the clearance), the film there, and
 /// its static stiffness (the tilting pads' reduced at zero whirl).
-type PadEquilibrium = ([f64; 2], FilmPoint, [[f64; 2]; 2]);
+type PadEquilibrium = ([f64; 2], FilmPoint, [[f64; 2]; 2], Vec<Part>);
+
+/// One pad's own K and C (not reduced), at the position its film sees.
+pub type Part = ([[f64; 2]; 2], [[f64; 2]; 2]);
+
+/// The pads' film at a position: summed (tilting pads reduced synchronously), the static
+/// stiffness, and each pad's own K and C.
+type PadsPoint = (FilmPoint, [[f64; 2]; 2], Vec<Part>);
 
 /// A pad bearing's table: its nodes by sense of rotation and index.
 /// A node is solved once: whoever asks for it while it is being solved waits for it.
@@ -851,8 +919,10 @@ const PAD_TABLE_STEP: f64 = 0.25;
 /// 0.25 apart in ln S, per sense of rotation (a bore of pads need not be its own mirror image),
 /// each node on the grid its convergence rule chose, the first time a speed needs it; every
 /// speed interpolates the cubic through the four nodes around.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct PadNode {
+    /// each pad's own K c/W and C c|ω|/W
+    parts: Vec<Part>,
     q: [f64; 2],
     k: [[f64; 2]; 2],
     c: [[f64; 2]; 2],
@@ -919,6 +989,17 @@ impl ConnectionLaw for JournalBearing {
             return co;
         }
         // a speed without equilibrium is refused before any analysis (`check`)
+        if let (true, Some(nu)) = (self.whirl_reduction, ctx.whirl)
+            && let Ok((k, c)) = self.reduced_at_whirl(ctx.spin, nu)
+        {
+            for i in 0..2 {
+                for j in 0..2 {
+                    co.k[i][j] = k[i][j];
+                    co.c[i][j] = if ctx.undamped { 0.0 } else { c[i][j] };
+                }
+            }
+            return co;
+        }
         if let Ok(s) = self.state(ctx.spin) {
             for i in 0..2 {
                 for j in 0..2 {
@@ -932,6 +1013,10 @@ impl ConnectionLaw for JournalBearing {
 
     fn check(&self, spin: f64) -> Result<(), String> {
         self.state(spin).map(|_| ())
+    }
+
+    fn whirl_dependent(&self) -> bool {
+        self.whirl_reduction
     }
 
     fn computed_from(&self) -> Option<super::Geometry> {
@@ -1111,8 +1196,8 @@ mod pad_tests {
             Pad { pivot: 1.5 * PI, arc: 150f64.to_radians(), preload: 0.3, offset: 0.5 },
         ];
         let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads, false);
-        let fwd = b.pad_solve(400.0).unwrap();
-        let back = b.pad_solve(-400.0).unwrap();
+        let fwd = b.pad_solve(400.0).unwrap().0;
+        let back = b.pad_solve(-400.0).unwrap().0;
         // mirrored in x: x → −x, so kxy and cxy change sign, and the attitude is the same
         assert!((fwd.position[0] + back.position[0]).abs() < 1e-6 * b.clearance && (fwd.position[1] - back.position[1]).abs() < 1e-6 * b.clearance);
         assert!((fwd.attitude - back.attitude).abs() < 1e-6 && fwd.attitude > 0.0);
@@ -1144,7 +1229,7 @@ mod pad_table_tests {
             let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads.clone(), tilting);
             for rpm in [1234.0, 4321.0] {
                 let omega = rpm * PI / 30.0;
-                let (t, d) = (b.state(omega).unwrap(), b.pad_solve(omega).unwrap());
+                let (t, d) = (b.state(omega).unwrap(), b.pad_solve(omega).unwrap().0);
                 let norm = |m: &[[f64; 2]; 2]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
                 let gap =
                     |a: &[[f64; 2]; 2], m: &[[f64; 2]; 2]| norm(&[[a[0][0] - m[0][0], a[0][1] - m[0][1]], [a[1][0] - m[1][0], a[1][1] - m[1][1]]]) / norm(m);
@@ -1204,8 +1289,8 @@ mod tilting_tests {
         let omega = 400.0;
         let l = 3;
         let mut tilts = vec![[0.0; 2]; 4];
-        let (q, _, _) = b.pad_equilibrium(l, omega, [0.1, -0.4], &mut tilts, None).unwrap();
-        let (_, k0) = b.pads_point(l, q, omega, &mut tilts.clone()).unwrap();
+        let (q, _, _, _) = b.pad_equilibrium(l, omega, [0.1, -0.4], &mut tilts, None).unwrap();
+        let (_, k0, _) = b.pads_point(l, q, omega, &mut tilts.clone()).unwrap();
         let h = 1e-4;
         for j in 0..2 {
             let mut qp = q;
