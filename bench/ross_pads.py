@@ -64,14 +64,17 @@ What the engine does, read from it and checked numerically:
     K = −∂(F, M)/∂(q, δ)) Z = Kuu + iνCuu − Σ_p (K_up + iνC_up)(K_pu + iνC_pu)/(K_pp + iνC_pp − ν² I_p),
     K = Re Z, C = Im Z/ν at ν = excitation_ratio × speed: the synchronous reduction with massless
     pads once I_p = ρ_pad t_pad L_arc L (t_pad² + L_arc²)/12 is zeroed (pad_density 0; the default
-    7830 kg/m³ would add about 1e-4 of K_pp at 6000 rpm). The tilt blocks are exactly a journal
+    7830 kg/m³ would make −ν²I_p ≈ −95 N·m/rad on an 80° pad at 6000 rpm, against K_pp of
+    1.9e3–1.2e5 N·m/rad here, i.e. up to ~5 % on the lightly loaded pads; I_p is taken about the
+    pad's centroid, not the pivot). The tilt blocks are exactly a journal
     displacement along t̂ (K_up = (R + t_pad) K_p t̂ ...), so this is whirl's per-pad Z − Z t̂ t̂ᵀZ/(t̂ᵀZ t̂)
     summed over pads (checked to 1e-15: "whirl_form"). Pivot flexibility enters only with the
     pivot deform types (dynamic_reduction_pivot, not used here). The tilt perturbation uses the
     arm R + t_pad where the film uses R + C_b + t_pad: a rescaling of the tilt, which the reduction
     cancels and the polishing below allows for.
-  * Unloaded pads. A pad with no pressure has K_pp = C_pp = 0 and ROSS's reduction returns NaN
-    for the whole bearing ("ross_output"). The engine's own unloaded-pad rule (film set to Cp,
+  * Unloaded pads. A pad with no pressure has K_pp = C_pp = 0 and, with the pad inertia zeroed,
+    ROSS's reduction divides by 0 and returns NaN for the whole bearing ("ross_output"; with pad
+    inertia that pad's term is 0/(−ν²I_p) and drops out). The engine's own unloaded-pad rule (film set to Cp,
     blocks dropped) exists only for operating_type axial_flow / high_ambient_pressure and only for
     a negative net pivot force, which needs a back pressure — never here. The script's K and C
     are ROSS's reduction with the pads without pressure left out (they carry nothing).
@@ -93,8 +96,8 @@ Run:  python bench/ross_pads.py [--out /tmp/ross_pads.json] [--grid 320x80] [--c
 (10–15 minutes on one core with the defaults, 15 with --fd-check: 20–40 s per case, speed and model
 on 320x80, 2–6 s on 160x40; one Python process, no worker pool).
       python bench/ross_pads.py --tilting [--grid 160x80] [--check-grid 80x40] [--models flooded,clamp_only]
-      [--fd-check]   (about 20 minutes with the defaults: 130–140 s per case, speed and model on
-      160x80, of which ~80 % is ROSS's own match_load with its bisected tilts, 15–20 s on 80x40;
+      [--fd-check]   (about 21 minutes with the defaults: 100–150 s per case, speed and model on
+      160x80, of which ~80 % is ROSS's own match_load with its bisected tilts, 15–30 s on 80x40;
       --fd-check differences ROSS's held force and moments against its blocks).
 """
 import argparse
@@ -588,9 +591,10 @@ def tilt_fd_jacobian(geom, rpm, nx, nz, model, r, tilts, step=1e-3, tilt_step=1e
 
 
 def tilt_grid_change(main, check):
+    """grid_change, and each loaded pad's tilt change (relative; None for an unloaded pad, which floats)."""
     out = grid_change(main, check)
-    for key, v in (("tilt_whirl", None),):
-        out["relative"][key] = [abs(a - b) / abs(a) for a, b, on in zip(main[key], check[key], main["pad_loaded"]) if on]
+    out["relative"]["tilt_whirl"] = [abs(a - b) / abs(a) if on else None
+                                     for a, b, on in zip(main["tilt_whirl"], check["tilt_whirl"], main["pad_loaded"])]
     return out
 
 

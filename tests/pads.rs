@@ -109,6 +109,44 @@ fn tilting_pads_load_on_pad_have_no_cross_coupling() {
     assert!(fixed.attitude > 0.1 && (fixed.k[0][1] - fixed.k[1][0]).abs() > 0.1 * fixed.k[0][0].abs(), "{fixed:?}");
 }
 
+/// Tilting pads against ROSS 3.1.0's `TiltingPad` (isoviscous, rigid pivots, massless pads,
+/// tilts reduced at the running speed as whirl's; 160 × 80 cells a pad; its equilibrium of the
+/// journal and of every pad's moment polished to 1e-9 of the load; `bench/ross_pads.py
+/// --tilting`, run 2026-12-25): four pads load between pads (80°, m 0.3) and five pads load on
+/// pad (60°, m 0.25, offset 0.6), the same journal, oil and load. (ROSS drops a pad whose
+/// thinnest film is at its leading edge, and at 3000 rpm the four-pad bearing's upper pads
+/// carry nothing in both.) (case, rpm, [ε, kxx, kyy (N/m), cxx, cyy (N·s/m)]); the attitude and
+/// the cross terms are zero in both.
+const ROSS_TILTING: [(&str, f64, [f64; 5]); 4] = [
+    ("lbp", 3000.0, [0.76908, 1.41872e8, 1.41872e8, 3.28135e5, 3.28135e5]),
+    ("lbp", 6000.0, [0.56063, 1.11515e8, 1.11515e8, 1.92988e5, 1.92988e5]),
+    ("lop", 3000.0, [0.60831, 5.42066e7, 2.43825e8, 1.65907e5, 5.49013e5]),
+    ("lop", 6000.0, [0.45480, 9.46245e7, 2.05463e8, 1.48387e5, 2.72785e5]),
+];
+
+/// ε within 1e-3, the direct K and C within 0.6 % of the largest (measured 0.05–0.35 %), the
+/// attitude and cross terms zero (1e-5 of the largest).
+#[test]
+fn tilting_pads_agree_with_ross() {
+    for (case, rpm, r) in ROSS_TILTING {
+        let pads: Vec<Pad> = match case {
+            "lbp" => [45.0f64, 135.0, 225.0, 315.0].iter().map(|a| Pad { pivot: a.to_radians(), arc: 80f64.to_radians(), preload: 0.3, offset: 0.5 }).collect(),
+            _ => [270.0f64, 342.0, 54.0, 126.0, 198.0]
+                .iter()
+                .map(|a| Pad { pivot: a.to_radians(), arc: 60f64.to_radians(), preload: 0.25, offset: 0.6 })
+                .collect(),
+        };
+        let b = JournalBearing::new(FilmModel::Finite, 0.1, 0.05, 1e-4, 0.02, 5000.0, -PI / 2.0).with_pads(pads, true);
+        let s = b.state(rpm * PI / 30.0).unwrap();
+        let (kn, cn) = (r[1].max(r[2]), r[3].max(r[4]));
+        let worst =
+            [(s.k[0][0] - r[1]) / kn, (s.k[1][1] - r[2]) / kn, (s.c[0][0] - r[3]) / cn, (s.c[1][1] - r[4]) / cn].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        eprintln!("tilting {case} {rpm} rpm: ε {:.5} against {}, K and C within {worst:.2e}", s.eccentricity, r[0]);
+        assert!((s.eccentricity - r[0]).abs() < 1e-3 && worst < 6e-3, "{case} {rpm}: {s:?}");
+        assert!(s.attitude.abs() < 1e-5 && s.k[0][1].abs() < 1e-5 * kn && s.c[0][1].abs() < 1e-5 * cn, "{case} {rpm}: {s:?}");
+    }
+}
+
 #[test]
 fn pads_input_is_checked() {
     let model = |journal: &str| {

@@ -45,11 +45,11 @@
 //! scale) on a Jacobian of forward differences (10⁻⁴ in u), each step projected onto the bounds;
 //! it stops when the cost ½Σr² changes by less than 1e-10 (1 + cost), the step is below 1e-9,
 //! after `max_iterations`, or, with as many targets as parameters, when every |r_i| is within
-//! 10⁻² (the targets met to a hundredth of their uncertainties). One parameter and one target make a root instead: from the start,
+//! 10⁻³ (the targets met to a thousandth of their uncertainties). One parameter and one target make a root instead: from the start,
 //! steps of 0.05, 0.1, 0.2, … in u alternately up and down until r changes sign (a threshold
 //! above its range counting as +∞, each threshold searched only to the scan speed past its
 //! measured value), then regula falsi (Illinois' variant; bisection while an end is infinite)
-//! until |r| ≤ 10⁻²; with no change of sign within the bounds, the point of smallest |r| (what
+//! until |r| ≤ 10⁻³; with no change of sign within the bounds, the point of smallest |r| (what
 //! [`crate::calibrate`] uses, where a threshold is undefined over part of the range and
 //! Levenberg–Marquardt could not start). The first start is each parameter's `start`, else the model's own
 //! value (clamped into the bounds; a parameter the model lacks starts mid-range), the others the
@@ -249,8 +249,8 @@ pub struct Problem {
 }
 
 /// Where the root of a one-parameter, one-target problem is accepted: |r| = |y − y*|/σ below
-/// a hundredth of the target's uncertainty.
-pub const ROOT_TOLERANCE: f64 = 1e-2;
+/// a thousandth of the target's uncertainty.
+pub const ROOT_TOLERANCE: f64 = 1e-3;
 
 /// A fitted parameter.
 #[derive(Clone, Debug, Serialize)]

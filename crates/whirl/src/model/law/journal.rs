@@ -484,8 +484,13 @@ impl JournalBearing {
     /// Where pad `n`'s film sees the journal: at `q` on a fixed pad; on a tilting pad at
     /// `q + s t̂`, the pad's tilt s (its surface's turn about the pivot times the pivot's radius,
     /// a fraction of the clearance) solved so that the pad's force passes through its pivot,
-    /// `t̂ · F(q + s t̂) = 0` (t̂ the tangent at the pivot), from and into `tilts[n]`: steps that
-    /// double until the tangential force changes sign, then regula falsi (Illinois).
+    /// `t̂ · F(q + s t̂) = 0` (t̂ the tangent at the pivot), from and into `tilts[n]` (the tilt and
+    /// the slope of t̂ · F there). Over s, t̂ · F is zero where the film carries no pressure, dips
+    /// below zero where a sliver of pressure appears at the trailing edge, rises through a hump
+    /// and falls through zero at the loaded equilibrium, the one root where it falls with a load
+    /// on the pad: secant steps from the last tilt find it where they can, otherwise the hump is
+    /// searched and the root refined between it and the falling side (regula falsi). A pad with
+    /// no such root carries nothing and floats where its film has no pressure.
     fn seen_at(&self, l: usize, n: usize, q: [f64; 2], omega: f64, tilts: &mut [[f64; 2]]) -> Result<[f64; 2], String> {
         if !self.tilting {
             return Ok(q);
@@ -493,83 +498,99 @@ impl JournalBearing {
         let pad = &self.pads[n];
         let (film, grid, t) = (self.film(), self.pad_grid(l, pad), pad.tangent());
         let at = |s: f64| [q[0] + s * t[0], q[1] + s * t[1]];
-        // a tilt at which the pad carries no pressure at all counts as +∞: the pad turns on,
-        // towards the converging film whose pressure balances about the pivot (an unloaded pad
-        // otherwise floats at any tilt)
-        let g = |s: f64| -> Result<Option<f64>, String> {
+        // (t̂ · F, |F|) at a tilt, `None` where the journal touches the pad
+        let probe = |s: f64| -> Result<Option<(f64, f64)>, String> {
             if pad.least_thickness(at(s)) <= 1e-3 {
                 return Ok(None);
             }
             let f = reynolds::pad_force(&film, grid, pad, at(s), omega)?;
-            Ok(Some(if f[0] == 0.0 && f[1] == 0.0 { f64::INFINITY } else { f[0] * t[0] + f[1] * t[1] }))
+            Ok(Some((f[0] * t[0] + f[1] * t[1], f[0].hypot(f[1]))))
         };
-        let tol = 1e-10 * self.load;
-        // the last tilt, or turned back until the film opens there
-        let mut start = None;
-        for k in 0..24 {
-            let s = tilts[n][0] - if k == 0 { 0.0 } else { 0.01 * 2f64.powi(k - 1) };
-            if let Some(v) = g(s)? {
-                start = Some((s, v));
-                break;
-            }
-        }
-        let (mut a, mut ga) = start.ok_or_else(|| "the journal touches a tilting pad at every tilt".to_string())?;
-        if ga.abs() <= tol {
-            return Ok(at(a));
-        }
-        // secant steps from the last tilt with the last slope (the tilt moves little between
-        // evaluations); where they fail, the bracket below
-        let mut slope = tilts[n][1];
-        if ga.is_finite() && slope < 0.0 {
-            let (mut x0, mut g0) = (a, ga);
+        let (tol, carried) = (1e-10 * self.load, 1e-6 * self.load);
+        let (s0, slope0) = (tilts[n][0], tilts[n][1]);
+        // secant steps from the last tilt and slope, accepted at a falling root under load
+        if slope0 < 0.0
+            && let Some((g0, _)) = probe(s0)?
+        {
+            let (mut x0, mut y0, mut slope) = (s0, g0, slope0);
             for _ in 0..8 {
-                let x1 = x0 - g0 / slope;
-                let Some(g1) = g(x1)?.filter(|v| v.is_finite()) else { break };
-                if g1.abs() <= tol {
-                    tilts[n] = [x1, slope];
-                    return Ok(at(x1));
-                }
-                let secant = (g1 - g0) / (x1 - x0);
+                let x1 = x0 - y0 / slope;
+                let Some((y1, size)) = probe(x1)? else { break };
+                let secant = (y1 - y0) / (x1 - x0);
                 if !(secant < 0.0) {
                     break;
                 }
-                (slope, x0, g0) = (secant, x1, g1);
+                if y1.abs() <= tol && size > carried {
+                    tilts[n] = [x1, secant];
+                    return Ok(at(x1));
+                }
+                (slope, x0, y0) = (secant, x1, y1);
             }
         }
-        // t̂ · F falls as s grows (the film closes on the side the force pushes away from)
-        let dir = ga.signum();
-        let (mut b, mut gb, mut d) = (a, ga, 0.02);
-        for _ in 0..60 {
-            let s = a + dir * d;
-            match g(s)? {
-                None => d *= 0.5,
-                Some(v) if v.signum() == dir && v.abs() > tol => {
-                    (a, ga) = (s, v);
-                    d *= 2.0;
-                }
-                Some(v) => {
-                    (b, gb) = (s, v);
+        let Some(((a, ga), (b, gb))) = self.tilt_bracket(&probe, s0, carried)? else {
+            // no loaded equilibrium: the pad floats, its film without pressure
+            let mut s = s0;
+            for _ in 0..200 {
+                if !probe(s)?.is_some_and(|(_, size)| size > 0.0) {
                     break;
                 }
+                s -= 0.05;
             }
-        }
-        if gb.signum() == ga.signum() && gb.abs() > tol {
-            return Err("a tilting pad's tilt found no position where its force passes through its pivot".into());
-        }
-        // regula falsi on the bracket (bisection while an end carries no pressure, +∞), the last
-        // two points kept for the slope of the next call
-        let (neg, pos) = if ga > 0.0 { ((b, gb), (a, ga)) } else { ((a, ga), (b, gb)) };
+            tilts[n] = [s, 0.0];
+            return Ok(at(s));
+        };
+        // regula falsi between the hump (g > 0) and the falling side (g < 0), the last two points
+        // kept for the slope of the next call
         let last = std::cell::Cell::new([(a, ga), (b, gb)]);
         let step = |s: f64| -> Result<f64, String> {
-            let v = g(s)?.ok_or_else(|| "the journal touches a tilting pad".to_string())?;
+            let (v, _) = probe(s)?.ok_or_else(|| "the journal touches a tilting pad".to_string())?;
             last.set([last.get()[1], (s, v)]);
             Ok(v)
         };
-        crate::root::illinois(step, neg, pos, |a, b| last.get()[1].1.abs() <= tol || (b - a).abs() < 1e-14, 200)?;
-        let [(s0, g0), (s1, g1)] = last.get();
-        let secant = (g1 - g0) / (s1 - s0);
-        tilts[n] = [s1, if secant < 0.0 && secant.is_finite() { secant } else { slope }];
-        Ok(at(s1))
+        crate::root::illinois(step, (b, gb), (a, ga), |x, y| last.get()[1].1.abs() <= tol || (x - y).abs() < 1e-14, 200)?;
+        let [(s1, g1), (s2, g2)] = last.get();
+        let secant = (g2 - g1) / (s2 - s1);
+        tilts[n] = [s2, if secant < 0.0 && secant.is_finite() { secant } else { (gb - ga) / (b - a) }];
+        Ok(at(s2))
+    }
+
+    /// A bracket of a tilting pad's loaded equilibrium ([`JournalBearing::seen_at`]): a tilt on
+    /// the hump (t̂ · F > 0 under load) and a larger one past the root (t̂ · F < 0), searched from
+    /// `s0` in steps of at most 0.1 (the hump is narrow next to the dip); `None` when there is
+    /// no hump before the film closes (the pad cannot be loaded).
+    fn tilt_bracket(&self, probe: &dyn Fn(f64) -> Result<Option<(f64, f64)>, String>, s0: f64, carried: f64) -> Result<Option<TiltBracket>, String> {
+        let wet = |p: Option<(f64, f64)>| p.filter(|&(_, size)| size > carried);
+        let mut hump = None;
+        match wet(probe(s0)?) {
+            Some((g, _)) if g > 0.0 => hump = Some((s0, g)),
+            Some((g, _)) => {
+                // past the root, or in the dip: the hump is below in the first case
+                let (mut s, mut d, mut below) = (s0, 0.02, (s0, g));
+                loop {
+                    s -= d;
+                    match wet(probe(s)?) {
+                        Some((v, _)) if v > 0.0 => return Ok(Some(((s, v), below))),
+                        Some((v, _)) => below = (s, v),
+                        None => break,
+                    }
+                    d = (2.0 * d).min(0.1);
+                }
+            }
+            None => {}
+        }
+        // up from s0 to the hump, then to the falling side
+        let (mut s, mut d) = (s0, 0.02);
+        for _ in 0..400 {
+            s += d;
+            match probe(s)? {
+                None => return Ok(None),
+                Some((v, size)) if size > carried && v > 0.0 => hump = Some((s, v)),
+                Some((v, size)) if size > carried && v < 0.0 && hump.is_some() => return Ok(hump.map(|h| (h, (s, v)))),
+                _ => {}
+            }
+            d = (2.0 * d).min(0.1);
+        }
+        Ok(None)
     }
 
     /// Every pad's force summed, the journal at `q` (fractions of the clearance).
@@ -887,6 +908,9 @@ impl JournalBearing {
 /// A pad equilibrium: the journal's position (fractions of the clearance), the film there, and
 /// its static stiffness (the tilting pads' reduced at zero whirl).
 type PadEquilibrium = ([f64; 2], FilmPoint, [[f64; 2]; 2], Vec<Part>);
+
+/// A bracket of a tilting pad's loaded tilt: (s, t̂ · F) on the hump and past the root.
+type TiltBracket = ((f64, f64), (f64, f64));
 
 /// One pad's own K and C (not reduced), at the position its film sees.
 pub type Part = ([[f64; 2]; 2], [[f64; 2]; 2]);
