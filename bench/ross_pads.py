@@ -263,40 +263,50 @@ def ross_case(name, rpm, grid=(320, 80), check_grid=(160, 40), model="flooded", 
     return out
 
 
-def ross_references(cases, speeds, models, grid, check_grid, fd_check=False, log=print):
-    rs = ross()
-    result = {
-        "meta": {
-            "ross_version": rs.__version__,
-            "bearing": {"diameter": D, "pad_length": L, "radial_clearance": CB, "viscosity": MU,
-                        "load": [0.0, -W], "speeds_rpm": list(speeds)},
-            "viscosity_passed_to_ross": lubricant()["liquid_viscosity1"],
-            "effective_viscosity": MU,
-            "total_ey_film": NY,
-            "grid": {"total_ex_film": grid[0], "total_ez_film": grid[1]},
-            "check_grid": None if not check_grid else {"total_ex_film": check_grid[0], "total_ez_film": check_grid[1]},
-            "models": {m: f"operating_type={MODELS[m]!r}" for m in models},
-            "conventions": "whirl's frame = ROSS's frame: theta from +x to +y, rotation towards +theta, "
-                           "load -y; K = -dF/dq, C = -dF/dqdot, rows force x/y; attitude from -y towards "
-                           "the rotation; lengths m, forces N, K N/m, C N s/m, pressure Pa",
-        },
-        "cases": {},
+def meta(speeds, models, grid, check_grid, **extra):
+    """The JSON's description of a run: ROSS, the bearing, the grids and the conventions."""
+    return {
+        "ross_version": ross().__version__,
+        **{k: v for k, v in extra.items() if k == "element"},
+        "bearing": {"diameter": D, "pad_length": L, "radial_clearance": CB, "viscosity": MU,
+                    "load": [0.0, -W], "speeds_rpm": list(speeds), **extra.get("bearing", {})},
+        "viscosity_passed_to_ross": lubricant()["liquid_viscosity1"],
+        "effective_viscosity": MU,
+        "total_ey_film": NY,
+        "grid": {"total_ex_film": grid[0], "total_ez_film": grid[1]},
+        "check_grid": None if not check_grid else {"total_ex_film": check_grid[0], "total_ez_film": check_grid[1]},
+        "models": {m: f"operating_type={MODELS[m]!r}" for m in models},
+        **{k: v for k, v in extra.items() if k == "pads"},
+        "conventions": "whirl's frame = ROSS's frame: theta from +x to +y, rotation towards +theta, "
+                       "load -y; K = -dF/dq, C = -dF/dqdot, rows force x/y; attitude from -y towards "
+                       "the rotation; lengths m, forces N, K N/m, C N s/m, pressure Pa",
+        **{k: v for k, v in extra.items() if k == "tilting"},
     }
+
+
+def run_references(geometries, case, note, cases, speeds, models, grid, check_grid, fd_check, log, **extra):
+    """Every case, speed and model of `geometries` by `case(name, rpm, grid, check_grid, model,
+    fd_check)`, each logged as it comes (`note(reference)`: the log's case-specific part)."""
+    result = {"meta": meta(speeds, models, grid, check_grid, **extra), "cases": {}}
     for name in cases:
-        result["cases"][name] = {"geometry": CASES[name], "speeds": {}}
+        result["cases"][name] = {"geometry": geometries[name], "speeds": {}}
         for rpm in speeds:
             entry = {}
             for model in models:
-                entry[model] = r = ross_case(name, rpm, grid, check_grid, model, fd_check)
+                entry[model] = r = case(name, rpm, grid, check_grid, model, fd_check)
                 ref = r["reference"]
                 change = max(r["grid_change"]["of_matrix_max"].values()) if check_grid else float("nan")
-                log(f"{name:17s} {rpm:6.0f} rpm {model:10s} eps {ref['eps']:.5f} att {ref['attitude_deg']:7.3f}°"
+                log(f"{name:18s} {rpm:6.0f} rpm {model:10s} eps {ref['eps']:.5f} att {ref['attitude_deg']:7.3f}°"
                     f"  K {ref['kxx']:.4e} {ref['kxy']:.4e} {ref['kyx']:.4e} {ref['kyy']:.4e}"
                     f"  C {ref['cxx']:.4e} {ref['cxy']:.4e} {ref['cyx']:.4e} {ref['cyy']:.4e}"
-                    f"  pmax {ref['peak_pressure']:.4e}  grid Δ {change:.1e}  {r['seconds']['grid']['total_s']:.1f}s",
+                    f"  pmax {ref['peak_pressure']:.4e}{note(ref)}  grid Δ {change:.1e}  {r['seconds']['grid']['total_s']:.1f}s",
                     flush=True)
             result["cases"][name]["speeds"][f"{rpm:g}"] = entry
     return result
+
+
+def ross_references(cases, speeds, models, grid, check_grid, fd_check=False, log=print):
+    return run_references(CASES, ross_case, lambda ref: "", cases, speeds, models, grid, check_grid, fd_check, log)
 
 
 
@@ -615,41 +625,15 @@ def ross_tilt_case(name, rpm, grid, check_grid, model="flooded", fd_check=False)
 
 
 def ross_tilt_references(cases, speeds, models, grid, check_grid, fd_check=False, log=print):
-    rs = ross()
-    result = {
-        "meta": {
-            "ross_version": rs.__version__, "element": "ross.TiltingPad (bearing_type conventional_tilting_pad)",
-            "bearing": {"diameter": D, "pad_length": L, "radial_clearance": CB, "viscosity": MU,
-                        "load": [0.0, -W], "speeds_rpm": list(speeds), "pad_thickness": PAD_T},
-            "viscosity_passed_to_ross": lubricant()["liquid_viscosity1"], "effective_viscosity": MU,
-            "total_ey_film": NY,
-            "grid": {"total_ex_film": grid[0], "total_ez_film": grid[1]},
-            "check_grid": None if not check_grid else {"total_ex_film": check_grid[0], "total_ez_film": check_grid[1]},
-            "models": {m: f"operating_type={MODELS[m]!r}" for m in models},
-            "pads": "rigid pivots (deform_type None), pad_density 0 (no pad inertia), k_rotate 0, "
-                    "excitation_ratio 1 (synchronous), thermal_type None, laminar (re_laminar 1e9)",
-            "conventions": "whirl's frame = ROSS's frame: theta from +x to +y, rotation towards +theta, "
-                           "load -y; K = -dF/dq, C = -dF/dqdot, rows force x/y; attitude from -y towards "
-                           "the rotation; lengths m, forces N, K N/m, C N s/m, pressure Pa",
-            "tilting": TILTING_NOTES,
-        },
-        "cases": {},
-    }
-    for name in cases:
-        result["cases"][name] = {"geometry": TILT_CASES[name], "speeds": {}}
-        for rpm in speeds:
-            entry = {}
-            for model in models:
-                entry[model] = r = ross_tilt_case(name, rpm, grid, check_grid, model, fd_check)
-                ref = r["reference"]
-                change = max(r["grid_change"]["of_matrix_max"].values()) if check_grid else float("nan")
-                log(f"{name:18s} {rpm:6.0f} rpm {model:10s} eps {ref['eps']:.5f} att {ref['attitude_deg']:7.3f}°"
-                    f"  K {ref['kxx']:.4e} {ref['kxy']:.4e} {ref['kyx']:.4e} {ref['kyy']:.4e}"
-                    f"  C {ref['cxx']:.4e} {ref['cxy']:.4e} {ref['cyx']:.4e} {ref['cyy']:.4e}"
-                    f"  pmax {ref['peak_pressure']:.4e}  s {' '.join(f'{s:+.4f}' for s in ref['tilt_whirl'])}"
-                    f"  grid Δ {change:.1e}  {r['seconds']['grid']['total_s']:.1f}s", flush=True)
-            result["cases"][name]["speeds"][f"{rpm:g}"] = entry
-    return result
+    return run_references(
+        TILT_CASES, ross_tilt_case, lambda ref: "  s " + " ".join(f"{s:+.4f}" for s in ref["tilt_whirl"]),
+        cases, speeds, models, grid, check_grid, fd_check, log,
+        element="ross.TiltingPad (bearing_type conventional_tilting_pad)",
+        bearing={"pad_thickness": PAD_T},
+        pads="rigid pivots (deform_type None), pad_density 0 (no pad inertia), k_rotate 0, "
+             "excitation_ratio 1 (synchronous), thermal_type None, laminar (re_laminar 1e9)",
+        tilting=TILTING_NOTES,
+    )
 
 
 def main():
