@@ -129,7 +129,7 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
     let base = if k0 != k_given { set_interface(model, &idx, c0, Some(k0)) } else { model.clone() };
     let first = match update(&problem(base.clone(), vec![damping(c0)], vec![threshold.clone()], s.tol_rpm)) {
         Ok(u) => u,
-        Err(e) => return Err(unreached(&base, &path("moment_damping"), target_rpm, &s, c0).unwrap_or(e)),
+        Err(e) => return Err(unreached(&base, &idx, target_rpm, &s, c0).unwrap_or(e)),
     };
     let r = first.targets[0].normalized_residual;
     if r.abs() > s.tol_rpm {
@@ -208,13 +208,12 @@ pub fn calibrate(model: &Model, key: &str, target_rpm: f64, target_cpm: Option<f
 /// grid of C a decade apart across the bounds (and C's own start), each threshold searched over
 /// the whole range, the model is stable at every C, or its lowest threshold (the floor) is
 /// above the target. (The floor is not at the largest C: a locked interface feeds no whirl.)
-fn unreached(base: &Model, path: &str, target_rpm: f64, s: &Settings, c0: f64) -> Option<crate::Error> {
+fn unreached(base: &Model, idx: &[usize], target_rpm: f64, s: &Settings, c0: f64) -> Option<crate::Error> {
     let decades = (s.c_max / s.c_min).log10().ceil() as i32;
     let grid = (0..=decades).map(|k| (s.c_min * 10f64.powi(k)).min(s.c_max)).chain([c0]);
     let mut lowest: Option<f64> = None;
     for c in grid {
-        let mut m = base.clone();
-        crate::update::set_moment(&mut m, path, &toml::Value::Float(c)).ok()?;
+        let m = set_interface(base, idx, c, None);
         let t =
             crate::analysis::threshold::threshold(&System::new(&m).ok()?, &ThresholdSettings { step: s.step, ..ThresholdSettings::new(s.range.0, s.range.1) })
                 .ok()?;

@@ -366,7 +366,7 @@ fn no(what: &str, why: String) -> crate::Error {
 
 /// Set an interface law's moment damping or stiffness on a built model: `path` is
 /// `connection.KEY.moment_damping` or `connection.KEY.moment_stiffness` ([`Base::Built`]), SI.
-pub(crate) fn set_moment(model: &mut Model, path: &str, v: &Value) -> crate::Result<()> {
+fn set_moment(model: &mut Model, path: &str, v: &Value) -> crate::Result<()> {
     let bad = |why: String| crate::Error::invalid("parameter", path, why);
     let value = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).ok_or_else(|| bad(format!("a number, not {v}")))?;
     let form = || bad("connection.KEY.moment_damping or connection.KEY.moment_stiffness".into());
@@ -763,15 +763,15 @@ pub fn update(problem: &Problem) -> crate::Result<Update> {
             "a model file for them (their dotted paths are the file's); a built model takes moment-coefficient parameters only",
         ));
     }
-    // progress: a typical fit takes about 20 evaluations a start
+    // every combination of the choices, the first index varying fastest
     let combos: usize = p.choices.iter().map(|c| c.options.len()).product();
+    // progress: a typical fit takes about 20 evaluations a start
     let task = crate::progress::Task::start("update", 20 * p.starts * combos);
     let mut ev = Evaluator { problem, evaluations: 0, history: Vec::new(), root_mode: false, task };
     let n = p.parameters.len();
     // the start, clamped into the bounds; a value the map cannot take (≤ 0 on a log scale) or
     // none at all starts mid-range
     let u_own: Vec<f64> = p.parameters.iter().map(|q| q.start.map(|x| q.to_u(x)).filter(|u| u.is_finite()).map_or(0.5, |u| u.clamp(0.0, 1.0))).collect();
-    // every combination of the choices, the first index varying fastest
     // the best fit: its combination's index and choices, and the fit
     let mut best: Option<(usize, Vec<usize>, Fit)> = None;
     let mut combinations = Vec::new();

@@ -142,7 +142,7 @@ impl FilmTable {
 
 /// The largest relative change, between two grids' films at the same eccentricity, of the
 /// force (its size and direction: the load capacity and the attitude), and of K and C (in norm).
-fn change(p0: &FilmPoint, p1: &FilmPoint) -> [f64; 2] {
+pub(super) fn change(p0: &FilmPoint, p1: &FilmPoint) -> [f64; 2] {
     let dist = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt() / b.iter().map(|y| y * y).sum::<f64>().sqrt();
     let flat = |m: &[[f64; 2]; 2]| [m[0][0], m[0][1], m[1][0], m[1][1]];
     [dist(&p0.force, &p1.force), dist(&flat(&p0.k), &flat(&p1.k)).max(dist(&flat(&p0.c), &flat(&p1.c)))]

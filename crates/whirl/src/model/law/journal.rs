@@ -428,17 +428,12 @@ impl JournalBearing {
         let beta = self.load_angle + std::f64::consts::PI - p.force[1].atan2(p.force[0]);
         let (s, co) = beta.sin_cos();
         let q = [eps * c * co, eps * c * s];
-        let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
-        // attitude: from the load direction to the journal's displacement, in the rotation sense
-        let attitude = (ux * q[1] - uy * q[0]).atan2(ux * q[0] + uy * q[1]) * omega.signum();
-        let (r, n) = (self.diameter / 2.0, omega.abs() / std::f64::consts::TAU);
-        let sommerfeld = self.viscosity * n * self.length * self.diameter / self.load * (r / c) * (r / c);
         JournalState {
             omega,
             eccentricity: eps,
-            attitude,
+            attitude: self.attitude(omega, q),
             position: q,
-            sommerfeld,
+            sommerfeld: self.sommerfeld(omega),
             min_film: c * (1.0 - eps),
             peak_pressure: p.peak_pressure,
             k: turned(&p.k, beta),
@@ -734,11 +729,6 @@ impl JournalBearing {
         while self.least_film([e * ux, e * uy], &tilts) < 0.2 && e > 1e-3 {
             e *= 0.5;
         }
-        let norm = |m: &[[f64; 2]; 2]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
-        let diff = |a: &[[f64; 2]; 2], b: &[[f64; 2]; 2]| {
-            let d = [[a[0][0] - b[0][0], a[0][1] - b[0][1]], [a[1][0] - b[1][0], a[1][1] - b[1][1]]];
-            norm(&d) / norm(b)
-        };
         let mut previous: Option<([f64; 2], FilmPoint)> = None;
         let mut q = [e * ux, e * uy];
         let mut jacobian = None;
@@ -747,7 +737,7 @@ impl JournalBearing {
             jacobian = Some(k0);
             if let Some((qp, pp)) = &previous {
                 let moved = (qn[0] - qp[0]).hypot(qn[1] - qp[1]) / qn[0].hypot(qn[1]).max(0.05);
-                let coefficients = diff(&pp.k, &p.k).max(diff(&pp.c, &p.c));
+                let coefficients = film_table::change(pp, &p)[1];
                 if moved < GRID_TOLERANCE && coefficients < COEFFICIENT_TOLERANCE {
                     let least = self.least_film(qn, &tilts);
                     if least < 1.0 - MAX_ECCENTRICITY {
@@ -787,26 +777,18 @@ impl JournalBearing {
         let ts: Vec<f64> = (n - 1..=n + 2).map(|m| m as f64 * PAD_TABLE_STEP).collect();
         let at = |f: &dyn Fn(&PadNode) -> f64| lagrange(&ts, &nodes.iter().map(f).collect::<Vec<_>>(), t);
         let q = [at(&|p| p.q[0]), at(&|p| p.q[1])];
-        let (w, c) = (self.load, self.clearance);
-        let mut point = FilmPoint { force: [0.0; 2], k: [[0.0; 2]; 2], c: [[0.0; 2]; 2], peak_pressure: at(&|p| p.peak) * w / (self.length * self.diameter) };
-        for i in 0..2 {
-            for j in 0..2 {
-                point.k[i][j] = at(&|p| p.k[i][j]) * w / c;
-                point.c[i][j] = at(&|p| p.c[i][j]) * w / (c * omega.abs());
-            }
-        }
-        let parts = (0..self.pads.len())
-            .map(|n| {
-                let mut part = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
-                for i in 0..2 {
-                    for j in 0..2 {
-                        part.0[i][j] = at(&|p| p.parts[n].0[i][j]) * w / c;
-                        part.1[i][j] = at(&|p| p.parts[n].1[i][j]) * w / (c * omega.abs());
-                    }
-                }
-                part
-            })
-            .collect();
+        // each entry of a matrix interpolated, and K and C back from K c/W and C c|ω|/W
+        let matrix = |m: &dyn Fn(&PadNode) -> &[[f64; 2]; 2], scale: f64| -> [[f64; 2]; 2] {
+            std::array::from_fn(|i| std::array::from_fn(|j| at(&|p| m(p)[i][j]) * scale))
+        };
+        let (ks, cs) = (self.load / self.clearance, self.load / (self.clearance * omega.abs()));
+        let point = FilmPoint {
+            force: [0.0; 2],
+            k: matrix(&|p| &p.k, ks),
+            c: matrix(&|p| &p.c, cs),
+            peak_pressure: at(&|p| p.peak) * self.load / (self.length * self.diameter),
+        };
+        let parts = (0..self.pads.len()).map(|n| (matrix(&|p| &p.parts[n].0, ks), matrix(&|p| &p.parts[n].1, cs))).collect();
         let nearest = &nodes[((t / PAD_TABLE_STEP).round() as i32 - (n - 1)).clamp(0, 3) as usize];
         let change = nodes.iter().map(|p| p.change).fold(0.0, f64::max);
         Ok((self.pad_frame(omega, q, at(&|p| p.least), &point, (nearest.grid, change)), parts))
@@ -827,6 +809,13 @@ impl JournalBearing {
             }
         }
         Ok((k, c))
+    }
+
+    /// The attitude angle of the journal at `q` (any scale): from the load direction to its
+    /// displacement, in the sense of rotation, rad.
+    fn attitude(&self, omega: f64, q: [f64; 2]) -> f64 {
+        let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
+        (ux * q[1] - uy * q[0]).atan2(ux * q[0] + uy * q[1]) * omega.signum()
     }
 
     /// `S = μ N L D / W (R/c)²`, N in rev/s.
@@ -851,50 +840,31 @@ impl JournalBearing {
         let omega = if forward { speed } else { -speed };
         let (st, parts) = self.pad_solve(omega)?;
         let (w, c) = (self.load, self.clearance);
-        let mut node = PadNode {
-            parts: parts
-                .iter()
-                .map(|(kp, cp)| {
-                    let mut part = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
-                    for i in 0..2 {
-                        for j in 0..2 {
-                            part.0[i][j] = kp[i][j] * c / w;
-                            part.1[i][j] = cp[i][j] * c * speed / w;
-                        }
-                    }
-                    part
-                })
-                .collect(),
+        // K c/W and C c|ω|/W
+        let (ks, cs) = (c / w, c * speed / w);
+        let scaled = |m: &[[f64; 2]; 2], f: f64| -> [[f64; 2]; 2] { std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] * f)) };
+        Ok(PadNode {
+            parts: parts.iter().map(|(kp, cp)| (scaled(kp, ks), scaled(cp, cs))).collect(),
             q: [st.position[0] / c, st.position[1] / c],
-            k: [[0.0; 2]; 2],
-            c: [[0.0; 2]; 2],
+            k: scaled(&st.k, ks),
+            c: scaled(&st.c, cs),
             peak: st.peak_pressure * self.length * self.diameter / w,
             least: st.min_film / c,
             grid: st.grid.map_or(Grid { circumferential: 0, axial: 0 }, |g| g.0),
             change: st.grid.map_or(0.0, |g| g.1),
-        };
-        for i in 0..2 {
-            for j in 0..2 {
-                node.k[i][j] = st.k[i][j] * c / w;
-                node.c[i][j] = st.c[i][j] * c * speed / w;
-            }
-        }
-        Ok(node)
+        })
     }
 
     /// The state of the journal at `q` on its pads (the film's frame is the bearing's), the
     /// least film `least` (a fraction of the clearance).
     fn pad_frame(&self, omega: f64, q: [f64; 2], least: f64, p: &FilmPoint, grid: (Grid, f64)) -> JournalState {
         let c = self.clearance;
-        let (ux, uy) = (self.load_angle.cos(), self.load_angle.sin());
-        let attitude = (ux * q[1] - uy * q[0]).atan2(ux * q[0] + uy * q[1]) * omega.signum();
-        let (r, n) = (self.diameter / 2.0, omega.abs() / std::f64::consts::TAU);
         JournalState {
             omega,
             eccentricity: q[0].hypot(q[1]),
-            attitude,
+            attitude: self.attitude(omega, q),
             position: [q[0] * c, q[1] * c],
-            sommerfeld: self.viscosity * n * self.length * self.diameter / self.load * (r / c) * (r / c),
+            sommerfeld: self.sommerfeld(omega),
             min_film: c * least,
             peak_pressure: p.peak_pressure,
             k: p.k,
