@@ -214,8 +214,12 @@ fn computed_and_tabulated(path: &str, speeds: &[f64]) -> (System, System) {
     (System::new(&m).unwrap(), System::new(&tab).unwrap())
 }
 
-const COMPUTED: [&str; 3] =
-    ["examples/bearings/flexible_rotor_fitted_hub.toml", "examples/seals/pump_rotor_seals.toml", "examples/bearings/rigid_rotor_pad_bearings.toml"];
+const COMPUTED: [&str; 4] = [
+    "examples/bearings/flexible_rotor_fitted_hub.toml",
+    "examples/seals/pump_rotor_seals.toml",
+    "examples/bearings/rigid_rotor_pad_bearings.toml",
+    "examples/seals/compressor_labyrinth.toml",
+];
 
 /// One speed of a bore of pads from cold: the four nodes of its table around the speed solved,
 /// each on its converged grid (theory manual §3.4.3); lemon pads fixed, or the four pads of a

@@ -56,7 +56,25 @@ fn every_example_runs_campbell_and_threshold() {
             let text = std::fs::read_to_string(&svg).unwrap();
             assert!(text.starts_with("<svg") && text.contains("journal locus") && text.contains("kxy"), "{f}: bearing svg");
         }
-        if p.to_string_lossy().contains("/seals/") {
+        let text = std::fs::read_to_string(&p).unwrap();
+        if text.contains("[bearing.labyrinth]") {
+            let s = run_json(&["bearing", f, "--name", "piston", "--speeds", "0:12000:1000", "--json"]);
+            for key in ["leakage", "choked", "k_direct", "k_cross", "c_direct", "c_cross", "whirl_frequency_ratio", "pressure", "swirl"] {
+                assert_eq!(s[key].as_array().unwrap().len(), 13, "{f}: labyrinth {key}");
+            }
+            assert!(s["whirl_frequency_ratio"][0].is_null() && s["k_cross"][6].as_f64().unwrap() > 0.0, "{f}");
+            let dir = common::Scratch::new("labyrinth-svg");
+            let svg = dir.join("seal.svg");
+            let out = common::whirl(&["bearing", f, "--name", "piston", "--speeds", "0:12000:1000", "--svg", svg.to_str().unwrap()]);
+            assert!(out.status.success(), "{}", common::stderr(&out));
+            let svg = std::fs::read_to_string(&svg).unwrap();
+            assert!(svg.starts_with("<svg") && svg.contains("pressure at 12000 rpm") && svg.contains("k cross-coupled"), "{f}: labyrinth svg");
+            let out = common::whirl(&["report", f, "--out", dir.path().to_str().unwrap(), "--speeds", "0:12000:1000"]);
+            assert!(out.status.success(), "{}", common::stderr(&out));
+            let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+            assert!(page.contains("id=\"bearing-piston\"") && page.contains("pressure at 12000 rpm"), "{f}: report");
+        }
+        if text.contains("[bearing.seal]") {
             let s = run_json(&["bearing", f, "--name", "eye1", "--speeds", "0:12000:1000", "--json"]);
             for key in ["leakage", "axial_reynolds", "friction_factor", "k_direct", "k_cross", "c_direct", "c_cross", "mass", "whirl_frequency_ratio"] {
                 assert_eq!(s[key].as_array().unwrap().len(), 13, "{f}: seal {key}");

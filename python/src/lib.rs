@@ -337,7 +337,8 @@ impl PyModel {
     /// A journal bearing computed from its geometry (`name`, or `i-j`) at `speeds_rpm`:
     /// eccentricity, attitude, journal locus, Sommerfeld number, film, coefficients; or an
     /// annular seal's leakage, Reynolds number, friction factor, K, k, C, c, M and
-    /// whirl-frequency ratio.
+    /// whirl-frequency ratio; or a labyrinth seal's leakage, choking, cavity pressures and swirl,
+    /// K, k, C, c and whirl-frequency ratio.
     fn bearing<'py>(&self, py: Python<'py>, name: String, speeds_rpm: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
         for &s in &speeds_rpm {
             speed("speeds_rpm", s)?;

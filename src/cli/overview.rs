@@ -47,6 +47,10 @@ pub fn bearing(a: BearingArgs) -> Result<(), Error> {
             emit(json, &model, m.units, &s, || report::seal_table(&s, m.units))?;
             svg_out(&svg, || plot::seal_svg(&s, m.units, &title))
         }
+        Sweep::Labyrinth(s) => {
+            emit(json, &model, m.units, &s, || report::labyrinth_table(&s, m.units))?;
+            svg_out(&svg, || plot::labyrinth_svg(&s, m.units, &title))
+        }
     }
 }
 

@@ -39,6 +39,30 @@ pub fn rad_to_rpm(w: f64) -> f64 {
     w * 30.0 / std::f64::consts::PI
 }
 
+/// An absolute temperature as a file gives it (K, or °F in US units) in kelvin.
+pub fn absolute_temperature_to_si(u: UnitSystem, t: f64) -> f64 {
+    match u {
+        UnitSystem::Si => t,
+        UnitSystem::Us => (t - 32.0) / 1.8 + 273.15,
+    }
+}
+
+/// An absolute temperature in kelvin as a file of `u` gives it (K, or °F).
+pub fn absolute_temperature_from_si(u: UnitSystem, t: f64) -> f64 {
+    match u {
+        UnitSystem::Si => t,
+        UnitSystem::Us => (t - 273.15) * 1.8 + 32.0,
+    }
+}
+
+/// The unit of an absolute temperature in `u`.
+pub fn absolute_temperature_label(u: UnitSystem) -> &'static str {
+    match u {
+        UnitSystem::Si => "K",
+        UnitSystem::Us => "°F",
+    }
+}
+
 /// The two unit systems a model file may be written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]

@@ -1,7 +1,8 @@
 //! A fluid-film bearing over a range of speeds: its equilibrium (eccentricity, attitude, journal
 //! locus), film (Sommerfeld number, minimum film, peak pressure) and its eight stiffness and
 //! damping coefficients (theory manual §3.4); or an annular seal's flow (leakage, Reynolds
-//! number, friction factor) and its K, k, C, c, M and whirl-frequency ratio (§3.5).
+//! number, friction factor) and its K, k, C, c, M and whirl-frequency ratio (§3.5); or a
+//! labyrinth gas seal's leakage, cavity pressures and swirl, and its K, k, C, c (§3.6).
 
 use serde::Serialize;
 
@@ -88,6 +89,38 @@ pub struct SealSweep {
     pub whirl_frequency_ratio: Vec<Option<f64>>,
 }
 
+/// A labyrinth gas seal's flow and synchronous coefficients at every speed of a sweep, SI, arrays
+/// over the speeds (the seal's reaction on the rotor is `−([K k; −k K] q + [C c; −c C] q̇)`).
+#[derive(Clone, Debug, Serialize)]
+pub struct LabyrinthSweep {
+    /// the seal's name
+    pub seal: String,
+    /// the teeth's discharge coefficient
+    pub discharge_coefficient: f64,
+    /// the jets' carry-over factor α (0 for interlocking teeth)
+    pub carry_over: f64,
+    /// the speeds, rpm
+    pub speeds_rpm: Vec<f64>,
+    /// leakage, kg/s
+    pub leakage: Vec<f64>,
+    /// whether the last tooth is choked
+    pub choked: Vec<bool>,
+    /// direct stiffness K, N/m
+    pub k_direct: Vec<f64>,
+    /// cross-coupled stiffness k, N/m
+    pub k_cross: Vec<f64>,
+    /// direct damping C, N·s/m
+    pub c_direct: Vec<f64>,
+    /// cross-coupled damping c, N·s/m
+    pub c_cross: Vec<f64>,
+    /// whirl-frequency ratio k/(Cω), null at rest
+    pub whirl_frequency_ratio: Vec<Option<f64>>,
+    /// per speed, the pressure at the inlet, in each cavity and after the last tooth, Pa
+    pub pressure: Vec<Vec<f64>>,
+    /// per speed, the swirl velocity at the inlet and in each cavity, m/s
+    pub swirl: Vec<Vec<f64>>,
+}
+
 /// What [`sweep`] computes: a journal bearing's film or a seal's flow.
 #[derive(Clone, Debug, Serialize)]
 #[serde(untagged)]
@@ -98,6 +131,8 @@ pub enum Sweep {
     Journal(BearingSweep),
     /// a `[bearing.seal]`
     Seal(SealSweep),
+    /// a `[bearing.labyrinth]`
+    Labyrinth(LabyrinthSweep),
 }
 
 /// The connection called `name` (or written `i-j`), or the error listing the valid names.
@@ -108,10 +143,11 @@ fn connection<'a>(model: &'a Model, name: &str) -> crate::Result<&'a crate::mode
 /// The journal bearing's film or the seal's flow, whichever the connection called `name` is, at
 /// `speeds_rpm`.
 pub fn sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Result<Sweep> {
-    if connection(model, name)?.law.computed_from() == Some(crate::model::law::Geometry::AnnularSeal) {
-        seal_sweep(model, name, speeds_rpm).map(Sweep::Seal)
-    } else {
-        bearing_sweep(model, name, speeds_rpm).map(Sweep::Journal)
+    use crate::model::law::Geometry;
+    match connection(model, name)?.law.computed_from() {
+        Some(Geometry::AnnularSeal) => seal_sweep(model, name, speeds_rpm).map(Sweep::Seal),
+        Some(Geometry::LabyrinthSeal) => labyrinth_sweep(model, name, speeds_rpm).map(Sweep::Labyrinth),
+        _ => bearing_sweep(model, name, speeds_rpm).map(Sweep::Journal),
     }
 }
 
@@ -157,6 +193,28 @@ pub fn seal_sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Resul
         c_cross: col(|s| s.c_cross),
         mass: col(|s| s.mass),
         whirl_frequency_ratio: st.iter().map(|(spin, s)| s.whirl_frequency_ratio(*spin)).collect(),
+    })
+}
+
+/// The flow and synchronous coefficients of the labyrinth seal called `name` (or written `i-j`)
+/// at `speeds_rpm`.
+pub fn labyrinth_sweep(model: &Model, name: &str, speeds_rpm: &[f64]) -> crate::Result<LabyrinthSweep> {
+    let (c, st) = states(model, name, speeds_rpm, |law, spin| law.labyrinth_state(spin), "is not a labyrinth seal; a [bearing.labyrinth] table makes one")?;
+    let col = |f: fn(&crate::model::law::LabyrinthState) -> f64| st.iter().map(|(_, s)| f(s)).collect();
+    Ok(LabyrinthSweep {
+        seal: c.name.clone(),
+        discharge_coefficient: st.first().map_or(f64::NAN, |(_, s)| s.discharge),
+        carry_over: st.first().map_or(f64::NAN, |(_, s)| s.carry_over),
+        speeds_rpm: speeds_rpm.to_vec(),
+        leakage: col(|s| s.leakage),
+        choked: st.iter().map(|(_, s)| s.flow.choked).collect(),
+        k_direct: col(|s| s.k_direct),
+        k_cross: col(|s| s.k_cross),
+        c_direct: col(|s| s.c_direct),
+        c_cross: col(|s| s.c_cross),
+        whirl_frequency_ratio: st.iter().map(|(spin, s)| s.whirl_frequency_ratio(*spin)).collect(),
+        pressure: st.iter().map(|(_, s)| s.flow.pressure.clone()).collect(),
+        swirl: st.iter().map(|(_, s)| s.flow.swirl[..s.flow.swirl.len() - 1].to_vec()).collect(),
     })
 }
 

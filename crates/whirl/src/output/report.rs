@@ -60,7 +60,7 @@ pub fn html(model: &Model, set: &ReportSettings) -> crate::Result<String> {
     // bearings and seals computed from their geometry: equilibrium, locus and coefficients over
     // the report's speeds (journal bearings from the first speed above rest)
     for (c, kind) in model.connections.iter().filter_map(|c| c.law.computed_from().map(|k| (c, k))) {
-        let turning: Vec<f64> = set.speeds.iter().copied().filter(|&s| s > 0.0 || kind == crate::model::law::Geometry::AnnularSeal).collect();
+        let turning: Vec<f64> = set.speeds.iter().copied().filter(|&s| s > 0.0 || kind.at_rest()).collect();
         let content = match crate::analysis::bearing::sweep(model, &c.name, &turning) {
             Ok(crate::analysis::bearing::Sweep::Journal(b)) => {
                 format!(
@@ -74,6 +74,13 @@ pub fn html(model: &Model, set: &ReportSettings) -> crate::Result<String> {
                     "<figure>{}</figure>{}",
                     svg::seal_svg(&sl, model.units, &page.title),
                     long(&table::seal_table(&sl, model.units), "the seal at every speed")
+                )
+            }
+            Ok(crate::analysis::bearing::Sweep::Labyrinth(sl)) => {
+                format!(
+                    "<figure>{}</figure>{}",
+                    svg::labyrinth_svg(&sl, model.units, &page.title),
+                    long(&table::labyrinth_table(&sl, model.units), "the labyrinth at every speed")
                 )
             }
             Err(e) => unavailable(&e),

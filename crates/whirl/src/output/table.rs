@@ -735,6 +735,44 @@ pub fn seal_table(s: &crate::analysis::bearing::SealSweep, u: UnitSystem) -> Str
     o
 }
 
+/// A labyrinth seal versus speed ([`crate::analysis::bearing::LabyrinthSweep`]), in the model's
+/// units, with the cavities' pressures and swirl at the last speed.
+pub fn labyrinth_table(s: &crate::analysis::bearing::LabyrinthSweep, u: UnitSystem) -> String {
+    let mut o = String::new();
+    let (k, c, p) = (u.label(Quantity::Stiffness), u.label(Quantity::Damping), u.label(Quantity::Stress));
+    let _ = writeln!(
+        o,
+        "labyrinth seal '{}': flow and synchronous coefficients (K, k in {k}, C, c in {c}; leakage in kg/s; discharge coefficient {:.4}, carry-over factor {:.4})",
+        s.seal, s.discharge_coefficient, s.carry_over
+    );
+    let _ = writeln!(o, "{:>9} {:>11} {:>7} {:>11} {:>11} {:>11} {:>11} {:>6}", "rpm", "leakage", "choked", "K", "k", "C", "c", "wfr");
+    for i in 0..s.speeds_rpm.len() {
+        let wfr = s.whirl_frequency_ratio[i].map_or("–".to_string(), |w| format!("{w:.3}"));
+        let _ = writeln!(
+            o,
+            "{:>9.1} {:>11.5e} {:>7} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>6}",
+            s.speeds_rpm[i],
+            s.leakage[i],
+            if s.choked[i] { "yes" } else { "no" },
+            u.from_si(Quantity::Stiffness, s.k_direct[i]),
+            u.from_si(Quantity::Stiffness, s.k_cross[i]),
+            u.from_si(Quantity::Damping, s.c_direct[i]),
+            u.from_si(Quantity::Damping, s.c_cross[i]),
+            wfr
+        );
+    }
+    if let (Some(rpm), Some(pr), Some(sw)) = (s.speeds_rpm.last(), s.pressure.last(), s.swirl.last()) {
+        let v = u.label(Quantity::Length);
+        let _ = writeln!(o, "at {rpm:.1} rpm, station by station (0: the inlet; pressure in {p}, swirl in {v}/s):");
+        let _ = writeln!(o, "{:>8} {:>12} {:>10}", "station", "pressure", "swirl");
+        for (i, pi) in pr.iter().enumerate() {
+            let swirl = sw.get(i).map_or("–".to_string(), |w| format!("{:.3}", w / u.to_si(Quantity::Length)));
+            let _ = writeln!(o, "{:>8} {:>12.5e} {:>10}", i, u.from_si(Quantity::Stress, *pi), swirl);
+        }
+    }
+    o
+}
+
 /// The modes of a free decay ([`crate::analysis::decay::Decay`]).
 pub fn decay_table(d: &crate::analysis::decay::Decay) -> String {
     let mut o = String::new();

@@ -271,6 +271,8 @@ fn check(set: &SimulationSettings, model: &crate::model::Model) -> crate::Result
             "its coefficients depend on the whirl frequency (whirl_cpm), which a run in time does not have; simulate it with its coefficients at the whirl of interest, versus speed only".to_string()
         } else if c.law.computed_from() == Some(crate::model::law::Geometry::JournalBearing) {
             "its tilting pads are reduced at each mode's whirl frequency (tilt_reduction = \"whirl\"), which a run in time does not have; simulate it with the synchronous reduction (the default)".to_string()
+        } else if c.law.computed_from() == Some(crate::model::law::Geometry::LabyrinthSeal) {
+            "its coefficients are taken at each mode's whirl frequency (coefficients = \"whirl\"), which a run in time does not have; simulate it with the synchronous ones (the default)".to_string()
         } else {
             format!(
                 "its {} law has no law in time (hysteretic damping is defined per frequency); simulate it with model = \"viscous\" and the moment damping C/|Ω − ω| at the whirl of interest, or with the stick–slip law",

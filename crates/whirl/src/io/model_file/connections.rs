@@ -102,6 +102,8 @@ pub(super) struct BearingIn {
     journal: Option<S<JournalIn>>,
     /// a plain annular liquid seal computed from its geometry, instead of coefficients
     seal: Option<S<SealIn>>,
+    /// a labyrinth gas seal computed from its geometry, instead of coefficients
+    labyrinth: Option<S<LabyrinthIn>>,
     kxx: Option<S<Coef>>,
     kxy: Option<S<Coef>>,
     kyx: Option<S<Coef>>,
@@ -172,6 +174,42 @@ pub(super) struct SealIn {
     inlet_loss: Option<S<f64>>,
     friction_n: Option<S<f64>>,
     friction_m: Option<S<f64>>,
+}
+
+/// `[bearing.labyrinth]`: a labyrinth gas seal from its geometry ([`crate::model::law::LabyrinthSeal`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LabyrinthIn {
+    /// the rotor's diameter at the teeth' tips (m or in)
+    diameter: S<f64>,
+    radial_clearance: S<f64>,
+    teeth: S<i64>,
+    pitch: S<f64>,
+    tooth_height: S<f64>,
+    tooth_width: S<f64>,
+    /// "stator", "rotor" or "both" (interlocking)
+    teeth_on: S<String>,
+    /// Pa or psi
+    inlet_pressure: S<f64>,
+    outlet_pressure: S<f64>,
+    /// K, or °F in US units
+    inlet_temperature: S<f64>,
+    /// inlet swirl over the rotor's surface speed
+    preswirl: S<f64>,
+    /// "air", or the gas's properties below
+    gas: Option<S<String>>,
+    /// kg/kmol (lb/lbmol)
+    molar_mass: Option<S<f64>>,
+    gamma: Option<S<f64>>,
+    /// the gas's dynamic viscosity at the inlet temperature: Pa·s or reyn
+    viscosity: Option<S<f64>>,
+    /// Sutherland's constant: K, or °F of difference (°R) in US units
+    sutherland: Option<S<f64>>,
+    /// "inlet" (default) or "isentropic"
+    cavity_temperature: Option<S<String>>,
+    discharge_coefficient: Option<S<f64>>,
+    /// "synchronous" (default) or "whirl"
+    coefficients: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -379,11 +417,18 @@ impl Reader<'_> {
             }
         };
         let name = self.conn_name(&r.name, &r.id, ConnectionKind::Bearing, n)?;
-        match (&r.journal, &r.seal) {
-            (Some(jn), None) => return self.journal_bearing(r, jn, &name, i, j),
-            (None, Some(sl)) => return self.seal(r, sl, &name, i, j),
-            (Some(_), Some(sl)) => return self.err(sl.span(), "a bearing is a journal bearing ([bearing.journal]) or a seal ([bearing.seal]), not both"),
-            (None, None) => {}
+        let tables = [r.journal.as_ref().map(|t| t.span()), r.seal.as_ref().map(|t| t.span()), r.labyrinth.as_ref().map(|t| t.span())];
+        if let Some(second) = tables.iter().flatten().nth(1) {
+            return self.err(second.clone(), "a bearing is one of a journal bearing ([bearing.journal]), an annular seal ([bearing.seal]) or a labyrinth seal ([bearing.labyrinth]), not several");
+        }
+        if let Some(jn) = &r.journal {
+            return self.journal_bearing(r, jn, &name, i, j);
+        }
+        if let Some(sl) = &r.seal {
+            return self.seal(r, sl, &name, i, j);
+        }
+        if let Some(lb) = &r.labyrinth {
+            return self.labyrinth(r, lb, &name, i, j);
         }
         let axes = self.axes(&r.speeds_rpm, &r.whirl_cpm, &r.interpolation, &r.extrapolate)?;
         let mut law = Tabulated::default();
@@ -473,6 +518,114 @@ impl Reader<'_> {
             None => -0.25,
         };
         let law = AnnularSeal { radius: diameter / 2.0, length, clearance, pressure_drop, density, viscosity, inlet_loss, friction: (n0, m0) };
+        Ok(Connection::new(name, ConnectionKind::Bearing, i, j, law))
+    }
+
+    /// A `[[bearing]]` with a `[bearing.labyrinth]` table: a labyrinth gas seal.
+    fn labyrinth(&self, r: &BearingIn, lb: &S<LabyrinthIn>, name: &str, i: usize, j: usize) -> Result<Connection, InputError> {
+        use crate::model::law::{CavityTemperature, Gas, LabyrinthSeal, Teeth, UNIVERSAL_GAS_CONSTANT};
+        self.no_coefficients(r, lb.span(), "[bearing.labyrinth]")?;
+        let lr = lb.get_ref();
+        let f = self.f();
+        let diameter = f.positive(&lr.diameter, "diameter", Q::Length)?;
+        let clearance = self.radial_clearance(&lr.radial_clearance, diameter, "labyrinths run at about 0.1 % to 0.5 %")?;
+        let teeth = match *lr.teeth.get_ref() {
+            n @ 2..=10_000 => n as usize,
+            n => return self.err(lr.teeth.span(), format!("teeth = {n}: a labyrinth needs at least 2 teeth (one cavity between them)")),
+        };
+        let pitch = f.positive(&lr.pitch, "pitch", Q::Length)?;
+        let tooth_height = f.positive(&lr.tooth_height, "tooth_height", Q::Length)?;
+        let tooth_width = f.positive(&lr.tooth_width, "tooth_width", Q::Length)?;
+        if tooth_width >= pitch {
+            return self.err(lr.tooth_width.span(), "tooth_width must be less than the pitch (the tooth's tip is part of each pitch)");
+        }
+        let teeth_on = match lr.teeth_on.get_ref().as_str() {
+            "stator" => Teeth::Stator,
+            "rotor" => Teeth::Rotor,
+            "both" => Teeth::Interlocking,
+            o => return self.err(lr.teeth_on.span(), format!("teeth_on = \"{o}\": valid values are \"stator\", \"rotor\" and \"both\" (interlocking)")),
+        };
+        let inlet = f.positive(&lr.inlet_pressure, "inlet_pressure", Q::Stress)?;
+        let outlet = f.positive(&lr.outlet_pressure, "outlet_pressure", Q::Stress)?;
+        if outlet >= inlet {
+            return self.err(lr.outlet_pressure.span(), "outlet_pressure must be below inlet_pressure (the gas leaks from the inlet to the outlet)");
+        }
+        let t_in = crate::units::absolute_temperature_to_si(self.units, *lr.inlet_temperature.get_ref());
+        if !(t_in > 0.0 && t_in.is_finite()) {
+            return self.err(
+                lr.inlet_temperature.span(),
+                format!("inlet_temperature must be above absolute zero ({})", crate::units::absolute_temperature_label(self.units)),
+            );
+        }
+        let preswirl = f.finite(&lr.preswirl, "preswirl", Q::Ratio)?;
+        let properties = [&lr.molar_mass, &lr.gamma, &lr.viscosity, &lr.sutherland];
+        let gas =
+            match lr.gas.as_ref().map(|g| (g, g.get_ref().as_str())) {
+                Some((g, "air")) => {
+                    if let Some(p) = properties.iter().find_map(|p| p.as_ref()) {
+                        return self.err(
+                            p.span(),
+                            "gas = \"air\" has its own molar_mass, gamma, viscosity and sutherland: leave them out, or leave out gas and give all of them",
+                        );
+                    }
+                    let _ = g;
+                    Gas::air()
+                }
+                Some((g, o)) => return self.err(
+                    g.span(),
+                    format!(
+                        "gas = \"{o}\": the gas whirl knows is \"air\"; for another, leave out gas and give molar_mass, gamma and viscosity (and sutherland)"
+                    ),
+                ),
+                None => {
+                    let at = lb.span().start;
+                    let need = |v: &'_ Option<S<f64>>, field: &str| -> Result<S<f64>, InputError> {
+                        v.clone().ok_or_else(|| self.map.error(at, format!("a labyrinth's gas needs {field}, or gas = \"air\"")))
+                    };
+                    let molar_mass = f.positive(&need(&lr.molar_mass, "molar_mass (kg/kmol)")?, "molar_mass", Q::Ratio)?;
+                    let gm = need(&lr.gamma, "gamma (the ratio of specific heats)")?;
+                    let gamma = *gm.get_ref();
+                    if !(gamma > 1.0 && gamma <= 5.0 / 3.0) {
+                        return self.err(gm.span(), format!("gamma = {gamma}: the ratio of specific heats of a gas lies in (1, 5/3]"));
+                    }
+                    let viscosity = f.positive(&need(&lr.viscosity, "viscosity (at the inlet temperature)")?, "viscosity", Q::Stress)?;
+                    let sutherland = match &lr.sutherland {
+                        Some(v) => f.nonneg(v, "sutherland", Q::TemperatureDifference)?,
+                        None => f64::NAN,
+                    };
+                    Gas { gas_constant: UNIVERSAL_GAS_CONSTANT / molar_mass, gamma, viscosity, reference_temperature: t_in, sutherland }
+                }
+            };
+        let cavity_temperature = match lr.cavity_temperature.as_ref().map(|c| (c, c.get_ref().as_str())) {
+            None | Some((_, "inlet")) => CavityTemperature::Inlet,
+            Some((c, "isentropic")) => {
+                if gas.sutherland.is_nan() {
+                    return self.err(c.span(), "cavity_temperature = \"isentropic\" lets the temperature fall along the seal: give the gas's sutherland constant for its viscosity there");
+                }
+                CavityTemperature::Isentropic
+            }
+            Some((c, o)) => {
+                return self.err(c.span(), format!("cavity_temperature = \"{o}\": valid values are \"inlet\" (the jets dissipated, the default) and \"isentropic\" (each cavity at its throat's temperature)"));
+            }
+        };
+        let mut law = LabyrinthSeal::new(diameter / 2.0, clearance, teeth, (pitch, tooth_height, tooth_width), teeth_on, (inlet, outlet, t_in), preswirl, gas);
+        law.cavity_temperature = cavity_temperature;
+        if let Some(cd) = &lr.discharge_coefficient {
+            match *cd.get_ref() {
+                x if x > 0.0 && x <= 1.0 => law.discharge = Some(x),
+                x => return self.err(cd.span(), format!("discharge_coefficient = {x}: must lie in (0, 1]")),
+            }
+        }
+        law.at_whirl = match lr.coefficients.as_ref().map(|c| (c, c.get_ref().as_str())) {
+            None | Some((_, "synchronous")) => false,
+            Some((_, "whirl")) => true,
+            Some((c, o)) => {
+                return self.err(c.span(), format!("coefficients = \"{o}\": valid values are \"synchronous\" (at the running speed, the default) and \"whirl\" (at each mode's own whirl frequency)"));
+            }
+        };
+        if let Err(problem) = law.validate() {
+            return self.err(lb.span(), format!("the labyrinth cannot be computed: {problem}"));
+        }
         Ok(Connection::new(name, ConnectionKind::Bearing, i, j, law))
     }
 

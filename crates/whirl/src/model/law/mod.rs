@@ -30,6 +30,7 @@ mod film_table;
 mod hysteretic;
 mod jenkins;
 mod journal;
+mod labyrinth;
 mod micro_slip;
 mod reynolds;
 mod seal;
@@ -42,6 +43,7 @@ pub use coulomb::CoulombInterface;
 pub use film_table::{COEFFICIENT_TOLERANCE, GRID_TOLERANCE, TABLE_STEP};
 pub use hysteretic::{HystereticInterface, hysteretic_factors, slip_rate};
 pub use journal::{FilmModel, JournalBearing, JournalState, MAX_ECCENTRICITY, PadSupport};
+pub use labyrinth::{BLASIUS, CavityTemperature, Flow, Gas, LabyrinthSeal, LabyrinthState, Teeth, UNIVERSAL_GAS_CONSTANT};
 pub use micro_slip::{Contact, MAX_SLICES, MicroSlipInterface, SLICE_TOLERANCE, Slice};
 pub use reynolds::{Grid, Pad};
 pub use seal::{AnnularSeal, MIN_AXIAL_REYNOLDS, SealState};
@@ -147,6 +149,15 @@ pub enum Geometry {
     JournalBearing,
     /// a plain annular seal ([`AnnularSeal`]): a flow, at rest as well
     AnnularSeal,
+    /// a labyrinth gas seal ([`LabyrinthSeal`]): a flow, at rest as well
+    LabyrinthSeal,
+}
+
+impl Geometry {
+    /// Whether the law works at rest (a seal's flow), unlike a bearing's film.
+    pub fn at_rest(self) -> bool {
+        self != Geometry::JournalBearing
+    }
 }
 
 /// A 4×4 matrix over `(x, y, θx, θy)`.
@@ -195,6 +206,29 @@ pub struct Coefficients {
     pub c: Block,
     /// mass ∂f/∂Δ̈
     pub m: Block,
+}
+
+impl Coefficients {
+    /// The lateral coefficients of an axisymmetric seal (Childs 1993 §4.2):
+    /// `{fx, fy} = [K k; −k K] {Δx, Δy} + [C c; −c C] {Δ̇x, Δ̇y} + M {Δ̈x, Δ̈y}` in the sense of
+    /// [`Coefficients`], the damping left out
+    /// of an undamped analysis; tilts carry nothing.
+    pub fn axisymmetric(k_direct: f64, k_cross: f64, c_direct: f64, c_cross: f64, mass: f64, undamped: bool) -> Coefficients {
+        let mut co = Coefficients::default();
+        co.k[0][0] = k_direct;
+        co.k[1][1] = k_direct;
+        co.k[0][1] = k_cross;
+        co.k[1][0] = -k_cross;
+        if !undamped {
+            co.c[0][0] = c_direct;
+            co.c[1][1] = c_direct;
+            co.c[0][1] = c_cross;
+            co.c[1][0] = -c_cross;
+        }
+        co.m[0][0] = mass;
+        co.m[1][1] = mass;
+        co
+    }
 }
 
 /// A friction law's slipping in numbers, SI ([`ConnectionLaw::slip_summary`]).
@@ -283,6 +317,12 @@ pub trait ConnectionLaw: Debug + Send + Sync {
     /// The seal's flow and coefficients at spin `spin` (rad/s) for a law computed from a seal's
     /// geometry, or why there are none; `None` for a law that is not such a seal.
     fn seal_state(&self, _spin: f64) -> Option<Result<SealState, String>> {
+        None
+    }
+
+    /// The labyrinth's flow and synchronous coefficients at spin `spin` (rad/s) for a law
+    /// computed from a labyrinth seal's geometry, or why there are none; `None` otherwise.
+    fn labyrinth_state(&self, _spin: f64) -> Option<Result<LabyrinthState, String>> {
         None
     }
 

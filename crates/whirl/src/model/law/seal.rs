@@ -166,23 +166,11 @@ impl ConnectionLaw for AnnularSeal {
     }
 
     fn linear(&self, ctx: &LinearContext) -> Coefficients {
-        let mut co = Coefficients::default();
         // a laminar flow is refused before any analysis (`check`)
-        if let Ok(s) = self.state(ctx.spin) {
-            co.k[0][0] = s.k_direct;
-            co.k[1][1] = s.k_direct;
-            co.k[0][1] = s.k_cross;
-            co.k[1][0] = -s.k_cross;
-            if !ctx.undamped {
-                co.c[0][0] = s.c_direct;
-                co.c[1][1] = s.c_direct;
-                co.c[0][1] = s.c_cross;
-                co.c[1][0] = -s.c_cross;
-            }
-            co.m[0][0] = s.mass;
-            co.m[1][1] = s.mass;
+        match self.state(ctx.spin) {
+            Ok(s) => Coefficients::axisymmetric(s.k_direct, s.k_cross, s.c_direct, s.c_cross, s.mass, ctx.undamped),
+            Err(_) => Coefficients::default(),
         }
-        co
     }
 
     fn check(&self, spin: f64) -> Result<(), String> {

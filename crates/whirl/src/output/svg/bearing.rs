@@ -2,7 +2,7 @@
 //! coefficients and leakage.
 
 use super::{Chart, PALETTE, grid};
-use crate::analysis::bearing::{BearingSweep, SealSweep};
+use crate::analysis::bearing::{BearingSweep, LabyrinthSweep, SealSweep};
 use crate::units::{Quantity, UnitSystem};
 
 /// `lo..hi` of the values, widened when flat.
@@ -69,22 +69,42 @@ pub fn bearing_svg(b: &BearingSweep, u: UnitSystem, title: &str) -> String {
     grid(vec![ks, cs, locus], 1)
 }
 
+/// An axisymmetric seal's two charts: direct and cross-coupled stiffness, direct and
+/// cross-coupled damping.
+fn seal_charts(speeds_rpm: &[f64], title: &str, k: [&[f64]; 2], c: [&[f64]; 2], u: UnitSystem) -> (Chart, Chart) {
+    let ks = coefficients(speeds_rpm, title, &format!("stiffness ({})", u.label(Quantity::Stiffness)), &[("K direct", k[0]), ("k cross-coupled", k[1])], |x| {
+        u.from_si(Quantity::Stiffness, x)
+    });
+    let cs = coefficients(speeds_rpm, "damping", &format!("damping ({})", u.label(Quantity::Damping)), &[("C direct", c[0]), ("c cross-coupled", c[1])], |x| {
+        u.from_si(Quantity::Damping, x)
+    });
+    (ks, cs)
+}
+
 /// The seal's stiffness, damping and added mass against speed, in the model's units.
 pub fn seal_svg(s: &SealSweep, u: UnitSystem, title: &str) -> String {
-    let ks = coefficients(
-        &s.speeds_rpm,
-        &format!("{title}: seal '{}' stiffness", s.seal),
-        &format!("stiffness ({})", u.label(Quantity::Stiffness)),
-        &[("K direct", &s.k_direct), ("k cross-coupled", &s.k_cross)],
-        |x| u.from_si(Quantity::Stiffness, x),
-    );
-    let cs = coefficients(
-        &s.speeds_rpm,
-        "damping",
-        &format!("damping ({})", u.label(Quantity::Damping)),
-        &[("C direct", &s.c_direct), ("c cross-coupled", &s.c_cross)],
-        |x| u.from_si(Quantity::Damping, x),
-    );
+    let (ks, cs) = seal_charts(&s.speeds_rpm, &format!("{title}: seal '{}' stiffness", s.seal), [&s.k_direct, &s.k_cross], [&s.c_direct, &s.c_cross], u);
     let ms = coefficients(&s.speeds_rpm, "added mass", &format!("mass ({})", u.label(Quantity::Mass)), &[("M", &s.mass)], |x| u.from_si(Quantity::Mass, x));
     grid(vec![ks, cs, ms], 1)
+}
+
+/// The labyrinth's synchronous stiffness and damping against speed, in the model's units.
+pub fn labyrinth_svg(s: &LabyrinthSweep, u: UnitSystem, title: &str) -> String {
+    let (ks, cs) = seal_charts(&s.speeds_rpm, &format!("{title}: labyrinth '{}' stiffness", s.seal), [&s.k_direct, &s.k_cross], [&s.c_direct, &s.c_cross], u);
+    let mut charts = vec![ks, cs];
+    if let (Some(rpm), Some(p)) = (s.speeds_rpm.last(), s.pressure.last()) {
+        // the pressure station by station at the last speed
+        let to = |x: f64| u.from_si(Quantity::Stress, x);
+        let y = span(p.iter().map(|x| to(*x)).chain(std::iter::once(0.0)));
+        let n = p.len().saturating_sub(1).max(1) as f64;
+        let mut c =
+            Chart::new(&format!("pressure at {rpm:.0} rpm"), "station (0: inlet)", &format!("pressure ({})", u.label(Quantity::Stress)), (0.0, n), y, false);
+        let pts: Vec<(f64, f64)> = p.iter().enumerate().map(|(i, x)| (i as f64, to(*x))).collect();
+        c.svg.polyline(&c.clip(&pts), PALETTE[0], 1.6, None);
+        for &(x, yv) in &pts {
+            c.svg.circle(c.px(x), c.py(yv), 2.5, PALETTE[0], "none");
+        }
+        charts.push(c);
+    }
+    grid(charts, 1)
 }

@@ -23,7 +23,7 @@ use std::fmt::Write as _;
 
 use crate::analysis::modes::Whirl;
 
-pub use bearing::{bearing_svg, seal_svg};
+pub use bearing::{bearing_svg, labyrinth_svg, seal_svg};
 pub use fit::{fit_compare_svg, fit_stress_svg, fit_svg, fit_yield_svg};
 pub use friction::friction_svg;
 pub use modal::{campbell_svg, critical_map_svg, level1_svg, mode_shape_svg, stability_svg};
