@@ -278,6 +278,22 @@ fn threshold_tabulated_bearings(b: divan::Bencher, path: &str) {
     b.bench(|| whirl::analysis::threshold::threshold(&sys, &set).unwrap());
 }
 
+/// Threshold search over 1000–15 000 rpm, 100 rpm scan, of the compressor rotor with its
+/// labyrinth's coefficients at the running speed (`false`) and at each mode's own whirl
+/// (`true`: every mode iterated on its whirl at every speed, theory manual §5.3).
+#[divan::bench(args = [false, true], sample_count = 5)]
+fn threshold_labyrinth_at_whirl(b: divan::Bencher, at_whirl: bool) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/seals/compressor_labyrinth.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if at_whirl {
+        text = text.replacen("\n[bearing.labyrinth]\n", "\n[bearing.labyrinth]\ncoefficients = \"whirl\"\n", 1);
+        assert!(text.contains("coefficients = \"whirl\"\n"));
+    }
+    let sys = System::new(&whirl::io::model_file::parse(&path, &text).unwrap()).unwrap();
+    let set = whirl::analysis::threshold::ThresholdSettings { step: 100.0, ..whirl::analysis::threshold::ThresholdSettings::new(1000.0, 15000.0) };
+    b.bench(|| whirl::analysis::threshold::threshold(&sys, &set).unwrap());
+}
+
 /// The periodic steady state with a slipping friction joint, by harmonic balance (9 harmonics)
 /// and by a run in time long enough to settle (4 s from rest at T/400 fixed steps, the run
 /// `tests/harmonic_balance.rs` compares with): `examples/friction/gravity_slipping_fit.toml` at

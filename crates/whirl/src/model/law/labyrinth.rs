@@ -186,11 +186,14 @@ pub struct LabyrinthSeal {
     /// the last few base flows by spin and parameters (a sweep asks the same speed for every
     /// mode; a field changed since is another key)
     flows: Mutex<Vec<(FlowKey, Arc<Flow>)>>,
+    /// the pressures, temperatures and leakage of the last parameters: they do not depend on
+    /// the spin, only the swirl does (its key's spin slot is left at 0)
+    leak: Mutex<Option<(FlowKey, Arc<Flow>)>>,
 }
 
 impl Clone for LabyrinthSeal {
     fn clone(&self) -> Self {
-        LabyrinthSeal { flows: Mutex::new(Vec::new()), ..*self }
+        LabyrinthSeal { flows: Mutex::new(Vec::new()), leak: Mutex::new(None), ..*self }
     }
 }
 
@@ -278,6 +281,7 @@ impl LabyrinthSeal {
             at_whirl: false,
             fixed_kinematic_viscosity: false,
             flows: Mutex::new(Vec::new()),
+            leak: Mutex::new(None),
         }
     }
 
@@ -472,7 +476,17 @@ impl LabyrinthSeal {
         if let Some((_, f)) = self.flows.lock().map_err(|_| "a labyrinth's cache was poisoned")?.iter().find(|(k, _)| *k == key) {
             return Ok(f.clone());
         }
-        let mut f = self.pressures();
+        let axial = self.key(0.0);
+        let cached = self.leak.lock().map_err(|_| "a labyrinth's cache was poisoned")?.as_ref().filter(|(k, _)| *k == axial).map(|(_, f)| f.clone());
+        let base = match cached {
+            Some(f) => f,
+            None => {
+                let f = Arc::new(self.pressures());
+                *self.leak.lock().map_err(|_| "a labyrinth's cache was poisoned")? = Some((axial, f.clone()));
+                f
+            }
+        };
+        let mut f = (*base).clone();
         self.swirl(&mut f, omega);
         let f = Arc::new(f);
         let mut cache = self.flows.lock().map_err(|_| "a labyrinth's cache was poisoned")?;
