@@ -484,11 +484,27 @@ fn whirl_iteration_solved(sys: &System, rpm: f64, opt: ModalOptions, start: &Mod
     let mut before: Option<f64> = None;
     for _ in 0..40 {
         let m2 = sys.at_whirl(rpm, opt.assembly, signed_whirl(&cur));
-        let (ms, _, _) = modes_of(sys, &solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?, rpm)?;
+        let sol = solver::solve(&m2, true).map_err(|e| e.at_speed(rpm))?;
+        let (ms, _, _) = modes_of(sys, &sol, rpm)?;
         // a mode another start has already converged to is not this one's
         let free: Vec<&Mode> = ms.iter().filter(|c| !taken(out, c)).collect();
         let pool: Vec<&Mode> = if free.is_empty() { ms.iter().collect() } else { free };
-        let Some(next) = pool.into_iter().max_by(|a, b| mac(&a.vector, &cur.vector).total_cmp(&mac(&b.vector, &cur.vector))) else { break };
+        // a repeated root's members span its eigenspace together: cur is matched to the space
+        // and continued as its part in it (the solver's basis of the space is arbitrary)
+        let space = |c: &Mode| -> Vec<Vec<[f64; 2]>> {
+            ms.iter().filter(|m| same_root(m, c, REPEATED_WHIRL)).fold(Vec::new(), |mut b, m| {
+                b.extend(orthonormal_to(&b, m.vector.clone()));
+                b
+            })
+        };
+        let score = |c: &Mode| match space(c) {
+            b if b.len() > 1 => in_space(&b, &cur.vector).1,
+            _ => mac(&c.vector, &cur.vector),
+        };
+        let Some(best) = pool.into_iter().max_by(|a, b| score(a).total_cmp(&score(b))) else { break };
+        let b = space(best);
+        let projected = (b.len() > 1).then(|| physical_mode(sys.model(), best.eigenvalue, &in_space(&b, &cur.vector).0, sol.scale));
+        let next = projected.as_ref().unwrap_or(best);
         let done = (signed_whirl(next) - signed_whirl(&cur)).abs() <= 1e-9 * next.eigenvalue[1];
         // a nearly planar mode whose whirl direction flips from pass to pass (the law
         // evaluated forward makes it backward and the other way round) has no
@@ -516,6 +532,98 @@ fn whirl_iteration_solved(sys: &System, rpm: f64, opt: ModalOptions, start: &Mod
         warnings.push(format!("the whirl-frequency iteration of the mode near {:.1} cpm did not converge in 40 passes", cur.frequency_cpm));
     }
     Ok(cur)
+}
+
+/// Whether two modes' eigenvalues differ by at most `tol` of |λ|.
+fn same_root(a: &Mode, b: &Mode, tol: f64) -> bool {
+    (a.eigenvalue[0] - b.eigenvalue[0]).hypot(a.eigenvalue[1] - b.eigenvalue[1]) <= tol * b.eigenvalue[0].hypot(b.eigenvalue[1])
+}
+
+/// The other members of a repeated root that the whirl iteration has converged `cur` to, at
+/// most `wanted` of them: on an axisymmetric rotor at rest the x and y twins are one double
+/// root of the pencil at their whirl, whose two eigenvectors the dense solver returns in an
+/// arbitrary basis, often nearly parallel, so that iterating the second twin from its own
+/// start finds the first (taken) and wanders off to another mode. Here the pencil at cur's
+/// whirl is solved once and, if cur's eigenvalue is repeated in it (to 1e-6 of |λ|), its other
+/// members are the eigenspace's vectors orthogonal to cur's (Gram–Schmidt in the physical
+/// coordinates); each is kept only if it is also a root of the pencil at its own signed whirl
+/// (a law that tells forward from backward whirl could split them), otherwise its start is
+/// iterated as usual.
+fn repeated_root_completed(sys: &System, rpm: f64, opt: ModalOptions, cur: &Mode, wanted: usize) -> crate::Result<Vec<Mode>> {
+    let sol = solver::solve(&sys.at_whirl(rpm, opt.assembly, signed_whirl(cur)), true).map_err(|e| e.at_speed(rpm))?;
+    let (ms, _, _) = modes_of(sys, &sol, rpm)?;
+    let members: Vec<&Mode> = ms.iter().filter(|m| same_root(m, cur, REPEATED_WHIRL)).collect();
+    let Some(first) = orthonormal_to(&[], cur.vector.clone()) else { return Ok(Vec::new()) };
+    let mut basis = vec![first];
+    let mut out = Vec::new();
+    for m in members {
+        if out.len() >= wanted {
+            break;
+        }
+        let Some(u) = orthonormal_to(&basis, m.vector.clone()) else { continue };
+        basis.push(u.clone());
+        let [re, im] = m.eigenvalue;
+        let twin = physical_mode(sys.model(), m.eigenvalue, &u, sol.scale);
+        let own = signed_whirl(&twin) * signed_whirl(cur) > 0.0 || {
+            let at = solver::solve(&sys.at_whirl(rpm, opt.assembly, signed_whirl(&twin)), false).map_err(|e| e.at_speed(rpm))?;
+            at.pairs.iter().any(|p| (p.lambda.re - re).hypot(p.lambda.im - im) <= REPEATED_WHIRL * re.hypot(im))
+        };
+        if own {
+            out.push(twin);
+        }
+    }
+    Ok(out)
+}
+
+/// Two roots of a pencil at a mode's whirl within this fraction of |λ| are one repeated root
+/// (the whirl iteration's eigenspaces; looser than [`REPEATED`], the pencil being solved at a
+/// whirl converged to 1e-9).
+const REPEATED_WHIRL: f64 = 1e-6;
+
+/// The mode of eigenvalue `lambda` whose vector over the physical coordinates (x, y, θx, θy)
+/// is `v`, as [`make_mode`] makes it from the model's (x, y, sx, sy) with θx = −sy, θy = sx;
+/// `scale` is the solve's (ζ's round-off allowance).
+fn physical_mode(model: &crate::Model, lambda: [f64; 2], v: &[[f64; 2]], scale: f64) -> Mode {
+    let (mut fr, mut fi) = (vec![0.0; v.len()], vec![0.0; v.len()]);
+    for b in (0..v.len()).step_by(4) {
+        for (k, (from, sign)) in [(0, 1.0), (1, 1.0), (3, 1.0), (2, -1.0)].into_iter().enumerate() {
+            fr[b + k] = sign * v[b + from][0];
+            fi[b + k] = sign * v[b + from][1];
+        }
+    }
+    let [re, im] = lambda;
+    make_mode(model, re, im, zeta_tolerance(re.hypot(im), scale), &fr, &fi)
+}
+
+/// The part of `v` in the space of the orthonormal `basis` (`Σ (uᴴv) u`) and the fraction of
+/// its squared norm that part holds (the MAC of v with the space).
+fn in_space(basis: &[Vec<[f64; 2]>], v: &[[f64; 2]]) -> (Vec<[f64; 2]>, f64) {
+    let mut p = vec![[0.0, 0.0]; v.len()];
+    for u in basis {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (a, q) in u.iter().zip(v) {
+            re += a[0] * q[0] + a[1] * q[1];
+            im += a[0] * q[1] - a[1] * q[0];
+        }
+        for (a, x) in u.iter().zip(p.iter_mut()) {
+            x[0] += re * a[0] - im * a[1];
+            x[1] += re * a[1] + im * a[0];
+        }
+    }
+    let n2 = |w: &[[f64; 2]]| w.iter().map(|a| a[0] * a[0] + a[1] * a[1]).sum::<f64>();
+    let whole = n2(v);
+    let part = if whole > 0.0 { n2(&p) / whole } else { 0.0 };
+    (p, part)
+}
+
+/// `v` with its part in the space of the orthonormal `basis` removed ([`in_space`]),
+/// normalized; `None` when less than 1e-6 of its norm is left.
+fn orthonormal_to(basis: &[Vec<[f64; 2]>], v: Vec<[f64; 2]>) -> Option<Vec<[f64; 2]>> {
+    let norm = |v: &[[f64; 2]]| v.iter().map(|p| p[0] * p[0] + p[1] * p[1]).sum::<f64>().sqrt();
+    let n0 = norm(&v);
+    let r: Vec<[f64; 2]> = v.iter().zip(in_space(basis, &v).0).map(|(a, p)| [a[0] - p[0], a[1] - p[1]]).collect();
+    let n = norm(&r);
+    (n > 1e-6 * n0 && n0 > 0.0).then(|| r.iter().map(|p| [p[0] / n, p[1] / n]).collect())
 }
 
 /// One mode's whirl iteration (theory manual §5.3) by following: each pass the pencil at its
@@ -571,7 +679,8 @@ fn signed_whirl(m: &Mode) -> f64 {
 ///
 /// With hysteretic terms (a shaft `loss_factor`, a `hysteretic` interface) each of the lowest
 /// modes (`opt.lowest`, default 12) is iterated: its equivalent viscous damping is set for its
-/// own signed whirl frequency Ω, the pencil solved, the mode found again by MAC, Ω updated,
+/// own signed whirl frequency Ω, the pencil solved, the mode found again by MAC (a repeated
+/// root's by its eigenspace, and its twins completed, theory manual §5.3), Ω updated,
 /// until Ω changes by less than 1e-9 relative (at most 40 passes; a mode that has not
 /// converged is reported with a warning). The modes are those of the base pencil without the
 /// hysteretic terms to start with.
@@ -629,17 +738,27 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
         let starts: Vec<(Mode, Vec<faer::c64>)> = modes.iter().zip(&index).take(n).map(|(m, &i)| (m.clone(), sol.pairs[i].vector())).collect();
         index.clear();
         // following pays where a band LU is cheaper than the dense solve of every pass
-        let band = (follow && sys.n > solver::SolverParams::DEFAULT.dense_up_to)
-            .then(|| solver::band::Band::new(sys.sparse_at(rpm, opt.assembly).k.pattern()))
-            .filter(solver::follow::pays);
+        let band = follow.then(|| solver::band::Band::new(sys.sparse_at(rpm, opt.assembly).k.pattern())).filter(solver::follow::pays);
         let mut out: Vec<Mode> = Vec::with_capacity(n);
-        for (start, q) in &starts {
+        // the starts whose mode a repeated root's completion has already given
+        let mut given: Vec<usize> = Vec::new();
+        for (k, (start, q)) in starts.iter().enumerate() {
+            if given.contains(&k) {
+                continue;
+            }
             let followed = band.as_ref().and_then(|b| whirl_iteration_followed(sys, rpm, opt, b, start, q, sol.scale, &out));
             let cur = match followed {
                 Some(m) => m,
                 None => whirl_iteration_solved(sys, rpm, opt, start, &out, &mut warnings)?,
             };
+            // the later starts of the same repeated root of the base pencil (twins at rest)
+            let twins: Vec<usize> = (k + 1..starts.len()).filter(|&j| same_root(&starts[j].0, start, REPEATED)).collect();
+            let completed = if twins.is_empty() { Vec::new() } else { repeated_root_completed(sys, rpm, opt, &cur, twins.len())? };
             out.push(cur);
+            for (m, j) in completed.into_iter().zip(twins) {
+                out.push(m);
+                given.push(j);
+            }
         }
         out.sort_by(|a, b| a.eigenvalue[1].total_cmp(&b.eigenvalue[1]));
         for m in &out {
@@ -662,10 +781,8 @@ fn analyze_keeping(sys: &System, rpm: f64, opt: ModalOptions, keep_vectors: bool
     if neutral {
         modes.iter_mut().for_each(neutralize);
     }
-    // (iterated modes come from a pencil each: two of them alike are no repeated eigenvalue)
-    if !sys.whirl_dependent() {
-        mark_repeated(&mut modes);
-    }
+    // (iterated twins of a repeated root come from one pencil, `repeated_root_completed`)
+    mark_repeated(&mut modes);
     let vectors = if keep_vectors { index.iter().map(|&i| sol.pairs[i].vector()).collect() } else { Vec::new() };
     let stable = neutral || (modes.iter().all(|m| m.stable) && roots.iter().all(|r| r[0] <= zeta_tolerance(r[0].hypot(r[1]), sol.scale) * r[0].hypot(r[1])));
     Ok((ModalResult { speed_rpm: rpm, modes, overdamped_roots: roots, rigid_body_modes: rigid, neutral, stable, warnings }, vectors, sol.scale))
@@ -837,6 +954,31 @@ mod tests {
         }
     }
 
+    /// The modes at `rpm` with the whirl iteration's passes followed equal those with every pass
+    /// solved in full: eigenvalues to 1e-8 of |λ|, ζ to 1e-8, the same verdict.
+    fn followed_equals_solved(sys: &System, rpm: f64, opt: ModalOptions) {
+        let (a, _, _) = analyze_keeping(sys, rpm, opt, false, true).unwrap();
+        let (b, _, _) = analyze_keeping(sys, rpm, opt, false, false).unwrap();
+        assert_eq!(a.modes.len(), b.modes.len());
+        for (x, y) in a.modes.iter().zip(&b.modes) {
+            assert!(same_root(x, y, 1e-8), "{rpm} rpm: {:?} against {:?}", x.eigenvalue, y.eigenvalue);
+            assert!((x.damping_ratio - y.damping_ratio).abs() <= 1e-8, "ζ {} against {}", x.damping_ratio, y.damping_ratio);
+        }
+        assert_eq!(a.stable, b.stable);
+    }
+
+    /// Two axisymmetric rotors small enough for the dense solver with whirl-dependent terms:
+    /// Friswell's Example 5.9.1 with a shaft loss factor of 2e-3 (28 coordinates), and the
+    /// compressor rotor whose labyrinth is evaluated at each mode's own whirl (36).
+    fn small_whirl_dependent_models() -> [crate::Model; 2] {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+        let mut lossy = crate::io::model_file::load(&root.join("friswell_5_9_1.toml")).unwrap();
+        lossy.shafts[0].loss_factor = 2e-3;
+        let path = root.join("seals/compressor_labyrinth.toml");
+        let text = std::fs::read_to_string(&path).unwrap().replacen("\n[bearing.labyrinth]\n", "\n[bearing.labyrinth]\ncoefficients = \"whirl\"\n", 1);
+        [lossy, crate::io::model_file::parse(&path, &text).unwrap()]
+    }
+
     /// The whirl iteration by following arrives at the modes the full solves of every pass
     /// arrive at: the seed's micro-slip rotor linearized at 1e-4 and 3e-4 rad (its nearly planar
     /// modes left to the full iteration), and the same rotor with a shaft loss factor.
@@ -863,16 +1005,46 @@ mod tests {
                     .filter(|(md, i)| whirl_iteration_followed(&sys, rpm, opt, &band, md, &sol.pairs[*i].vector(), sol.scale, &[]).is_some())
                     .count();
                 assert!(followed >= 6, "{rpm} rpm: only {followed} of the 12 lowest modes followed");
-                let (a, _, _) = analyze_keeping(&sys, rpm, opt, false, true).unwrap();
-                let (b, _, _) = analyze_keeping(&sys, rpm, opt, false, false).unwrap();
-                assert_eq!(a.modes.len(), b.modes.len());
-                for (x, y) in a.modes.iter().zip(&b.modes) {
-                    let scale = y.eigenvalue[0].hypot(y.eigenvalue[1]);
-                    let d = (x.eigenvalue[0] - y.eigenvalue[0]).hypot(x.eigenvalue[1] - y.eigenvalue[1]);
-                    assert!(d <= 1e-8 * scale, "{rpm} rpm: {:?} against {:?}", x.eigenvalue, y.eigenvalue);
-                    assert!((x.damping_ratio - y.damping_ratio).abs() <= 1e-8, "ζ {} against {}", x.damping_ratio, y.damping_ratio);
-                }
-                assert_eq!(a.stable, b.stable);
+                followed_equals_solved(&sys, rpm, opt);
+            }
+        }
+    }
+
+    /// The same on models small enough for the dense solver ([`small_whirl_dependent_models`]),
+    /// at rest (twins) and spinning.
+    #[test]
+    fn whirl_iteration_by_following_equals_full_solves_on_small_models() {
+        for model in &small_whirl_dependent_models() {
+            let sys = System::new(model).unwrap();
+            assert!(sys.whirl_dependent() && sys.n <= solver::SolverParams::DEFAULT.dense_up_to);
+            let opt = ModalOptions::default();
+            for rpm in [0.0, 250.0, 2000.0, 8000.0, 12000.0] {
+                followed_equals_solved(&sys, rpm, opt);
+            }
+        }
+    }
+
+    /// An axisymmetric rotor at rest with whirl-dependent terms has its modes in twins (x and y,
+    /// one double root of the pencil at their whirl): the whirl iteration gives both members of
+    /// every pair among the lowest modes, orthogonal to each other, each a root of the pencil at
+    /// its own whirl ([`small_whirl_dependent_models`]).
+    #[test]
+    fn whirl_dependent_twins_at_rest_are_both_found() {
+        for model in &small_whirl_dependent_models() {
+            let sys = System::new(model).unwrap();
+            assert!(sys.whirl_dependent());
+            let opt = ModalOptions::default();
+            let r = analyze(&sys, 0.0, opt).unwrap();
+            assert_eq!(r.modes.len(), 12);
+            for pair in r.modes.chunks(2) {
+                let (a, b) = (&pair[0], &pair[1]);
+                assert!(same_root(a, b, 1e-8), "{} and {} cpm are not twins", a.frequency_cpm, b.frequency_cpm);
+                assert!(mac(&a.vector, &b.vector) < 1e-6, "twins at {} cpm: MAC {}", a.frequency_cpm, mac(&a.vector, &b.vector));
+            }
+            for m in &r.modes {
+                let sol = solver::solve(&sys.at_whirl(0.0, opt.assembly, signed_whirl(m)), false).unwrap();
+                let near = sol.pairs.iter().map(|p| (p.lambda.re - m.eigenvalue[0]).hypot(p.lambda.im - m.eigenvalue[1])).fold(f64::INFINITY, f64::min);
+                assert!(near <= 1e-8 * m.eigenvalue[0].hypot(m.eigenvalue[1]), "{} cpm is no root of the pencil at its whirl ({near})", m.frequency_cpm);
             }
         }
     }
