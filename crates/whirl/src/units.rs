@@ -47,14 +47,6 @@ pub fn absolute_temperature_to_si(u: UnitSystem, t: f64) -> f64 {
     }
 }
 
-/// An absolute temperature in kelvin as a file of `u` gives it (K, or °F).
-pub fn absolute_temperature_from_si(u: UnitSystem, t: f64) -> f64 {
-    match u {
-        UnitSystem::Si => t,
-        UnitSystem::Us => (t - 273.15) * 1.8 + 32.0,
-    }
-}
-
 /// The unit of an absolute temperature in `u`.
 pub fn absolute_temperature_label(u: UnitSystem) -> &'static str {
     match u {

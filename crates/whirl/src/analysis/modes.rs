@@ -55,8 +55,7 @@ fn mark_repeated(modes: &mut [Mode]) {
     let mut order: Vec<usize> = (0..modes.len()).collect();
     order.sort_by(|&a, &b| modes[a].eigenvalue[1].total_cmp(&modes[b].eigenvalue[1]));
     for w in order.windows(2) {
-        let (a, b) = (&modes[w[0]].eigenvalue, &modes[w[1]].eigenvalue);
-        if (a[0] - b[0]).hypot(a[1] - b[1]) <= REPEATED * a[0].hypot(a[1]) {
+        if same_root(&modes[w[1]], &modes[w[0]], REPEATED) {
             modes[w[0]].whirl = Whirl::Unresolved;
             modes[w[1]].whirl = Whirl::Unresolved;
         }
@@ -468,10 +467,7 @@ fn neutralize(m: &mut Mode) {
 /// starts from a repeated pair of the base pencil would otherwise both find one of its
 /// successors, and the other would be lost.
 fn taken(out: &[Mode], c: &Mode) -> bool {
-    out.iter().any(|o| {
-        (o.eigenvalue[0] - c.eigenvalue[0]).hypot(o.eigenvalue[1] - c.eigenvalue[1]) <= 1e-6 * c.eigenvalue[0].hypot(c.eigenvalue[1])
-            && mac(&o.vector, &c.vector) > 0.9
-    })
+    out.iter().any(|o| same_root(o, c, REPEATED_WHIRL) && mac(&o.vector, &c.vector) > 0.9)
 }
 
 /// One mode's whirl iteration (theory manual §5.3) with a full solve of the pencil at its whirl
@@ -501,7 +497,8 @@ fn whirl_iteration_solved(sys: &System, rpm: f64, opt: ModalOptions, start: &Mod
             b if b.len() > 1 => in_space(&b, &cur.vector).1,
             _ => mac(&c.vector, &cur.vector),
         };
-        let Some(best) = pool.into_iter().max_by(|a, b| score(a).total_cmp(&score(b))) else { break };
+        let scored: Vec<(f64, &Mode)> = pool.into_iter().map(|c| (score(c), c)).collect();
+        let Some(&(_, best)) = scored.iter().max_by(|a, b| a.0.total_cmp(&b.0)) else { break };
         let b = space(best);
         let projected = (b.len() > 1).then(|| physical_mode(sys.model(), best.eigenvalue, &in_space(&b, &cur.vector).0, sol.scale));
         let next = projected.as_ref().unwrap_or(best);

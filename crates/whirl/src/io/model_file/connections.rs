@@ -523,7 +523,7 @@ impl Reader<'_> {
 
     /// A `[[bearing]]` with a `[bearing.labyrinth]` table: a labyrinth gas seal.
     fn labyrinth(&self, r: &BearingIn, lb: &S<LabyrinthIn>, name: &str, i: usize, j: usize) -> Result<Connection, InputError> {
-        use crate::model::law::{CavityTemperature, Gas, LabyrinthSeal, Teeth, UNIVERSAL_GAS_CONSTANT};
+        use crate::model::law::{CavityTemperature, LabyrinthSeal, Teeth};
         self.no_coefficients(r, lb.span(), "[bearing.labyrinth]")?;
         let lr = lb.get_ref();
         let f = self.f();
@@ -558,44 +558,7 @@ impl Reader<'_> {
             );
         }
         let preswirl = f.finite(&lr.preswirl, "preswirl", Q::Ratio)?;
-        let properties = [&lr.molar_mass, &lr.gamma, &lr.viscosity, &lr.sutherland];
-        let gas =
-            match lr.gas.as_ref().map(|g| (g, g.get_ref().as_str())) {
-                Some((g, "air")) => {
-                    if let Some(p) = properties.iter().find_map(|p| p.as_ref()) {
-                        return self.err(
-                            p.span(),
-                            "gas = \"air\" has its own molar_mass, gamma, viscosity and sutherland: leave them out, or leave out gas and give all of them",
-                        );
-                    }
-                    let _ = g;
-                    Gas::air()
-                }
-                Some((g, o)) => return self.err(
-                    g.span(),
-                    format!(
-                        "gas = \"{o}\": the gas whirl knows is \"air\"; for another, leave out gas and give molar_mass, gamma and viscosity (and sutherland)"
-                    ),
-                ),
-                None => {
-                    let at = lb.span().start;
-                    let need = |v: &'_ Option<S<f64>>, field: &str| -> Result<S<f64>, InputError> {
-                        v.clone().ok_or_else(|| self.map.error(at, format!("a labyrinth's gas needs {field}, or gas = \"air\"")))
-                    };
-                    let molar_mass = f.positive(&need(&lr.molar_mass, "molar_mass (kg/kmol)")?, "molar_mass", Q::Ratio)?;
-                    let gm = need(&lr.gamma, "gamma (the ratio of specific heats)")?;
-                    let gamma = *gm.get_ref();
-                    if !(gamma > 1.0 && gamma <= 5.0 / 3.0) {
-                        return self.err(gm.span(), format!("gamma = {gamma}: the ratio of specific heats of a gas lies in (1, 5/3]"));
-                    }
-                    let viscosity = f.positive(&need(&lr.viscosity, "viscosity (at the inlet temperature)")?, "viscosity", Q::Stress)?;
-                    let sutherland = match &lr.sutherland {
-                        Some(v) => f.nonneg(v, "sutherland", Q::TemperatureDifference)?,
-                        None => f64::NAN,
-                    };
-                    Gas { gas_constant: UNIVERSAL_GAS_CONSTANT / molar_mass, gamma, viscosity, reference_temperature: t_in, sutherland }
-                }
-            };
+        let gas = self.labyrinth_gas(lb, t_in)?;
         let cavity_temperature = match lr.cavity_temperature.as_ref().map(|c| (c, c.get_ref().as_str())) {
             None | Some((_, "inlet")) => CavityTemperature::Inlet,
             Some((c, "isentropic")) => {
@@ -616,17 +579,67 @@ impl Reader<'_> {
                 x => return self.err(cd.span(), format!("discharge_coefficient = {x}: must lie in (0, 1]")),
             }
         }
-        law.at_whirl = match lr.coefficients.as_ref().map(|c| (c, c.get_ref().as_str())) {
-            None | Some((_, "synchronous")) => false,
-            Some((_, "whirl")) => true,
-            Some((c, o)) => {
-                return self.err(c.span(), format!("coefficients = \"{o}\": valid values are \"synchronous\" (at the running speed, the default) and \"whirl\" (at each mode's own whirl frequency)"));
-            }
-        };
+        law.at_whirl = self.at_whirl(&lr.coefficients, "coefficients", "at the running speed")?.is_some();
         if let Err(problem) = law.validate() {
             return self.err(lb.span(), format!("the labyrinth cannot be computed: {problem}"));
         }
         Ok(Connection::new(name, ConnectionKind::Bearing, i, j, law))
+    }
+
+    /// A labyrinth's gas: "air", or the molar mass, γ, viscosity at the inlet temperature `t_in`
+    /// (K) and Sutherland's constant given.
+    fn labyrinth_gas(&self, lb: &S<LabyrinthIn>, t_in: f64) -> Result<crate::model::law::Gas, InputError> {
+        use crate::model::law::{Gas, UNIVERSAL_GAS_CONSTANT};
+        let lr = lb.get_ref();
+        let f = self.f();
+        let properties = [&lr.molar_mass, &lr.gamma, &lr.viscosity, &lr.sutherland];
+        match lr.gas.as_ref().map(|g| (g, g.get_ref().as_str())) {
+            Some((_, "air")) => {
+                if let Some(p) = properties.iter().find_map(|p| p.as_ref()) {
+                    return self.err(
+                        p.span(),
+                        "gas = \"air\" has its own molar_mass, gamma, viscosity and sutherland: leave them out, or leave out gas and give all of them",
+                    );
+                }
+                Ok(Gas::air())
+            }
+            Some((g, o)) => self.err(
+                g.span(),
+                format!("gas = \"{o}\": the gas whirl knows is \"air\"; for another, leave out gas and give molar_mass, gamma and viscosity (and sutherland)"),
+            ),
+            None => {
+                let at = lb.span().start;
+                let need = |v: &'_ Option<S<f64>>, field: &str| -> Result<S<f64>, InputError> {
+                    v.clone().ok_or_else(|| self.map.error(at, format!("a labyrinth's gas needs {field}, or gas = \"air\"")))
+                };
+                let molar_mass = f.positive(&need(&lr.molar_mass, "molar_mass (kg/kmol)")?, "molar_mass", Q::Ratio)?;
+                let gm = need(&lr.gamma, "gamma (the ratio of specific heats)")?;
+                let gamma = *gm.get_ref();
+                if !(gamma > 1.0 && gamma <= 5.0 / 3.0) {
+                    return self.err(gm.span(), format!("gamma = {gamma}: the ratio of specific heats of a gas lies in (1, 5/3]"));
+                }
+                let viscosity = f.positive(&need(&lr.viscosity, "viscosity (at the inlet temperature)")?, "viscosity", Q::Stress)?;
+                let sutherland = match &lr.sutherland {
+                    Some(v) => f.nonneg(v, "sutherland", Q::TemperatureDifference)?,
+                    None => f64::NAN,
+                };
+                Ok(Gas { gas_constant: UNIVERSAL_GAS_CONSTANT / molar_mass, gamma, viscosity, reference_temperature: t_in, sutherland })
+            }
+        }
+    }
+
+    /// A `key = "synchronous" | "whirl"` choice: the span of a "whirl" (each mode's own whirl
+    /// frequency), `None` for "synchronous" (`synchronous` says what it means; the default) or
+    /// no key, an error naming both for anything else.
+    fn at_whirl(&self, v: &Option<S<String>>, key: &str, synchronous: &str) -> Result<Option<std::ops::Range<usize>>, InputError> {
+        match v.as_ref().map(|c| (c, c.get_ref().as_str())) {
+            None | Some((_, "synchronous")) => Ok(None),
+            Some((c, "whirl")) => Ok(Some(c.span())),
+            Some((c, o)) => self.err(
+                c.span(),
+                format!("{key} = \"{o}\": valid values are \"synchronous\" ({synchronous}, the default) and \"whirl\" (at each mode's own whirl frequency)"),
+            ),
+        }
     }
 
     /// A `[[bearing]]` with a `[bearing.journal]` table: no coefficients of its own.
@@ -665,16 +678,10 @@ impl Reader<'_> {
         if let (Some(t), None) = (&jr.tilting, &jr.pads) {
             return self.err(t.span(), "tilting needs pads: give the pads = [...] that tilt");
         }
-        let bearing = match jr.tilt_reduction.as_ref().map(|r| (r, r.get_ref().as_str())) {
-            None | Some((_, "synchronous")) => bearing,
-            Some((_, "whirl")) if bearing.tilting => bearing.with_whirl_reduction(),
-            Some((r, "whirl")) => return self.err(r.span(), "tilt_reduction applies to tilting pads: give tilting = true"),
-            Some((r, o)) => {
-                return self.err(
-                    r.span(),
-                    format!("tilt_reduction = \"{o}\": valid values are \"synchronous\" (the pads' tilts reduced at the running speed, the default) and \"whirl\" (at each mode's own whirl frequency)"),
-                );
-            }
+        let bearing = match self.at_whirl(&jr.tilt_reduction, "tilt_reduction", "the pads' tilts reduced at the running speed")? {
+            None => bearing,
+            Some(_) if bearing.tilting => bearing.with_whirl_reduction(),
+            Some(r) => return self.err(r, "tilt_reduction applies to tilting pads: give tilting = true"),
         };
         let bearing = self.pad_support(jr, bearing)?;
         Ok(Connection::new(name, ConnectionKind::Bearing, i, j, bearing))

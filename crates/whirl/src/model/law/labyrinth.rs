@@ -415,9 +415,7 @@ impl LabyrinthSeal {
 
     /// The wall shear τ(u) in a cavity of density `rho` and viscosity `mu` (module docs).
     fn shear(&self, rho: f64, mu: f64, u: f64) -> f64 {
-        let (n0, m0) = BLASIUS;
-        let dh = self.cavity().2;
-        if u == 0.0 { 0.0 } else { 0.5 * rho * u * u.abs() * n0 * (u.abs() * dh * rho / mu).powf(m0) }
+        u * self.shear_over(rho, mu, u)
     }
 
     /// τ(u)/u ≥ 0, finite at u = 0 (it vanishes there).
@@ -473,23 +471,23 @@ impl LabyrinthSeal {
     pub fn flow(&self, omega: f64) -> Result<Arc<Flow>, String> {
         self.validate()?;
         let key = self.key(omega);
-        if let Some((_, f)) = self.flows.lock().map_err(|_| "a labyrinth's cache was poisoned")?.iter().find(|(k, _)| *k == key) {
+        if let Some((_, f)) = self.flows.lock().map_err(poisoned)?.iter().find(|(k, _)| *k == key) {
             return Ok(f.clone());
         }
         let axial = self.key(0.0);
-        let cached = self.leak.lock().map_err(|_| "a labyrinth's cache was poisoned")?.as_ref().filter(|(k, _)| *k == axial).map(|(_, f)| f.clone());
+        let cached = self.leak.lock().map_err(poisoned)?.as_ref().filter(|(k, _)| *k == axial).map(|(_, f)| f.clone());
         let base = match cached {
             Some(f) => f,
             None => {
                 let f = Arc::new(self.pressures());
-                *self.leak.lock().map_err(|_| "a labyrinth's cache was poisoned")? = Some((axial, f.clone()));
+                *self.leak.lock().map_err(poisoned)? = Some((axial, f.clone()));
                 f
             }
         };
         let mut f = (*base).clone();
         self.swirl(&mut f, omega);
         let f = Arc::new(f);
-        let mut cache = self.flows.lock().map_err(|_| "a labyrinth's cache was poisoned")?;
+        let mut cache = self.flows.lock().map_err(poisoned)?;
         if cache.len() >= 16 {
             cache.remove(0);
         }
@@ -600,6 +598,11 @@ impl LabyrinthSeal {
     pub fn state(&self, omega: f64) -> Result<LabyrinthState, String> {
         self.state_at(omega, omega)
     }
+}
+
+/// The error of a cache whose lock a panicking thread left poisoned.
+fn poisoned<E>(_: E) -> String {
+    "a labyrinth's cache was poisoned".into()
 }
 
 /// The root of `f` between `neg` (f ≤ 0) and `pos` (f ≥ 0) by the shared Illinois method, to
