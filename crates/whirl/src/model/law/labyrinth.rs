@@ -323,6 +323,26 @@ impl LabyrinthSeal {
         if self.teeth < 2 {
             return Err("a labyrinth needs at least 2 teeth (one cavity)".into());
         }
+        let positive = [
+            ("radius", self.radius),
+            ("clearance", self.clearance),
+            ("pitch", self.pitch),
+            ("tooth height", self.tooth_height),
+            ("tooth width", self.tooth_width),
+            ("outlet pressure", self.outlet_pressure),
+            ("inlet temperature", self.inlet_temperature),
+            ("gas constant", self.gas.gas_constant),
+            ("gas viscosity", self.gas.viscosity),
+        ];
+        if let Some((what, v)) = positive.iter().find(|(_, v)| !(*v > 0.0 && v.is_finite())) {
+            return Err(format!("the {what} must be positive and finite, not {v}"));
+        }
+        if self.tooth_width >= self.pitch {
+            return Err(format!("the tooth width ({} m) must be less than the pitch ({} m)", self.tooth_width, self.pitch));
+        }
+        if !(self.gas.gamma > 1.0 && self.gas.gamma <= 5.0 / 3.0) {
+            return Err(format!("the ratio of specific heats γ = {} of a gas lies in (1, 5/3]", self.gas.gamma));
+        }
         if !(self.outlet_pressure < self.inlet_pressure) {
             return Err(format!("the outlet pressure ({} Pa) must be below the inlet's ({} Pa)", self.outlet_pressure, self.inlet_pressure));
         }
@@ -718,6 +738,21 @@ mod tests {
         // displaced rotor at rest changes no cavity's balance (the one-control-volume model has
         // no Lomakin effect); the damping is the cavities' storage of gas
         assert!(st.k_cross == 0.0 && st.c_cross == 0.0 && st.k_direct == 0.0 && st.c_direct > 0.0, "{st:?}");
+    }
+
+    /// A seal given through the library that cannot be computed is refused by `flow`, never a
+    /// panic: γ = 1 (no gas passes a tooth at its critical ratio), a zero clearance, a tooth as
+    /// wide as the pitch.
+    #[test]
+    fn an_impossible_seal_is_an_error() {
+        let base = interlocking();
+        let gamma = LabyrinthSeal { gas: Gas { gamma: 1.0, ..base.gas }, ..base.clone() };
+        let closed = LabyrinthSeal { clearance: 0.0, ..base.clone() };
+        let wide = LabyrinthSeal { tooth_width: base.pitch, ..base.clone() };
+        for (s, needle) in [(gamma, "specific heats"), (closed, "clearance"), (wide, "less than the pitch")] {
+            let e = s.flow(800.0).unwrap_err();
+            assert!(e.contains(needle), "{e}");
+        }
     }
 
     /// A seal whose outlet is far below the inlet chokes at its last tooth; its leakage is then
